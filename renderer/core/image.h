@@ -1,0 +1,67 @@
+// A linear RGB float image with string metadata, and its file formats (EXR float, PFM, tone-mapped PNG).
+//
+// Pixel (x, y) has y counted from the top row, matching the camera's film convention (camera.h).
+#pragma once
+
+#include <glm/glm.hpp>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace snell {
+
+/// Linear RGB, 3 floats per pixel, row-major from the top row.
+struct Image {
+    int width = 0;
+    int height = 0;
+    std::vector<float> rgb;                       ///< size 3·width·height
+    std::map<std::string, std::string> metadata;  ///< written as EXR string attributes
+
+    Image() = default;
+    Image(int w, int h, float fill = 0.0f) : width(w), height(h), rgb(size_t(3) * size_t(w) * size_t(h), fill) {}
+
+    size_t pixel_count() const { return size_t(width) * size_t(height); }
+    glm::vec3 at(int x, int y) const {
+        const float* p = &rgb[3 * (size_t(y) * size_t(width) + size_t(x))];
+        return {p[0], p[1], p[2]};
+    }
+    void set(int x, int y, const glm::vec3& v) {
+        float* p = &rgb[3 * (size_t(y) * size_t(width) + size_t(x))];
+        p[0] = v.x, p[1] = v.y, p[2] = v.z;
+    }
+    /// Mean of each channel over all pixels (in double).
+    glm::dvec3 mean() const;
+};
+
+/// Tone mappers for display outputs; the GLSL twin lives in shaders/lib/tonemap.glsl.
+enum class ToneMapper { pbr_neutral, aces, linear };
+
+/// Parses "pbr-neutral" | "aces" | "linear"; throws snell::Error otherwise.
+ToneMapper parse_tone_mapper(const std::string& name);
+const char* tone_mapper_name(ToneMapper t);
+
+/// Maps linear radiance times 2^exposure to display-referred [0,1] (before the sRGB transfer function).
+glm::vec3 tone_map(const glm::vec3& linear, ToneMapper mapper, float exposure_stops);
+
+/// sRGB opto-electronic transfer function for one channel in [0,1].
+float srgb_encode(float linear);
+
+/// File format chosen from the extension: ".exr" | ".pfm" | ".png"; throws snell::Error for others.
+enum class ImageFormat { exr, pfm, png };
+ImageFormat image_format_from_path(const std::string& path);
+
+/// Writes `image` to `path` atomically (a temporary file in the same folder, then rename), so a failed or
+/// interrupted write never damages an existing good file. PNG is tone-mapped with `mapper` and `exposure`;
+/// EXR stores float RGB and every metadata entry as a string attribute; PFM stores float RGB.
+/// Throws snell::Error naming the file on any failure.
+void write_image(const std::string& path, const Image& image, ToneMapper mapper = ToneMapper::pbr_neutral,
+                 float exposure_stops = 0.0f);
+
+/// Reads an EXR (RGB or RGBA or Y; string attributes into metadata), PFM (colour or greyscale) or PNG
+/// (8-bit values divided by 255, not linearised). Throws snell::Error naming the file.
+Image read_image(const std::string& path);
+
+/// Writes `bytes` to `path` atomically (temporary file + rename). Throws snell::Error naming the file.
+void write_file_atomic(const std::string& path, const std::string& bytes);
+
+} // namespace snell

@@ -1,0 +1,132 @@
+// Statistical and tolerance image comparison (see image_compare.h for the policies).
+#include "core/image_compare.h"
+
+#include "core/error.h"
+
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+namespace snell {
+
+double sidak_z_threshold(double alpha, size_t tests) {
+    // Per-test two-sided level p = 1 − (1 − α)^(1/n); find z with erfc(z/√2) = p by bisection.
+    double p = -std::expm1(std::log1p(-alpha) / double(std::max<size_t>(tests, 1)));
+    double lo = 0.0, hi = 40.0;
+    for (int i = 0; i < 200; ++i) {
+        double mid = 0.5 * (lo + hi);
+        if (std::erfc(mid / std::sqrt(2.0)) > p) lo = mid;
+        else hi = mid;
+    }
+    return 0.5 * (lo + hi);
+}
+
+size_t count_nonfinite(const Image& image) {
+    size_t n = 0;
+    for (float v : image.rgb)
+        if (!std::isfinite(v)) ++n;
+    return n;
+}
+
+CompareResult compare_images(const Image& a, const Image& b, const CompareOptions& o) {
+    CompareResult r;
+    r.same_size = a.width == b.width && a.height == b.height && a.rgb.size() == b.rgb.size();
+    if (!r.same_size) return r;
+    const bool z = o.var_a || o.var_b;
+    auto same_shape = [&](const Image* v) { return !v || (v->width == a.width && v->height == a.height); };
+    if (!same_shape(o.var_a) || !same_shape(o.var_b)) throw Error("variance image size differs from its image");
+    r.used_z_test = z;
+    r.nonfinite_a = count_nonfinite(a);
+    r.nonfinite_b = count_nonfinite(b);
+    r.mean_a = a.mean();
+    r.mean_b = b.mean();
+    const size_t n = a.rgb.size();
+    r.tested = n;
+    r.z_threshold = z ? sidak_z_threshold(o.alpha, n) : 0.0;
+    double sum_abs = 0, sum_sq = 0, sum_ref = 0;
+    for (size_t i = 0; i < n; ++i) {
+        double va = a.rgb[i], vb = b.rgb[i];
+        if (!std::isfinite(va) || !std::isfinite(vb)) {
+            ++r.failing;
+            continue;
+        }
+        double d = std::abs(va - vb);
+        sum_abs += d, sum_sq += d * d, sum_ref += std::abs(vb);
+        if (d > r.max_abs_error) {
+            r.max_abs_error = d;
+            r.worst_channel = int(i % 3);
+            r.worst_x = int((i / 3) % size_t(a.width));
+            r.worst_y = int((i / 3) / size_t(a.width));
+        }
+        bool pass;
+        if (z) {
+            double var = (o.var_a ? double(o.var_a->rgb[i]) : 0.0) + (o.var_b ? double(o.var_b->rgb[i]) : 0.0);
+            if (!(var >= 0) || !std::isfinite(var)) pass = false;
+            else if (var == 0) pass = d <= 1e-6 * std::max(std::abs(va), std::abs(vb)) + 1e-30;  // both exact
+            else pass = d / std::sqrt(var) <= r.z_threshold;
+        } else {
+            pass = d <= o.abs_tol + o.rel_tol * std::abs(vb);
+        }
+        if (!pass) ++r.failing;
+    }
+    r.mean_abs_error = n ? sum_abs / double(n) : 0.0;
+    double mean_ref = n ? sum_ref / double(n) : 0.0;
+    r.rel_rmse = mean_ref > 0 ? std::sqrt(sum_sq / double(n)) / mean_ref : (sum_sq > 0 ? INFINITY : 0.0);
+    r.fail_fraction = n ? double(r.failing) / double(n) : 0.0;
+    bool finite = r.nonfinite_a == 0 && r.nonfinite_b == 0;
+    r.match = finite && (z ? (1.0 - r.fail_fraction) >= o.min_pass_fraction : r.fail_fraction <= o.max_fail_fraction);
+    return r;
+}
+
+std::string CompareResult::report() const {
+    std::ostringstream s;
+    if (!same_size) {
+        s << "verdict: DIFFERENT (image sizes differ)\n";
+        return s.str();
+    }
+    char buf[512];
+    std::snprintf(buf, sizeof buf, "mean A: %.6g %.6g %.6g\nmean B: %.6g %.6g %.6g\n", mean_a.x, mean_a.y, mean_a.z,
+                  mean_b.x, mean_b.y, mean_b.z);
+    s << buf;
+    std::snprintf(buf, sizeof buf, "mean abs error: %.6g\nmax abs error: %.6g at pixel (%d, %d) channel %c\n",
+                  mean_abs_error, max_abs_error, worst_x, worst_y, "RGB"[worst_channel]);
+    s << buf;
+    std::snprintf(buf, sizeof buf, "relative RMSE: %.6g\n", rel_rmse);
+    s << buf;
+    if (used_z_test) std::snprintf(buf, sizeof buf, "z-test: |z| limit %.3f (Sidak), failing %zu of %zu pixel-channels (%.4f%%)\n",
+                                   z_threshold, failing, tested, 100.0 * fail_fraction);
+    else std::snprintf(buf, sizeof buf, "tolerance test: failing %zu of %zu pixel-channels (%.4f%%)\n", failing, tested,
+                       100.0 * fail_fraction);
+    s << buf;
+    if (nonfinite_a || nonfinite_b) s << "non-finite values: A " << nonfinite_a << ", B " << nonfinite_b << "\n";
+    s << "verdict: " << (match ? "MATCH" : "DIFFERENT") << "\n";
+    return s.str();
+}
+
+Image difference_image(const Image& a, const Image& b) {
+    if (a.width != b.width || a.height != b.height) throw Error("difference image: sizes differ");
+    Image d(a.width, a.height);
+    for (size_t i = 0; i < a.rgb.size(); ++i) d.rgb[i] = std::abs(a.rgb[i] - b.rgb[i]);
+    return d;
+}
+
+Image block_means(const Image& image, int block) {
+    Image out(image.width / block, image.height / block);
+    const double inv = 1.0 / double(block * block);
+    for (int by = 0; by < out.height; ++by)
+        for (int bx = 0; bx < out.width; ++bx) {
+            glm::dvec3 sum(0.0);
+            for (int y = 0; y < block; ++y)
+                for (int x = 0; x < block; ++x) sum += glm::dvec3(image.at(bx * block + x, by * block + y));
+            out.set(bx, by, glm::vec3(sum * inv));
+        }
+    return out;
+}
+
+Image block_mean_variances(const Image& variance, int block) {
+    Image out = block_means(variance, block);
+    for (float& v : out.rgb) v /= float(block * block);  // mean of n variances / n = Σvar / n²
+    return out;
+}
+
+} // namespace snell

@@ -1,0 +1,11 @@
+# snell::scene — the flat Scene, glTF loading and validation, scene analysis.
+add_library(snell_scene STATIC
+    scene.cpp
+    mesh_topology.cpp
+    gltf_loader.cpp
+    gltf_model.cpp
+    scene_validate.cpp
+    scene_analysis.cpp
+)
+target_link_libraries(snell_scene PUBLIC snell::core PRIVATE snell::warnings snell::tinygltf snell::stb)
+add_library(snell::scene ALIAS snell_scene)

@@ -1,0 +1,96 @@
+// The flat, GPU-friendly scene: world-space triangle arrays plus media, materials, lights and the camera.
+//
+// Produced by the glTF loader (gltf_loader.h) after every validation rule of scene-format.md; renderers read it
+// and never the glTF. Boundary triangles of one medium are contiguous (Boundary::first_triangle..+count).
+#pragma once
+
+#include "core/camera.h"
+
+#include <cstdint>
+#include <glm/glm.hpp>
+#include <string>
+#include <vector>
+
+namespace snell {
+
+inline constexpr uint32_t k_no_medium = 0xffffffffu;
+
+/// A homogeneous medium enclosed by one closed, outward-oriented boundary.
+struct Medium {
+    std::string name;            ///< the glTF material name (or "material N")
+    double int_ior = 1.5;        ///< index of refraction inside the boundary
+    double ext_ior = 1.0;        ///< index outside (air)
+    glm::dvec3 sigma_s{0.0};     ///< scattering coefficient, 1/scene unit, linear RGB
+    glm::dvec3 sigma_a{0.0};     ///< absorption coefficient, 1/scene unit, linear RGB
+    double g = 0.0;              ///< Henyey–Greenstein asymmetry, g > 0 forward
+
+    double eta() const { return int_ior / ext_ior; }   ///< relative index n_inside / n_outside
+    glm::dvec3 sigma_t() const { return sigma_s + sigma_a; }
+};
+
+/// What a triangle is: a medium boundary (a dielectric interface) or an opaque Lambertian surface.
+enum class SurfaceKind : uint32_t { boundary = 0, opaque = 1 };
+
+/// Per-triangle surface description; triangles index into Scene::materials.
+struct Material {
+    std::string name;
+    SurfaceKind kind = SurfaceKind::opaque;
+    uint32_t medium = k_no_medium;   ///< index into Scene::media for boundaries
+    glm::vec3 albedo{0.8f};          ///< Lambertian albedo for opaque surfaces (baseColorFactor × texture mean)
+};
+
+/// A point light, or a uniform sphere of the same total power when radius > 0 (radiance I/(π r²)).
+struct Light {
+    std::string name;
+    glm::dvec3 position{0.0};
+    glm::dvec3 intensity{1.0};   ///< radiant intensity, W/sr, linear RGB (glTF intensity · color)
+    double radius = 0.0;         ///< 0 = point light
+};
+
+/// One medium boundary: a contiguous triangle range, closed and outward oriented (checked at load).
+struct Boundary {
+    std::string name;             ///< node/mesh name for messages
+    uint32_t first_triangle = 0;
+    uint32_t triangle_count = 0;
+    uint32_t medium = 0;          ///< index into Scene::media
+    uint32_t components = 1;      ///< number of disjoint closed shells
+};
+
+struct Scene {
+    std::string source;                      ///< the file it was loaded from
+
+    std::vector<glm::vec3> positions;        ///< world space, scene units
+    std::vector<glm::vec3> normals;          ///< world-space unit shading normals, one per position, outward
+                                             ///< for boundaries; equal to the facet normal where the file had none
+    std::vector<glm::uvec3> triangles;       ///< counter-clockwise seen from the side the normal points to
+    std::vector<uint32_t> triangle_material; ///< index into materials, one per triangle
+
+    std::vector<Material> materials;
+    std::vector<Medium> media;
+    std::vector<Boundary> boundaries;        ///< boundary triangles first, in Boundary order, then opaque ones
+    std::vector<uint32_t> triangle_medium;   ///< medium containing each OPAQUE triangle (k_no_medium: outside);
+                                             ///< for boundary triangles, the medium they enclose
+    std::vector<Light> lights;
+    Camera camera;
+    bool camera_from_file = false;           ///< false: framed from the bounding box
+
+    std::vector<std::string> warnings;       ///< one line each, shown by `snell info` and logged by renderers
+
+    size_t triangle_count() const { return triangles.size(); }
+    bool is_boundary(uint32_t tri) const { return materials[triangle_material[tri]].kind == SurfaceKind::boundary; }
+};
+
+/// Axis-aligned bounds of a point set.
+struct Bounds3 {
+    glm::dvec3 lo{1e300};
+    glm::dvec3 hi{-1e300};
+    void grow(const glm::dvec3& p) { lo = glm::min(lo, p), hi = glm::max(hi, p); }
+    bool empty() const { return lo.x > hi.x; }
+    glm::dvec3 center() const { return 0.5 * (lo + hi); }
+    double diagonal() const { return empty() ? 0.0 : glm::length(hi - lo); }
+};
+
+/// Bounds of every vertex used by the given triangle range.
+Bounds3 triangle_bounds(const Scene& scene, uint32_t first, uint32_t count);
+
+} // namespace snell

@@ -1,0 +1,1 @@
+# Test suite: one gtest binary per layer, labelled per ../shared/docs/testing.md.
