@@ -1,1 +1,47 @@
-# Test suite: one gtest binary per layer, labelled per ../shared/docs/testing.md.
+# Test suite: one gtest binary per layer, labelled per ../shared/docs/testing.md
+# (unit, solver, parity, render, app, robustness). `ctest -L unit` runs only the cheapest layer.
+find_package(GTest REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+include(GoogleTest)
+
+set(SNELL_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH "The project's shared folder (docs, assets-external, peer-reference)")
+
+add_library(snell_test_support STATIC support/gltf_writer.cpp)
+target_include_directories(snell_test_support PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(snell_test_support PUBLIC snell::warnings)
+target_compile_definitions(snell_test_support PUBLIC
+    SNELL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    SNELL_SHARED_DIR="${SNELL_SHARED_DIR}"
+    SNELL_EXECUTABLE="$<TARGET_FILE:snell>")
+
+# snell_add_test(<name> LABEL <label> SOURCES ... LIBS ...)
+function(snell_add_test name)
+    cmake_parse_arguments(ARG "" "LABEL;TIMEOUT" "SOURCES;LIBS" ${ARGN})
+    add_executable(${name} ${ARG_SOURCES})
+    target_link_libraries(${name} PRIVATE snell_test_support ${ARG_LIBS} GTest::gtest GTest::gtest_main snell::warnings)
+    if(NOT ARG_TIMEOUT)
+        set(ARG_TIMEOUT 600)
+    endif()
+    gtest_discover_tests(${name} PROPERTIES LABELS ${ARG_LABEL} TIMEOUT ${ARG_TIMEOUT} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+snell_add_test(snell_unit_tests LABEL unit
+    SOURCES
+        unit/optics_test.cpp
+        unit/phase_test.cpp
+        unit/rng_test.cpp
+        unit/image_test.cpp
+        unit/image_compare_test.cpp
+        unit/mesh_topology_test.cpp
+        unit/loader_test.cpp
+        unit/assets_test.cpp
+    LIBS snell::scene snell::core)
+add_dependencies(snell_unit_tests snell)
+
+snell_add_test(snell_robustness_tests LABEL robustness
+    SOURCES
+        robustness/external_files_test.cpp
+        robustness/sandbox_test.cpp
+    LIBS snell::scene snell::core nlohmann_json::nlohmann_json)
+
+add_subdirectory(fuzz)

@@ -6,6 +6,7 @@
 
 #include "core/math.h"
 
+#include <algorithm>
 #include <cmath>
 #include <glm/glm.hpp>
 

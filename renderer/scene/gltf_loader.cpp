@@ -73,6 +73,13 @@ void prescan_uris(const Context& ctx, const char* json, size_t size) {
     nlohmann::json doc = nlohmann::json::parse(json, json + size, nullptr, /*allow_exceptions=*/false);
     if (doc.is_discarded()) ctx.error("", "invalid JSON");
     if (!doc.is_object()) ctx.error("", "the top-level JSON value is not an object");
+    // tinygltf 2.7 silently drops translation/rotation/scale when a node also has a matrix.
+    if (auto nodes = doc.find("nodes"); nodes != doc.end() && nodes->is_array())
+        for (size_t i = 0; i < nodes->size(); ++i) {
+            const auto& n = (*nodes)[i];
+            if (n.is_object() && n.contains("matrix") && (n.contains("translation") || n.contains("rotation") || n.contains("scale")))
+                ctx.error("nodes[" + std::to_string(i) + "]", "has both matrix and translation/rotation/scale");
+        }
     for (const char* key : {"buffers", "images"}) {
         auto it = doc.find(key);
         if (it == doc.end() || !it->is_array()) continue;

@@ -57,6 +57,16 @@ size_t element_size(int type, int component_type) {
     return cs * size_t(component_count(type));
 }
 
+/// Bytes the LAST element occupies: matrix columns are padded to 4 bytes, but the final column needs no
+/// trailing padding (so a 2-element MAT2 of bytes fits in 8 + 6 = 14 bytes).
+size_t element_extent(int type, int component_type) {
+    size_t cs = size_t(component_size(component_type));
+    if (type == TINYGLTF_TYPE_MAT2 && cs == 1) return 4 + 2;
+    if (type == TINYGLTF_TYPE_MAT3 && cs == 1) return 8 + 3;
+    if (type == TINYGLTF_TYPE_MAT3 && cs == 2) return 16 + 6;
+    return element_size(type, component_type);
+}
+
 /// Checks a buffer view against its buffer; returns the view.
 const tinygltf::BufferView& checked_view(const Context& ctx, const tinygltf::Model& m, int view, const std::string& who) {
     if (view < 0 || size_t(view) >= m.bufferViews.size())
@@ -98,9 +108,10 @@ void check_accessor_structure(const Context& ctx, const tinygltf::Model& m, size
         if (bv.byteStride && bv.byteStride % size_t(cs) != 0)
             ctx.error(el, "byteStride is not a multiple of the component size");
         // byteOffset + stride·(count−1) + elementSize ≤ byteLength, without overflow.
+        size_t extent = element_extent(acc.type, acc.componentType);
         if (acc.count > (size_t(1) << 40) || acc.byteOffset > bv.byteLength ||
             stride * (acc.count - 1) > bv.byteLength - acc.byteOffset ||
-            esize > bv.byteLength - acc.byteOffset - stride * (acc.count - 1))
+            extent > bv.byteLength - acc.byteOffset - stride * (acc.count - 1))
             ctx.error(el, "byteOffset " + std::to_string(acc.byteOffset) + " + stride " + std::to_string(stride) +
                               "·(count " + std::to_string(acc.count) + " − 1) + element " + std::to_string(esize) +
                               " exceeds bufferViews[" + std::to_string(acc.bufferView) + "].byteLength " +
@@ -164,9 +175,15 @@ std::vector<double> read_accessor(const Context& ctx, const tinygltf::Model& m, 
         const auto& bv = m.bufferViews[size_t(acc.bufferView)];
         const uint8_t* base = m.buffers[size_t(bv.buffer)].data.data() + bv.byteOffset + acc.byteOffset;
         size_t stride = bv.byteStride ? bv.byteStride : element_size(acc.type, acc.componentType);
+        // Matrix columns start at 4-byte boundaries; other types are tightly packed components.
+        int rows = acc.type == TINYGLTF_TYPE_MAT2 ? 2 : acc.type == TINYGLTF_TYPE_MAT3 ? 3 : acc.type == TINYGLTF_TYPE_MAT4 ? 4 : n;
+        size_t column_bytes = (size_t(rows * cs) + 3) & ~size_t(3);
+        if (rows == n) column_bytes = size_t(n * cs);
         for (size_t i = 0; i < acc.count; ++i)
-            for (int c = 0; c < n; ++c)
-                out[i * size_t(n) + size_t(c)] = read_component(base + i * stride + size_t(c * cs), acc.componentType, acc.normalized);
+            for (int c = 0; c < n; ++c) {
+                size_t offset = size_t(c / rows) * column_bytes + size_t((c % rows) * cs);
+                out[i * size_t(n) + size_t(c)] = read_component(base + i * stride + offset, acc.componentType, acc.normalized);
+            }
     }
     if (acc.sparse.isSparse) {
         const auto& sp = acc.sparse;
@@ -272,6 +289,7 @@ glm::vec3 texture_mean(const Context& ctx, const tinygltf::Model& m, int texture
     if (texture < 0 || size_t(texture) >= m.textures.size())
         ctx.error(who, "texture " + std::to_string(texture) + " does not exist");
     int source = m.textures[size_t(texture)].source;
+    if (source == -1) return glm::vec3(1.0f);  // no image (an extension may supply one): white
     if (source < 0 || size_t(source) >= m.images.size())
         ctx.error(idx("textures", size_t(texture)), "image source " + std::to_string(source) + " does not exist");
     const tinygltf::Image& img = m.images[size_t(source)];
@@ -329,6 +347,17 @@ ParsedMaterial parse_material(Context& ctx, const tinygltf::Model& m, int index)
         if (thickness < 0) ctx.error(who, "thicknessFactor must be >= 0");
     }
     if (ior_ext) ior = number_field(ctx, *ior_ext, "ior", who + " KHR_materials_ior").value_or(1.5);
+    if (ior != 0.0 && ior < 1.0) ctx.error(who, "KHR_materials_ior ior " + std::to_string(ior) + " must be 0 or >= 1");
+    std::optional<glm::dvec3> attenuation_color;
+    std::optional<double> attenuation_distance;
+    if (vol) {
+        attenuation_color = vec3_field(ctx, *vol, "attenuationColor", who + " KHR_materials_volume");
+        attenuation_distance = number_field(ctx, *vol, "attenuationDistance", who + " KHR_materials_volume");
+        if (attenuation_color &&
+            (glm::any(glm::lessThan(*attenuation_color, glm::dvec3(0.0))) || glm::any(glm::greaterThan(*attenuation_color, glm::dvec3(1.0)))))
+            ctx.error(who, "attenuationColor must lie in [0, 1]");
+        if (attenuation_distance && !(*attenuation_distance > 0)) ctx.error(who, "attenuationDistance must be > 0");
+    }
 
     bool boundary = transmission > 0 && thickness > 0;
     if (!boundary) {
@@ -344,7 +373,7 @@ ParsedMaterial parse_material(Context& ctx, const tinygltf::Model& m, int index)
     }
 
     out.material.kind = SurfaceKind::boundary;
-    if (ior == 0.0 || ior < 1.0) ctx.error(who, "ior " + std::to_string(ior) + " is invalid for a medium boundary (must be >= 1)");
+    if (ior == 0.0) ctx.error(who, "ior 0 (a perfect mirror in KHR_materials_ior) is invalid for a medium boundary");
     Medium& medium = out.medium;
     medium.name = out.material.name;
     medium.int_ior = ior;
@@ -358,13 +387,13 @@ ParsedMaterial parse_material(Context& ctx, const tinygltf::Model& m, int index)
             ctx.error(mw, "sigmaS and sigmaA must be >= 0");
         if (!(medium.g > -1.0 && medium.g < 1.0)) ctx.error(mw, "g must lie in (-1, 1)");
     } else {
-        // Absorption only, from the ratified volume extension: sigma_a = -ln(c)/d.
-        glm::dvec3 c = vec3_field(ctx, *vol, "attenuationColor", who + " KHR_materials_volume").value_or(glm::dvec3(1.0));
-        std::optional<double> d = number_field(ctx, *vol, "attenuationDistance", who + " KHR_materials_volume");
-        if (glm::any(glm::lessThanEqual(c, glm::dvec3(0.0))) || glm::any(glm::greaterThan(c, glm::dvec3(1.0))))
-            ctx.error(who, "attenuationColor must lie in (0, 1]");
-        if (d && !(*d > 0)) ctx.error(who, "attenuationDistance must be > 0");
-        if (d) medium.sigma_a = -glm::log(c) / *d;
+        // Absorption only, from the ratified volume extension: sigma_a = -ln(c)/d (infinite d: no absorption).
+        glm::dvec3 c = attenuation_color.value_or(glm::dvec3(1.0));
+        if (attenuation_distance) {
+            if (glm::any(glm::lessThanEqual(c, glm::dvec3(0.0))))
+                ctx.error(who, "attenuationColor 0 with a finite attenuationDistance means infinite absorption");
+            medium.sigma_a = -glm::log(c) / *attenuation_distance;
+        }
         ctx.warn(who + ": no SNELL_medium, so sigma_s = 0 and nothing will single-scatter (absorption only)");
     }
     return out;
@@ -599,7 +628,7 @@ void add_primitive(Context& ctx, const tinygltf::Model& m, GeometryBuilder& geo,
     if (indices.size() % 3 != 0)
         ctx.error(who, std::to_string(indices.size()) + " indices is not a multiple of 3 for TRIANGLES");
 
-    if (!parsed.count(prim.material)) parsed[prim.material] = parse_material(ctx, m, prim.material);
+    if (!parsed.count(prim.material)) parsed[prim.material] = parse_material(ctx, m, prim.material);  // default material
     const ParsedMaterial& pm = parsed[prim.material];
     if (!material_slot.count(prim.material)) {
         material_slot[prim.material] = uint32_t(ctx.scene->materials.size());
@@ -688,6 +717,39 @@ void add_primitive(Context& ctx, const tinygltf::Model& m, GeometryBuilder& geo,
     }
 }
 
+/// References and formats of every primitive of a mesh, whether or not a node instances it.
+void check_mesh(const Context& ctx, const tinygltf::Model& m, size_t mesh_index) {
+    const tinygltf::Mesh& mesh = m.meshes[mesh_index];
+    if (mesh.primitives.empty()) ctx.error(named("meshes", mesh_index, mesh.name), "has no primitives");
+    for (size_t p = 0; p < mesh.primitives.size(); ++p) {
+        const tinygltf::Primitive& prim = mesh.primitives[p];
+        std::string who = named("meshes", mesh_index, mesh.name) + ".primitives[" + std::to_string(p) + "]";
+        if (prim.material < -1 || prim.material >= int(m.materials.size()))
+            ctx.error(who, "material " + std::to_string(prim.material) + " does not exist");
+        size_t count = 0;
+        for (const auto& [semantic, accessor] : prim.attributes) {
+            std::string aw = who + ".attributes." + semantic;
+            if (accessor < 0 || size_t(accessor) >= m.accessors.size())
+                ctx.error(aw, "accessor " + std::to_string(accessor) + " does not exist");
+            const tinygltf::Accessor& acc = m.accessors[size_t(accessor)];
+            if ((semantic == "POSITION" || semantic == "NORMAL") &&
+                (acc.type != TINYGLTF_TYPE_VEC3 || acc.componentType != TINYGLTF_COMPONENT_TYPE_FLOAT))
+                ctx.error(aw, "accessors[" + std::to_string(accessor) + "] must be VEC3 of FLOAT");
+            if (count && acc.count != count) ctx.error(aw, "count differs from the primitive's other attributes");
+            count = acc.count;
+        }
+        for (const auto& target : prim.targets)
+            for (const auto& [semantic, accessor] : target)
+                if (accessor < 0 || size_t(accessor) >= m.accessors.size())
+                    ctx.error(who + ".targets." + semantic, "accessor " + std::to_string(accessor) + " does not exist");
+        auto pos = prim.attributes.find("POSITION");
+        if (prim.indices >= 0 && pos != prim.attributes.end())
+            (void)read_indices(ctx, m, prim.indices, m.accessors[size_t(pos->second)].count, who + ".indices");
+        else if (prim.indices < -1 || prim.indices >= int(m.accessors.size()))
+            ctx.error(who, "indices accessor " + std::to_string(prim.indices) + " does not exist");
+    }
+}
+
 } // namespace
 
 void convert_model(Context& ctx, const tinygltf::Model& m) {
@@ -700,11 +762,23 @@ void convert_model(Context& ctx, const tinygltf::Model& m) {
         if (!supported.count(req)) ctx.error("extensionsRequired", "requires unsupported extension " + req);
     }
 
+    // Data of every accessor (finite floats, sparse indices), used or not: a broken file is broken.
+    for (size_t a = 0; a < m.accessors.size(); ++a) (void)read_accessor(ctx, m, a);
+    for (size_t t = 0; t < m.textures.size(); ++t) {
+        const tinygltf::Texture& tex = m.textures[t];
+        if (tex.source < -1 || tex.source >= int(m.images.size()))
+            ctx.error(idx("textures", t), "image source " + std::to_string(tex.source) + " does not exist");
+        if (tex.sampler < -1 || tex.sampler >= int(m.samplers.size()))
+            ctx.error(idx("textures", t), "sampler " + std::to_string(tex.sampler) + " does not exist");
+    }
+    std::map<int, ParsedMaterial> parsed;
+    for (size_t i = 0; i < m.materials.size(); ++i) parsed[int(i)] = parse_material(ctx, m, int(i));
+    for (size_t i = 0; i < m.meshes.size(); ++i) check_mesh(ctx, m, i);
+
     std::vector<int> roots = check_graph(ctx, m);
 
     GeometryBuilder geo;
     std::map<int, uint32_t> material_slot;
-    std::map<int, ParsedMaterial> parsed;
     bool have_camera = false;
     // Depth-first, pre-order, in the order the scene lists its nodes (this defines "the first camera").
     std::vector<std::pair<int, glm::dmat4>> stack;

@@ -1,0 +1,220 @@
+// The glTF loader on generated scenes: every rule of scene-format.md, accepted and rejected cases.
+#include "core/error.h"
+#include "scene/gltf_loader.h"
+#include "scene/scene_analysis.h"
+#include "tests/support/gltf_writer.h"
+
+#include <gtest/gtest.h>
+
+namespace snell {
+
+using test::TestScene;
+
+namespace {
+
+Scene load(const TestScene& s) {
+    std::string dir = test::make_temp_dir("loader");
+    return load_scene(test::write_gltf(s, dir));
+}
+
+/// Expects loading to fail with a one-line message containing every `parts` substring and the file name.
+void expect_rejected(const TestScene& s, std::initializer_list<const char*> parts) {
+    std::string dir = test::make_temp_dir("reject");
+    std::string path = test::write_gltf(s, dir);
+    try {
+        load_scene(path);
+        ADD_FAILURE() << "accepted";
+    } catch (const Error& e) {
+        std::string m = e.what();
+        EXPECT_EQ(m.find('\n'), std::string::npos) << m;
+        EXPECT_EQ(m.rfind(path, 0), 0u) << "message does not start with the file: " << m;
+        for (const char* p : parts) EXPECT_NE(m.find(p), std::string::npos) << "missing '" << p << "' in: " << m;
+    }
+}
+
+} // namespace
+
+TEST(Loader, GlassBoxLoadsInWorldSpace) {
+    Scene s = load(test::glass_box_scene());
+    ASSERT_EQ(s.boundaries.size(), 1u);
+    EXPECT_EQ(s.triangle_count(), 12u);
+    EXPECT_EQ(s.media.size(), 1u);
+    EXPECT_DOUBLE_EQ(s.media[0].eta(), 1.5);
+    EXPECT_DOUBLE_EQ(s.media[0].sigma_s.x, 1.0);
+    ASSERT_EQ(s.lights.size(), 1u);
+    EXPECT_DOUBLE_EQ(s.lights[0].position.z, 4.0);
+    EXPECT_TRUE(s.camera_from_file);
+    EXPECT_DOUBLE_EQ(s.camera.position.z, 6.0);
+    EXPECT_NEAR(s.camera.forward.z, -1.0, 1e-12);
+    EXPECT_EQ(s.triangle_medium[0], 0u);
+    SceneAnalysis a = analyze_scene(s);
+    EXPECT_TRUE(a.flat_boundaries);
+    EXPECT_FALSE(a.shading_normals);
+    EXPECT_TRUE(a.boundaries[0].convex);
+    EXPECT_FALSE(a.needs_inner_visibility);
+}
+
+TEST(Loader, TransformsApplyTranslationRotationAndScale) {
+    TestScene sc = test::glass_box_scene();
+    sc.nodes[0].translation = {10, 0, 0};
+    sc.nodes[0].scale = {2, 1, 1};
+    sc.nodes[0].rotation = {0, 0, std::sin(0.25 * 3.14159265358979), std::cos(0.25 * 3.14159265358979)};  // 90° about z
+    sc.nodes[1].translation = {10, 0, 5};
+    Scene s = load(sc);
+    Bounds3 b = triangle_bounds(s, 0, 12);
+    // Scale 2 along x, then rotated by 90° about z: extent 2 along x, 4 along y, centred at x = 10.
+    EXPECT_NEAR(b.lo.x, 9.0, 1e-6);
+    EXPECT_NEAR(b.hi.x, 11.0, 1e-6);
+    EXPECT_NEAR(b.lo.y, -2.0, 1e-6);
+    EXPECT_NEAR(b.hi.y, 2.0, 1e-6);
+}
+
+TEST(Loader, MirroredBoundaryIsRewoundAndStaysOutward) {
+    // A negative scale mirrors the node: glTF says the winding flips with the determinant's sign, so the
+    // loader re-winds and the boundary still passes the outward-orientation check.
+    TestScene sc = test::glass_box_scene();
+    sc.nodes[0].scale = {-1, 1, 1};
+    Scene s = load(sc);
+    ASSERT_EQ(s.boundaries.size(), 1u);
+    for (uint32_t t = 0; t < 12; ++t) {
+        glm::dvec3 n = triangle_geometric_normal(s, t);
+        glm::dvec3 c = (glm::dvec3(s.positions[s.triangles[t].x]) + glm::dvec3(s.positions[s.triangles[t].y]) +
+                        glm::dvec3(s.positions[s.triangles[t].z])) / 3.0;
+        EXPECT_GT(glm::dot(n, c), 0.0) << "triangle " << t << " faces inward after mirroring";
+    }
+}
+
+TEST(Loader, InsideOutBoundaryIsRejected) {
+    TestScene sc = test::glass_box_scene();
+    sc.meshes[0] = test::reversed(sc.meshes[0]);
+    expect_rejected(sc, {"inside-out", "nodes[0] 'box'"});
+}
+
+TEST(Loader, MirroredInsideOutBoundaryIsRejected) {
+    // Reversed winding AND a mirror: the two flips do not cancel in the file's intent (glTF defines winding
+    // after the transform), so the result is inside-out.
+    TestScene sc = test::glass_box_scene();
+    sc.meshes[0] = test::reversed(sc.meshes[0]);
+    sc.nodes[0].scale = {1, -1, 1};
+    expect_rejected(sc, {"inside-out"});
+}
+
+TEST(Loader, OpenBoundaryIsRejected) {
+    TestScene sc = test::glass_box_scene();
+    sc.meshes[0] = test::open_box_mesh({-1, -1, -1}, {1, 1, 1});
+    expect_rejected(sc, {"open", "edges"});
+}
+
+TEST(Loader, MisorientedBoundaryIsRejected) {
+    TestScene sc = test::glass_box_scene();
+    std::swap(sc.meshes[0].indices[1], sc.meshes[0].indices[2]);
+    expect_rejected(sc, {"not consistently oriented"});
+}
+
+TEST(Loader, LightInsideMediumIsRejected) {
+    TestScene sc = test::glass_box_scene();
+    sc.nodes[1].translation = {0.1, 0.2, 0.3};
+    expect_rejected(sc, {"light", "inside the medium boundary"});
+}
+
+TEST(Loader, SphereLightTouchingBoundaryIsRejected) {
+    TestScene sc = test::glass_box_scene();
+    sc.lights[0].radius = 3.5;  // centre 4 above the top face at z = 1 → 3 away
+    expect_rejected(sc, {"intersects the medium boundary"});
+}
+
+TEST(Loader, CameraInsideMediumIsRejected) {
+    TestScene sc = test::glass_box_scene();
+    sc.nodes[2].translation = {0, 0, 0.5};
+    expect_rejected(sc, {"camera", "inside the medium boundary"});
+}
+
+TEST(Loader, NestedMediaAreRejected) {
+    TestScene sc = test::glass_box_scene();
+    sc.meshes.push_back(test::box_mesh({-0.5f, -0.5f, -0.5f}, {0.5f, 0.5f, 0.5f}));
+    test::TestNode inner;
+    inner.name = "inner";
+    inner.mesh = 1;
+    inner.material = 0;
+    sc.nodes.push_back(inner);
+    expect_rejected(sc, {"nested media"});
+}
+
+TEST(Loader, BoundaryIorBelowOneIsRejected) {
+    TestScene sc = test::glass_box_scene();
+    sc.materials[0].ior = 0.5;
+    expect_rejected(sc, {"materials[0] 'glass'", "ior"});
+}
+
+TEST(Loader, InvalidMediumCoefficientsAreRejected) {
+    TestScene sc = test::glass_box_scene();
+    sc.materials[0].g = 1.0;
+    expect_rejected(sc, {"SNELL_medium", "g must lie in (-1, 1)"});
+    sc = test::glass_box_scene();
+    sc.materials[0].sigma_s = {-1, 0, 0};
+    expect_rejected(sc, {"sigmaS"});
+}
+
+TEST(Loader, OpaqueObjectInsideMediumIsAnOccluder) {
+    TestScene sc = test::glass_box_scene();
+    sc.meshes.push_back(test::box_mesh({-0.3f, -0.3f, -0.3f}, {0.3f, 0.3f, 0.3f}));
+    test::TestMaterial grey;
+    grey.name = "grey";
+    sc.materials.push_back(grey);
+    test::TestNode inner;
+    inner.name = "inclusion";
+    inner.mesh = 1;
+    inner.material = 1;
+    sc.nodes.push_back(inner);
+    Scene s = load(sc);
+    SceneAnalysis a = analyze_scene(s);
+    EXPECT_EQ(a.opaque_inside, 12u);
+    EXPECT_EQ(a.opaque_outside, 0u);
+    EXPECT_TRUE(a.occluders_in_media);
+    EXPECT_TRUE(a.needs_inner_visibility);
+    EXPECT_EQ(a.boundaries[0].occluder_triangles, 12u);
+}
+
+TEST(Loader, SmoothNormalsMakeShadingTriangles) {
+    TestScene sc = test::glass_box_scene();
+    // Normals pointing radially out of the box centre: not equal to the facet normals.
+    for (const auto& p : sc.meshes[0].positions) {
+        float l = std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
+        sc.meshes[0].normals.push_back({p[0] / l, p[1] / l, p[2] / l});
+    }
+    Scene s = load(sc);
+    SceneAnalysis a = analyze_scene(s);
+    EXPECT_TRUE(a.shading_normals);
+    EXPECT_EQ(a.boundaries[0].shading_triangles, 12u);
+}
+
+TEST(Loader, DegenerateTrianglesAreDroppedWithAWarning) {
+    TestScene sc = test::glass_box_scene();
+    test::TestMesh floor;
+    floor.positions = {{-3, -3, -2}, {3, -3, -2}, {3, 3, -2}, {0, 0, -2}};
+    floor.indices = {0, 1, 2, 0, 3, 2};  // the second triangle is collinear... (0,3,2) lie on the diagonal
+    sc.meshes.push_back(floor);
+    test::TestMaterial grey;
+    grey.name = "grey";
+    sc.materials.push_back(grey);
+    test::TestNode n;
+    n.name = "floor";
+    n.mesh = 1;
+    n.material = 1;
+    sc.nodes.push_back(n);
+    Scene s = load(sc);
+    EXPECT_EQ(s.triangle_count(), 13u);
+    bool warned = false;
+    for (const auto& w : s.warnings) warned |= w.find("degenerate") != std::string::npos;
+    EXPECT_TRUE(warned);
+}
+
+TEST(Loader, SceneWithoutCameraIsFramed) {
+    TestScene sc = test::glass_box_scene();
+    sc.nodes[2].camera = false;
+    Scene s = load(sc);
+    EXPECT_FALSE(s.camera_from_file);
+    EXPECT_GT(s.camera.position.z, 1.0);
+}
+
+} // namespace snell
