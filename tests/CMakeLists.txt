@@ -6,9 +6,9 @@ include(GoogleTest)
 
 set(SNELL_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH "The project's shared folder (docs, assets-external, peer-reference)")
 
-add_library(snell_test_support STATIC support/gltf_writer.cpp)
+add_library(snell_test_support STATIC support/gltf_writer.cpp support/solver_fixtures.cpp)
 target_include_directories(snell_test_support PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(snell_test_support PUBLIC snell::warnings)
+target_link_libraries(snell_test_support PUBLIC snell::solver snell::warnings)
 target_compile_definitions(snell_test_support PUBLIC
     SNELL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     SNELL_SHARED_DIR="${SNELL_SHARED_DIR}"
@@ -43,5 +43,11 @@ snell_add_test(snell_robustness_tests LABEL robustness
         robustness/external_files_test.cpp
         robustness/sandbox_test.cpp
     LIBS snell::scene snell::core nlohmann_json::nlohmann_json)
+
+snell_add_test(snell_solver_tests LABEL solver TIMEOUT 1200
+    SOURCES
+        solver/flat_solver_test.cpp
+        solver/shading_solver_test.cpp
+    LIBS snell::solver)
 
 add_subdirectory(fuzz)

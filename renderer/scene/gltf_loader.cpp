@@ -219,6 +219,14 @@ struct ImageLimits {
 bool load_image_capped(tinygltf::Image* image, const int index, std::string* err, std::string*, int, int,
                        const unsigned char* bytes, int size, void* user) {
     const auto* lim = static_cast<const ImageLimits*>(user);
+    static const unsigned char png_magic[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+    if (size < 8 || std::memcmp(bytes, png_magic, 8) != 0) {
+        // Not PNG (JPEG is not decoded, see third_party/stb_impl.cpp): keep it undecoded; materials using it
+        // fall back to their factors with a warning.
+        image->width = image->height = 0;
+        image->image.clear();
+        return true;
+    }
     int w = 0, h = 0, comp = 0;
     if (!stbi_info_from_memory(bytes, size, &w, &h, &comp) || w <= 0 || h <= 0 ||
         size_t(w) * size_t(h) > lim->max_pixels) {

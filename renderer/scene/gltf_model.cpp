@@ -285,7 +285,7 @@ struct ParsedMaterial {
     Medium medium;  ///< valid when material.kind == boundary
 };
 
-glm::vec3 texture_mean(const Context& ctx, const tinygltf::Model& m, int texture, const std::string& who) {
+glm::vec3 texture_mean(Context& ctx, const tinygltf::Model& m, int texture, const std::string& who) {
     if (texture < 0 || size_t(texture) >= m.textures.size())
         ctx.error(who, "texture " + std::to_string(texture) + " does not exist");
     int source = m.textures[size_t(texture)].source;
@@ -293,7 +293,11 @@ glm::vec3 texture_mean(const Context& ctx, const tinygltf::Model& m, int texture
     if (source < 0 || size_t(source) >= m.images.size())
         ctx.error(idx("textures", size_t(texture)), "image source " + std::to_string(source) + " does not exist");
     const tinygltf::Image& img = m.images[size_t(source)];
-    if (img.image.empty() || img.component != 4 || img.bits != 8) return glm::vec3(1.0f);
+    if (img.image.empty() || img.component != 4 || img.bits != 8) {
+        ctx.warn_once("undecoded:" + std::to_string(source), idx("images", size_t(source)) +
+                                                                  " is not a PNG snell decodes: its material uses baseColorFactor alone");
+        return glm::vec3(1.0f);
+    }
     glm::dvec3 sum(0.0);
     size_t n = size_t(img.width) * size_t(img.height);
     if (img.image.size() < 4 * n) return glm::vec3(1.0f);

@@ -1,10 +1,12 @@
+# (A script, not a build: globbing seed files here is fine; sources are never globbed.)
 # Runs one libFuzzer target for SECONDS over a fresh corpus seeded from the validator files and assets.
 file(REMOVE_RECURSE ${WORK})
 file(MAKE_DIRECTORY ${WORK}/corpus)
 if(KIND STREQUAL "glb")
-    file(GLOB_RECURSE seeds "${SHARED}/assets-external/*.glb" "${SOURCE}/assets/*.glb")
+    file(GLOB_RECURSE seeds "${SHARED}/assets-external/*.glb" "${SOURCE}/assets/*.glb" "${SOURCE}/tests/fuzz/regressions/*")
 else()
-    file(GLOB_RECURSE seeds "${SHARED}/assets-external/glTF-Validator-tests/*.gltf" "${SHARED}/assets-external/tinygltf-models/*.gltf")
+    file(GLOB_RECURSE seeds "${SHARED}/assets-external/glTF-Validator-tests/*.gltf" "${SHARED}/assets-external/tinygltf-models/*.gltf"
+                            "${SOURCE}/tests/fuzz/regressions/*")
 endif()
 list(LENGTH seeds n)
 if(n EQUAL 0)

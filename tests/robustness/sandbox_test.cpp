@@ -96,3 +96,25 @@ TEST(Sandbox, MemoryLoadsRefuseEveryExternalUri) {
 }
 
 } // namespace snell
+
+namespace snell {
+
+TEST(FuzzRegressions, EveryStoredCrashInputIsRejectedCleanly) {
+    // Inputs the fuzzer once crashed on (tests/fuzz/regressions): each must now load or throw snell::Error, in
+    // every build, not only under the sanitizers.
+    int n = 0;
+    for (const auto& e : fs::directory_iterator(std::string(SNELL_SOURCE_DIR) + "/tests/fuzz/regressions")) {
+        std::ifstream f(e.path(), std::ios::binary);
+        std::string bytes((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+        for (bool binary : {true, false}) {
+            try {
+                (void)load_scene_from_memory(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size(), "regression", binary);
+            } catch (const Error&) {
+            }
+        }
+        ++n;
+    }
+    EXPECT_GT(n, 0);
+}
+
+} // namespace snell

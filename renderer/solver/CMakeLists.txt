@@ -1,0 +1,11 @@
+# snell::solver — the refraction-connection solver on the CPU, in double precision (method.md).
+add_library(snell_solver STATIC
+    boundary_mesh.cpp
+    cull.cpp
+    triangle_solve.cpp
+    krawczyk.cpp
+    effective_distance.cpp
+    connect.cpp
+)
+target_link_libraries(snell_solver PUBLIC snell::scene snell::core PRIVATE snell::warnings)
+add_library(snell::solver ALIAS snell_solver)

@@ -1,0 +1,166 @@
+// The per-receiver query: tree traversal with culling in the measured order (method.md §6.6, §7.5), one-triangle
+// solves, de-duplication, then effective distance and Fresnel for each accepted root (§9.1).
+#include "solver/connect.h"
+
+#include "core/optics.h"
+#include "solver/cull.h"
+#include "solver/effective_distance.h"
+#include "solver/triangle_solve.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace snell::solver {
+
+namespace {
+
+/// Segment V–L against a triangle (Möller–Trumbore, double): the straight connection of an index-matched boundary.
+bool segment_hits(const SolverTriangle& t, const glm::dvec3& v, const glm::dvec3& l, glm::dvec3& p) {
+    glm::dvec3 d = l - v, e1 = t.p1 - t.p0, e2 = t.p2 - t.p0;
+    glm::dvec3 pv = glm::cross(d, e2);
+    double det = glm::dot(e1, pv);
+    if (std::abs(det) < 1e-300) return false;
+    glm::dvec3 tv = v - t.p0;
+    double a = glm::dot(tv, pv) / det;
+    glm::dvec3 qv = glm::cross(tv, e1);
+    double b = glm::dot(d, qv) / det;
+    double s = glm::dot(e2, qv) / det;
+    if (a < 0 || b < 0 || a + b > 1 || s <= 0 || s >= 1) return false;
+    p = v + s * d;
+    return true;
+}
+
+struct Query {
+    const BoundaryMesh& mesh;
+    const SolverOptions& o;
+    SolverStats& stats;
+    CullFrame frame;
+    TriangleQuery tq;
+    bool index_matched;
+    std::vector<Root> roots;
+    std::vector<uint32_t> root_triangle;
+};
+
+/// Per-triangle culls in the order of §6.6: plane sidedness, H-cone, exact spindle, critical-angle cone.
+bool triangle_survives(Query& q, const SolverTriangle& t) {
+    ++q.stats.triangles_tested;
+    if (t.sliver) return false;
+    if (q.o.cull_sidedness && cull_plane_sidedness(q.frame, t)) return ++q.stats.triangles_culled[0], false;
+    if (q.index_matched) return true;
+    SphereView sv = view_sphere(q.frame, t.center, t.radius);
+    if (q.o.cull_hcone && cull_half_vector_cone(q.frame, sv, t.cone)) return ++q.stats.triangles_culled[1], false;
+    if (q.o.cull_spindle && cull_spindle_exact(q.frame, t.center, t.radius)) return ++q.stats.triangles_culled[2], false;
+    if (q.o.cull_critical && cull_critical_angle(q.frame, sv, t.cone)) return ++q.stats.triangles_culled[3], false;
+    return true;
+}
+
+/// Node culls in the order of §6.6: cone sidedness, critical angle, spindle, H-cone.
+bool node_survives(Query& q, const PnNode& n) {
+    ++q.stats.nodes_visited;
+    SphereView sv = view_sphere(q.frame, n.center, n.radius);
+    if (q.o.cull_sidedness && cull_cone_sidedness(sv, n.cone)) return ++q.stats.nodes_culled[0], false;
+    if (q.index_matched) {
+        // Zero-width spindle: the straight segment itself.
+        return !(q.o.cull_spindle && point_segment_distance(n.center, q.frame.v, q.frame.l) > n.radius * (1 + 1e-12));
+    }
+    if (q.o.cull_critical && cull_critical_angle(q.frame, sv, n.cone)) return ++q.stats.nodes_culled[1], false;
+    if (q.o.cull_spindle && cull_spindle_node(q.frame, sv, n.center, n.radius)) return ++q.stats.nodes_culled[2], false;
+    if (q.o.cull_hcone && cull_half_vector_cone(q.frame, sv, n.cone)) return ++q.stats.nodes_culled[3], false;
+    return true;
+}
+
+void solve(Query& q, uint32_t index) {
+    const SolverTriangle& t = q.mesh.triangles[index];
+    if (!triangle_survives(q, t)) return;
+    size_t before = q.roots.size();
+    if (q.index_matched) {
+        ++q.stats.triangles_solved;
+        glm::dvec3 p;
+        if (!segment_hits(t, q.tq.v, q.tq.l, p)) return;
+        glm::dvec2 uv = barycentrics(t, p);
+        double beta = band_width(q.tq, p);
+        if (!inside_owned(t, uv, beta)) return;
+        for (const Root& r : q.roots)
+            if (glm::length(r.p - p) <= 2 * beta) return void(++q.stats.duplicates_merged);
+        q.roots.push_back({p, uv, true});
+    } else {
+        solve_triangle(t, q.tq, q.o, q.roots, q.stats);
+    }
+    while (q.root_triangle.size() < q.roots.size()) q.root_triangle.push_back(index);
+    (void)before;
+}
+
+} // namespace
+
+void find_connections(const BoundaryMesh& mesh, const glm::dvec3& v, const glm::dvec3& l, const SolverOptions& o,
+                      std::vector<Connection>& out, SolverStats& stats) {
+    out.clear();
+    ++stats.queries;
+    if (mesh.triangles.empty()) return;
+    Query q{mesh, o, stats, make_cull_frame(v, l, mesh.eta), {}, std::abs(mesh.eta - 1.0) < tol::index_matched, {}, {}};
+    q.tq.v = v, q.tq.l = l, q.tq.eta = mesh.eta;
+    q.tq.sigma = mesh.eta > 1 ? 1.0 : -1.0;
+    q.tq.eps_len = tol::length_rel * mesh.scale;
+    if (glm::length(l - v) < q.tq.eps_len) return;
+
+    if (!o.use_tree) {
+        for (uint32_t t = 0; t < mesh.triangles.size(); ++t) solve(q, t);
+    } else {
+        uint32_t stack[64];
+        int sp = 0;
+        stack[sp++] = 0;
+        while (sp > 0) {
+            const PnNode& n = mesh.nodes[stack[--sp]];
+            if (!node_survives(q, n)) continue;
+            if (n.leaf()) {
+                for (uint32_t t = n.first; t < n.first + n.count; ++t) solve(q, t);
+                continue;
+            }
+            if (sp + 2 > 64) {
+                ++stats.stack_overflows;  // counted, never silent; trees are ~log2(n/4) deep
+                continue;
+            }
+            stack[sp++] = n.right;
+            stack[sp++] = n.left;
+        }
+    }
+
+    const double eta = mesh.eta;
+    for (size_t i = 0; i < q.roots.size(); ++i) {
+        const Root& r = q.roots[i];
+        const SolverTriangle& t = mesh.triangles[q.root_triangle[i]];
+        Connection c;
+        c.p = r.p;
+        c.triangle = q.root_triangle[i];
+        c.scene_triangle = t.scene_triangle;
+        c.flat = t.flat;
+        c.certified = r.certified;
+        c.n_g = t.ng;
+        c.n_s = t.flat ? t.ng : glm::normalize((1.0 - r.uv.x - r.uv.y) * t.n0 + r.uv.x * t.n1 + r.uv.y * t.n2);
+        glm::dvec3 to_v = v - r.p, to_l = l - r.p;
+        c.d_v = glm::length(to_v), c.d_l = glm::length(to_l);
+        if (!(c.d_v > q.tq.eps_len) || !(c.d_l > q.tq.eps_len)) continue;
+        c.w_v = to_v / c.d_v, c.w_l = to_l / c.d_l;
+        c.cos_l = glm::dot(c.w_l, c.n_s);
+        c.cos_v = -glm::dot(c.w_v, c.n_s);
+        if (!(c.cos_l > tol::grazing) || !(c.cos_v > 0)) continue;  // grazing: T → 0 and D → ∞ (§8.5)
+        c.transmittance = fresnel_transmittance_connection(c.cos_l, c.cos_v, eta);
+        if (q.index_matched) c.D = (c.d_v + c.d_l) * (c.d_v + c.d_l);
+        else if (t.flat) c.D = effective_distance_flat(c.d_v, c.d_l, c.cos_l, c.cos_v, eta);
+        else c.D = effective_distance_ray_differential(t, r.p, c.w_v, c.w_l, c.d_v, c.d_l, eta);
+        if (!(c.D > 0) || !std::isfinite(c.D)) continue;
+        double floor = eta * eta * o.d_eff_min * o.d_eff_min;
+        if (o.d_eff_min > 0 && c.D < floor) {
+            c.D = floor;
+            ++stats.clamped;
+        }
+        if (out.size() >= k_max_connections) {
+            ++stats.root_overflows;
+            continue;
+        }
+        out.push_back(c);
+    }
+    stats.roots += out.size();
+}
+
+} // namespace snell::solver

@@ -1,0 +1,56 @@
+// Conservative culling tests for tree nodes and triangles (method.md §6): sidedness, critical-angle cone, spindle
+// and half-vector cone. Each returns true when NO valid refraction path V–P–L can have P inside the bounded set,
+// and every threshold carries the slack ε_ang so rounding never culls a real root.
+#pragma once
+
+#include "solver/boundary_mesh.h"
+
+#include <glm/glm.hpp>
+
+namespace snell::solver {
+
+/// Per-query constants shared by every test: V, L, η and the derived limits of method.md §1.4.
+struct CullFrame {
+    glm::dvec3 v{0.0}, l{0.0};
+    double eta = 1.5;
+    double sigma = 1.0;        ///< sgn(η − 1)
+    double kappa = 1.0 / 1.5;  ///< min(η, 1/η) = cos δ_max
+    double theta_v_max = 0;    ///< asin(min(1, 1/η))
+    double theta_l_max = 0;    ///< asin(min(1, η))
+    double delta_max = 0;      ///< acos κ
+    double rho_max = 0;        ///< spindle's largest radius (ℓ/2)·tan(δ_max/2)
+    double spindle_r = 0;      ///< R = ℓ/(2 sin δ_max)
+    double spindle_c = 0;      ///< c = R κ
+    double ell = 0;            ///< |L − V|
+    glm::dvec3 axis{0.0};      ///< (L − V)/ℓ
+    glm::dvec3 mid{0.0};       ///< (V + L)/2
+};
+
+CullFrame make_cull_frame(const glm::dvec3& v, const glm::dvec3& l, double eta);
+
+/// Angles of a bounding sphere seen from V and L (method.md §6.1).
+struct SphereView {
+    bool contains = false;     ///< V or L inside the sphere: no cone test may cull
+    glm::dvec3 v_hat{0.0}, l_hat{0.0};
+    double theta_v = 0, theta_l = 0;
+};
+
+SphereView view_sphere(const CullFrame& f, const glm::dvec3& center, double radius);
+
+/// §6.2 cone sidedness: no normal of the cone can have L outside and V inside.
+bool cull_cone_sidedness(const SphereView& s, const NormalCone& cone);
+/// §6.3 critical-angle cone.
+bool cull_critical_angle(const CullFrame& f, const SphereView& s, const NormalCone& cone);
+/// §6.4 spindle for nodes: capsule distance and the bounding-sphere cone test.
+bool cull_spindle_node(const CullFrame& f, const SphereView& s, const glm::dvec3& center, double radius);
+/// §6.4 exact sphere-versus-spindle distance test (triangles).
+bool cull_spindle_exact(const CullFrame& f, const glm::dvec3& center, double radius);
+/// §6.5 half-vector cone.
+bool cull_half_vector_cone(const CullFrame& f, const SphereView& s, const NormalCone& cone);
+/// §6.2 exact plane sidedness of a triangle: L above and V below its plane.
+bool cull_plane_sidedness(const CullFrame& f, const SolverTriangle& t);
+
+/// Distance from p to the segment [a, b].
+double point_segment_distance(const glm::dvec3& p, const glm::dvec3& a, const glm::dvec3& b);
+
+} // namespace snell::solver

@@ -1,0 +1,305 @@
+// One-triangle solves (method.md §3–§5.2, §4.7).
+#include "solver/triangle_solve.h"
+
+#include "core/math.h"
+#include "solver/krawczyk.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace snell::solver {
+
+double band_width(const TriangleQuery& q, const glm::dvec3& p) {
+    return std::max(q.eps_len, 10.0 * tol::gauss_newton * glm::length(q.v - p));
+}
+
+glm::dvec2 barycentrics(const SolverTriangle& t, const glm::dvec3& p) {
+    glm::dvec3 e1 = t.p1 - t.p0, e2 = t.p2 - t.p0, d = p - t.p0;
+    double a = glm::dot(e1, e1), b = glm::dot(e1, e2), c = glm::dot(e2, e2);
+    double r1 = glm::dot(d, e1), r2 = glm::dot(d, e2);
+    double det = a * c - b * b;
+    if (!(std::abs(det) > 0)) return {1e300, 1e300};
+    return {(c * r1 - b * r2) / det, (a * r2 - b * r1) / det};
+}
+
+glm::dvec2 straight_line_seed(const SolverTriangle& t, const TriangleQuery& q) {
+    double denom = glm::dot(q.l - q.v, t.ng);  // h_V + h_L > 0 after the plane sidedness test
+    double s = denom != 0 ? glm::dot(t.p0 - q.v, t.ng) / denom : 0.5;
+    return barycentrics(t, q.v + s * (q.l - q.v));
+}
+
+bool inside_owned(const SolverTriangle& t, const glm::dvec2& uv, double beta) {
+    double w[3] = {1.0 - uv.x - uv.y, uv.x, uv.y};
+    double twice_area = glm::length(glm::cross(t.p1 - t.p0, t.p2 - t.p0));
+    double edge_len[3] = {glm::length(t.p2 - t.p1), glm::length(t.p2 - t.p0), glm::length(t.p1 - t.p0)};
+    int band[3], n_band = 0;
+    for (int i = 0; i < 3; ++i) {
+        double dist = w[i] * twice_area / edge_len[i];  // signed distance to the line of edge i
+        if (dist < -beta) return false;
+        if (dist <= beta) band[n_band++] = i;
+    }
+    if (n_band == 0) return true;
+    if (n_band == 1) return (t.owns_edge >> band[0]) & 1u;
+    if (n_band == 2) {
+        int vertex = 3 - band[0] - band[1];  // the two edges meet at the remaining vertex
+        return (t.owns_vertex >> vertex) & 1u;
+    }
+    return t.owns_vertex != 0;  // a triangle smaller than the band: any owned vertex claims it
+}
+
+Residual evaluate_residual(const SolverTriangle& t, const TriangleQuery& q, const glm::dvec2& uv) {
+    Residual r;
+    r.p = t.p0 + uv.x * (t.p1 - t.p0) + uv.y * (t.p2 - t.p0);
+    glm::dvec3 to_v = q.v - r.p, to_l = q.l - r.p;
+    r.d_v = glm::length(to_v);
+    r.d_l = glm::length(to_l);
+    if (!(r.d_v > q.eps_len) || !(r.d_l > q.eps_len)) return r;
+    r.w_v = to_v / r.d_v;
+    r.w_l = to_l / r.d_l;
+    r.h_tilde = q.eta * r.w_v + r.w_l;
+    r.h_len = glm::length(r.h_tilde);
+    r.n_tilde = (1.0 - uv.x - uv.y) * t.n0 + uv.x * t.n1 + uv.y * t.n2;
+    r.n_len = glm::length(r.n_tilde);
+    if (!(r.h_len > tol::small_vector) || !(r.n_len > tol::small_vector)) return r;
+    r.n_s = r.n_tilde / r.n_len;
+    r.f = r.h_tilde / r.h_len + q.sigma * r.n_s;
+    r.valid = true;
+    return r;
+}
+
+void residual_jacobian(const SolverTriangle& t, const TriangleQuery& q, const Residual& r, glm::dvec3& du, glm::dvec3& dv) {
+    const glm::dvec3 e[2] = {t.p1 - t.p0, t.p2 - t.p0};
+    const glm::dvec3 n[2] = {t.n1 - t.n0, t.n2 - t.n0};
+    const glm::dvec3 h = r.h_tilde / r.h_len;
+    glm::dvec3 out[2];
+    for (int s = 0; s < 2; ++s) {
+        // ∂w/∂s = −(I − w wᵀ) e_s / d for both legs; H and N_s differentiate as normalisations.
+        glm::dvec3 dwv = -(e[s] - r.w_v * glm::dot(r.w_v, e[s])) / r.d_v;
+        glm::dvec3 dwl = -(e[s] - r.w_l * glm::dot(r.w_l, e[s])) / r.d_l;
+        glm::dvec3 dht = q.eta * dwv + dwl;
+        glm::dvec3 dh = (dht - h * glm::dot(h, dht)) / r.h_len;
+        glm::dvec3 dn = (n[s] - r.n_s * glm::dot(r.n_s, n[s])) / r.n_len;
+        out[s] = dh + q.sigma * dn;
+    }
+    du = out[0], dv = out[1];
+}
+
+bool solve_flat_plane(const SolverTriangle& t, const TriangleQuery& q, glm::dvec3& p, uint32_t& iterations) {
+    iterations = 0;
+    double h_v = -glm::dot(q.v - t.p0, t.ng);
+    double h_l = glm::dot(q.l - t.p0, t.ng);
+    if (!(h_l > q.eps_len)) return false;  // the light touches the plane (warned at load)
+    glm::dvec3 v = q.v;
+    if (h_v < q.eps_len) {  // V on the plane: solve with V pushed to depth ε_len (error O(ε_len), §10)
+        v -= (q.eps_len - h_v) * t.ng;
+        h_v = q.eps_len;
+    }
+    glm::dvec3 v_foot = v + h_v * t.ng, l_foot = q.l - h_l * t.ng;
+    double d = glm::length(l_foot - v_foot);
+    if (d < q.eps_len) {  // normal incidence
+        p = v_foot;
+        return true;
+    }
+    glm::dvec3 dir = (l_foot - v_foot) / d;
+    const double eta = q.eta;
+    auto f = [&](double x) { return eta * x / std::sqrt(x * x + h_v * h_v) - (d - x) / std::sqrt((d - x) * (d - x) + h_l * h_l); };
+    auto fp = [&](double x) {
+        double a = x * x + h_v * h_v, b = (d - x) * (d - x) + h_l * h_l;
+        return eta * h_v * h_v / (a * std::sqrt(a)) + h_l * h_l / (b * std::sqrt(b));
+    };
+    // f(0) < 0 < f(d) and f' > 0: one root in (0, d); Newton from the straight-line seed, kept in the bracket.
+    double lo = 0, hi = d, x = d * h_v / (h_v + h_l);
+    const double scale = std::max({d, h_v, h_l});
+    for (int k = 0; k < tol::newton_1d_iterations; ++k) {
+        double fx = f(x);
+        ++iterations;
+        if (std::abs(fx) < tol::newton_1d) break;
+        if (fx > 0) hi = x;
+        else lo = x;
+        double xn = x - fx / fp(x);
+        if (!(xn > lo && xn < hi)) xn = 0.5 * (lo + hi);
+        if (std::abs(xn - x) <= 1e-15 * scale) {
+            x = xn;
+            break;
+        }
+        x = xn;
+    }
+    p = v_foot + x * dir;
+    return true;
+}
+
+bool gauss_newton(const SolverTriangle& t, const TriangleQuery& q, glm::dvec2& uv, double scale, SolverStats& stats) {
+    ++stats.gauss_newton_runs;
+    Residual r = evaluate_residual(t, q, uv);
+    if (!r.valid) {
+        ++stats.gauss_newton_failures;
+        return false;
+    }
+    double res = glm::length(r.f);
+    for (int k = 0; k < tol::gauss_newton_iterations; ++k) {
+        if (res < tol::gauss_newton) return true;
+        ++stats.gauss_newton_iterations;
+        glm::dvec3 ju, jv;
+        residual_jacobian(t, q, r, ju, jv);
+        double a = glm::dot(ju, ju), b = glm::dot(ju, jv), c = glm::dot(jv, jv);
+        double det = a * c - b * b, trace = a + c;
+        if (!(det > tol::singular * trace * trace)) break;  // singular JᵀJ
+        double g1 = glm::dot(ju, r.f), g2 = glm::dot(jv, r.f);
+        glm::dvec2 delta(-(c * g1 - b * g2) / det, -(a * g2 - b * g1) / det);
+        double len = glm::length(delta);
+        double step = std::min(1.0, tol::step_clamp * scale / std::max(len, 1e-300));
+        bool improved = false;
+        for (int bt = 0; bt < tol::backtracking; ++bt) {
+            glm::dvec2 trial = uv + step * delta;
+            Residual rt = evaluate_residual(t, q, trial);
+            if (rt.valid && glm::length(rt.f) < res) {
+                uv = trial, r = rt, res = glm::length(rt.f);
+                improved = true;
+                break;
+            }
+            step *= 0.5;
+        }
+        if (!improved) break;  // stagnation
+        // Far outside after a few steps: the root belongs to a neighbour (§4.4).
+        if (k >= 3 && (uv.x < -0.5 || uv.y < -0.5 || uv.x + uv.y > 1.5)) break;
+    }
+    if (res < tol::gauss_newton) return true;
+    ++stats.gauss_newton_failures;
+    return false;
+}
+
+bool accept_root(const SolverTriangle& t, const TriangleQuery& q, const glm::dvec2& uv, SolverStats& stats) {
+    Residual r = evaluate_residual(t, q, uv);
+    if (!r.valid || !(glm::length(r.f) < tol::gauss_newton)) return false;
+    // Mirror roots of the projected system have h̃ on the wrong side of the facet (§2.3).
+    bool ok = q.sigma * glm::dot(r.h_tilde, t.ng) < 0;
+    // S1–S5 (§2.2): transmission for N_s and N_g, and N_s not flipped against the facet.
+    ok = ok && glm::dot(q.l - r.p, r.n_s) > 0 && glm::dot(q.v - r.p, r.n_s) < 0;
+    ok = ok && glm::dot(q.l - r.p, t.ng) > 0 && glm::dot(q.v - r.p, t.ng) < 0;
+    ok = ok && glm::dot(r.n_tilde, t.ng) > 0;
+    if (!ok) ++stats.rejected_sidedness;
+    return ok;
+}
+
+namespace {
+
+/// Solid angle of the triangle (a, b, c) seen from the origin (Van Oosterom & Strackee 1983).
+double solid_angle(const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c) {
+    double la = glm::length(a), lb = glm::length(b), lc = glm::length(c);
+    double num = std::abs(glm::dot(a, glm::cross(b, c)));
+    double den = la * lb * lc + glm::dot(a, b) * lc + glm::dot(a, c) * lb + glm::dot(b, c) * la;
+    return 2.0 * std::atan2(num, den);
+}
+
+glm::dvec3 point_at(const SolverTriangle& t, const glm::dvec2& uv) { return t.p0 + uv.x * (t.p1 - t.p0) + uv.y * (t.p2 - t.p0); }
+
+glm::dvec3 normal_at(const SolverTriangle& t, const glm::dvec2& uv) {
+    return safe_normalize((1.0 - uv.x - uv.y) * t.n0 + uv.x * t.n1 + uv.y * t.n2, t.ng);
+}
+
+} // namespace
+
+bool heuristic_accepts(const SolverTriangle& t, const TriangleQuery& q, const SubTriangle& s, double kappa, int cap) {
+    if (s.depth >= cap) return true;
+    glm::dvec3 qa = point_at(t, s.a), qb = point_at(t, s.b), qc = point_at(t, s.c);
+    double omega_v = solid_angle(qa - q.v, qb - q.v, qc - q.v);
+    double omega_l = solid_angle(qa - q.l, qb - q.l, qc - q.l);
+    double omega_n = solid_angle(normal_at(t, s.a), normal_at(t, s.b), normal_at(t, s.c));
+    glm::dvec3 centroid = (qa + qb + qc) / 3.0;
+    glm::dvec3 h = q.eta * safe_normalize(q.v - centroid, t.ng) + safe_normalize(q.l - centroid, t.ng);
+    double h_len = std::max(glm::length(h), 1e-300);
+    double alpha_h = (q.eta * std::sqrt(omega_v) + std::sqrt(omega_l)) / h_len;
+    // Normals turning much more slowly than H: a perturbation of the flat case, one root (§5.2).
+    return std::sqrt(omega_n) <= kappa * alpha_h;
+}
+
+glm::dvec2 clamp_into(const SubTriangle& s, const glm::dvec2& uv) {
+    glm::dvec2 e1 = s.b - s.a, e2 = s.c - s.a, d = uv - s.a;
+    double det = e1.x * e2.y - e1.y * e2.x;
+    if (!(std::abs(det) > 0)) return (s.a + s.b + s.c) / 3.0;
+    double bs = (d.x * e2.y - d.y * e2.x) / det, bt = (e1.x * d.y - e1.y * d.x) / det;
+    bs = std::max(bs, 0.0), bt = std::max(bt, 0.0);
+    if (bs + bt > 1.0) {
+        double sum = bs + bt;
+        bs /= sum, bt /= sum;
+    }
+    return s.a + bs * e1 + bt * e2;
+}
+
+void split4(const SubTriangle& s, SubTriangle out[4]) {
+    glm::dvec2 ab = 0.5 * (s.a + s.b), bc = 0.5 * (s.b + s.c), ca = 0.5 * (s.c + s.a);
+    int d = s.depth + 1;
+    out[0] = {s.a, ab, ca, d};
+    out[1] = {ab, s.b, bc, d};
+    out[2] = {ca, bc, s.c, d};
+    out[3] = {ab, bc, ca, d};
+}
+
+namespace {
+
+void push_unique(std::vector<Root>& roots, const Root& r, double beta, SolverStats& stats) {
+    for (Root& other : roots)
+        if (glm::length(other.p - r.p) <= 2.0 * beta) {
+            ++stats.duplicates_merged;
+            other.certified = other.certified && r.certified;
+            return;
+        }
+    roots.push_back(r);
+}
+
+} // namespace
+
+void solve_triangle(const SolverTriangle& t, const TriangleQuery& q, const SolverOptions& o, std::vector<Root>& roots,
+                    SolverStats& stats) {
+    ++stats.triangles_solved;
+    if (t.flat) {
+        glm::dvec3 p;
+        uint32_t iterations = 0;
+        bool ok = solve_flat_plane(t, q, p, iterations);
+        stats.newton_1d_iterations += iterations;
+        if (!ok) return;
+        glm::dvec2 uv = barycentrics(t, p);
+        double beta = band_width(q, p);
+        if (inside_owned(t, uv, beta)) push_unique(roots, {p, uv, true}, beta, stats);
+        return;
+    }
+    std::vector<Root> local;
+    if (o.oracle == Oracle::guaranteed) {
+        solve_triangle_krawczyk(t, q, o.guaranteed_depth, local, stats);
+    } else {
+        const glm::dvec2 seed = straight_line_seed(t, q);
+        const int cap = std::clamp(o.heuristic_depth, 0, 8);  // the stack below holds 3·cap + 1 entries
+        SubTriangle stack[3 * 8 + 1];
+        int sp = 0;
+        stack[sp++] = SubTriangle{};
+        while (sp > 0) {
+            SubTriangle s = stack[--sp];
+            if (!heuristic_accepts(t, q, s, o.heuristic_kappa, cap)) {
+                ++stats.subdivisions;
+                SubTriangle children[4];
+                split4(s, children);
+                for (const SubTriangle& c : children) stack[sp++] = c;
+                continue;
+            }
+            double size = std::ldexp(1.0, -s.depth);
+            // Two seeds per accepted sub-triangle: the clamped straight-line seed (§4.3) and the sub-triangle's
+            // centroid. On 24 000 random strongly-curved configurations (tests/solver/shading_solver_test.cpp) the
+            // straight-line seed alone with κ_H = 0.5 missed 13 of 4 174 roots (second roots of two-root triangles,
+            // mostly η < 1); both seeds with κ_H = 0.25 missed none.
+            glm::dvec2 seeds[2] = {clamp_into(s, seed), (s.a + s.b + s.c) / 3.0};
+            for (int k = 0; k < 2; ++k) {
+                glm::dvec2 uv = seeds[k];
+                if (!gauss_newton(t, q, uv, size, stats)) continue;
+                if (!accept_root(t, q, uv, stats)) continue;
+                glm::dvec3 p = t.p0 + uv.x * (t.p1 - t.p0) + uv.y * (t.p2 - t.p0);
+                local.push_back({p, uv, true});
+            }
+        }
+    }
+    for (const Root& r : local) {
+        double beta = band_width(q, r.p);
+        if (inside_owned(t, r.uv, beta)) push_unique(roots, r, beta, stats);
+    }
+}
+
+} // namespace snell::solver

@@ -1,0 +1,197 @@
+// Test support for the solver (see solver_fixtures.h).
+#include "tests/support/solver_fixtures.h"
+
+#include "core/math.h"
+#include "core/optics.h"
+#include "solver/solver_types.h"
+
+#include <array>
+#include <cmath>
+#include <map>
+
+namespace snell::test {
+
+Scene boundary_scene(const std::vector<glm::vec3>& positions, const std::vector<glm::vec3>& normals,
+                     const std::vector<glm::uvec3>& triangles, double eta) {
+    Scene s;
+    s.source = "in-memory";
+    s.positions = positions;
+    s.normals = normals;
+    s.triangles = triangles;
+    Material m;
+    m.name = "medium";
+    m.kind = SurfaceKind::boundary;
+    s.materials.push_back(m);
+    s.triangle_material.assign(triangles.size(), 0);
+    s.triangle_medium.assign(triangles.size(), 0);
+    Medium med;
+    med.name = "medium";
+    med.int_ior = eta;
+    s.media.push_back(med);
+    Boundary b;
+    b.name = "boundary";
+    b.triangle_count = uint32_t(triangles.size());
+    s.boundaries.push_back(b);
+    return s;
+}
+
+Scene geodesic_sphere_scene(int n, double eta, bool smooth_normals, const std::function<double(const glm::dvec3&)>& radius) {
+    const double t = (1.0 + std::sqrt(5.0)) / 2.0;
+    std::vector<glm::dvec3> ico = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
+                                   {0, -1, -t}, {0, 1, -t}, {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
+    const int faces[20][3] = {{0, 11, 5}, {0, 5, 1}, {0, 1, 7}, {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
+                              {11, 10, 2}, {10, 7, 6}, {7, 1, 8}, {3, 9, 4}, {3, 4, 2}, {3, 2, 6}, {3, 6, 8},
+                              {3, 8, 9}, {4, 9, 5}, {2, 4, 11}, {6, 2, 10}, {8, 6, 7}, {9, 8, 1}};
+    std::map<std::array<int64_t, 3>, uint32_t> index;  // weld by quantised direction
+    std::vector<glm::dvec3> dirs;
+    std::vector<glm::uvec3> tris;
+    auto vertex = [&](const glm::dvec3& p) {
+        glm::dvec3 d = glm::normalize(p);
+        std::array<int64_t, 3> key{int64_t(std::llround(d.x * 1e9)), int64_t(std::llround(d.y * 1e9)), int64_t(std::llround(d.z * 1e9))};
+        auto it = index.find(key);
+        if (it != index.end()) return it->second;
+        uint32_t id = uint32_t(dirs.size());
+        dirs.push_back(d);
+        index[key] = id;
+        return id;
+    };
+    for (const auto& f : faces) {
+        glm::dvec3 a = ico[size_t(f[0])], b = ico[size_t(f[1])], c = ico[size_t(f[2])];
+        auto at = [&](int i, int j) { return a + (b - a) * (double(i) / n) + (c - a) * (double(j) / n); };
+        for (int i = 0; i < n; ++i)
+            for (int j = 0; j < n - i; ++j) {
+                tris.push_back({vertex(at(i, j)), vertex(at(i + 1, j)), vertex(at(i, j + 1))});
+                if (i + j < n - 1) tris.push_back({vertex(at(i + 1, j)), vertex(at(i + 1, j + 1)), vertex(at(i, j + 1))});
+            }
+    }
+    std::vector<glm::vec3> pos(dirs.size()), nrm(dirs.size());
+    std::vector<glm::dvec3> acc(dirs.size(), glm::dvec3(0.0));
+    for (size_t i = 0; i < dirs.size(); ++i) pos[i] = glm::vec3(dirs[i] * (radius ? radius(dirs[i]) : 1.0));
+    for (const auto& tr : tris) {
+        glm::dvec3 p0(pos[tr.x]), p1(pos[tr.y]), p2(pos[tr.z]);
+        glm::dvec3 c = glm::cross(p1 - p0, p2 - p0);  // area-weighted
+        for (int k = 0; k < 3; ++k) acc[tr[k]] += c;
+    }
+    for (size_t i = 0; i < dirs.size(); ++i)
+        nrm[i] = glm::vec3(radius ? glm::normalize(acc[i]) : dirs[i]);
+    if (!smooth_normals) {
+        // Unweld: one vertex per corner with the facet normal.
+        std::vector<glm::vec3> p2, n2;
+        std::vector<glm::uvec3> t2;
+        for (const auto& tr : tris) {
+            glm::vec3 ng = glm::normalize(glm::cross(pos[tr.y] - pos[tr.x], pos[tr.z] - pos[tr.x]));
+            uint32_t base = uint32_t(p2.size());
+            for (int k = 0; k < 3; ++k) p2.push_back(pos[tr[k]]), n2.push_back(ng);
+            t2.push_back({base, base + 1, base + 2});
+        }
+        return boundary_scene(p2, n2, t2, eta);
+    }
+    return boundary_scene(pos, nrm, tris, eta);
+}
+
+double bumpy_radius(const glm::dvec3& d) {
+    // Low-frequency spherical bumps; the range is about 9.33–10.62 like W09's mesh.
+    double b = 0.35 * std::sin(3.0 * d.x + 1.0) * std::cos(2.0 * d.y) + 0.25 * std::sin(4.0 * d.z + 2.0 * d.x) +
+               0.15 * std::cos(5.0 * d.y - 3.0 * d.z);
+    return 9.95 + b;
+}
+
+Scene bumpy_sphere_scene(double eta) { return geodesic_sphere_scene(22, eta, true, bumpy_radius); }
+
+solver::SolverTriangle make_triangle(const glm::dvec3& p0, const glm::dvec3& p1, const glm::dvec3& p2,
+                                     const glm::dvec3* n0, const glm::dvec3* n1, const glm::dvec3* n2) {
+    solver::SolverTriangle t;
+    t.p0 = p0, t.p1 = p1, t.p2 = p2;
+    t.ng = glm::normalize(glm::cross(p1 - p0, p2 - p0));
+    t.n0 = n0 ? glm::normalize(*n0) : t.ng;
+    t.n1 = n1 ? glm::normalize(*n1) : t.ng;
+    t.n2 = n2 ? glm::normalize(*n2) : t.ng;
+    t.flat = !(n0 || n1 || n2);
+    t.center = (p0 + p1 + p2) / 3.0;
+    t.radius = std::max({glm::length(p0 - t.center), glm::length(p1 - t.center), glm::length(p2 - t.center)});
+    t.cone.axis = glm::normalize(t.n0 + t.n1 + t.n2 + t.ng);
+    auto ang = [](const glm::dvec3& a, const glm::dvec3& b) { return std::atan2(glm::length(glm::cross(a, b)), glm::dot(a, b)); };
+    t.cone.angle = std::max({ang(t.cone.axis, t.n0), ang(t.cone.axis, t.n1), ang(t.cone.axis, t.n2), ang(t.cone.axis, t.ng)});
+    if (t.cone.angle >= 0.5 * k_pi) t.cone.angle = k_pi;
+    t.owns_edge = 7, t.owns_vertex = 7;
+    return t;
+}
+
+solver::TriangleQuery make_query(const glm::dvec3& v, const glm::dvec3& l, double eta, double scale) {
+    solver::TriangleQuery q;
+    q.v = v, q.l = l, q.eta = eta;
+    q.sigma = eta > 1 ? 1.0 : -1.0;
+    q.eps_len = solver::tol::length_rel * scale;
+    return q;
+}
+
+namespace {
+
+/// The Snell residual, independent of the solver's half-vector form: refract the light's propagation direction
+/// −w_l at P through N_s (index 1 → η) with core/optics and compare with w_v. Invalid under TIR.
+bool snell_residual(const solver::SolverTriangle& t, const solver::TriangleQuery& q, const glm::dvec2& uv, glm::dvec3& r) {
+    glm::dvec3 p = t.p0 + uv.x * (t.p1 - t.p0) + uv.y * (t.p2 - t.p0);
+    glm::dvec3 n = (1.0 - uv.x - uv.y) * t.n0 + uv.x * t.n1 + uv.y * t.n2;
+    if (glm::length(n) < 1e-12) return false;
+    n = glm::normalize(n);
+    glm::dvec3 d = glm::normalize(p - q.l);  // propagation direction of the light arriving at P
+    double cos_i = -glm::dot(d, n);
+    if (cos_i <= 0) return false;           // arriving from inside: not a transmission from outside
+    double cos_t = 0;
+    if (fresnel_dielectric(cos_i, 1.0, q.eta, cos_t) >= 1.0) return false;
+    glm::dvec3 refracted = refract_direction(d, n, 1.0, q.eta, cos_t);
+    r = refracted - glm::normalize(q.v - p);
+    return true;
+}
+
+} // namespace
+
+std::vector<glm::dvec3> exhaustive_roots(const solver::SolverTriangle& t, const solver::TriangleQuery& q, int grid,
+                                         double dedupe) {
+    std::vector<glm::dvec3> roots;
+    auto refine = [&](glm::dvec2 uv) {
+        // Gauss–Newton with a central-difference Jacobian and step halving: slow, simple, independent.
+        glm::dvec3 r;
+        if (!snell_residual(t, q, uv, r)) return;
+        for (int it = 0; it < 60 && glm::length(r) > 1e-13; ++it) {
+            const double h = 1e-7;
+            glm::dvec3 ru1, ru0, rv1, rv0;
+            if (!snell_residual(t, q, uv + glm::dvec2(h, 0), ru1) || !snell_residual(t, q, uv - glm::dvec2(h, 0), ru0) ||
+                !snell_residual(t, q, uv + glm::dvec2(0, h), rv1) || !snell_residual(t, q, uv - glm::dvec2(0, h), rv0))
+                return;
+            glm::dvec3 ju = (ru1 - ru0) / (2 * h), jv = (rv1 - rv0) / (2 * h);
+            double a = glm::dot(ju, ju), b = glm::dot(ju, jv), c = glm::dot(jv, jv), det = a * c - b * b;
+            if (!(det > 1e-30)) return;
+            double g1 = glm::dot(ju, r), g2 = glm::dot(jv, r);
+            glm::dvec2 step(-(c * g1 - b * g2) / det, -(a * g2 - b * g1) / det);
+            if (glm::length(step) > 0.25) step *= 0.25 / glm::length(step);
+            bool improved = false;
+            for (int k = 0; k < 30 && !improved; ++k, step *= 0.5) {
+                glm::dvec3 rn;
+                if (snell_residual(t, q, uv + step, rn) && glm::length(rn) < glm::length(r)) uv += step, r = rn, improved = true;
+            }
+            if (!improved) break;
+        }
+        if (!(glm::length(r) < 1e-9)) return;
+        const double edge = 1e-9;  // roots this close to an edge are matched with tolerance by the callers
+        if (uv.x < -edge || uv.y < -edge || uv.x + uv.y > 1 + edge) return;
+        glm::dvec3 p = t.p0 + uv.x * (t.p1 - t.p0) + uv.y * (t.p2 - t.p0);
+        glm::dvec3 nt = (1.0 - uv.x - uv.y) * t.n0 + uv.x * t.n1 + uv.y * t.n2;
+        glm::dvec3 ns = glm::normalize(nt);
+        bool sided = glm::dot(q.l - p, ns) > 0 && glm::dot(q.v - p, ns) < 0 && glm::dot(q.l - p, t.ng) > 0 &&
+                     glm::dot(q.v - p, t.ng) < 0 && glm::dot(nt, t.ng) > 0;
+        if (!sided) return;
+        for (const auto& other : roots)
+            if (glm::length(other - p) <= dedupe) return;
+        roots.push_back(p);
+    };
+    for (int i = 0; i < grid; ++i)
+        for (int j = 0; j < grid - i; ++j) {
+            refine({(i + 1.0 / 3.0) / grid, (j + 1.0 / 3.0) / grid});
+            if (i + j < grid - 1) refine({(i + 2.0 / 3.0) / grid, (j + 2.0 / 3.0) / grid});
+        }
+    refine(glm::dvec2(1.0 / 3.0));
+    return roots;
+}
+
+} // namespace snell::test
