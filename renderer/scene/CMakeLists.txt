@@ -6,6 +6,7 @@ add_library(snell_scene STATIC
     gltf_model.cpp
     scene_validate.cpp
     scene_analysis.cpp
+    scene_edit.cpp
 )
 target_link_libraries(snell_scene PUBLIC snell::core PRIVATE snell::warnings snell::tinygltf snell::stb)
 add_library(snell::scene ALIAS snell_scene)

@@ -1,0 +1,63 @@
+// Shared rendering options.
+#include "app/render_options.h"
+
+#include "scene/scene_edit.h"
+
+#include <cmath>
+
+namespace snell::app {
+
+std::vector<OptionSpec> render_option_specs() {
+    return {
+        {"--method", "NAME", "walter (default: the refraction solver) | naive (shadow rays ignore refraction) | pathtrace (brute force; needs a sphere light)"},
+        {"--spp", "N", "eye samples per pixel (default 16)"},
+        {"--size", "WxH", "image size (default 512 wide, height from the camera's aspect ratio)"},
+        {"--seed", "S", "random seed; the same seed gives the same image on any run and thread count (default 0)"},
+        {"--light", "X,Y,Z", "move the first light to this world position (it must stay outside every medium)"},
+        {"--time-limit", "SEC", "stop after the pass that crosses SEC seconds; the image keeps its true spp"},
+        {"--oracle", "NAME", "subdivision oracle for shading normals: heuristic (default) | guaranteed (Krawczyk, CPU only)"},
+        {"--volume-samples", "K", "distance samples per medium segment per eye sample (default 1)"},
+        {"--max-depth", "N", "specular events on the eye chain (default 8)"},
+        {"--d-eff-min", "D", "clamp effective distances below D (scene units; default 0 = off; clamps are reported)"},
+        {"--no-tree", "", "ablation: test every boundary triangle instead of traversing the position-normal tree"},
+        {"--no-cull-sidedness", "", "ablation: disable the sidedness culling test"},
+        {"--no-cull-critical", "", "ablation: disable the critical-angle culling test"},
+        {"--no-cull-spindle", "", "ablation: disable the spindle culling test"},
+        {"--no-cull-hcone", "", "ablation: disable the half-vector cone (interval) culling test"},
+        {"--threads", "N", "CPU worker threads (default: all cores)"},
+    };
+}
+
+RenderSettings parse_render_settings(const Command& cmd, Scene& scene) {
+    RenderSettings s;
+    s.method = parse_method(cmd.get_choice("--method", "walter", {"walter", "naive", "pathtrace"}));
+    s.spp = uint32_t(cmd.get_int("--spp", 16, 1, 1 << 24));
+    if (cmd.has("--size")) {
+        auto [w, h] = parse_size("--size", cmd.get("--size"), 16384);
+        s.width = w, s.height = h;
+    } else {
+        s.width = 512;
+        s.height = std::max(1, int(std::lround(512.0 / (scene.camera.aspect > 0 ? scene.camera.aspect : 1.0))));
+    }
+    s.seed = uint32_t(cmd.get_int("--seed", 0, 0, 0xffffffffLL));
+    s.time_limit = cmd.get_double("--time-limit", 0.0, 0.0, 1e9);
+    s.solver.oracle = cmd.get_choice("--oracle", "heuristic", {"heuristic", "guaranteed"}) == "guaranteed" ? solver::Oracle::guaranteed
+                                                                                                       : solver::Oracle::heuristic;
+    s.volume_samples = uint32_t(cmd.get_int("--volume-samples", 1, 1, 4096));
+    s.max_specular_depth = uint32_t(cmd.get_int("--max-depth", 8, 0, 64));
+    s.solver.d_eff_min = cmd.get_double("--d-eff-min", 0.0, 0.0, 1e30);
+    s.solver.use_tree = !cmd.has("--no-tree");
+    s.solver.cull_sidedness = !cmd.has("--no-cull-sidedness");
+    s.solver.cull_critical = !cmd.has("--no-cull-critical");
+    s.solver.cull_spindle = !cmd.has("--no-cull-spindle");
+    s.solver.cull_hcone = !cmd.has("--no-cull-hcone");
+    s.threads = uint32_t(cmd.get_int("--threads", 0, 0, 1024));
+    if (cmd.has("--light")) {
+        if (scene.lights.empty()) throw UsageError("--light: the scene has no light to move");
+        std::vector<double> p = parse_vec3("--light", cmd.get("--light"));
+        set_light_position(scene, 0, {p[0], p[1], p[2]});
+    }
+    return s;
+}
+
+} // namespace snell::app

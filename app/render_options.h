@@ -1,0 +1,19 @@
+// The rendering options shared by `render`, `view` and `bench`: declared once, parsed and validated once.
+#pragma once
+
+#include "app/cli.h"
+#include "scene/scene.h"
+#include "solver/render_settings.h"
+
+#include <vector>
+
+namespace snell::app {
+
+/// Options every rendering command accepts (method, spp, size, seed, light, oracle, ablations ...).
+std::vector<OptionSpec> render_option_specs();
+
+/// Builds settings from parsed options; `scene` provides the default size (its camera's aspect) and is edited by
+/// --light. Throws UsageError on impossible values and snell::Error on an invalid light position.
+RenderSettings parse_render_settings(const Command& cmd, Scene& scene);
+
+} // namespace snell::app

@@ -1,0 +1,8 @@
+# snell::cpu — the Embree CPU reference renderer (the only code that includes <embree3/rtcore.h>).
+add_library(snell_cpu STATIC
+    embree_scene.cpp
+    transport.cpp
+    cpu_renderer.cpp
+)
+target_link_libraries(snell_cpu PUBLIC snell::solver snell::scene snell::core PRIVATE snell::embree snell::warnings Threads::Threads)
+add_library(snell::cpu ALIAS snell_cpu)

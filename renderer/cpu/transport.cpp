@@ -1,0 +1,362 @@
+// One eye sample of transport.md on the CPU. The file reads top to bottom as the path: light points, receivers
+// (the three methods), medium segments, opaque surfaces, and the eye chain that ties them together.
+#include "cpu/transport.h"
+
+#include "core/math.h"
+#include "core/optics.h"
+#include "core/phase.h"
+#include "core/sampling.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace snell::cpu {
+
+namespace {
+
+using glm::dvec3;
+
+dvec3 exp3(const dvec3& v) { return {std::exp(v.x), std::exp(v.y), std::exp(v.z)}; }
+
+// --- lights ---------------------------------------------------------------------------------------------------
+
+/// A point chosen on a light for one receiver query.
+struct LightPoint {
+    dvec3 y{0.0};        ///< the point (the light's centre for point lights)
+    dvec3 n{0.0};        ///< outward sphere normal at y (sphere lights)
+    dvec3 weight{0.0};   ///< point light: I; sphere: L_e / pdf_A (multiply by max(0, n·unit(P − y)) per root)
+    bool sphere = false;
+};
+
+dvec3 sphere_radiance(const Light& l) { return l.intensity / (k_pi * l.radius * l.radius); }
+
+/// §9.7: for a sphere light, a point uniform in area over the cap visible from the bounding sphere (B, R_B) of the
+/// receiver's medium; points outside it face away from every possible boundary point.
+LightPoint sample_light(const Light& l, const dvec3& bound_center, double bound_radius, Rng& rng) {
+    LightPoint p;
+    double u0 = rng.next_double(), u1 = rng.next_double();
+    if (!(l.radius > 0)) {
+        p.y = l.position;
+        p.weight = l.intensity;
+        return p;
+    }
+    dvec3 to_b = bound_center - l.position;
+    double b = glm::length(to_b);
+    double c0 = b > 0 ? std::max(-1.0, (l.radius - bound_radius) / b) : -1.0;
+    dvec3 axis = b > 0 ? to_b / b : dvec3(0, 0, 1);
+    p.n = sample_uniform_cap(axis, c0, u0, u1);
+    p.y = l.position + l.radius * p.n;
+    double pdf_area = 1.0 / (2.0 * k_pi * l.radius * l.radius * (1.0 - c0));
+    p.weight = sphere_radiance(l) / pdf_area;
+    p.sphere = true;
+    return p;
+}
+
+/// Intensity towards the boundary point P of one root (§9.7: the cosine faces P, not V).
+dvec3 intensity_towards(const LightPoint& lp, const dvec3& p) {
+    if (!lp.sphere) return lp.weight;
+    return lp.weight * std::max(0.0, glm::dot(lp.n, glm::normalize(p - lp.y)));
+}
+
+bool segment_clear(const TransportContext& c, const dvec3& a, const dvec3& b) {
+    dvec3 d = b - a;
+    double len = glm::length(d);
+    if (len <= 2 * c.ray_eps) return true;
+    return !c.embree->occluded(a, d / len, c.ray_eps, len - c.ray_eps);
+}
+
+/// First intersection t > 0 of the ray with a sphere, or −1.
+double ray_sphere(const dvec3& o, const dvec3& d, const dvec3& center, double radius) {
+    dvec3 oc = o - center;
+    double b = glm::dot(oc, d), cc = glm::dot(oc, oc) - radius * radius;
+    double disc = b * b - cc;
+    if (disc < 0) return -1;
+    double s = std::sqrt(disc);
+    double t = -b - s;
+    if (t > 0) return t;
+    t = -b + s;
+    return t > 0 ? t : -1;
+}
+
+dvec3 interpolated_normal(const Scene& s, uint32_t tri, double u, double v, const dvec3& fallback) {
+    const glm::uvec3& t = s.triangles[tri];
+    dvec3 n = (1 - u - v) * dvec3(s.normals[t.x]) + u * dvec3(s.normals[t.y]) + v * dvec3(s.normals[t.z]);
+    return safe_normalize(n, fallback);
+}
+
+// --- receivers inside a medium --------------------------------------------------------------------------------
+
+/// What a receiver does with the light arriving along propagation direction w (towards the receiver):
+/// phase function for a volume receiver, albedo/π·cos for a surface receiver.
+struct Receiver {
+    dvec3 position{0.0};
+    bool surface = false;
+    dvec3 towards_camera{0.0};  ///< volume: −d (propagation direction of the light leaving to the camera)
+    dvec3 normal{0.0};          ///< surface: unit normal facing the eye ray
+    dvec3 albedo{0.0};
+    double g = 0.0;
+
+    dvec3 response(const dvec3& w) const {
+        if (surface) return albedo * (k_inv_pi * std::max(0.0, -glm::dot(normal, w)));
+        return dvec3(hg_phase(glm::dot(w, towards_camera), g));
+    }
+};
+
+/// walter: every refraction connection to each light (the solver), with both visibility tests.
+dvec3 receive_walter(const TransportContext& c, uint32_t medium, const Receiver& r, Rng& rng, Scratch& scratch, RenderStats& stats) {
+    const Medium& m = c.scene->media[medium];
+    const solver::BoundaryMesh& mesh = c.meshes[medium];
+    const double eta = m.eta();
+    const dvec3 sigma_t = m.sigma_t();
+    dvec3 sum(0.0);
+    for (const Light& light : c.scene->lights) {
+        LightPoint lp = sample_light(light, mesh.bound_center, mesh.bound_radius, rng);
+        ++stats.receivers;
+        solver::find_connections(mesh, r.position, lp.y, c.settings.solver, scratch.connections, stats.solver);
+        stats.connections += scratch.connections.size();
+        for (const solver::Connection& k : scratch.connections) {
+            dvec3 f = r.response(k.w_v);
+            if (f.x == 0 && f.y == 0 && f.z == 0) continue;
+            if (c.inner_visibility[medium] && !segment_clear(c, r.position, k.p)) continue;
+            if (!segment_clear(c, k.p + c.ray_eps * k.n_g, lp.y)) continue;
+            ++stats.connections_visible;
+            dvec3 irradiance = k.transmittance * eta * eta * intensity_towards(lp, k.p) / k.D;
+            sum += f * irradiance * exp3(-sigma_t * k.d_v);
+        }
+    }
+    return sum;
+}
+
+/// naive: a straight shadow ray to the light with the boundary treated as transparent; attenuation over the part
+/// inside the medium, no Fresnel, and the η² radiance bookkeeping so an index-matched boundary is exact.
+dvec3 receive_naive(const TransportContext& c, uint32_t medium, const Receiver& r, Rng& rng, RenderStats& stats) {
+    const Medium& m = c.scene->media[medium];
+    const solver::BoundaryMesh& mesh = c.meshes[medium];
+    dvec3 sum(0.0);
+    for (const Light& light : c.scene->lights) {
+        LightPoint lp = sample_light(light, mesh.bound_center, mesh.bound_radius, rng);
+        ++stats.receivers;
+        dvec3 to_l = lp.y - r.position;
+        double dist = glm::length(to_l);
+        dvec3 dir = to_l / dist;
+        // Walk the segment: opaque hits block; the first boundary crossing ends the in-medium part.
+        double t = c.ray_eps, inside_len = -1;
+        bool blocked = false;
+        for (int guard = 0; guard < 64; ++guard) {
+            Hit h = c.embree->intersect(r.position, dir, t, dist - c.ray_eps);
+            if (!h.hit) break;
+            if (!c.scene->is_boundary(h.triangle)) {
+                blocked = true;
+                break;
+            }
+            if (inside_len < 0) inside_len = h.t;
+            t = h.t + c.ray_eps;
+        }
+        if (blocked) continue;
+        if (inside_len < 0) inside_len = dist;
+        double eta = m.eta();
+        dvec3 f = r.response(-dir);
+        sum += f * eta * eta * intensity_towards(lp, r.position) / (dist * dist) * exp3(-m.sigma_t() * inside_len);
+    }
+    return sum;
+}
+
+/// pathtrace: sample the incoming direction by the phase function (volume) or cosine (surface), trace to the
+/// boundary, transmit with Fresnel weight T and the η² radiance factor, and add the emission of a sphere light hit
+/// unoccluded. Unbiased for exactly the walter path space.
+dvec3 receive_pathtrace(const TransportContext& c, uint32_t medium, const Receiver& r, Rng& rng, RenderStats& stats) {
+    const Medium& m = c.scene->media[medium];
+    ++stats.receivers;
+    double u0 = rng.next_double(), u1 = rng.next_double();
+    dvec3 back;     // from the receiver towards where the light comes from
+    dvec3 weight;   // response / pdf
+    if (r.surface) {
+        back = sample_cosine_hemisphere(r.normal, u0, u1);
+        weight = r.albedo;  // (ρ/π)·cos / (cos/π)
+    } else {
+        back = -hg_sample(r.towards_camera, r.g, u0, u1);  // light propagation direction w = −back
+        weight = dvec3(1.0);                               // phase / pdf
+    }
+    Hit h = c.embree->intersect(r.position, back, c.ray_eps, 1e30);
+    if (!h.hit || !c.scene->is_boundary(h.triangle) || c.scene->triangle_medium[h.triangle] != medium) return dvec3(0.0);
+    dvec3 p = r.position + h.t * back;
+    const dvec3& ng = c.geometric_normal[h.triangle];
+    dvec3 ns = interpolated_normal(*c.scene, h.triangle, h.u, h.v, ng);
+    if (!(glm::dot(back, ng) > 0) || !(glm::dot(back, ns) > 0)) return dvec3(0.0);  // must leave through the boundary
+    double eta = m.eta(), cos_t = 0;
+    double F = fresnel_dielectric(glm::dot(back, ns), eta, 1.0, cos_t);
+    if (F >= 1.0) return dvec3(0.0);
+    dvec3 out = refract_direction(back, -ns, eta, 1.0, cos_t);
+    if (!(glm::dot(out, ng) > 0)) return dvec3(0.0);
+    // The nearest sphere light along the outgoing ray, unoccluded.
+    dvec3 origin = p + c.ray_eps * ng;
+    double best = 1e300;
+    const Light* hit_light = nullptr;
+    for (const Light& l : c.scene->lights)
+        if (l.radius > 0) {
+            double t = ray_sphere(origin, out, l.position, l.radius);
+            if (t > 0 && t < best) best = t, hit_light = &l;
+        }
+    if (!hit_light || c.embree->occluded(origin, out, c.ray_eps, best)) return dvec3(0.0);
+    return weight * (1.0 - F) * eta * eta * sphere_radiance(*hit_light) * exp3(-m.sigma_t() * h.t);
+}
+
+dvec3 receive(const TransportContext& c, uint32_t medium, const Receiver& r, Rng& rng, Scratch& scratch, RenderStats& stats) {
+    switch (c.settings.method) {
+    case Method::walter: return receive_walter(c, medium, r, rng, scratch, stats);
+    case Method::naive: return receive_naive(c, medium, r, rng, stats);
+    case Method::pathtrace: return receive_pathtrace(c, medium, r, rng, stats);
+    }
+    return dvec3(0.0);
+}
+
+// --- medium segments ------------------------------------------------------------------------------------------
+
+/// ∫₀^s_out Tr(0,s)·σ_s·L_ss(V(s), −d) ds with `volume_samples` stratified samples, proportional to transmittance
+/// of the mean σ_t (uniform when the segment is optically thin).
+dvec3 medium_segment(const TransportContext& c, uint32_t medium, const dvec3& origin, const dvec3& d, double s_out, Rng& rng,
+                     Scratch& scratch, RenderStats& stats) {
+    const Medium& m = c.scene->media[medium];
+    if (m.sigma_s.x <= 0 && m.sigma_s.y <= 0 && m.sigma_s.z <= 0) return dvec3(0.0);
+    const dvec3 sigma_t = m.sigma_t();
+    const double sbar = (sigma_t.x + sigma_t.y + sigma_t.z) / 3.0;
+    const uint32_t n = std::max(1u, c.settings.volume_samples);
+    const bool uniform = sbar * s_out < 1e-4;
+    const double norm = uniform ? 0.0 : -std::expm1(-sbar * s_out);  // 1 − e^{−σ̄ s_out}
+    dvec3 sum(0.0);
+    for (uint32_t k = 0; k < n; ++k) {
+        double xi = (k + rng.next_double()) / n;
+        double s, pdf;
+        if (uniform) {
+            s = xi * s_out;
+            pdf = 1.0 / s_out;
+        } else {
+            s = -std::log1p(-xi * norm) / sbar;
+            pdf = sbar * std::exp(-sbar * s) / norm;
+        }
+        s = std::clamp(s, c.ray_eps, std::max(c.ray_eps, s_out - c.ray_eps));  // receivers at least ε_len inside (§10)
+        Receiver r;
+        r.position = origin + s * d;
+        r.towards_camera = -d;
+        r.g = m.g;
+        dvec3 l_ss = receive(c, medium, r, rng, scratch, stats);
+        sum += exp3(-sigma_t * s) * m.sigma_s * l_ss / (pdf * n);
+    }
+    return sum;
+}
+
+// --- opaque surfaces outside media: ordinary direct light ------------------------------------------------------
+
+dvec3 direct_outside(const TransportContext& c, const dvec3& x, const dvec3& n, const dvec3& albedo, Rng& rng) {
+    dvec3 sum(0.0);
+    for (const Light& l : c.scene->lights) {
+        double u0 = rng.next_double(), u1 = rng.next_double();
+        dvec3 to_c = l.position - x;
+        double dist = glm::length(to_c);
+        if (!(l.radius > 0)) {
+            dvec3 w = to_c / dist;
+            double cos = glm::dot(n, w);
+            if (cos <= 0 || !segment_clear(c, x, l.position)) continue;
+            sum += albedo * k_inv_pi * l.intensity * cos / (dist * dist);
+            continue;
+        }
+        if (dist <= l.radius) continue;
+        // Uniform in the cone the sphere subtends: pdf 1/(2π(1 − cos_max)).
+        double cos_max = std::sqrt(std::max(0.0, 1.0 - (l.radius / dist) * (l.radius / dist)));
+        dvec3 w = sample_uniform_cap(to_c / dist, cos_max, u0, u1);
+        double cos = glm::dot(n, w);
+        if (cos <= 0) continue;
+        double t = ray_sphere(x, w, l.position, l.radius);
+        if (t <= 0 || c.embree->occluded(x, w, c.ray_eps, t)) continue;
+        sum += albedo * k_inv_pi * sphere_radiance(l) * cos * (2.0 * k_pi * (1.0 - cos_max));
+    }
+    return sum;
+}
+
+} // namespace
+
+// --- the eye chain --------------------------------------------------------------------------------------------
+
+dvec3 trace_eye_sample(const TransportContext& c, Rng& rng, double fx, double fy, double aspect, Scratch& scratch,
+                       RenderStats& stats) {
+    const Scene& s = *c.scene;
+    ++stats.eye_samples;
+    dvec3 pos = s.camera.position;
+    dvec3 dir = s.camera.ray_direction(fx, fy, aspect);
+    dvec3 throughput(1.0), radiance(0.0);
+    uint32_t inside = k_no_medium;
+    double tnear = s.camera.znear;
+    for (uint32_t depth = 0; depth <= c.settings.max_specular_depth; ++depth) {
+        Hit h = c.embree->intersect(pos, dir, tnear, 1e30);
+        tnear = c.ray_eps;
+        if (inside != k_no_medium) {
+            if (!h.hit) {  // a closed boundary always bounds the segment: a leak through a crack
+                ++stats.path_leaks;
+                break;
+            }
+            radiance += throughput * medium_segment(c, inside, pos, dir, h.t, rng, scratch, stats);
+            throughput *= exp3(-s.media[inside].sigma_t() * h.t);
+        }
+        if (!h.hit) break;
+        dvec3 x = pos + h.t * dir;
+        const dvec3& ng = c.geometric_normal[h.triangle];
+        if (!s.is_boundary(h.triangle)) {
+            // Opaque Lambertian: a surface receiver inside a medium, ordinary direct light outside. Then the path ends.
+            dvec3 n_face = glm::dot(dir, ng) < 0 ? ng : -ng;
+            dvec3 n = interpolated_normal(s, h.triangle, h.u, h.v, n_face);
+            if (glm::dot(n, n_face) < 0) n = -n;
+            dvec3 albedo(s.materials[s.triangle_material[h.triangle]].albedo);
+            dvec3 at = x + c.ray_eps * n_face;
+            if (inside != k_no_medium) {
+                Receiver r;
+                r.position = at;
+                r.surface = true;
+                r.normal = n;
+                r.albedo = albedo;
+                radiance += throughput * receive(c, inside, r, rng, scratch, stats);
+            } else {
+                radiance += throughput * direct_outside(c, at, n, albedo, rng);
+            }
+            break;
+        }
+        if (depth == c.settings.max_specular_depth) break;
+        // Boundary: reflect or refract with probability equal to the Fresnel weight (the path weight stays 1).
+        uint32_t medium = s.triangle_medium[h.triangle];
+        bool entering = glm::dot(dir, ng) < 0;
+        if ((entering && inside != k_no_medium) || (!entering && inside != medium)) {
+            ++stats.path_leaks;
+            break;
+        }
+        double eta = s.media[medium].eta();
+        double n_i = entering ? 1.0 : eta, n_t = entering ? eta : 1.0;
+        dvec3 ns = interpolated_normal(s, h.triangle, h.u, h.v, ng);
+        dvec3 n_face = entering ? ns : -ns;  // facing the incoming ray
+        double cos_i = -glm::dot(dir, n_face);
+        if (!(cos_i > 0)) {
+            ++stats.shading_kills;
+            break;
+        }
+        double cos_t = 0;
+        double F = fresnel_dielectric(cos_i, n_i, n_t, cos_t);
+        bool reflect = rng.next_double() < F;
+        dvec3 next = reflect ? reflect_direction(dir, n_face) : refract_direction(dir, n_face, n_i, n_t, cos_t);
+        // With shading normals the new direction must still be on the geometrically right side.
+        double side = glm::dot(next, ng);
+        bool stays_outside_side = entering ? side > 0 : side < 0;
+        if (reflect != stays_outside_side) {
+            ++stats.shading_kills;
+            break;
+        }
+        if (!reflect) {
+            // Radiance over n² is invariant: light crossing from the n_t side to the n_i side scales by (n_i/n_t)².
+            throughput *= (n_i / n_t) * (n_i / n_t);
+            inside = entering ? medium : k_no_medium;
+        }
+        dir = next;
+        pos = x + (side > 0 ? c.ray_eps : -c.ray_eps) * ng;
+        tnear = 0.0;
+    }
+    return radiance;
+}
+
+} // namespace snell::cpu

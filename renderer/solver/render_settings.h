@@ -1,0 +1,64 @@
+// What to render and how, shared by both backends (CPU reference and Vulkan), and what a render returns.
+// It lives with the solver because both backends depend on the solver and its options.
+#pragma once
+
+#include "core/image.h"
+#include "solver/solver_types.h"
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <string>
+
+namespace snell {
+
+/// The light-transport estimator for receivers inside media (transport.md).
+enum class Method : uint32_t {
+    walter = 0,     ///< deterministic refraction connections (the solver), the default
+    naive = 1,      ///< shadow rays that ignore refraction: straight to the light, boundary transparent
+    pathtrace = 2,  ///< brute force of the same path space; needs sphere lights
+};
+
+Method parse_method(const std::string& name);  ///< throws snell::Error
+const char* method_name(Method m);
+
+struct RenderSettings {
+    int width = 512;
+    int height = 512;
+    uint32_t spp = 16;                ///< eye samples per pixel
+    uint32_t seed = 0;                ///< the RNG key: same seed, same image on any run and thread count
+    Method method = Method::walter;
+    uint32_t volume_samples = 1;      ///< distance samples per medium segment per eye sample (stratified)
+    uint32_t max_specular_depth = 8;  ///< reflect/refract events on the eye chain before the path ends
+    double time_limit = 0.0;          ///< seconds; 0 = none. Stops after the pass that crosses it.
+    uint32_t threads = 0;             ///< CPU worker threads; 0 = all hardware threads
+    solver::SolverOptions solver;     ///< oracle, culling ablations, effective-distance clamp
+};
+
+/// Renderer counters beyond the solver's (summed over the render).
+struct RenderStats {
+    uint64_t eye_samples = 0;
+    uint64_t receivers = 0;            ///< receiver × light-sample queries
+    uint64_t connections = 0;          ///< connections found (before visibility)
+    uint64_t connections_visible = 0;  ///< connections that passed both visibility tests
+    uint64_t path_leaks = 0;           ///< eye paths ended by an inconsistent medium transition (rounding)
+    uint64_t shading_kills = 0;        ///< eye paths ended because a shading normal sent them the wrong way
+    solver::SolverStats solver;
+    void merge(const RenderStats& o);
+};
+
+struct RenderResult {
+    Image mean;               ///< per-pixel mean radiance
+    Image variance;           ///< per-pixel variance of the mean (sample variance / samples)
+    uint32_t spp = 0;         ///< samples per pixel actually completed
+    double seconds = 0.0;     ///< wall time of the sampling
+    bool interrupted = false; ///< stopped by the cancel flag (Ctrl-C)
+    bool time_limited = false;
+    std::string device;       ///< e.g. "cpu (2 threads)" or the Vulkan device name
+    RenderStats stats;
+};
+
+/// Called after each completed pass: (fraction of the requested work done, samples per pixel done).
+using ProgressFn = std::function<void(double, uint32_t)>;
+
+} // namespace snell
