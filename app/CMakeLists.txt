@@ -4,6 +4,7 @@ add_executable(snell
     cli.cpp
     cmd_info.cpp
     cmd_render.cpp
+    cmd_diff.cpp
     cmd_pending.cpp
     progress.cpp
     render_options.cpp

@@ -21,9 +21,6 @@ int pending(const char* name, const char* synopsis, const char* description, int
 
 } // namespace
 
-int run_diff(int argc, char** argv, int first) {
-    return pending("diff", "A B [options]", "Compare two images (not implemented yet).", argc, argv, first);
-}
 int run_view(int argc, char** argv, int first) {
     return pending("view", "SCENE [options]", "Interactive viewer (not implemented yet).", argc, argv, first);
 }

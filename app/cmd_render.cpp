@@ -21,6 +21,7 @@ Command render_command() {
         {"--backend", "NAME", "vulkan (default: GPU or lavapipe) | cpu (the Embree reference renderer)"},
         {"--device", "NAME|INDEX", "Vulkan device to use (default: a real GPU when present, else lavapipe)"},
         {"--out", "FILE", "output image: .exr (float, with metadata), .png (tone-mapped) or .pfm (default: SCENE-NAME.png)"},
+        {"--preview", "FILE.png", "also write a tone-mapped PNG of the result"},
         {"--variance", "FILE", "also write the variance of each pixel's estimate (sample variance / samples), .exr or .pfm"},
         {"--stats", "FILE.json", "write timings and solver counters (culling funnel, roots per receiver, Newton iterations ...)"},
         {"--exposure", "EV", "exposure in stops for .png output (default 0)"},
@@ -54,6 +55,10 @@ int run_render(int argc, char** argv, int first) {
     std::string out = cmd.get("--out", std::filesystem::path(scene_path).stem().string() + ".png");
     check_output_path("--out", out, true);
     if (cmd.has("--variance")) check_output_path("--variance", cmd.get("--variance"), false);
+    if (cmd.has("--preview")) {
+        check_output_path("--preview", cmd.get("--preview"), true);
+        if (image_format_from_path(cmd.get("--preview")) != ImageFormat::png) throw UsageError("--preview must be a .png file");
+    }
     if (cmd.has("--stats") && std::filesystem::path(cmd.get("--stats")).extension() != ".json")
         throw UsageError("--stats must name a .json file");
     ToneMapper mapper = parse_tone_mapper(cmd.get_choice("--tonemap", "pbr-neutral", {"pbr-neutral", "aces", "linear"}));
@@ -86,6 +91,7 @@ int run_render(int argc, char** argv, int first) {
     auto meta = render_metadata(settings, result, scene_path, backend);
     result.mean.metadata = meta;
     write_image(out, result.mean, mapper, exposure);
+    if (cmd.has("--preview")) write_image(cmd.get("--preview"), result.mean, mapper, exposure);
     if (cmd.has("--variance")) {
         result.variance.metadata = meta;
         result.variance.metadata["snell.content"] = "variance of the per-pixel mean";

@@ -6,7 +6,7 @@ include(GoogleTest)
 
 set(SNELL_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH "The project's shared folder (docs, assets-external, peer-reference)")
 
-add_library(snell_test_support STATIC support/gltf_writer.cpp support/solver_fixtures.cpp)
+add_library(snell_test_support STATIC support/gltf_writer.cpp support/solver_fixtures.cpp support/render_compare.cpp)
 target_include_directories(snell_test_support PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(snell_test_support PUBLIC snell::solver snell::warnings)
 target_compile_definitions(snell_test_support PUBLIC
@@ -35,7 +35,8 @@ snell_add_test(snell_unit_tests LABEL unit
         unit/mesh_topology_test.cpp
         unit/loader_test.cpp
         unit/assets_test.cpp
-    LIBS snell::scene snell::core)
+        unit/pn_tree_test.cpp
+    LIBS snell::solver snell::scene snell::core)
 add_dependencies(snell_unit_tests snell)
 
 snell_add_test(snell_robustness_tests LABEL robustness
@@ -48,6 +49,17 @@ snell_add_test(snell_solver_tests LABEL solver TIMEOUT 1200
     SOURCES
         solver/flat_solver_test.cpp
         solver/shading_solver_test.cpp
+        solver/hard_cases_test.cpp
+        solver/hard_cases_geometry_test.cpp
+        solver/effective_distance_test.cpp
+        solver/mesh_query_test.cpp
     LIBS snell::solver)
+
+snell_add_test(snell_render_tests LABEL render TIMEOUT 1500
+    SOURCES
+        render/analytic_radiance_test.cpp
+        render/reference_comparison_test.cpp
+        render/determinism_test.cpp
+    LIBS snell::cpu)
 
 add_subdirectory(fuzz)

@@ -87,10 +87,16 @@ BoundaryMesh build_boundary_mesh(const Scene& scene, uint32_t boundary, const Pn
     for (uint32_t t = 0; t < b.triangle_count; ++t)
         for (int k = 0; k < 3; ++k) positions.emplace_back(scene.positions[scene.triangles[b.first_triangle + t][k]]);
     std::vector<uint32_t> weld = weld_positions(positions, 1e-6 * mesh.scale);
+    // Slivers are skipped by every query, so they own nothing: a sliver with the smallest index would otherwise
+    // claim a shared edge or vertex and leave a gap there (hard_cases_geometry_test.cpp, DegenerateSliverTriangles).
+    auto is_sliver = [&](uint32_t t) {
+        glm::dvec3 e1 = positions[3 * t + 1] - positions[3 * t], e2 = positions[3 * t + 2] - positions[3 * t];
+        return glm::length(glm::cross(e1, e2)) < tol::sliver * (glm::dot(e1, e1) + glm::dot(e2, e2));
+    };
     std::map<std::pair<uint32_t, uint32_t>, uint32_t> edge_owner;
     std::map<uint32_t, uint32_t> vertex_owner;
     for (uint32_t t = 0; t < b.triangle_count; ++t)
-        for (int k = 0; k < 3; ++k) {
+        for (int k = 0; k < 3 && !is_sliver(t); ++k) {
             uint32_t v = weld[3 * t + uint32_t(k)];
             uint32_t a = weld[3 * t + uint32_t((k + 1) % 3)], c = weld[3 * t + uint32_t((k + 2) % 3)];
             vertex_owner.emplace(v, t);                            // first (smallest) incident triangle wins
@@ -122,8 +128,10 @@ BoundaryMesh build_boundary_mesh(const Scene& scene, uint32_t boundary, const Pn
         for (int k = 0; k < 3; ++k) {
             uint32_t v = weld[3 * t + uint32_t(k)];
             uint32_t a = weld[3 * t + uint32_t((k + 1) % 3)], c = weld[3 * t + uint32_t((k + 2) % 3)];
-            if (vertex_owner[v] == t) tr.owns_vertex |= uint8_t(1u << k);
-            if (edge_owner[std::minmax(a, c)] == t) tr.owns_edge |= uint8_t(1u << k);
+            auto vo = vertex_owner.find(v);
+            auto eo = edge_owner.find(std::minmax(a, c));
+            if (vo != vertex_owner.end() && vo->second == t) tr.owns_vertex |= uint8_t(1u << k);
+            if (eo != edge_owner.end() && eo->second == t) tr.owns_edge |= uint8_t(1u << k);
         }
     }
     double rb = 0;

@@ -14,18 +14,19 @@ namespace snell::solver {
 
 namespace {
 
-/// Segment V–L against a triangle (Möller–Trumbore, double): the straight connection of an index-matched boundary.
-bool segment_hits(const SolverTriangle& t, const glm::dvec3& v, const glm::dvec3& l, glm::dvec3& p) {
+/// Segment V–L against a triangle's plane (Möller–Trumbore, double): the straight connection of an index-matched
+/// boundary. Whether the point lies inside is left to the half-open ownership test (§4.7): rejecting slightly
+/// negative barycentrics here left gaps at shared vertices and edges, where rounding put the hit outside every
+/// incident triangle (tests/solver/hard_cases_geometry_test.cpp, RootsOnSharedEdges).
+bool segment_hits_plane(const SolverTriangle& t, const glm::dvec3& v, const glm::dvec3& l, glm::dvec3& p) {
     glm::dvec3 d = l - v, e1 = t.p1 - t.p0, e2 = t.p2 - t.p0;
     glm::dvec3 pv = glm::cross(d, e2);
     double det = glm::dot(e1, pv);
     if (std::abs(det) < 1e-300) return false;
     glm::dvec3 tv = v - t.p0;
-    double a = glm::dot(tv, pv) / det;
     glm::dvec3 qv = glm::cross(tv, e1);
-    double b = glm::dot(d, qv) / det;
     double s = glm::dot(e2, qv) / det;
-    if (a < 0 || b < 0 || a + b > 1 || s <= 0 || s >= 1) return false;
+    if (!(s > 0 && s < 1)) return false;
     p = v + s * d;
     return true;
 }
@@ -76,7 +77,7 @@ void solve(Query& q, uint32_t index) {
     if (q.index_matched) {
         ++q.stats.triangles_solved;
         glm::dvec3 p;
-        if (!segment_hits(t, q.tq.v, q.tq.l, p)) return;
+        if (!segment_hits_plane(t, q.tq.v, q.tq.l, p)) return;
         glm::dvec2 uv = barycentrics(t, p);
         double beta = band_width(q.tq, p);
         if (!inside_owned(t, uv, beta)) return;
@@ -137,7 +138,8 @@ void find_connections(const BoundaryMesh& mesh, const glm::dvec3& v, const glm::
         c.certified = r.certified;
         c.n_g = t.ng;
         c.n_s = t.flat ? t.ng : glm::normalize((1.0 - r.uv.x - r.uv.y) * t.n0 + r.uv.x * t.n1 + r.uv.y * t.n2);
-        glm::dvec3 to_v = v - r.p, to_l = l - r.p;
+        // The receiver the root was solved for: V pushed under this triangle's plane when it lies on it (§10).
+        glm::dvec3 to_v = effective_receiver(t, v, q.tq.eps_len) - r.p, to_l = l - r.p;
         c.d_v = glm::length(to_v), c.d_l = glm::length(to_l);
         if (!(c.d_v > q.tq.eps_len) || !(c.d_l > q.tq.eps_len)) continue;
         c.w_v = to_v / c.d_v, c.w_l = to_l / c.d_l;

@@ -6,11 +6,28 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace snell::solver {
 
 double band_width(const TriangleQuery& q, const glm::dvec3& p) {
     return std::max(q.eps_len, 10.0 * tol::gauss_newton * glm::length(q.v - p));
+}
+
+double residual_tolerance(const TriangleQuery& q, const Residual& r) {
+    // Moving P by one rounding unit ε|P| turns w_V by ε|P|/d_V (and w_L by ε|P|/d_L), and H by that over |h̃|.
+    // With V (or L) within ~1e-6·|P| of the surface this floor exceeds τ_F and Gauss–Newton stalled short of it,
+    // so no root was found at all (hard_cases_geometry_test.cpp, VCloseToBoundary and LCloseToBoundary). 16 ulps
+    // cover the handful of roundings in P, w_V, w_L and the normalisations; elsewhere the floor is ≪ τ_F.
+    const double p_mag = std::max({std::abs(r.p.x), std::abs(r.p.y), std::abs(r.p.z)});
+    const double floor = 16 * std::numeric_limits<double>::epsilon() * p_mag * (q.eta / r.d_v + 1 / r.d_l) / r.h_len;
+    return std::max(tol::gauss_newton, floor);
+}
+
+glm::dvec3 effective_receiver(const SolverTriangle& t, const glm::dvec3& v, double eps_len) {
+    double h_v = -glm::dot(v - t.p0, t.ng);
+    if (std::abs(h_v) >= eps_len) return v;
+    return v - (2 * eps_len - h_v) * t.ng;
 }
 
 glm::dvec2 barycentrics(const SolverTriangle& t, const glm::dvec3& p) {
@@ -89,11 +106,12 @@ bool solve_flat_plane(const SolverTriangle& t, const TriangleQuery& q, glm::dvec
     double h_v = -glm::dot(q.v - t.p0, t.ng);
     double h_l = glm::dot(q.l - t.p0, t.ng);
     if (!(h_l > q.eps_len)) return false;  // the light touches the plane (warned at load)
-    glm::dvec3 v = q.v;
-    if (h_v < q.eps_len) {  // V on the plane: solve with V pushed to depth ε_len (error O(ε_len), §10)
-        v -= (q.eps_len - h_v) * t.ng;
-        h_v = q.eps_len;
-    }
+    // V above the plane is on the wrong side (S4), not "on the boundary": without this, a query with the plane
+    // sidedness cull off pushed such a V under the plane and returned a crossing that does not exist.
+    if (!(h_v > -q.eps_len)) return false;
+    // V on the plane: solve with V pushed under it (error O(ε_len), §10).
+    const glm::dvec3 v = effective_receiver(t, q.v, q.eps_len);
+    h_v = -glm::dot(v - t.p0, t.ng);
     glm::dvec3 v_foot = v + h_v * t.ng, l_foot = q.l - h_l * t.ng;
     double d = glm::length(l_foot - v_foot);
     if (d < q.eps_len) {  // normal incidence
@@ -128,6 +146,35 @@ bool solve_flat_plane(const SolverTriangle& t, const TriangleQuery& q, glm::dvec
     return true;
 }
 
+namespace {
+
+/// One damped Gauss–Newton step (§4.4): the step clamp relative to `scale`, then up to K_bt halvings until |F|
+/// drops. Returns false when J is singular or no trial lowers |F| (stagnation).
+bool gauss_newton_step(const SolverTriangle& t, const TriangleQuery& q, glm::dvec2& uv, Residual& r, double& res,
+                       double scale) {
+    glm::dvec3 ju, jv;
+    residual_jacobian(t, q, r, ju, jv);
+    double a = glm::dot(ju, ju), b = glm::dot(ju, jv), c = glm::dot(jv, jv);
+    double det = a * c - b * b, trace = a + c;
+    if (!(det > tol::singular * trace * trace)) return false;  // singular JᵀJ
+    double g1 = glm::dot(ju, r.f), g2 = glm::dot(jv, r.f);
+    glm::dvec2 delta(-(c * g1 - b * g2) / det, -(a * g2 - b * g1) / det);
+    double len = glm::length(delta);
+    double step = std::min(1.0, tol::step_clamp * scale / std::max(len, 1e-300));
+    for (int bt = 0; bt < tol::backtracking; ++bt) {
+        glm::dvec2 trial = uv + step * delta;
+        Residual rt = evaluate_residual(t, q, trial);
+        if (rt.valid && glm::length(rt.f) < res) {
+            uv = trial, r = rt, res = glm::length(rt.f);
+            return true;
+        }
+        step *= 0.5;
+    }
+    return false;
+}
+
+} // namespace
+
 bool gauss_newton(const SolverTriangle& t, const TriangleQuery& q, glm::dvec2& uv, double scale, SolverStats& stats) {
     ++stats.gauss_newton_runs;
     Residual r = evaluate_residual(t, q, uv);
@@ -136,41 +183,30 @@ bool gauss_newton(const SolverTriangle& t, const TriangleQuery& q, glm::dvec2& u
         return false;
     }
     double res = glm::length(r.f);
-    for (int k = 0; k < tol::gauss_newton_iterations; ++k) {
-        if (res < tol::gauss_newton) return true;
+    for (int k = 0; k < tol::gauss_newton_iterations && !(res < residual_tolerance(q, r)); ++k) {
         ++stats.gauss_newton_iterations;
-        glm::dvec3 ju, jv;
-        residual_jacobian(t, q, r, ju, jv);
-        double a = glm::dot(ju, ju), b = glm::dot(ju, jv), c = glm::dot(jv, jv);
-        double det = a * c - b * b, trace = a + c;
-        if (!(det > tol::singular * trace * trace)) break;  // singular JᵀJ
-        double g1 = glm::dot(ju, r.f), g2 = glm::dot(jv, r.f);
-        glm::dvec2 delta(-(c * g1 - b * g2) / det, -(a * g2 - b * g1) / det);
-        double len = glm::length(delta);
-        double step = std::min(1.0, tol::step_clamp * scale / std::max(len, 1e-300));
-        bool improved = false;
-        for (int bt = 0; bt < tol::backtracking; ++bt) {
-            glm::dvec2 trial = uv + step * delta;
-            Residual rt = evaluate_residual(t, q, trial);
-            if (rt.valid && glm::length(rt.f) < res) {
-                uv = trial, r = rt, res = glm::length(rt.f);
-                improved = true;
-                break;
-            }
-            step *= 0.5;
-        }
-        if (!improved) break;  // stagnation
+        if (!gauss_newton_step(t, q, uv, r, res, scale)) break;
         // Far outside after a few steps: the root belongs to a neighbour (§4.4).
         if (k >= 3 && (uv.x < -0.5 || uv.y < -0.5 || uv.x + uv.y > 1.5)) break;
     }
-    if (res < tol::gauss_newton) return true;
-    ++stats.gauss_newton_failures;
-    return false;
+    if (!(res < residual_tolerance(q, r))) {
+        ++stats.gauss_newton_failures;
+        return false;
+    }
+    // Polish. |F| < τ_F fixes P only to about τ_F/σ_min(J); near a fold σ_min → 0 and that exceeds the dedupe
+    // radius 2β, so copies of one root reached from different seeds or Krawczyk boxes stayed apart (found by
+    // hard_cases_geometry_test.cpp, MultipleNearbyRootsFolds). A few more steps, each kept only if it lowers |F|,
+    // take the residual to rounding level at the cost of 1–3 iterations per converged run.
+    for (int k = 0; k < 3 && res > 0; ++k) {
+        ++stats.gauss_newton_iterations;
+        if (!gauss_newton_step(t, q, uv, r, res, scale)) break;
+    }
+    return true;
 }
 
 bool accept_root(const SolverTriangle& t, const TriangleQuery& q, const glm::dvec2& uv, SolverStats& stats) {
     Residual r = evaluate_residual(t, q, uv);
-    if (!r.valid || !(glm::length(r.f) < tol::gauss_newton)) return false;
+    if (!r.valid || !(glm::length(r.f) < residual_tolerance(q, r))) return false;
     // Mirror roots of the projected system have h̃ on the wrong side of the facet (§2.3).
     bool ok = q.sigma * glm::dot(r.h_tilde, t.ng) < 0;
     // S1–S5 (§2.2): transmission for N_s and N_g, and N_s not flipped against the facet.
@@ -249,9 +285,12 @@ void push_unique(std::vector<Root>& roots, const Root& r, double beta, SolverSta
 
 } // namespace
 
-void solve_triangle(const SolverTriangle& t, const TriangleQuery& q, const SolverOptions& o, std::vector<Root>& roots,
+void solve_triangle(const SolverTriangle& t, const TriangleQuery& query, const SolverOptions& o, std::vector<Root>& roots,
                     SolverStats& stats) {
     ++stats.triangles_solved;
+    // A receiver on the plane is pushed under it (§10); the flat solve, the oracles and the band all see it.
+    TriangleQuery q = query;
+    q.v = effective_receiver(t, query.v, query.eps_len);
     if (t.flat) {
         glm::dvec3 p;
         uint32_t iterations = 0;

@@ -48,12 +48,14 @@ glm::dvec2 straight_line_seed(const SolverTriangle& t, const TriangleQuery& q);
 /// Outcome of the half-open inside test (§4.7 item 4).
 bool inside_owned(const SolverTriangle& t, const glm::dvec2& uv, double beta);
 
-/// §3: the unique root of a flat triangle's plane (may be outside the triangle). Returns false when the
-/// configuration is degenerate (light or receiver on the plane). `iterations` counts Newton steps.
+/// §3: the unique root of a flat triangle's plane (may be outside the triangle). Returns false when the light is
+/// on or below the plane or the receiver above it; a receiver on the plane is pushed under it (effective_receiver).
+/// `iterations` counts Newton steps.
 bool solve_flat_plane(const SolverTriangle& t, const TriangleQuery& q, glm::dvec3& p, uint32_t& iterations);
 
 /// §4.4 damped Gauss–Newton from `uv` with the step clamp scaled to `scale` (sub-triangle size in barycentric
-/// units). Returns true on convergence to |F| < τ_F; `uv` holds the result.
+/// units). Returns true on convergence to |F| < residual_tolerance (τ_F in all but near-degenerate cases), after
+/// which up to three more steps polish the root to rounding level; `uv` holds the result.
 bool gauss_newton(const SolverTriangle& t, const TriangleQuery& q, glm::dvec2& uv, double scale, SolverStats& stats);
 
 /// The §4.7 acceptance tests 1–3 (residual, mirror root, S1–S5) at a converged (u, v).
@@ -80,5 +82,14 @@ void solve_triangle(const SolverTriangle& t, const TriangleQuery& q, const Solve
 
 /// Edge-band half-width and dedupe radius β = max(ε_len, 10·τ_F·d_V) (§1.6).
 double band_width(const TriangleQuery& q, const glm::dvec3& p);
+
+/// |F| below which (u, v) counts as a root: τ_F, or F's rounding floor where a leg is so short that τ_F is out of
+/// reach in double precision (V within about 1e-6·|P| of the surface).
+double residual_tolerance(const TriangleQuery& q, const Residual& r);
+
+/// The receiver as the solver uses it for triangle t: within ε_len of the plane (either side) it is pushed to
+/// depth 2ε_len along −N_g, clear of the ε_len floor on d_V even at normal incidence (method.md §10: error
+/// O(ε_len)); any other V is returned unchanged.
+glm::dvec3 effective_receiver(const SolverTriangle& t, const glm::dvec3& v, double eps_len);
 
 } // namespace snell::solver

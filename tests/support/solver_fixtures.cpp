@@ -3,10 +3,13 @@
 
 #include "core/math.h"
 #include "core/optics.h"
+#include "solver/connect.h"
 #include "solver/solver_types.h"
 
 #include <array>
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 
 namespace snell::test {
@@ -123,6 +126,94 @@ solver::TriangleQuery make_query(const glm::dvec3& v, const glm::dvec3& l, doubl
     q.sigma = eta > 1 ? 1.0 : -1.0;
     q.eps_len = solver::tol::length_rel * scale;
     return q;
+}
+
+solver::BoundaryMesh triangle_mesh(const std::vector<solver::SolverTriangle>& triangles, double eta) {
+    solver::BoundaryMesh mesh;
+    mesh.eta = eta;
+    mesh.triangles = triangles;
+    solver::PnNode node;
+    node.lo = glm::dvec3(1e300), node.hi = glm::dvec3(-1e300);
+    for (const auto& t : triangles) {
+        for (const glm::dvec3& p : {t.p0, t.p1, t.p2}) node.lo = glm::min(node.lo, p), node.hi = glm::max(node.hi, p);
+        mesh.any_shading |= !t.flat;
+    }
+    node.center = 0.5 * (node.lo + node.hi);
+    node.cone = triangles.front().cone;
+    for (const auto& t : triangles) {
+        node.cone = solver::cone_union(node.cone, t.cone);
+        for (const glm::dvec3& p : {t.p0, t.p1, t.p2}) node.radius = std::max(node.radius, glm::length(p - node.center));
+    }
+    node.first = 0, node.count = uint32_t(triangles.size());
+    mesh.nodes.push_back(node);
+    mesh.scale = glm::length(node.hi - node.lo);
+    mesh.bound_center = node.center, mesh.bound_radius = node.radius;
+    return mesh;
+}
+
+ShadingConfig random_shading_config(Rng& rng, double eta, double s_lo, double s_hi, double depth_lo, double depth_hi) {
+    auto u = [&](double a, double b) { return a + (b - a) * rng.next_double(); };
+    glm::dvec3 p0(u(-0.6, -0.3), u(-0.6, -0.3), 0), p1(u(0.3, 0.6), u(-0.5, -0.2), 0), p2(u(-0.2, 0.2), u(0.3, 0.6), 0);
+    double s = u(s_lo, s_hi);
+    glm::dvec3 n[3];
+    for (auto& ni : n) ni = glm::normalize(glm::dvec3(u(-s, s), u(-s, s), 1.0));
+    ShadingConfig c;
+    c.t = make_triangle(p0, p1, p2, &n[0], &n[1], &n[2]);
+    // Aim the straight segment V–L near the triangle: a target with barycentrics in [−0.2, 1.2], V below it
+    // within 35° of −z, L above it within 75° of +z.
+    double a = u(-0.2, 1.0), b = u(-0.2, 1.2 - a);
+    glm::dvec3 target = p0 + a * (p1 - p0) + b * (p2 - p0);
+    auto dir = [&](double cos_min, double zsign) {
+        double z = u(cos_min, 1.0), phi = u(0.0, 2.0 * k_pi), r = std::sqrt(1 - z * z);
+        return glm::dvec3(r * std::cos(phi), r * std::sin(phi), zsign * z);
+    };
+    glm::dvec3 v = target + u(depth_lo, depth_hi) * dir(0.82, -1.0);
+    glm::dvec3 l = target + u(1, 10) * dir(0.26, 1.0);
+    c.q = make_query(v, l, eta, 2.0);
+    return c;
+}
+
+double snell_mismatch(const glm::dvec3& w_l, const glm::dvec3& w_v, const glm::dvec3& n, double eta) {
+    glm::dvec3 d = -w_l;
+    double cos_i = -glm::dot(d, n);
+    if (!(cos_i > 0)) return std::numeric_limits<double>::infinity();
+    double cos_t = 0;
+    if (fresnel_dielectric(cos_i, 1.0, eta, cos_t) >= 1.0) return std::numeric_limits<double>::infinity();
+    return glm::length(refract_direction(d, n, 1.0, eta, cos_t) - w_v);
+}
+
+std::vector<uint32_t> node_parents(const solver::BoundaryMesh& mesh) {
+    std::vector<uint32_t> parent(mesh.nodes.size(), UINT32_MAX);
+    for (uint32_t i = 0; i < mesh.nodes.size(); ++i)
+        if (!mesh.nodes[i].leaf() && mesh.nodes.size() > 1) parent[mesh.nodes[i].left] = parent[mesh.nodes[i].right] = i;
+    return parent;
+}
+
+std::vector<solver::Connection> connect(const solver::BoundaryMesh& mesh, const glm::dvec3& v, const glm::dvec3& l,
+                                        const solver::SolverOptions& o, solver::SolverStats* stats) {
+    std::vector<solver::Connection> out;
+    solver::SolverStats local;
+    solver::find_connections(mesh, v, l, o, out, stats ? *stats : local);
+    return out;
+}
+
+solver::SolverOptions no_culling(solver::Oracle oracle) {
+    solver::SolverOptions o;
+    o.oracle = oracle;
+    o.use_tree = false;
+    o.cull_sidedness = o.cull_critical = o.cull_spindle = o.cull_hcone = false;
+    return o;
+}
+
+bool finite(const solver::Connection& c) {
+    return all_finite(c.p) && all_finite(c.w_v) && all_finite(c.w_l) && all_finite(c.n_s) && std::isfinite(c.D) &&
+           std::isfinite(c.transmittance) && std::isfinite(c.d_v) && std::isfinite(c.d_l);
+}
+
+solver::SolverTriangle plane_triangle(bool shading, double half) {
+    glm::dvec3 z(0, 0, 1);
+    return shading ? make_triangle({-half, -half, 0}, {half, -half, 0}, {0, half, 0}, &z, &z, &z)
+                   : make_triangle({-half, -half, 0}, {half, -half, 0}, {0, half, 0});
 }
 
 namespace {

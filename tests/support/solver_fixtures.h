@@ -2,8 +2,10 @@
 // independent ground truth used against the solver: exhaustive seeding refined by Newton.
 #pragma once
 
+#include "core/rng.h"
 #include "scene/scene.h"
 #include "solver/boundary_mesh.h"
+#include "solver/solver_types.h"
 #include "solver/triangle_solve.h"
 
 #include <functional>
@@ -35,5 +37,40 @@ std::vector<glm::dvec3> exhaustive_roots(const solver::SolverTriangle& t, const 
                                          double dedupe);
 
 solver::TriangleQuery make_query(const glm::dvec3& v, const glm::dvec3& l, double eta, double scale = 1.0);
+
+/// A query-ready boundary made of hand-built triangles (kept as given: their ownership bits decide shared edges)
+/// under one leaf node whose box, sphere and cone bound them all. S is the triangles' bounding-box diagonal.
+solver::BoundaryMesh triangle_mesh(const std::vector<solver::SolverTriangle>& triangles, double eta);
+
+/// One random shading-normal configuration of tests/solver/shading_solver_test.cpp: a unit-size triangle in z = 0
+/// whose vertex normals have tangential parts uniform in [−s, s] (s in [s_lo, s_hi]), V at depth
+/// depth_lo–depth_hi below a target point near the triangle, L at distance 1–10 above it.
+struct ShadingConfig {
+    solver::SolverTriangle t;
+    solver::TriangleQuery q;
+};
+ShadingConfig random_shading_config(Rng& rng, double eta, double s_lo, double s_hi, double depth_lo, double depth_hi);
+
+/// Independent Snell check at a connection: refract the light's propagation direction −w_l through the unit
+/// outward normal n (index 1 → η) with core/optics.h and return |refracted − w_v|; +∞ under TIR or when the
+/// light arrives from inside.
+double snell_mismatch(const glm::dvec3& w_l, const glm::dvec3& w_v, const glm::dvec3& n, double eta);
+
+/// Parent index of every tree node (UINT32_MAX for the root).
+std::vector<uint32_t> node_parents(const solver::BoundaryMesh& mesh);
+
+/// solver::find_connections into a fresh vector; `stats` (optional) accumulates the counters.
+std::vector<solver::Connection> connect(const solver::BoundaryMesh& mesh, const glm::dvec3& v, const glm::dvec3& l,
+                                        const solver::SolverOptions& o = {}, solver::SolverStats* stats = nullptr);
+
+/// Brute force: every triangle solved, no tree, no culls.
+solver::SolverOptions no_culling(solver::Oracle oracle = solver::Oracle::heuristic);
+
+/// Every field of the connection is finite.
+bool finite(const solver::Connection& c);
+
+/// A triangle much larger than the configurations it serves, in z = 0 with N_g = +z: flat, or the same plane marked
+/// as shading-normal (constant normals) so that the 2-D Gauss–Newton path runs on a problem with a known answer.
+solver::SolverTriangle plane_triangle(bool shading, double half = 100.0);
 
 } // namespace snell::test

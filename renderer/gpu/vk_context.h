@@ -1,0 +1,91 @@
+// The Vulkan compute context: instance (optionally with the Khronos validation layer, whose messages are counted),
+// device selection (a real GPU when present, else lavapipe, or the one --device names), one compute queue, and
+// fenced submission with a timeout that turns VK_ERROR_DEVICE_LOST and hangs into errors. No window code here.
+#pragma once
+
+#include <cstdint>
+#include <mutex>
+#include <string>
+#include <vector>
+#include <vulkan/vulkan.h>
+
+namespace snell::gpu {
+
+struct DeviceInfo {
+    uint32_t index = 0;
+    std::string name;
+    VkPhysicalDeviceType type = VK_PHYSICAL_DEVICE_TYPE_OTHER;
+    uint32_t api_version = 0;
+    bool has_compute = false;
+    bool software() const { return type == VK_PHYSICAL_DEVICE_TYPE_CPU; }
+};
+
+struct ContextOptions {
+    std::string device;        ///< "" = automatic; a number = index; otherwise a case-insensitive name substring
+    bool validation = false;   ///< enable VK_LAYER_KHRONOS_validation (also when SNELL_VK_VALIDATION=1)
+    uint64_t timeout_ns = 30ull * 1000 * 1000 * 1000;  ///< a fence wait longer than this is an error
+    std::vector<const char*> instance_extensions;       ///< extra (the viewer adds its surface extensions)
+    std::vector<const char*> device_extensions;         ///< extra (the viewer adds the swapchain)
+};
+
+/// Throws snell::Error if Vulkan fails; the message suggests --backend cpu.
+void vk_check(VkResult r, const char* what);
+
+class Context {
+public:
+    explicit Context(const ContextOptions& options = {});
+    ~Context();
+    Context(const Context&) = delete;
+    Context& operator=(const Context&) = delete;
+
+    /// Every physical device with its properties (creates a temporary instance).
+    static std::vector<DeviceInfo> enumerate_devices();
+
+    VkInstance instance() const { return m_instance; }
+    VkPhysicalDevice physical() const { return m_physical; }
+    VkDevice device() const { return m_device; }
+    VkQueue queue() const { return m_queue; }
+    uint32_t queue_family() const { return m_queue_family; }
+    VkCommandPool command_pool() const { return m_pool; }
+    const DeviceInfo& info() const { return m_info; }
+    const VkPhysicalDeviceProperties& properties() const { return m_properties; }
+
+    /// Memory type with all `want` bits (and none of `avoid` when possible); throws if none.
+    uint32_t memory_type(uint32_t type_bits, VkMemoryPropertyFlags want, VkMemoryPropertyFlags avoid = 0) const;
+
+    /// One-time command buffer: begin, record with `record`, submit, wait on a fence with the timeout.
+    template <typename F>
+    void run_commands(F&& record) {
+        VkCommandBuffer cb = begin_commands();
+        record(cb);
+        submit_and_wait(cb);
+    }
+    VkCommandBuffer begin_commands();
+    void submit_and_wait(VkCommandBuffer cb);
+
+    /// Validation-layer messages (warnings and errors) seen so far.
+    size_t validation_message_count() const;
+    std::vector<std::string> validation_messages() const;
+    bool validation_enabled() const { return m_validation; }
+
+    /// Called by the debug messenger.
+    void record_message(const std::string& message);
+
+private:
+    VkInstance m_instance = VK_NULL_HANDLE;
+    VkDebugUtilsMessengerEXT m_messenger = VK_NULL_HANDLE;
+    VkPhysicalDevice m_physical = VK_NULL_HANDLE;
+    VkDevice m_device = VK_NULL_HANDLE;
+    VkQueue m_queue = VK_NULL_HANDLE;
+    uint32_t m_queue_family = 0;
+    VkCommandPool m_pool = VK_NULL_HANDLE;
+    VkFence m_fence = VK_NULL_HANDLE;
+    DeviceInfo m_info;
+    VkPhysicalDeviceProperties m_properties{};
+    bool m_validation = false;
+    uint64_t m_timeout_ns = 0;
+    mutable std::mutex m_log_mutex;
+    std::vector<std::string> m_messages;
+};
+
+} // namespace snell::gpu

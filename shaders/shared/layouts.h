@@ -1,0 +1,147 @@
+// The host/device data layouts of the Vulkan renderer, included by C++ (renderer/gpu) and GLSL (shaders/*.comp).
+// Every struct is made of 16-byte vec4/uvec4 members only, so std430 and C++ agree without padding rules;
+// renderer/gpu/gpu_layouts.cpp static_asserts sizes and offsets and tests/parity probes them on the device.
+// Units: scene units (metres) and radians; directions unit length; normals outward (core/optics.h conventions).
+#ifndef SNELL_SHARED_LAYOUTS_H
+#define SNELL_SHARED_LAYOUTS_H
+
+#include "shared/bridge.h"
+
+SNELL_LAYOUT_BEGIN
+
+/// Scene BVH node over every triangle (eye rays and visibility), depth-first. 48 bytes.
+struct GpuBvhNode {
+    vec4 lo;     ///< xyz: box minimum
+    vec4 hi;     ///< xyz: box maximum
+    uvec4 link;  ///< inner: x = left child, y = right child, z = 0; leaf: x = first triangle, y = count, z = 1
+};
+
+/// A scene triangle for ray intersection. 64 bytes.
+struct GpuTriangle {
+    vec4 p0;     ///< xyz: vertex 0
+    vec4 e1;     ///< xyz: p1 − p0
+    vec4 e2;     ///< xyz: p2 − p0
+    uvec4 info;  ///< x: material index, y: medium (boundary) index or SNELL_NO_MEDIUM, z: 1 = boundary, w: scene index
+};
+
+/// Unit outward vertex normals of a scene triangle (shading). 48 bytes.
+struct GpuTriangleNormals {
+    vec4 n0;     ///< xyz: normal at p0
+    vec4 n1;
+    vec4 n2;
+};
+
+/// Position–normal tree node of one boundary (method.md §7.1, 80 bytes).
+struct GpuPnNode {
+    vec4 lo_radius;   ///< xyz: AABB minimum, w: bounding-sphere radius
+    vec4 hi_angle;    ///< xyz: AABB maximum, w: normal-cone half-angle φ (π = any direction)
+    vec4 center_cos;  ///< xyz: sphere centre (AABB centre), w: cos φ
+    vec4 axis_sin;    ///< xyz: cone axis, w: sin φ
+    uvec4 link;       ///< inner: x = left, y = right, z = 0; leaf: x = first solver triangle, y = count, z = 1
+};
+
+/// A boundary triangle prepared for the solver (method.md §7.1). 160 bytes.
+struct GpuSolverTriangle {
+    vec4 p0;
+    vec4 p1;
+    vec4 p2;
+    vec4 n0;              ///< unit outward vertex normals (equal to ng when flat)
+    vec4 n1;
+    vec4 n2;
+    vec4 ng;              ///< unit outward geometric normal
+    vec4 center_radius;   ///< bounding sphere
+    vec4 cone;            ///< xyz: normal-cone axis, w: half-angle
+    uvec4 info;           ///< x: flags (1 flat, 2 sliver), y: edge ownership bits, z: vertex ownership bits, w: scene triangle
+};
+
+/// A medium and where its boundary's data lives. 64 bytes.
+struct GpuMedium {
+    vec4 sigma_s_g;       ///< xyz: σ_s (1/unit), w: Henyey–Greenstein g
+    vec4 sigma_a_eta;     ///< xyz: σ_a (1/unit), w: η = int_ior / ext_ior
+    vec4 bound;           ///< xyz: bounding-sphere centre of the boundary, w: radius
+    uvec4 range;          ///< x: first PN node, y: first solver triangle, z: triangle count, w: flags (1 inner visibility, 2 index matched)
+};
+
+/// Opaque Lambertian material (boundaries have kind 1). 16 bytes.
+struct GpuMaterial {
+    vec4 albedo_kind;     ///< xyz: albedo, w: 0 opaque, 1 boundary
+};
+
+/// A point light or a uniform sphere light. 32 bytes.
+struct GpuLight {
+    vec4 position_radius; ///< xyz: centre, w: radius (0 = point)
+    vec4 intensity;       ///< xyz: radiant intensity I (W/sr)
+};
+
+/// Per-render constants. 128 bytes.
+struct GpuFrame {
+    vec4 camera_position; ///< xyz, w: znear
+    vec4 camera_forward;  ///< xyz, w: tan(yfov/2)
+    vec4 camera_right;    ///< xyz, w: image aspect W/H
+    vec4 camera_up;       ///< xyz, w: ray epsilon (scene units)
+    uvec4 size;           ///< x: width, y: height, z: light count, w: medium count
+    uvec4 params;         ///< x: seed, y: max specular depth, z: volume samples per eye sample, w: triangle count
+    vec4 solver;          ///< x: eps_len (1e-5·S of the largest boundary... per medium scale below), y: d_eff_min, z: κ_H, w: D_H
+    vec4 scales;          ///< x: scene scale S, yzw: unused
+};
+
+/// Per-dispatch constants (push constants). 32 bytes.
+struct GpuDispatch {
+    uvec4 work;           ///< x: sample index, y: first pixel, z: pixel count, w: flags (1 = reset the pixel's accumulator)
+    uvec4 strata;         ///< x: first volume stratum, y: strata in this dispatch, z: 1 = last chunk of this sample, w: unused
+};
+
+SNELL_CONST(uint, SNELL_NO_MEDIUM, 0xffffffffu)
+SNELL_CONST(uint, SNELL_TRI_FLAT, 1u)
+SNELL_CONST(uint, SNELL_TRI_SLIVER, 2u)
+SNELL_CONST(uint, SNELL_MEDIUM_INNER_VISIBILITY, 1u)
+SNELL_CONST(uint, SNELL_MEDIUM_INDEX_MATCHED, 2u)
+
+/// Debug counters (uint array at binding SNELL_BINDING_COUNTERS), indices:
+SNELL_CONST(uint, SNELL_COUNTER_MAX_LOOP, 0u)        ///< atomicMax of loop iterations of any invocation
+SNELL_CONST(uint, SNELL_COUNTER_RECEIVERS, 1u)
+SNELL_CONST(uint, SNELL_COUNTER_NODES, 2u)
+SNELL_CONST(uint, SNELL_COUNTER_TRIANGLES, 3u)
+SNELL_CONST(uint, SNELL_COUNTER_ROOTS, 4u)
+SNELL_CONST(uint, SNELL_COUNTER_NEWTON, 5u)
+SNELL_CONST(uint, SNELL_COUNTER_STACK_OVERFLOW, 6u)
+SNELL_CONST(uint, SNELL_COUNTER_ROOT_OVERFLOW, 7u)
+SNELL_CONST(uint, SNELL_COUNTER_CLAMPED, 8u)
+SNELL_CONST(uint, SNELL_COUNTER_LEAKS, 9u)
+SNELL_CONST(uint, SNELL_COUNTER_VISIBLE, 10u)
+SNELL_CONST(uint, SNELL_COUNTER_BUDGET_HITS, 11u)    ///< invocations that stopped because their loop budget ran out
+SNELL_CONST(uint, SNELL_COUNTER_COUNT, 16u)
+
+/// Binding numbers of the render pipeline (set 0).
+SNELL_CONST(uint, SNELL_BINDING_FRAME, 0u)
+SNELL_CONST(uint, SNELL_BINDING_BVH, 1u)
+SNELL_CONST(uint, SNELL_BINDING_TRIANGLES, 2u)
+SNELL_CONST(uint, SNELL_BINDING_NORMALS, 3u)
+SNELL_CONST(uint, SNELL_BINDING_MATERIALS, 4u)
+SNELL_CONST(uint, SNELL_BINDING_MEDIA, 5u)
+SNELL_CONST(uint, SNELL_BINDING_LIGHTS, 6u)
+SNELL_CONST(uint, SNELL_BINDING_PN_NODES, 7u)
+SNELL_CONST(uint, SNELL_BINDING_SOLVER_TRIANGLES, 8u)
+SNELL_CONST(uint, SNELL_BINDING_ACCUM_MEAN, 9u)
+SNELL_CONST(uint, SNELL_BINDING_ACCUM_M2, 10u)
+SNELL_CONST(uint, SNELL_BINDING_PARTIAL, 11u)
+SNELL_CONST(uint, SNELL_BINDING_COUNTERS, 12u)
+SNELL_CONST(uint, SNELL_BINDING_COUNT, 13u)
+
+/// Specialization constant ids: features absent from the scene are compiled out of the pipeline.
+SNELL_CONST(uint, SNELL_SPEC_METHOD, 0u)            ///< 0 walter, 1 naive, 2 pathtrace
+SNELL_CONST(uint, SNELL_SPEC_SHADING, 1u)           ///< shading-normal boundary triangles (2-D solver)
+SNELL_CONST(uint, SNELL_SPEC_FLAT, 2u)              ///< flat boundary triangles (1-D solver)
+SNELL_CONST(uint, SNELL_SPEC_INNER_VISIBILITY, 3u)  ///< V→P visibility (non-convex boundary or occluders)
+SNELL_CONST(uint, SNELL_SPEC_SPHERE_LIGHTS, 4u)
+SNELL_CONST(uint, SNELL_SPEC_OPAQUE_OUTSIDE, 5u)
+SNELL_CONST(uint, SNELL_SPEC_OPAQUE_INSIDE, 6u)
+SNELL_CONST(uint, SNELL_SPEC_INDEX_MATCHED, 7u)
+
+/// Per-invocation loop budget: lavapipe silently ends every loop of an invocation after 65,535 iterations in
+/// total (docs/platform.md). The shaders stop themselves well before, count it, and a test fails if they must.
+SNELL_CONST(uint, SNELL_LOOP_BUDGET, 60000u)
+
+SNELL_LAYOUT_END
+
+#endif // SNELL_SHARED_LAYOUTS_H

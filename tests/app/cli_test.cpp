@@ -1,0 +1,192 @@
+// The real `snell` executable (testing.md layer 6): outputs are valid with the requested size, sample count and
+// metadata; bad arguments and bad files give one clear line and exit 2; the first Ctrl-C writes the partial
+// image with its true spp and exits 130; a failed run never damages an existing output.
+#include "core/image.h"
+#include "tests/support/gltf_writer.h"
+
+#include <csignal>
+#include <fcntl.h>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <thread>
+#include <unistd.h>
+
+namespace snell {
+
+namespace {
+
+const std::string k_snell = SNELL_EXECUTABLE;
+const std::string k_assets = std::string(SNELL_SOURCE_DIR) + "/assets/";
+
+struct Run {
+    int code = -1;
+    std::string out, err;
+};
+
+std::string slurp(const std::string& p) {
+    std::ifstream f(p, std::ios::binary);
+    return std::string((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+}
+
+/// Runs `snell ARGS` through the shell, capturing stdout and stderr.
+Run snell(const std::string& args) {
+    static int counter = 0;
+    std::string dir = test::make_temp_dir("cli-io");
+    std::string o = dir + "/out" + std::to_string(counter), e = dir + "/err" + std::to_string(counter++);
+    std::string cmd = k_snell + " " + args + " > " + o + " 2> " + e;
+    int status = std::system(cmd.c_str());
+    Run r;
+    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    r.out = slurp(o), r.err = slurp(e);
+    return r;
+}
+
+int lines(const std::string& s) {
+    int n = 0;
+    for (char c : s) n += c == '\n';
+    return n;
+}
+
+} // namespace
+
+TEST(Cli, HelpDocumentsEveryCommand) {
+    Run r = snell("--help");
+    EXPECT_EQ(r.code, 0);
+    for (const char* c : {"view", "render", "info", "diff", "bench"}) EXPECT_NE(r.out.find(c), std::string::npos) << c;
+    for (const char* c : {"view", "render", "info", "diff", "bench"}) {
+        Run h = snell(std::string(c) + " --help");
+        EXPECT_EQ(h.code, 0) << c;
+        EXPECT_NE(h.out.find("usage: snell " + std::string(c)), std::string::npos) << c;
+    }
+    Run render_help = snell("render --help");
+    for (const char* o : {"--backend", "--method", "--spp", "--size", "--seed", "--out", "--variance", "--light", "--time-limit",
+                          "--oracle", "--stats", "--quiet"})
+        EXPECT_NE(render_help.out.find(o), std::string::npos) << o;
+}
+
+TEST(Cli, InfoPrintsASummaryForEveryAsset) {
+    for (const auto& e : std::filesystem::directory_iterator(k_assets)) {
+        if (e.path().extension() != ".glb") continue;
+        Run r = snell("info " + e.path().string());
+        EXPECT_EQ(r.code, 0) << e.path() << r.err;
+        for (const char* key : {"triangles:", "media:", "lights:", "camera:", "renderers will run:"})
+            EXPECT_NE(r.out.find(key), std::string::npos) << e.path() << " lacks " << key;
+    }
+}
+
+TEST(Cli, RenderWritesValidOutputsWithMetadata) {
+    std::string dir = test::make_temp_dir("cli-render");
+    Run r = snell("render " + k_assets + "cuboctahedron.glb --backend cpu --spp 3 --size 24x16 --seed 5 --out " + dir +
+                  "/a.exr --variance " + dir + "/v.pfm --stats " + dir + "/s.json --quiet");
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_TRUE(r.err.empty()) << r.err;
+    Image a = read_image(dir + "/a.exr");
+    EXPECT_EQ(a.width, 24);
+    EXPECT_EQ(a.height, 16);
+    EXPECT_EQ(a.metadata["snell.spp"], "3");
+    EXPECT_EQ(a.metadata["snell.seed"], "5");
+    EXPECT_EQ(a.metadata["snell.method"], "walter");
+    EXPECT_EQ(a.metadata["snell.backend"], "cpu");
+    EXPECT_NE(a.metadata["snell.scene"].find("cuboctahedron.glb"), std::string::npos);
+    EXPECT_FALSE(a.metadata["snell.time_seconds"].empty());
+    Image v = read_image(dir + "/v.pfm");
+    EXPECT_EQ(v.width, 24);
+    std::string stats = slurp(dir + "/s.json");
+    for (const char* k : {"\"time_seconds\"", "\"samples_per_second\"", "\"receivers_queried\"", "\"tree_nodes_visited\"",
+                          "\"triangles_culled\"", "\"roots_per_receiver\"", "\"newton_1d_iterations\"", "\"uncertified_roots\"",
+                          "\"clamped_contributions\""})
+        EXPECT_NE(stats.find(k), std::string::npos) << k;
+    Run png = snell("render " + k_assets + "cuboctahedron.glb --backend cpu --spp 1 --size 8x8 --out " + dir + "/a.png --quiet");
+    ASSERT_EQ(png.code, 0) << png.err;
+    EXPECT_EQ(read_image(dir + "/a.png").width, 8);
+}
+
+TEST(Cli, BadArgumentsGiveOneLineAndExitTwo) {
+    std::string dir = test::make_temp_dir("cli-bad");
+    const std::string scene = k_assets + "cuboctahedron.glb --backend cpu --out " + dir + "/x.exr ";
+    for (const std::string& args : {scene + "--spp 0", scene + "--spp lots", scene + "--size 0x4", scene + "--size 12",
+                                    scene + "--bogus", scene + "--method magic", scene + "--light 1,2", scene + "--light 0,0,0",
+                                    scene + "--time-limit -1", std::string("render ") + dir + "/missing.glb",
+                                    std::string("render"), std::string("frobnicate")}) {
+        std::string full = args.rfind("render", 0) == 0 || args == "frobnicate" ? args : "render " + args;
+        Run r = snell(full);
+        EXPECT_EQ(r.code, 2) << full << ": " << r.err;
+        EXPECT_EQ(lines(r.err), 1) << full << ": " << r.err;
+        EXPECT_NE(r.err.find("error"), std::string::npos) << full;
+    }
+    Run ext = snell("render " + k_assets + "cuboctahedron.glb --backend cpu --out " + dir + "/x.bmp");
+    EXPECT_EQ(ext.code, 2);
+    EXPECT_NE(ext.err.find(".bmp"), std::string::npos) << ext.err;
+    Run pt = snell("render " + k_assets + "cuboctahedron.glb --backend cpu --method pathtrace --out " + dir + "/x.exr");
+    EXPECT_EQ(pt.code, 2);
+    EXPECT_NE(pt.err.find("sphere light"), std::string::npos) << pt.err;
+    EXPECT_FALSE(std::filesystem::exists(dir + "/x.exr"));  // nothing written by any failed run
+}
+
+TEST(Cli, BrokenSceneFileIsNamedAndNothingIsOverwritten) {
+    std::string dir = test::make_temp_dir("cli-broken");
+    std::ofstream(dir + "/broken.gltf") << "{ not json";
+    std::ofstream(dir + "/good.exr") << "precious";
+    Run r = snell("render " + dir + "/broken.gltf --backend cpu --out " + dir + "/good.exr");
+    EXPECT_EQ(r.code, 2);
+    EXPECT_EQ(lines(r.err), 1) << r.err;
+    EXPECT_NE(r.err.find("broken.gltf"), std::string::npos) << r.err;
+    EXPECT_EQ(slurp(dir + "/good.exr"), "precious");
+    Run info = snell("info " + dir + "/broken.gltf");
+    EXPECT_EQ(info.code, 2);
+}
+
+TEST(Cli, FirstCtrlCWritesThePartialImageAndExits130) {
+    std::string dir = test::make_temp_dir("cli-sigint");
+    std::string out = dir + "/partial.exr";
+    pid_t pid = fork();
+    ASSERT_GE(pid, 0);
+    if (pid == 0) {
+        int devnull = ::open("/dev/null", O_WRONLY);
+        dup2(devnull, 2);
+        std::string scene = k_assets + "teapot.glb";
+        execl(k_snell.c_str(), k_snell.c_str(), "render", scene.c_str(), "--backend", "cpu", "--spp", "100000", "--size",
+              "32x32", "--out", out.c_str(), (char*)nullptr);
+        _exit(99);
+    }
+    // Wait until a few passes are done (the renderer needs well under a second per pass here), then interrupt.
+    std::this_thread::sleep_for(std::chrono::milliseconds(2500));
+    kill(pid, SIGINT);
+    int status = 0;
+    waitpid(pid, &status, 0);
+    ASSERT_TRUE(WIFEXITED(status));
+    EXPECT_EQ(WEXITSTATUS(status), 130);
+    ASSERT_TRUE(std::filesystem::exists(out));
+    Image img = read_image(out);
+    int spp = std::stoi(img.metadata["snell.spp"]);
+    EXPECT_GT(spp, 0);
+    EXPECT_LT(spp, 100000);
+    EXPECT_EQ(img.metadata["snell.interrupted"], "true");
+    EXPECT_EQ(img.metadata["snell.spp_requested"], "100000");
+}
+
+TEST(Cli, DiffExitCodes) {
+    std::string dir = test::make_temp_dir("cli-diff");
+    Image a(8, 8, 1.0f), b(8, 8, 1.0f), c(8, 8, 2.0f);
+    write_image(dir + "/a.exr", a);
+    write_image(dir + "/b.pfm", b);
+    write_image(dir + "/c.exr", c);
+    Run same = snell("diff " + dir + "/a.exr " + dir + "/b.pfm --diff-out " + dir + "/d.exr");
+    EXPECT_EQ(same.code, 0) << same.out << same.err;
+    EXPECT_NE(same.out.find("verdict: MATCH"), std::string::npos);
+    EXPECT_TRUE(std::filesystem::exists(dir + "/d.exr"));
+    Run differ = snell("diff " + dir + "/a.exr " + dir + "/c.exr");
+    EXPECT_EQ(differ.code, 1);
+    EXPECT_NE(differ.out.find("relative RMSE"), std::string::npos);
+    EXPECT_NE(differ.out.find("max abs error"), std::string::npos);
+    Run bad = snell("diff " + dir + "/a.exr " + dir + "/nothing.exr");
+    EXPECT_EQ(bad.code, 2);
+    Image small(4, 4, 1.0f);
+    write_image(dir + "/s.exr", small);
+    EXPECT_EQ(snell("diff " + dir + "/a.exr " + dir + "/s.exr").code, 2);
+}
+
+} // namespace snell
