@@ -62,4 +62,10 @@ snell_add_test(snell_render_tests LABEL render TIMEOUT 1500
         render/determinism_test.cpp
     LIBS snell::cpu)
 
+snell_add_test(snell_app_tests LABEL app TIMEOUT 600
+    SOURCES
+        app/cli_test.cpp
+    LIBS snell::core)
+add_dependencies(snell_app_tests snell)
+
 add_subdirectory(fuzz)

@@ -235,6 +235,26 @@ glm::dvec3 normal_at(const SolverTriangle& t, const glm::dvec2& uv) {
 
 } // namespace
 
+bool jacobian_keeps_sign(const SolverTriangle& t, const TriangleQuery& q, const SubTriangle& s, double ratio) {
+    const glm::dvec3 t1 = glm::normalize(t.p1 - t.p0), t2 = glm::cross(t.ng, t1);
+    const glm::dvec2 points[4] = {s.a, s.b, s.c, (s.a + s.b + s.c) / 3.0};
+    double lo = 1e300, hi = -1e300;
+    for (const glm::dvec2& uv : points) {
+        Residual r = evaluate_residual(t, q, uv);
+        if (!r.valid) return false;
+        glm::dvec3 ju, jv;
+        residual_jacobian(t, q, r, ju, jv);
+        double det = glm::dot(t1, ju) * glm::dot(t2, jv) - glm::dot(t1, jv) * glm::dot(t2, ju);
+        lo = std::min(lo, det), hi = std::max(hi, det);
+    }
+    // One sign, and the smallest magnitude at least `ratio` of the largest (0: the sign alone). The factors used
+    // by heuristic_accepts were validated, with the two seeds below, against the guaranteed oracle and exhaustive
+    // search (tests/solver/shading_solver_test.cpp, hard_cases_test.cpp).
+    if (lo > 0) return lo >= ratio * hi;
+    if (hi < 0) return -hi >= ratio * -lo;
+    return false;
+}
+
 bool heuristic_accepts(const SolverTriangle& t, const TriangleQuery& q, const SubTriangle& s, double kappa, int cap) {
     if (s.depth >= cap) return true;
     glm::dvec3 qa = point_at(t, s.a), qb = point_at(t, s.b), qc = point_at(t, s.c);
@@ -245,8 +265,19 @@ bool heuristic_accepts(const SolverTriangle& t, const TriangleQuery& q, const Su
     glm::dvec3 h = q.eta * safe_normalize(q.v - centroid, t.ng) + safe_normalize(q.l - centroid, t.ng);
     double h_len = std::max(glm::length(h), 1e-300);
     double alpha_h = (q.eta * std::sqrt(omega_v) + std::sqrt(omega_l)) / h_len;
-    // Normals turning much more slowly than H: a perturbation of the flat case, one root (§5.2).
-    return std::sqrt(omega_n) <= kappa * alpha_h;
+    // §5.2: normals turning much more slowly than H make a perturbation of the flat case, which has one root.
+    // Deep inside that regime (a quarter of κ_H) accept at once; nearer its edge, accept only if det(BᵀJ) also
+    // keeps its sign. That second check recovers the one two-root triangle in 3 000 random bubble (η = 0.75)
+    // configurations that the solid-angle test alone accepted whole (tests/solver/hard_cases_test.cpp).
+    const double ratio = std::sqrt(omega_n) / std::max(alpha_h, 1e-300);
+    if (ratio <= 0.25 * kappa) return true;
+    if (ratio <= kappa && jacobian_keeps_sign(t, q, s, 0.0)) return true;
+    // The solid-angle ratio is scale invariant: a sub-triangle it rejects has children it rejects too, so on its
+    // own it splits every such triangle to the depth cap (4^D_H Gauss–Newton runs; 60× slower on the smooth
+    // spheres). A local test ends the split where F is near-affine: det(BᵀJ) keeps one sign, well away from zero,
+    // at the corners and the centroid. Two roots of g need a fold (det = 0) between them, so such a sub-triangle
+    // holds at most one; only sub-triangles straddling a fold keep splitting.
+    return jacobian_keeps_sign(t, q, s, 0.25);
 }
 
 glm::dvec2 clamp_into(const SubTriangle& s, const glm::dvec2& uv) {

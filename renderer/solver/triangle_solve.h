@@ -70,6 +70,10 @@ struct SubTriangle {
 /// §5.2 heuristic oracle: true when one Gauss–Newton suffices for this sub-triangle.
 bool heuristic_accepts(const SolverTriangle& t, const TriangleQuery& q, const SubTriangle& s, double kappa, int cap);
 
+/// True when det(Bᵀ J) of the projected residual keeps one sign, well away from zero, over the sub-triangle's
+/// corners and centroid (no fold inside: at most one root).
+bool jacobian_keeps_sign(const SolverTriangle& t, const TriangleQuery& q, const SubTriangle& s, double ratio);
+
 /// Clamps a parent-barycentric point into the sub-triangle.
 glm::dvec2 clamp_into(const SubTriangle& s, const glm::dvec2& uv);
 

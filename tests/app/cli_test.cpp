@@ -21,7 +21,7 @@ namespace {
 const std::string k_snell = SNELL_EXECUTABLE;
 const std::string k_assets = std::string(SNELL_SOURCE_DIR) + "/assets/";
 
-struct Run {
+struct CliRun {
     int code = -1;
     std::string out, err;
 };
@@ -32,13 +32,13 @@ std::string slurp(const std::string& p) {
 }
 
 /// Runs `snell ARGS` through the shell, capturing stdout and stderr.
-Run snell(const std::string& args) {
+CliRun snell(const std::string& args) {
     static int counter = 0;
     std::string dir = test::make_temp_dir("cli-io");
     std::string o = dir + "/out" + std::to_string(counter), e = dir + "/err" + std::to_string(counter++);
     std::string cmd = k_snell + " " + args + " > " + o + " 2> " + e;
     int status = std::system(cmd.c_str());
-    Run r;
+    CliRun r;
     r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
     r.out = slurp(o), r.err = slurp(e);
     return r;
@@ -53,15 +53,15 @@ int lines(const std::string& s) {
 } // namespace
 
 TEST(Cli, HelpDocumentsEveryCommand) {
-    Run r = snell("--help");
+    CliRun r = snell("--help");
     EXPECT_EQ(r.code, 0);
     for (const char* c : {"view", "render", "info", "diff", "bench"}) EXPECT_NE(r.out.find(c), std::string::npos) << c;
     for (const char* c : {"view", "render", "info", "diff", "bench"}) {
-        Run h = snell(std::string(c) + " --help");
+        CliRun h = snell(std::string(c) + " --help");
         EXPECT_EQ(h.code, 0) << c;
         EXPECT_NE(h.out.find("usage: snell " + std::string(c)), std::string::npos) << c;
     }
-    Run render_help = snell("render --help");
+    CliRun render_help = snell("render --help");
     for (const char* o : {"--backend", "--method", "--spp", "--size", "--seed", "--out", "--variance", "--light", "--time-limit",
                           "--oracle", "--stats", "--quiet"})
         EXPECT_NE(render_help.out.find(o), std::string::npos) << o;
@@ -70,7 +70,7 @@ TEST(Cli, HelpDocumentsEveryCommand) {
 TEST(Cli, InfoPrintsASummaryForEveryAsset) {
     for (const auto& e : std::filesystem::directory_iterator(k_assets)) {
         if (e.path().extension() != ".glb") continue;
-        Run r = snell("info " + e.path().string());
+        CliRun r = snell("info " + e.path().string());
         EXPECT_EQ(r.code, 0) << e.path() << r.err;
         for (const char* key : {"triangles:", "media:", "lights:", "camera:", "renderers will run:"})
             EXPECT_NE(r.out.find(key), std::string::npos) << e.path() << " lacks " << key;
@@ -79,7 +79,7 @@ TEST(Cli, InfoPrintsASummaryForEveryAsset) {
 
 TEST(Cli, RenderWritesValidOutputsWithMetadata) {
     std::string dir = test::make_temp_dir("cli-render");
-    Run r = snell("render " + k_assets + "cuboctahedron.glb --backend cpu --spp 3 --size 24x16 --seed 5 --out " + dir +
+    CliRun r = snell("render " + k_assets + "cuboctahedron.glb --backend cpu --spp 3 --size 24x16 --seed 5 --out " + dir +
                   "/a.exr --variance " + dir + "/v.pfm --stats " + dir + "/s.json --quiet");
     ASSERT_EQ(r.code, 0) << r.err;
     EXPECT_TRUE(r.err.empty()) << r.err;
@@ -99,7 +99,7 @@ TEST(Cli, RenderWritesValidOutputsWithMetadata) {
                           "\"triangles_culled\"", "\"roots_per_receiver\"", "\"newton_1d_iterations\"", "\"uncertified_roots\"",
                           "\"clamped_contributions\""})
         EXPECT_NE(stats.find(k), std::string::npos) << k;
-    Run png = snell("render " + k_assets + "cuboctahedron.glb --backend cpu --spp 1 --size 8x8 --out " + dir + "/a.png --quiet");
+    CliRun png = snell("render " + k_assets + "cuboctahedron.glb --backend cpu --spp 1 --size 8x8 --out " + dir + "/a.png --quiet");
     ASSERT_EQ(png.code, 0) << png.err;
     EXPECT_EQ(read_image(dir + "/a.png").width, 8);
 }
@@ -112,15 +112,15 @@ TEST(Cli, BadArgumentsGiveOneLineAndExitTwo) {
                                     scene + "--time-limit -1", std::string("render ") + dir + "/missing.glb",
                                     std::string("render"), std::string("frobnicate")}) {
         std::string full = args.rfind("render", 0) == 0 || args == "frobnicate" ? args : "render " + args;
-        Run r = snell(full);
+        CliRun r = snell(full);
         EXPECT_EQ(r.code, 2) << full << ": " << r.err;
         EXPECT_EQ(lines(r.err), 1) << full << ": " << r.err;
         EXPECT_NE(r.err.find("error"), std::string::npos) << full;
     }
-    Run ext = snell("render " + k_assets + "cuboctahedron.glb --backend cpu --out " + dir + "/x.bmp");
+    CliRun ext = snell("render " + k_assets + "cuboctahedron.glb --backend cpu --out " + dir + "/x.bmp");
     EXPECT_EQ(ext.code, 2);
     EXPECT_NE(ext.err.find(".bmp"), std::string::npos) << ext.err;
-    Run pt = snell("render " + k_assets + "cuboctahedron.glb --backend cpu --method pathtrace --out " + dir + "/x.exr");
+    CliRun pt = snell("render " + k_assets + "cuboctahedron.glb --backend cpu --method pathtrace --out " + dir + "/x.exr");
     EXPECT_EQ(pt.code, 2);
     EXPECT_NE(pt.err.find("sphere light"), std::string::npos) << pt.err;
     EXPECT_FALSE(std::filesystem::exists(dir + "/x.exr"));  // nothing written by any failed run
@@ -130,12 +130,12 @@ TEST(Cli, BrokenSceneFileIsNamedAndNothingIsOverwritten) {
     std::string dir = test::make_temp_dir("cli-broken");
     std::ofstream(dir + "/broken.gltf") << "{ not json";
     std::ofstream(dir + "/good.exr") << "precious";
-    Run r = snell("render " + dir + "/broken.gltf --backend cpu --out " + dir + "/good.exr");
+    CliRun r = snell("render " + dir + "/broken.gltf --backend cpu --out " + dir + "/good.exr");
     EXPECT_EQ(r.code, 2);
     EXPECT_EQ(lines(r.err), 1) << r.err;
     EXPECT_NE(r.err.find("broken.gltf"), std::string::npos) << r.err;
     EXPECT_EQ(slurp(dir + "/good.exr"), "precious");
-    Run info = snell("info " + dir + "/broken.gltf");
+    CliRun info = snell("info " + dir + "/broken.gltf");
     EXPECT_EQ(info.code, 2);
 }
 
@@ -174,15 +174,15 @@ TEST(Cli, DiffExitCodes) {
     write_image(dir + "/a.exr", a);
     write_image(dir + "/b.pfm", b);
     write_image(dir + "/c.exr", c);
-    Run same = snell("diff " + dir + "/a.exr " + dir + "/b.pfm --diff-out " + dir + "/d.exr");
+    CliRun same = snell("diff " + dir + "/a.exr " + dir + "/b.pfm --diff-out " + dir + "/d.exr");
     EXPECT_EQ(same.code, 0) << same.out << same.err;
     EXPECT_NE(same.out.find("verdict: MATCH"), std::string::npos);
     EXPECT_TRUE(std::filesystem::exists(dir + "/d.exr"));
-    Run differ = snell("diff " + dir + "/a.exr " + dir + "/c.exr");
+    CliRun differ = snell("diff " + dir + "/a.exr " + dir + "/c.exr");
     EXPECT_EQ(differ.code, 1);
     EXPECT_NE(differ.out.find("relative RMSE"), std::string::npos);
     EXPECT_NE(differ.out.find("max abs error"), std::string::npos);
-    Run bad = snell("diff " + dir + "/a.exr " + dir + "/nothing.exr");
+    CliRun bad = snell("diff " + dir + "/a.exr " + dir + "/nothing.exr");
     EXPECT_EQ(bad.code, 2);
     Image small(4, 4, 1.0f);
     write_image(dir + "/s.exr", small);

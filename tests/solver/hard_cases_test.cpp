@@ -61,15 +61,15 @@ void tally(const solver::SolverTriangle& t, const solver::TriangleQuery& q, Reca
     }
 }
 
-/// Recall assertions shared by the η rows. The guaranteed oracle must find every root. The heuristic is
-/// empirical (§5.2): 3000 draws at η = 0.75 held one miss in 204 roots (a two-root triangle with V at depth 0.19
-/// that κ_H = 0.25 accepts whole, both seeds converging to the same root; κ_H = 0.01 finds it). 1% allows that.
+/// Recall assertions shared by the η rows: both oracles must find every root. (3000 draws at η = 0.75 once held a
+/// two-root triangle that the solid-angle test alone accepted whole; the heuristic's det(BᵀJ) sign check now
+/// splits it, see triangle_solve.cpp.)
 void expect_recall(const Recall& r, const char* name, int min_truth) {
     std::printf("%s: %d true roots, heuristic found %d, guaranteed found %d, spurious %d, nan %d\n", name, r.truth,
                 r.found[0], r.found[1], r.spurious, r.nan);
     EXPECT_GT(r.truth, min_truth);  // the generator's yield, so that the recall means something
     EXPECT_EQ(r.found[1], r.truth);
-    EXPECT_GE(r.found[0], r.truth - r.truth / 100);
+    EXPECT_EQ(r.found[0], r.truth);
     EXPECT_LE(r.found[0], r.truth);  // a root found twice would count twice
     EXPECT_EQ(r.spurious, 0);
     EXPECT_EQ(r.nan, 0);
@@ -172,7 +172,7 @@ TEST(HardCases, EtaBelowOneBubble) {
     }
     // Shading: recall against exhaustive search, and the root is H = +N_s (σ = −1).
     Recall r;
-    for (int i = 0; i < 2000; ++i) {
+    for (int i = 0; i < 3000; ++i) {
         test::ShadingConfig c = test::random_shading_config(rng, eta, 0.1, 1.0, 0.05, 3.0);
         tally(c.t, c.q, r);
     }
