@@ -205,7 +205,7 @@ TEST(EffectiveDistance, ShadingRayDifferentialMatchesRefractAndPropagateTrace) {
                 for (int k = 0; k < 2; ++k) {
                     glm::dvec3 q[2];
                     for (int s = 0; s < 2; ++s) {
-                        glm::dvec3 d = glm::normalize(-w_v + (s == 0 ? eps : -eps) * u[k]), out;
+                        glm::dvec3 d = glm::normalize(-w_v + (s == 0 ? eps : -eps) * u[k]), out(0.0);
                         double hit_s = glm::dot(c.t.p0 - c.q.v, c.t.ng) / glm::dot(d, c.t.ng);
                         ok = ok && trace(d, out);
                         q[s] = c.q.v + hit_s * d + d_l * out;
