@@ -27,12 +27,13 @@ double angle_between(const glm::dvec3& a, const glm::dvec3& b) {
 
 NormalCone triangle_cone(const SolverTriangle& t) {
     NormalCone c;
-    c.axis = safe_normalize(t.n0 + t.n1 + t.n2 + t.ng, t.ng);
-    c.angle = std::max({angle_between(c.axis, t.n0), angle_between(c.axis, t.n1), angle_between(c.axis, t.n2),
-                        angle_between(c.axis, t.ng)});
+    glm::dvec3 axis = safe_normalize(t.n0 + t.n1 + t.n2 + t.ng, t.ng);
+    double angle = std::max({angle_between(axis, t.n0), angle_between(axis, t.n1), angle_between(axis, t.n2),
+                             angle_between(axis, t.ng)});
     // A cap narrower than a hemisphere is geodesically convex and holds every normalised interpolation of its
     // normals; a wider one does not, so it is widened to "any direction" (method.md §7.2).
-    if (c.angle >= 0.5 * k_pi) c.angle = k_pi;
+    if (angle >= 0.5 * k_pi) angle = k_pi;
+    c.set(axis, angle);
     return c;
 }
 
@@ -51,24 +52,22 @@ NormalCone cone_union(const NormalCone& a_in, const NormalCone& b_in) {
     double theta = angle_between(a.axis, b.axis);
     if (theta + b.angle <= a.angle) return a;
     NormalCone out;
-    out.angle = 0.5 * (theta + a.angle + b.angle);
-    if (out.angle >= k_pi) {
-        out.angle = k_pi;
-        out.axis = a.axis;
+    double angle = 0.5 * (theta + a.angle + b.angle);
+    if (angle >= k_pi) {
+        out.set(a.axis, k_pi);
         return out;
     }
     glm::dvec3 perp = b.axis - glm::dot(a.axis, b.axis) * a.axis;
     double len = glm::length(perp);
     if (len < 1e-15) {
-        out.axis = a.axis;  // θ ≈ 0 or π: keep a's axis (the angle already covers both)
-        out.angle = std::min(k_pi, a.angle + b.angle + theta);
+        out.set(a.axis, std::min(k_pi, a.angle + b.angle + theta));  // θ ≈ 0 or π: keep a's axis
         return out;
     }
-    double rot = out.angle - a.angle;
-    out.axis = glm::normalize(std::cos(rot) * a.axis + std::sin(rot) * (perp / len));
+    double rot = angle - a.angle;
+    glm::dvec3 axis = glm::normalize(std::cos(rot) * a.axis + std::sin(rot) * (perp / len));
     // Guard rounding: the result must contain both inputs.
-    out.angle = std::max({out.angle, angle_between(out.axis, a.axis) + a.angle, angle_between(out.axis, b.axis) + b.angle});
-    if (out.angle >= k_pi) out.angle = k_pi;
+    angle = std::max({angle, angle_between(axis, a.axis) + a.angle, angle_between(axis, b.axis) + b.angle});
+    out.set(axis, std::min(angle, k_pi));
     return out;
 }
 

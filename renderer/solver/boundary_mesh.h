@@ -4,6 +4,7 @@
 
 #include "scene/scene.h"
 
+#include <cmath>
 #include <cstdint>
 #include <glm/glm.hpp>
 #include <vector>
@@ -13,7 +14,16 @@ namespace snell::solver {
 /// A bounding cone of unit normals: every normal n satisfies angle(n, axis) <= angle.
 struct NormalCone {
     glm::dvec3 axis{0, 0, 1};
-    double angle = 0.0;  ///< half-angle in [0, π]; π means "any direction"
+    double angle = 0.0;    ///< half-angle in [0, π]; π means "any direction"
+    double cos_angle = 1;  ///< cos(angle), kept in step by set(): the culling tests work on cosines, not angles
+    double sin_angle = 0;
+
+    void set(const glm::dvec3& a, double half_angle) {
+        axis = a;
+        angle = half_angle;
+        cos_angle = std::cos(half_angle);
+        sin_angle = std::sin(half_angle);
+    }
 };
 
 /// Smallest-ish cone containing both (method.md §7.3).

@@ -11,9 +11,30 @@ namespace snell::solver {
 
 namespace {
 
-double angle_between(const glm::dvec3& a, const glm::dvec3& b) {
-    return std::atan2(glm::length(glm::cross(a, b)), glm::dot(a, b));
+/// An angle in [0, π] held as its cosine and (non-negative) sine, so that sums of angles and comparisons need
+/// no trigonometry; `full` marks a sum that reached past π (then no comparison against it can cull).
+struct Angle {
+    double c = 1, s = 0;
+    bool full = false;
+};
+
+Angle angle_cs(double c, double s) { return {c, std::max(0.0, s), false}; }
+
+/// θa + θb by the addition formulas; past π the sum is "full".
+Angle operator+(const Angle& a, const Angle& b) {
+    if (a.full || b.full || b.c < -a.c) return {-1, 0, true};  // θb > π − θa ⟺ cos θb < −cos θa
+    return angle_cs(a.c * b.c - a.s * b.s, a.s * b.c + a.c * b.s);
 }
+
+/// angle(x, y) > limit + ε_ang for unit x, y, conservatively: cos is 1-Lipschitz, so cos(limit + ε) ≥
+/// cos(limit) − ε, and "dot < cos(limit) − ε" implies the angle exceeds limit + ε.
+bool angle_exceeds(const glm::dvec3& x, const glm::dvec3& y, const Angle& limit) {
+    return !limit.full && glm::dot(x, y) < limit.c - tol::angle;
+}
+
+Angle cone_angle(const NormalCone& c) { return angle_cs(c.cos_angle, c.sin_angle); }
+
+const Angle k_right_angle{0.0, 1.0, false};
 
 } // namespace
 
@@ -45,24 +66,27 @@ SphereView view_sphere(const CullFrame& f, const glm::dvec3& center, double radi
     }
     // Every P in the sphere sees V within θ_V of v̂ and L within θ_L of l̂.
     s.v_hat = dv / lv, s.l_hat = dl / ll;
-    s.theta_v = std::asin(std::min(1.0, radius / lv));
-    s.theta_l = std::asin(std::min(1.0, radius / ll));
+    s.sin_v = radius / lv, s.cos_v = std::sqrt(std::max(0.0, 1 - s.sin_v * s.sin_v));
+    s.sin_l = radius / ll, s.cos_l = std::sqrt(std::max(0.0, 1 - s.sin_l * s.sin_l));
     return s;
 }
 
 bool cull_cone_sidedness(const SphereView& s, const NormalCone& cone) {
     if (s.contains || cone.angle >= k_pi) return false;
     // L outside needs angle(w_l, n) < π/2, so angle(l̂, a) < π/2 + φ + θ_L; V inside likewise with −a.
-    const double half = 0.5 * k_pi;
-    return angle_between(s.l_hat, cone.axis) > half + cone.angle + s.theta_l + tol::angle ||
-           angle_between(s.v_hat, -cone.axis) > half + cone.angle + s.theta_v + tol::angle;
+    Angle base = k_right_angle + cone_angle(cone);
+    return angle_exceeds(s.l_hat, cone.axis, base + angle_cs(s.cos_l, s.sin_l)) ||
+           angle_exceeds(s.v_hat, -cone.axis, base + angle_cs(s.cos_v, s.sin_v));
 }
 
 bool cull_critical_angle(const CullFrame& f, const SphereView& s, const NormalCone& cone) {
     if (s.contains || cone.angle >= k_pi) return false;
     // At a root θ_V <= θ_V,max and θ_L <= θ_L,max (§1.4), measured against the shading normal in the cone.
-    return angle_between(s.v_hat, -cone.axis) > f.theta_v_max + cone.angle + s.theta_v + tol::angle ||
-           angle_between(s.l_hat, cone.axis) > f.theta_l_max + cone.angle + s.theta_l + tol::angle;
+    const double sv = std::min(1.0, 1.0 / f.eta), sl = std::min(1.0, f.eta);
+    Angle v_max = angle_cs(std::sqrt(1 - sv * sv), sv), l_max = angle_cs(std::sqrt(1 - sl * sl), sl);
+    Angle phi = cone_angle(cone);
+    return angle_exceeds(s.v_hat, -cone.axis, v_max + phi + angle_cs(s.cos_v, s.sin_v)) ||
+           angle_exceeds(s.l_hat, cone.axis, l_max + phi + angle_cs(s.cos_l, s.sin_l));
 }
 
 double point_segment_distance(const glm::dvec3& p, const glm::dvec3& a, const glm::dvec3& b) {
@@ -78,7 +102,8 @@ bool cull_spindle_node(const CullFrame& f, const SphereView& s, const glm::dvec3
     if (point_segment_distance(center, f.v, f.l) - radius > f.rho_max + slack) return true;
     if (s.contains) return false;
     // The deviation angle(w_v, −w_l) <= δ_max, and w_v, w_l stay within θ_V, θ_L of v̂, l̂.
-    return angle_between(s.v_hat, -s.l_hat) > f.delta_max + s.theta_v + s.theta_l + tol::angle;
+    Angle delta = angle_cs(f.kappa, std::sqrt(std::max(0.0, 1 - f.kappa * f.kappa)));
+    return angle_exceeds(s.v_hat, -s.l_hat, delta + angle_cs(s.cos_v, s.sin_v) + angle_cs(s.cos_l, s.sin_l));
 }
 
 bool cull_spindle_exact(const CullFrame& f, const glm::dvec3& center, double radius) {
@@ -99,12 +124,14 @@ bool cull_half_vector_cone(const CullFrame& f, const SphereView& s, const Normal
     if (s.contains || cone.angle >= k_pi) return false;
     // h̃ = η w_v + w_l lies in the ball (c_H, r_H): a unit vector within θ of an axis is within 2 sin(θ/2) of it.
     glm::dvec3 c_h = f.eta * s.v_hat + s.l_hat;
-    double r_h = 2 * f.eta * std::sin(0.5 * s.theta_v) + 2 * std::sin(0.5 * s.theta_l);
+    // sin(θ/2) = sqrt((1 − cos θ)/2)
+    double r_h = 2 * f.eta * std::sqrt(0.5 * (1 - s.cos_v)) + 2 * std::sqrt(0.5 * (1 - s.cos_l));
     double len = glm::length(c_h);
     if (len <= r_h) return false;
-    double theta_h = std::asin(r_h / len);
+    double sin_h = r_h / len;
     // At a root h̃ ∥ −σN_s, and N_s lies within φ of a.
-    return angle_between(c_h, -f.sigma * cone.axis) > theta_h + cone.angle + tol::angle;
+    return angle_exceeds(c_h / len, -f.sigma * cone.axis,
+                         angle_cs(std::sqrt(std::max(0.0, 1 - sin_h * sin_h)), sin_h) + cone_angle(cone));
 }
 
 bool cull_plane_sidedness(const CullFrame& f, const SolverTriangle& t) {

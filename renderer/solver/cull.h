@@ -32,7 +32,8 @@ CullFrame make_cull_frame(const glm::dvec3& v, const glm::dvec3& l, double eta);
 struct SphereView {
     bool contains = false;     ///< V or L inside the sphere: no cone test may cull
     glm::dvec3 v_hat{0.0}, l_hat{0.0};
-    double theta_v = 0, theta_l = 0;
+    double sin_v = 0, cos_v = 1;  ///< θ_V = asin(r/|V − C|), kept as its sine and cosine (no trigonometry)
+    double sin_l = 0, cos_l = 1;  ///< θ_L likewise
 };
 
 SphereView view_sphere(const CullFrame& f, const glm::dvec3& center, double radius);

@@ -151,7 +151,7 @@ namespace {
 /// One damped Gauss–Newton step (§4.4): the step clamp relative to `scale`, then up to K_bt halvings until |F|
 /// drops. Returns false when J is singular or no trial lowers |F| (stagnation).
 bool gauss_newton_step(const SolverTriangle& t, const TriangleQuery& q, glm::dvec2& uv, Residual& r, double& res,
-                       double scale) {
+                       double scale, int halvings = tol::backtracking) {
     glm::dvec3 ju, jv;
     residual_jacobian(t, q, r, ju, jv);
     double a = glm::dot(ju, ju), b = glm::dot(ju, jv), c = glm::dot(jv, jv);
@@ -161,7 +161,7 @@ bool gauss_newton_step(const SolverTriangle& t, const TriangleQuery& q, glm::dve
     glm::dvec2 delta(-(c * g1 - b * g2) / det, -(a * g2 - b * g1) / det);
     double len = glm::length(delta);
     double step = std::min(1.0, tol::step_clamp * scale / std::max(len, 1e-300));
-    for (int bt = 0; bt < tol::backtracking; ++bt) {
+    for (int bt = 0; bt < halvings; ++bt) {
         glm::dvec2 trial = uv + step * delta;
         Residual rt = evaluate_residual(t, q, trial);
         if (rt.valid && glm::length(rt.f) < res) {
@@ -196,10 +196,11 @@ bool gauss_newton(const SolverTriangle& t, const TriangleQuery& q, glm::dvec2& u
     // Polish. |F| < τ_F fixes P only to about τ_F/σ_min(J); near a fold σ_min → 0 and that exceeds the dedupe
     // radius 2β, so copies of one root reached from different seeds or Krawczyk boxes stayed apart (found by
     // hard_cases_geometry_test.cpp, MultipleNearbyRootsFolds). A few more steps, each kept only if it lowers |F|,
-    // take the residual to rounding level at the cost of 1–3 iterations per converged run.
-    for (int k = 0; k < 3 && res > 0; ++k) {
+    // take the residual to rounding level at the cost of 1–3 iterations per converged run. Below 64 ulps of a
+    // unit vector (1.4e-14) |F| is rounding noise: polishing further cannot move P, only cost backtracking.
+    for (int k = 0; k < 3 && res > 64 * std::numeric_limits<double>::epsilon(); ++k) {
         ++stats.gauss_newton_iterations;
-        if (!gauss_newton_step(t, q, uv, r, res, scale)) break;
+        if (!gauss_newton_step(t, q, uv, r, res, scale, 2)) break;
     }
     return true;
 }
@@ -255,8 +256,8 @@ bool jacobian_keeps_sign(const SolverTriangle& t, const TriangleQuery& q, const 
     return false;
 }
 
-bool heuristic_accepts(const SolverTriangle& t, const TriangleQuery& q, const SubTriangle& s, double kappa, int cap) {
-    if (s.depth >= cap) return true;
+HeuristicVerdict heuristic_verdict(const SolverTriangle& t, const TriangleQuery& q, const SubTriangle& s, double kappa, int cap) {
+    if (s.depth >= cap) return HeuristicVerdict::accept;
     glm::dvec3 qa = point_at(t, s.a), qb = point_at(t, s.b), qc = point_at(t, s.c);
     double omega_v = solid_angle(qa - q.v, qb - q.v, qc - q.v);
     double omega_l = solid_angle(qa - q.l, qb - q.l, qc - q.l);
@@ -270,14 +271,25 @@ bool heuristic_accepts(const SolverTriangle& t, const TriangleQuery& q, const Su
     // keeps its sign. That second check recovers the one two-root triangle in 3 000 random bubble (η = 0.75)
     // configurations that the solid-angle test alone accepted whole (tests/solver/hard_cases_test.cpp).
     const double ratio = std::sqrt(omega_n) / std::max(alpha_h, 1e-300);
-    if (ratio <= 0.25 * kappa) return true;
-    if (ratio <= kappa && jacobian_keeps_sign(t, q, s, 0.0)) return true;
+    if (ratio <= 0.25 * kappa) return HeuristicVerdict::accept;
+    if (ratio <= kappa && jacobian_keeps_sign(t, q, s, 0.0)) return HeuristicVerdict::accept;
     // The solid-angle ratio is scale invariant: a sub-triangle it rejects has children it rejects too, so on its
     // own it splits every such triangle to the depth cap (4^D_H Gauss–Newton runs; 60× slower on the smooth
     // spheres). A local test ends the split where F is near-affine: det(BᵀJ) keeps one sign, well away from zero,
     // at the corners and the centroid. Two roots of g need a fold (det = 0) between them, so such a sub-triangle
     // holds at most one; only sub-triangles straddling a fold keep splitting.
-    return jacobian_keeps_sign(t, q, s, 0.25);
+    return jacobian_keeps_sign(t, q, s, 0.25) ? HeuristicVerdict::at_most_one : HeuristicVerdict::split;
+}
+
+bool heuristic_accepts(const SolverTriangle& t, const TriangleQuery& q, const SubTriangle& s, double kappa, int cap) {
+    return heuristic_verdict(t, q, s, kappa, cap) != HeuristicVerdict::split;
+}
+
+bool inside_sub(const SubTriangle& s, const glm::dvec2& uv) {
+    glm::dvec2 e1 = s.b - s.a, e2 = s.c - s.a, d = uv - s.a;
+    double det = e1.x * e2.y - e1.y * e2.x;
+    double bs = (d.x * e2.y - d.y * e2.x) / det, bt = (e1.x * d.y - e1.y * d.x) / det;
+    return bs >= 0 && bt >= 0 && bs + bt <= 1;
 }
 
 glm::dvec2 clamp_into(const SubTriangle& s, const glm::dvec2& uv) {
@@ -344,7 +356,8 @@ void solve_triangle(const SolverTriangle& t, const TriangleQuery& query, const S
         stack[sp++] = SubTriangle{};
         while (sp > 0) {
             SubTriangle s = stack[--sp];
-            if (!heuristic_accepts(t, q, s, o.heuristic_kappa, cap)) {
+            const HeuristicVerdict verdict = heuristic_verdict(t, q, s, o.heuristic_kappa, cap);
+            if (verdict == HeuristicVerdict::split) {
                 ++stats.subdivisions;
                 SubTriangle children[4];
                 split4(s, children);
@@ -356,6 +369,8 @@ void solve_triangle(const SolverTriangle& t, const TriangleQuery& query, const S
             // centroid. On 24 000 random strongly-curved configurations (tests/solver/shading_solver_test.cpp) the
             // straight-line seed alone with κ_H = 0.5 missed 13 of 4 174 roots (second roots of two-root triangles,
             // mostly η < 1); both seeds with κ_H = 0.25 missed none.
+            // A sub-triangle without a fold holds at most one root: once the first seed has found it inside, the
+            // second seed could only find it again (this halves the Gauss–Newton runs on smooth meshes).
             glm::dvec2 seeds[2] = {clamp_into(s, seed), (s.a + s.b + s.c) / 3.0};
             for (int k = 0; k < 2; ++k) {
                 glm::dvec2 uv = seeds[k];
@@ -363,6 +378,7 @@ void solve_triangle(const SolverTriangle& t, const TriangleQuery& query, const S
                 if (!accept_root(t, q, uv, stats)) continue;
                 glm::dvec3 p = t.p0 + uv.x * (t.p1 - t.p0) + uv.y * (t.p2 - t.p0);
                 local.push_back({p, uv, true});
+                if (verdict == HeuristicVerdict::at_most_one && inside_sub(s, uv)) break;
             }
         }
     }

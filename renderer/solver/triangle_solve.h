@@ -67,6 +67,17 @@ struct SubTriangle {
     int depth = 0;
 };
 
+/// The heuristic oracle's decision for a sub-triangle.
+enum class HeuristicVerdict {
+    split,        ///< subdivide into 4
+    accept,       ///< solve here (solid-angle test or depth cap): possibly several roots, both seeds run
+    at_most_one,  ///< solve here; no fold inside, so at most one root
+};
+HeuristicVerdict heuristic_verdict(const SolverTriangle& t, const TriangleQuery& q, const SubTriangle& s, double kappa, int cap);
+
+/// True when the parent-barycentric point lies in the sub-triangle.
+bool inside_sub(const SubTriangle& s, const glm::dvec2& uv);
+
 /// §5.2 heuristic oracle: true when one Gauss–Newton suffices for this sub-triangle.
 bool heuristic_accepts(const SolverTriangle& t, const TriangleQuery& q, const SubTriangle& s, double kappa, int cap);
 

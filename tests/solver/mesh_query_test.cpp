@@ -262,7 +262,7 @@ TEST(MeshQuery, BumpySphereRootsPerReceiver) {
             bool side = !solver::cull_plane_sidedness(f, t);
             // The table's spindle row is the sphere-cone form: angle(v̂, −l̂) ≤ δ_max + θ_V + θ_L.
             bool spindle = sv.contains || std::acos(std::clamp(glm::dot(sv.v_hat, -sv.l_hat), -1.0, 1.0)) <=
-                                              f.delta_max + sv.theta_v + sv.theta_l + solver::tol::angle;
+                                              f.delta_max + std::asin(sv.sin_v) + std::asin(sv.sin_l) + solver::tol::angle;
             bool critical = !solver::cull_critical_angle(f, sv, t.cone);
             bool hcone = !solver::cull_half_vector_cone(f, sv, t.cone);
             funnel[0] += 1;

@@ -114,8 +114,8 @@ solver::SolverTriangle make_triangle(const glm::dvec3& p0, const glm::dvec3& p1,
     t.radius = std::max({glm::length(p0 - t.center), glm::length(p1 - t.center), glm::length(p2 - t.center)});
     t.cone.axis = glm::normalize(t.n0 + t.n1 + t.n2 + t.ng);
     auto ang = [](const glm::dvec3& a, const glm::dvec3& b) { return std::atan2(glm::length(glm::cross(a, b)), glm::dot(a, b)); };
-    t.cone.angle = std::max({ang(t.cone.axis, t.n0), ang(t.cone.axis, t.n1), ang(t.cone.axis, t.n2), ang(t.cone.axis, t.ng)});
-    if (t.cone.angle >= 0.5 * k_pi) t.cone.angle = k_pi;
+    double angle = std::max({ang(t.cone.axis, t.n0), ang(t.cone.axis, t.n1), ang(t.cone.axis, t.n2), ang(t.cone.axis, t.ng)});
+    t.cone.set(t.cone.axis, angle >= 0.5 * k_pi ? k_pi : angle);
     t.owns_edge = 7, t.owns_vertex = 7;
     return t;
 }
