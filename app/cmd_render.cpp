@@ -7,6 +7,7 @@
 #include "core/error.h"
 #include "core/image.h"
 #include "cpu/cpu_renderer.h"
+#include "gpu/gpu_renderer.h"
 #include "scene/gltf_loader.h"
 
 #include <cstdio>
@@ -51,7 +52,7 @@ int run_render(int argc, char** argv, int first) {
     Command cmd = render_command();
     if (!cmd.parse(argc, argv, first)) return k_exit_ok;
     const std::string scene_path = cmd.positionals()[0];
-    const std::string backend = cmd.get_choice("--backend", "cpu", {"vulkan", "cpu"});
+    const std::string backend = cmd.get_choice("--backend", "vulkan", {"vulkan", "cpu"});
     std::string out = cmd.get("--out", std::filesystem::path(scene_path).stem().string() + ".png");
     check_output_path("--out", out, true);
     if (cmd.has("--variance")) check_output_path("--variance", cmd.get("--variance"), false);
@@ -69,14 +70,28 @@ int run_render(int argc, char** argv, int first) {
     RenderSettings settings = parse_render_settings(cmd, scene);
     if (!quiet)
         for (const std::string& w : scene.warnings) std::fprintf(stderr, "snell render: warning: %s\n", w.c_str());
-    if (backend == "vulkan") throw Error("the Vulkan backend is not available in this build; use --backend cpu");
+    if (cmd.has("--device") && backend != "vulkan") throw UsageError("--device applies to --backend vulkan only");
 
     const std::atomic<bool>* interrupted = install_interrupt_handler();
     Progress progress("render " + std::filesystem::path(scene_path).filename().string(), quiet);
-    cpu::CpuRenderer renderer(scene, settings);
-    RenderResult result = renderer.render(
-        [&](double f, uint32_t spp) { progress.update(f, std::to_string(spp) + "/" + std::to_string(settings.spp) + " spp"); },
-        interrupted);
+    auto report = [&](double f, uint32_t spp) { progress.update(f, std::to_string(spp) + "/" + std::to_string(settings.spp) + " spp"); };
+    RenderResult result;
+    if (backend == "vulkan") {
+        gpu::ContextOptions options;
+        options.device = cmd.get("--device");
+        gpu::GpuRenderer renderer(scene, settings, options);
+        if (!quiet) std::fprintf(stderr, "snell render: %s\n", renderer.device_name().c_str());
+        result = renderer.render(report, interrupted);
+        if (result.gpu_budget_hits)
+            std::fprintf(stderr, "snell render: warning: %u GPU invocations stopped at their loop budget and lost "
+                                 "connections (very coarse shading-normal mesh?)\n", result.gpu_budget_hits);
+        if (result.gpu_truncated)
+            std::fprintf(stderr, "snell render: warning: the Vulkan driver cut %u invocations short (lavapipe's loop limit);"
+                                 " the image is biased: use --backend cpu\n", result.gpu_truncated);
+    } else {
+        cpu::CpuRenderer renderer(scene, settings);
+        result = renderer.render(report, interrupted);
+    }
 
     if (result.spp == 0) {
         std::fprintf(stderr, "snell render: interrupted before the first pass completed; nothing written\n");

@@ -97,6 +97,9 @@ std::string stats_json(const RenderSettings& s, const RenderResult& r, const std
     kv("d_eff_min", num(s.solver.d_eff_min));
     kv("clamped_contributions", std::to_string(v.clamped));
     kv("path_leaks", std::to_string(r.stats.path_leaks));
+    kv("gpu_max_loop_iterations", std::to_string(r.gpu_max_loop));
+    kv("gpu_loop_budget_hits", std::to_string(r.gpu_budget_hits));
+    kv("gpu_truncated_invocations", std::to_string(r.gpu_truncated));
     kv("shading_kills", std::to_string(r.stats.shading_kills), true);
     o << "}\n";
     return o.str();

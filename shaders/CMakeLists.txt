@@ -17,7 +17,9 @@ function(snell_add_shaders target)
         set(dep ${gen_dir}/spirv/${name}.spv.d)
         add_custom_command(
             OUTPUT ${inc}
-            COMMAND ${SNELL_GLSLC} --target-env=vulkan1.2 -O -Werror
+            # No -O: Debian's spirv-opt (SPIRV-Tools 2023.1) segfaults on render.comp; every driver optimises
+            # the SPIR-V itself (lavapipe through LLVM), so only the module size grows.
+            COMMAND ${SNELL_GLSLC} --target-env=vulkan1.2 -Werror
                     -I${CMAKE_CURRENT_SOURCE_DIR} -MD -MF ${dep} -MT ${inc}
                     -mfmt=c -o ${inc} ${CMAKE_CURRENT_SOURCE_DIR}/${src}
             DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${src}
@@ -54,6 +56,10 @@ endfunction()
 
 snell_add_shaders(snell_shaders SOURCES
     probe_trivial.comp
+    probe_layout.comp
+    parity_solver.comp
+    render.comp
+    present.comp
 )
 add_library(snell::shaders ALIAS snell_shaders)
 

@@ -68,4 +68,22 @@ snell_add_test(snell_app_tests LABEL app TIMEOUT 600
     LIBS snell::core)
 add_dependencies(snell_app_tests snell)
 
+snell_add_test(snell_parity_tests LABEL parity TIMEOUT 900
+    SOURCES
+        parity/parity_harness.cpp
+        parity/layout_probe_test.cpp
+        parity/solver_parity_test.cpp
+        parity/connect_parity_test.cpp
+    LIBS snell::gpu snell::shaders snell::shader_layouts)
+
+snell_add_test(snell_gpu_render_tests LABEL render TIMEOUT 1500
+    SOURCES
+        render/gpu_render_test.cpp
+    LIBS snell::gpu snell::cpu)
+# The Vulkan tests once more under VK_LAYER_KHRONOS_validation: every test fails on any validation message.
+add_test(NAME gpu_render_tests_under_validation
+    COMMAND snell_gpu_render_tests --gtest_filter=GpuRenderer.*:EveryCommittedScene/GpuVsCpu.AgreesStatistically/cuboctahedron*:EveryCommittedScene/GpuVsCpu.AgreesStatistically/glass_tile
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(gpu_render_tests_under_validation PROPERTIES LABELS robustness ENVIRONMENT SNELL_VK_VALIDATION=1 TIMEOUT 1200)
+
 add_subdirectory(fuzz)

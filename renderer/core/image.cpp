@@ -314,6 +314,17 @@ void write_file_atomic(const std::string& path, const std::string& bytes) {
     commit_temp(tmp, path);
 }
 
+void write_png8(const std::string& path, int width, int height, const std::vector<unsigned char>& rgb) {
+    if (width <= 0 || height <= 0 || rgb.size() != size_t(3) * size_t(width) * size_t(height))
+        throw Error(path + ": refusing to write an empty or malformed image");
+    std::string tmp = temp_path_for(path);
+    if (!stbi_write_png(tmp.c_str(), width, height, 3, rgb.data(), 3 * width)) {
+        std::remove(tmp.c_str());
+        throw Error(path + ": cannot write PNG");
+    }
+    commit_temp(tmp, path);
+}
+
 void write_image(const std::string& path, const Image& image, ToneMapper mapper, float exposure_stops) {
     ImageFormat format = image_format_from_path(path);
     check_image(path, image);

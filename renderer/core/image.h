@@ -61,6 +61,9 @@ void write_image(const std::string& path, const Image& image, ToneMapper mapper 
 /// (8-bit values divided by 255, not linearised). Throws snell::Error naming the file.
 Image read_image(const std::string& path);
 
+/// Writes 8-bit RGB pixels (3 bytes each, top row first) as a PNG, atomically (the viewer's screenshots).
+void write_png8(const std::string& path, int width, int height, const std::vector<unsigned char>& rgb);
+
 /// Writes `bytes` to `path` atomically (temporary file + rename). Throws snell::Error naming the file.
 void write_file_atomic(const std::string& path, const std::string& bytes);
 

@@ -3,6 +3,7 @@
 
 #include "core/error.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -101,6 +102,40 @@ std::string CompareResult::report() const {
     if (nonfinite_a || nonfinite_b) s << "non-finite values: A " << nonfinite_a << ", B " << nonfinite_b << "\n";
     s << "verdict: " << (match ? "MATCH" : "DIFFERENT") << "\n";
     return s.str();
+}
+
+double mean_ssim(const Image& a, const Image& b) {
+    if (a.width != b.width || a.height != b.height) throw Error("SSIM: sizes differ");
+    auto luminance = [](const Image& img) {
+        std::vector<double> y(img.pixel_count());
+        for (size_t i = 0; i < y.size(); ++i) {
+            glm::vec3 t = tone_map(glm::vec3(img.rgb[3 * i], img.rgb[3 * i + 1], img.rgb[3 * i + 2]), ToneMapper::pbr_neutral, 0.0f);
+            y[i] = 0.2126 * srgb_encode(t.r) + 0.7152 * srgb_encode(t.g) + 0.0722 * srgb_encode(t.b);
+        }
+        return y;
+    };
+    std::vector<double> ya = luminance(a), yb = luminance(b);
+    const int win = std::min({8, a.width, a.height}), stride = std::max(1, win / 2);
+    const double c1 = 0.01 * 0.01, c2 = 0.03 * 0.03;
+    double sum = 0;
+    int count = 0;
+    for (int y0 = 0; y0 + win <= a.height; y0 += stride)
+        for (int x0 = 0; x0 + win <= a.width; x0 += stride) {
+            double ma = 0, mb = 0, va = 0, vb = 0, cov = 0;
+            const double n = double(win * win);
+            for (int y = y0; y < y0 + win; ++y)
+                for (int x = x0; x < x0 + win; ++x) ma += ya[size_t(y) * size_t(a.width) + size_t(x)], mb += yb[size_t(y) * size_t(a.width) + size_t(x)];
+            ma /= n, mb /= n;
+            for (int y = y0; y < y0 + win; ++y)
+                for (int x = x0; x < x0 + win; ++x) {
+                    double da = ya[size_t(y) * size_t(a.width) + size_t(x)] - ma, db = yb[size_t(y) * size_t(a.width) + size_t(x)] - mb;
+                    va += da * da, vb += db * db, cov += da * db;
+                }
+            va /= n - 1, vb /= n - 1, cov /= n - 1;
+            sum += ((2 * ma * mb + c1) * (2 * cov + c2)) / ((ma * ma + mb * mb + c1) * (va + vb + c2));
+            ++count;
+        }
+    return count ? sum / count : 1.0;
 }
 
 Image difference_image(const Image& a, const Image& b) {

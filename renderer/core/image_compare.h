@@ -59,6 +59,11 @@ Image block_means(const Image& image, int block);
 /// Variance of block means from per-pixel variances of the mean (independent pixels): Σvar / n².
 Image block_mean_variances(const Image& variance, int block);
 
+/// Mean structural similarity (Wang et al. 2004) of the displayed images: luminance of the PBR-Neutral tone-mapped,
+/// sRGB-encoded pixels, 8×8 windows with stride 4, the standard constants C1 = (0.01)², C2 = (0.03)². 1 = identical.
+/// The benchmark reports 1 − SSIM as its perceptual error next to the relative RMSE.
+double mean_ssim(const Image& a, const Image& b);
+
 /// Counts NaN/Inf values.
 size_t count_nonfinite(const Image& image);
 

@@ -7,6 +7,7 @@
 #include "core/math.h"
 #include "cpu/transport.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <thread>
@@ -94,6 +95,14 @@ RenderResult CpuRenderer::render(const ProgressFn& progress, const std::atomic<b
         for (size_t i = 0; i < n; ++i) sum[i] += values[i], sum_sq[i] += values[i] * values[i];
         ++done;
         double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        if (std::find(rs.snapshots.begin(), rs.snapshots.end(), done) != rs.snapshots.end()) {
+            Image snap(w, h);
+            for (size_t i = 0; i < n; ++i)
+                for (int k = 0; k < 3; ++k) snap.rgb[3 * i + size_t(k)] = float(sum[i][k] / done);
+            result.snapshot_spp.push_back(done);
+            result.snapshot_seconds.push_back(elapsed);
+            result.snapshot_means.push_back(std::move(snap));
+        }
         if (progress) progress(double(done) / rs.spp, done);
         if (rs.time_limit > 0 && elapsed >= rs.time_limit && done < rs.spp) {
             result.time_limited = true;

@@ -3,6 +3,10 @@
 add_library(snell_gpu STATIC
     vk_context.cpp
     vk_resources.cpp
+    solver_data.cpp
+    gpu_layouts.cpp
+    gpu_scene.cpp
+    gpu_renderer.cpp
 )
 target_link_libraries(snell_gpu PUBLIC snell::solver snell::scene snell::core snell::vulkan
                       PRIVATE snell::shaders snell::shader_layouts snell::warnings)

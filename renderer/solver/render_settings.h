@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <functional>
 #include <string>
+#include <vector>
 
 namespace snell {
 
@@ -33,6 +34,7 @@ struct RenderSettings {
     double time_limit = 0.0;          ///< seconds; 0 = none. Stops after the pass that crosses it.
     uint32_t threads = 0;             ///< CPU worker threads; 0 = all hardware threads
     solver::SolverOptions solver;     ///< oracle, culling ablations, effective-distance clamp
+    std::vector<uint32_t> snapshots;  ///< also keep the mean after these sample counts (the benchmark's sweep)
 };
 
 /// Renderer counters beyond the solver's (summed over the render).
@@ -56,6 +58,12 @@ struct RenderResult {
     bool time_limited = false;
     std::string device;       ///< e.g. "cpu (2 threads)" or the Vulkan device name
     RenderStats stats;
+    std::vector<uint32_t> snapshot_spp;      ///< for each kept snapshot: its sample count,
+    std::vector<double> snapshot_seconds;    ///< the sampling time until then,
+    std::vector<Image> snapshot_means;       ///< and the mean image
+    uint32_t gpu_max_loop = 0;     ///< Vulkan: largest per-invocation loop count (lavapipe budget 65 535)
+    uint32_t gpu_budget_hits = 0;  ///< Vulkan: invocations that stopped at their loop budget (roots lost; reported)
+    uint32_t gpu_truncated = 0;    ///< Vulkan: invocations lavapipe cut short (must be 0)
 };
 
 /// Called after each completed pass: (fraction of the requested work done, samples per pixel done).

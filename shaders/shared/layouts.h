@@ -40,26 +40,30 @@ struct GpuPnNode {
     uvec4 link;       ///< inner: x = left, y = right, z = 0; leaf: x = first solver triangle, y = count, z = 1
 };
 
-/// A boundary triangle prepared for the solver (method.md §7.1). 160 bytes.
+/// A boundary triangle prepared for the solver (method.md §7.1). 176 bytes.
 struct GpuSolverTriangle {
-    vec4 p0;
+    vec4 p0;              ///< xyz: vertices (exactly the scene's f32 positions)
     vec4 p1;
     vec4 p2;
     vec4 n0;              ///< unit outward vertex normals (equal to ng when flat)
     vec4 n1;
     vec4 n2;
     vec4 ng;              ///< unit outward geometric normal
-    vec4 center_radius;   ///< bounding sphere
+    vec4 center_radius;   ///< bounding sphere (radius widened to cover the f32 rounding of the centre)
     vec4 cone;            ///< xyz: normal-cone axis, w: half-angle
     uvec4 info;           ///< x: flags (1 flat, 2 sliver), y: edge ownership bits, z: vertex ownership bits, w: scene triangle
+    vec4 cone_cs;         ///< x: cos of the cone half-angle, y: its sin (trig-free culling, f64 on the host), zw: unused
 };
 
-/// A medium and where its boundary's data lives. 64 bytes.
+/// A medium and where its boundary's data lives. 80 bytes.
 struct GpuMedium {
     vec4 sigma_s_g;       ///< xyz: σ_s (1/unit), w: Henyey–Greenstein g
     vec4 sigma_a_eta;     ///< xyz: σ_a (1/unit), w: η = int_ior / ext_ior
     vec4 bound;           ///< xyz: bounding-sphere centre of the boundary, w: radius
-    uvec4 range;          ///< x: first PN node, y: first solver triangle, z: triangle count, w: flags (1 inner visibility, 2 index matched)
+    uvec4 range;          ///< x: first PN node (root), y: first solver triangle, z: triangle count,
+                          ///< w: flags (1 inner visibility, 2 index matched (f32 ε_η), 4 has shading, 8 has flat triangles)
+    vec4 scale;           ///< x: boundary scale S (bounding-box diagonal), y: ε_len = 1e-5·S of the f32 solver,
+                          ///< z: PN node count, w: unused
 };
 
 /// Opaque Lambertian material (boundaries have kind 1). 16 bytes.
@@ -96,6 +100,8 @@ SNELL_CONST(uint, SNELL_TRI_FLAT, 1u)
 SNELL_CONST(uint, SNELL_TRI_SLIVER, 2u)
 SNELL_CONST(uint, SNELL_MEDIUM_INNER_VISIBILITY, 1u)
 SNELL_CONST(uint, SNELL_MEDIUM_INDEX_MATCHED, 2u)
+SNELL_CONST(uint, SNELL_MEDIUM_HAS_SHADING, 4u)
+SNELL_CONST(uint, SNELL_MEDIUM_HAS_FLAT, 8u)
 
 /// Debug counters (uint array at binding SNELL_BINDING_COUNTERS), indices:
 SNELL_CONST(uint, SNELL_COUNTER_MAX_LOOP, 0u)        ///< atomicMax of loop iterations of any invocation
@@ -110,6 +116,7 @@ SNELL_CONST(uint, SNELL_COUNTER_CLAMPED, 8u)
 SNELL_CONST(uint, SNELL_COUNTER_LEAKS, 9u)
 SNELL_CONST(uint, SNELL_COUNTER_VISIBLE, 10u)
 SNELL_CONST(uint, SNELL_COUNTER_BUDGET_HITS, 11u)    ///< invocations that stopped because their loop budget ran out
+SNELL_CONST(uint, SNELL_COUNTER_TRUNCATED, 12u)      ///< invocations whose end probe loop did not finish: lavapipe cut them
 SNELL_CONST(uint, SNELL_COUNTER_COUNT, 16u)
 
 /// Binding numbers of the render pipeline (set 0).
@@ -140,6 +147,8 @@ SNELL_CONST(uint, SNELL_SPEC_INDEX_MATCHED, 7u)
 
 /// Per-invocation loop budget: lavapipe silently ends every loop of an invocation after 65,535 iterations in
 /// total (docs/platform.md). The shaders stop themselves well before, count it, and a test fails if they must.
+/// Measured since: the 65,535 are shared by a SIMD group of 8 invocations, and masked (untaken) loops count too;
+/// lib/solver/solver_types.glsl says how g_loop accounts for that.
 SNELL_CONST(uint, SNELL_LOOP_BUDGET, 60000u)
 
 SNELL_LAYOUT_END

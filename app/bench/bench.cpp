@@ -1,0 +1,293 @@
+// The speed-against-error benchmark (see bench.h).
+#include "app/bench/bench.h"
+
+#include "app/bench/plot_svg.h"
+#include "core/error.h"
+#include "core/image.h"
+#include "core/image_compare.h"
+#include "cpu/cpu_renderer.h"
+#include "gpu/gpu_renderer.h"
+#include "scene/gltf_loader.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <sstream>
+
+namespace snell::app {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+/// The paper's figures for the analogues (W09: CPU 512², 64 spp on 8 cores; GPU GTX 280 frame rates).
+const std::map<std::string, std::string>& paper_notes() {
+    static const std::map<std::string, std::string> m = {
+        {"teapot", "W09 CPU 15.3 s (512², 64 spp, 8 cores); GPU 10 fps"},
+        {"cuboctahedron", "W09 CPU 13.9 s; GPU 7 fps"},
+        {"amber", "W09 CPU 19.2 s; GPU 3 fps"},
+        {"glass_tile", "W09 CPU 66.9 s"},
+        {"glass_mosaic", "W09 CPU 87.8 s"},
+        {"pool", "W09 CPU 59.4 s; no hierarchy 32x slower, guaranteed oracle 2.4x"},
+        {"bumpy_sphere", "W09 CPU 304.3 s (128 spp); path tracing at 16x the time is still noisier"},
+    };
+    return m;
+}
+
+std::string slurp(const std::string& p) {
+    std::ifstream f(p, std::ios::binary);
+    return std::string((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+}
+
+uint64_t fnv1a(const std::string& s, uint64_t h = 1469598103934665603ull) {
+    for (unsigned char c : s) h = (h ^ c) * 1099511628211ull;
+    return h;
+}
+
+std::string hex(uint64_t v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%016llx", (unsigned long long)v);
+    return buf;
+}
+
+struct Point {
+    uint32_t spp;
+    double seconds, samples_per_second, rel_rmse, dssim;
+};
+
+struct Curve {
+    std::string backend;
+    Method method;
+    std::string label;  ///< "vulkan walter", or an ablation name
+    std::vector<Point> points;
+    std::string note;   ///< e.g. why it is missing
+};
+
+std::vector<uint32_t> sweep(uint32_t max_spp) {
+    std::vector<uint32_t> s;
+    for (uint32_t n = 1; n <= max_spp; n *= 2) s.push_back(n);
+    return s;
+}
+
+/// %.3g, or %.2f when `fixed`, or %.6g when `precise` (format strings stay literals for -Wformat).
+std::string fmt(double v, int style = 0) {
+    char buf[64];
+    if (style == 1) std::snprintf(buf, sizeof buf, "%.2f", v);
+    else if (style == 2) std::snprintf(buf, sizeof buf, "%.6g", v);
+    else std::snprintf(buf, sizeof buf, "%.3g", v);
+    return buf;
+}
+constexpr int k_fixed = 1, k_precise = 2;
+
+} // namespace
+
+double time_to_error(const std::vector<double>& t, const std::vector<double>& e, double level, bool& extrapolated) {
+    extrapolated = false;
+    if (t.empty()) return -1;
+    for (size_t i = 0; i < t.size(); ++i) {
+        if (e[i] > level) continue;
+        if (i == 0) return t[0];  // already below at the first point (an upper bound)
+        double a = std::log(e[i - 1]), b = std::log(e[i]), f = (std::log(level) - a) / (b - a);
+        return std::exp(std::log(t[i - 1]) + f * (std::log(t[i]) - std::log(t[i - 1])));
+    }
+    extrapolated = true;
+    double r = e.back() / level;
+    return t.back() * r * r;  // error ∝ t^(−1/2)
+}
+
+int run_benchmark(const BenchOptions& o) {
+    fs::create_directories(o.out);
+    fs::create_directories(fs::path(o.out) / "cache");
+    std::ofstream csv_tmp;
+    std::ostringstream csv, md;
+    csv << "scene,backend,method,variant,spp,seconds,samples_per_second,rel_rmse,one_minus_ssim\n";
+    md << "# snell bench\n\n";
+    md << "Settings: " << o.width << "x" << o.height << ", reference: CPU walter at " << o.reference_spp
+       << " spp; sweeps up to " << o.max_spp << " spp or " << o.curve_seconds << " s per curve; volume samples "
+       << o.volume_samples << (o.quick ? "; quick mode" : "") << ".\n";
+    md << "Errors: relative RMSE (RMSE over pixel-channels / mean of the reference) and 1 - SSIM of the tone-mapped "
+          "images. Time-to-X% marked ~ is extrapolated with error ~ t^-1/2 beyond the last measured point.\n\n";
+
+    for (const std::string& name : o.scenes) {
+        std::string path = fs::exists(name) ? name : o.assets_dir + "/" + name + ".glb";
+        std::string stem = fs::path(path).stem().string();
+        std::fprintf(stderr, "bench: %s\n", stem.c_str());
+        Scene scene = load_scene(path);
+        bool sphere = false;
+        for (const Light& l : scene.lights) sphere |= l.radius > 0;
+
+        // --- reference: CPU walter, cached by scene bytes + settings ------------------------------------------
+        RenderSettings ref_settings;
+        ref_settings.width = o.width, ref_settings.height = o.height;
+        ref_settings.spp = o.reference_spp, ref_settings.seed = 1000003, ref_settings.volume_samples = o.volume_samples;
+        std::string key = hex(fnv1a(slurp(path) + "|" + std::to_string(o.width) + "x" + std::to_string(o.height) + "|" +
+                                    std::to_string(o.reference_spp) + "|" + std::to_string(o.volume_samples) + "|v1"));
+        fs::path cache = fs::path(o.out) / "cache" / (stem + "-" + key + ".exr");
+        Image reference;
+        if (fs::exists(cache)) {
+            reference = read_image(cache.string());
+            if (reference.metadata["snell.bench_key"] != key) reference = Image();
+        }
+        if (reference.width == 0) {
+            auto t0 = std::chrono::steady_clock::now();
+            RenderResult r = cpu::CpuRenderer(scene, ref_settings).render(
+                [&](double f, uint32_t) { std::fprintf(stderr, "\r  reference %3.0f%%", 100 * f); });
+            std::fprintf(stderr, "\n");
+            reference = r.mean;
+            reference.metadata["snell.bench_key"] = key;
+            reference.metadata["snell.spp"] = std::to_string(r.spp);
+            reference.metadata["snell.scene"] = path;
+            reference.metadata["snell.reference_seconds"] =
+                fmt(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+            write_image(cache.string(), reference);
+        }
+
+        // --- sweeps ------------------------------------------------------------------------------------------
+        std::vector<Curve> curves;
+        for (const std::string& backend : o.backends)
+            for (Method m : o.methods) {
+                Curve c{backend, m, backend + " " + method_name(m), {}, ""};
+                if (m == Method::pathtrace && !sphere) continue;  // pathtrace needs a sphere light
+                RenderSettings s = ref_settings;
+                s.spp = o.max_spp;
+                s.seed = 7;
+                s.method = m;
+                s.time_limit = o.curve_seconds;
+                s.snapshots = sweep(o.max_spp);
+                RenderResult r;
+                try {
+                    if (backend == "vulkan") {
+                        gpu::ContextOptions co;
+                        co.device = o.device;
+                        gpu::GpuRenderer g(scene, s, co);
+                        c.label = "vulkan " + std::string(method_name(m));
+                        r = g.render();
+                        if (c.note.empty()) c.note = g.device_name();
+                    } else {
+                        r = cpu::CpuRenderer(scene, s).render();
+                        c.note = r.device;
+                    }
+                } catch (const Error& e) {
+                    c.note = std::string("not run: ") + e.what();
+                    curves.push_back(c);
+                    std::fprintf(stderr, "  %s: %s\n", c.label.c_str(), c.note.c_str());
+                    continue;
+                }
+                for (size_t i = 0; i < r.snapshot_spp.size(); ++i) {
+                    Point p;
+                    p.spp = r.snapshot_spp[i];
+                    p.seconds = r.snapshot_seconds[i];
+                    p.samples_per_second = p.seconds > 0 ? double(p.spp) * o.width * o.height / p.seconds : 0;
+                    CompareResult cr = compare_images(r.snapshot_means[i], reference);
+                    p.rel_rmse = cr.rel_rmse;
+                    p.dssim = 1.0 - mean_ssim(r.snapshot_means[i], reference);
+                    c.points.push_back(p);
+                    csv << stem << "," << backend << "," << method_name(m) << ",default," << p.spp << "," << fmt(p.seconds, k_precise) << ","
+                        << fmt(p.samples_per_second, k_precise) << "," << fmt(p.rel_rmse, k_precise) << "," << fmt(p.dssim, k_precise) << "\n";
+                }
+                std::fprintf(stderr, "  %s: %zu points, last %.3g s rel RMSE %.3g\n", c.label.c_str(), c.points.size(),
+                             c.points.empty() ? 0.0 : c.points.back().seconds, c.points.empty() ? 0.0 : c.points.back().rel_rmse);
+                curves.push_back(c);
+            }
+
+        // --- ablations (CPU walter, method.md §6 and W09's component study) -----------------------------------
+        struct Variant {
+            const char* name;
+            void (*apply)(solver::SolverOptions&);
+        };
+        const Variant variants[] = {
+            {"default", [](solver::SolverOptions&) {}},
+            {"no hierarchy", [](solver::SolverOptions& v) { v.use_tree = false; }},
+            {"no sidedness cull", [](solver::SolverOptions& v) { v.cull_sidedness = false; }},
+            {"no critical-angle cull", [](solver::SolverOptions& v) { v.cull_critical = false; }},
+            {"no spindle cull", [](solver::SolverOptions& v) { v.cull_spindle = false; }},
+            {"no H-cone cull", [](solver::SolverOptions& v) { v.cull_hcone = false; }},
+            {"guaranteed oracle", [](solver::SolverOptions& v) { v.oracle = solver::Oracle::guaranteed; }},
+        };
+        std::vector<std::pair<std::string, Point>> ablation;
+        bool any_cpu = std::find(o.backends.begin(), o.backends.end(), "cpu") != o.backends.end();
+        if (o.ablations && any_cpu && !scene.boundaries.empty()) {
+            for (const Variant& v : variants) {
+                RenderSettings s = ref_settings;
+                s.spp = o.ablation_spp;
+                s.seed = 11;
+                v.apply(s.solver);
+                s.time_limit = o.curve_seconds;  // "no hierarchy" on large meshes would otherwise run for hours
+                RenderResult r = cpu::CpuRenderer(scene, s).render();
+                Point p{r.spp, r.seconds, r.seconds > 0 ? double(r.spp) * o.width * o.height / r.seconds : 0,
+                        compare_images(r.mean, reference).rel_rmse, 1.0 - mean_ssim(r.mean, reference)};
+                ablation.emplace_back(v.name, p);
+                csv << stem << ",cpu,walter," << v.name << "," << p.spp << "," << fmt(p.seconds, k_precise) << "," << fmt(p.samples_per_second, k_precise)
+                    << "," << fmt(p.rel_rmse, k_precise) << "," << fmt(p.dssim, k_precise) << "\n";
+                std::fprintf(stderr, "  ablation %s: %.3g s for %u spp\n", v.name, p.seconds, p.spp);
+            }
+        }
+
+        // --- plot ----------------------------------------------------------------------------------------------
+        std::vector<PlotCurve> plot;
+        for (const Curve& c : curves) {
+            if (c.points.empty()) continue;
+            PlotCurve pc{c.label, {}, {}};
+            for (const Point& p : c.points) pc.x.push_back(p.seconds), pc.y.push_back(p.rel_rmse);
+            plot.push_back(pc);
+        }
+        std::string svg = (fs::path(o.out) / (stem + ".svg")).string(), png = (fs::path(o.out) / (stem + ".png")).string();
+        bool have_plot = write_loglog_svg(svg, stem + ": relative RMSE against time (" + std::to_string(o.width) + "x" +
+                                                   std::to_string(o.height) + ")",
+                                          "wall time (s)", "relative RMSE", plot, {0.01, 0.05});
+        bool have_png = have_plot && svg_to_png(svg, png);
+
+        // --- summary -------------------------------------------------------------------------------------------
+        md << "## " << stem << "\n\n";
+        if (auto it = paper_notes().find(stem); it != paper_notes().end()) md << "Paper: " << it->second << ".\n\n";
+        if (have_plot) md << "![" << stem << "](" << (have_png ? stem + ".png" : stem + ".svg") << ")\n\n";
+        md << "| backend | method | samples/s | time to 5% | time to 1% | ratio to walter (time to 5%) | final rel. RMSE | final 1-SSIM | device |\n";
+        md << "|---|---|---|---|---|---|---|---|---|\n";
+        std::map<std::string, double> walter_t5;
+        auto t_of = [](const Curve& c, double level, bool& ex) {
+            std::vector<double> t, e;
+            for (const Point& p : c.points) t.push_back(p.seconds), e.push_back(p.rel_rmse);
+            return time_to_error(t, e, level, ex);
+        };
+        for (const Curve& c : curves)
+            if (c.method == Method::walter && !c.points.empty()) {
+                bool ex;
+                walter_t5[c.backend] = t_of(c, 0.05, ex);
+            }
+        for (const Curve& c : curves) {
+            if (c.points.empty()) {
+                md << "| " << c.backend << " | " << method_name(c.method) << " | – | – | – | – | – | – | " << c.note << " |\n";
+                continue;
+            }
+            bool ex5, ex1;
+            double t5 = t_of(c, 0.05, ex5), t1 = t_of(c, 0.01, ex1);
+            const Point& last = c.points.back();
+            double ratio = walter_t5.count(c.backend) && walter_t5[c.backend] > 0 ? t5 / walter_t5[c.backend] : 0;
+            md << "| " << c.backend << " | " << method_name(c.method) << " | " << fmt(last.samples_per_second) << " | "
+               << (ex5 ? "~" : "") << fmt(t5) << " s | " << (ex1 ? "~" : "") << fmt(t1) << " s | " << fmt(ratio, k_fixed) << " | "
+               << fmt(last.rel_rmse) << " | " << fmt(last.dssim) << " | " << c.note << " |\n";
+        }
+        if (!ablation.empty()) {
+            md << "\nComponent ablations (CPU walter, " << o.ablation_spp << " spp; time ratio to the default; W09 Pool: "
+               << "no hierarchy 32x, guaranteed oracle 2.4x):\n\n| variant | time | ratio | spp done | rel. RMSE |\n|---|---|---|---|---|\n";
+            double base = ablation[0].second.seconds / std::max(1u, ablation[0].second.spp);
+            for (const auto& [variant, p] : ablation) {
+                double per = p.seconds / std::max(1u, p.spp);
+                md << "| " << variant << " | " << fmt(p.seconds) << " s | " << fmt(base > 0 ? per / base : 0, k_fixed) << " | " << p.spp
+                   << " | " << fmt(p.rel_rmse) << " |\n";
+            }
+        }
+        md << "\n";
+    }
+    write_file_atomic((fs::path(o.out) / "bench.csv").string(), csv.str());
+    write_file_atomic((fs::path(o.out) / "summary.md").string(), md.str());
+    std::fprintf(stderr, "bench: wrote %s/bench.csv, %s/summary.md and one plot per scene\n", o.out.c_str(), o.out.c_str());
+    return 0;
+}
+
+} // namespace snell::app

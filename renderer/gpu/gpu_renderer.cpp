@@ -1,0 +1,336 @@
+// The Vulkan renderer's host side: scene upload, the pipeline specialised for the scene, and the dispatch loop.
+#include "gpu/gpu_renderer.h"
+
+#include "core/error.h"
+#include "gpu/gpu_scene.h"
+#include "gpu/solver_data.h"
+#include "gpu/vk_resources.h"
+#include "spirv/render.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+namespace snell::gpu {
+
+namespace {
+
+template <typename T>
+Buffer make_buffer(Context& ctx, const std::vector<T>& v) {
+    Buffer b(ctx, std::max<size_t>(v.size() * sizeof(T), 16));
+    b.upload(v);
+    return b;
+}
+
+} // namespace
+
+struct GpuRenderer::Impl {
+    const Scene* scene = nullptr;
+    RenderSettings settings;
+    std::unique_ptr<Context> owned;
+    Context* ctx = nullptr;
+    std::vector<solver::BoundaryMesh> meshes;
+    GpuSceneData data;
+    Buffer frame, bvh, tris, normals, materials, media, lights, pn, solver_tris, mean, m2, partial, counters;
+    std::unique_ptr<ComputePipeline> pipeline;
+    uint32_t samples = 0;
+    uint32_t pixels_per_dispatch = 4096;
+    bool fresh = true;  ///< the next pass resets the accumulators
+    uint32_t pass_first = 0;  ///< next pixel of the pass in progress (work_for)
+
+    uint32_t pixel_count() const { return uint32_t(settings.width) * uint32_t(settings.height); }
+
+    void upload_frame() {
+        GpuFrame f{};
+        const Camera& c = scene->camera;
+        glm::dvec3 right = c.right();
+        double eps = 1e-5 * std::max(data.scale, 1e-12);  // the CPU reference's ray epsilon (cpu_renderer.cpp)
+        f.camera_position = glm::vec4(glm::vec3(c.position), float(c.znear));
+        f.camera_forward = glm::vec4(glm::vec3(c.forward), float(std::tan(0.5 * c.yfov)));
+        f.camera_right = glm::vec4(glm::vec3(right), float(double(settings.width) / settings.height));
+        f.camera_up = glm::vec4(glm::vec3(c.up), float(eps));
+        f.size = glm::uvec4(uint32_t(settings.width), uint32_t(settings.height), uint32_t(scene->lights.size()),
+                            uint32_t(scene->media.size()));
+        f.params = glm::uvec4(settings.seed, settings.max_specular_depth, std::max(1u, settings.volume_samples),
+                              uint32_t(scene->triangles.size()));
+        f.solver = glm::vec4(float(1e-5 * data.scale), float(settings.solver.d_eff_min), float(settings.solver.heuristic_kappa),
+                             float(settings.solver.heuristic_depth));
+        f.scales = glm::vec4(float(data.scale), 0, 0, 0);
+        frame.upload(&f, sizeof f);
+    }
+
+    void build_pipeline() {
+        const SceneAnalysis& a = data.analysis;
+        bool sphere = false;
+        for (const Light& l : scene->lights) sphere |= l.radius > 0;
+        // The solver's switches (shading, flat, index matched with the f32 ε_η) come from its data; the rest from
+        // the scene analysis. A feature the scene lacks is compiled out of the pipeline.
+        std::vector<SpecConstant> spec = solver_spec_constants(build_solver_data(*scene, meshes));
+        spec.push_back({SNELL_SPEC_METHOD, uint32_t(settings.method)});
+        spec.push_back({SNELL_SPEC_INNER_VISIBILITY, a.needs_inner_visibility ? 1u : 0u});
+        spec.push_back({SNELL_SPEC_SPHERE_LIGHTS, sphere ? 1u : 0u});
+        spec.push_back({SNELL_SPEC_OPAQUE_OUTSIDE, a.opaque_outside ? 1u : 0u});
+        spec.push_back({SNELL_SPEC_OPAQUE_INSIDE, a.opaque_inside ? 1u : 0u});
+        pipeline = std::make_unique<ComputePipeline>(*ctx, spirv::render.data, spirv::render.size, SNELL_BINDING_COUNT,
+                                                     uint32_t(sizeof(GpuDispatch)), spec);
+        pipeline->bind({&frame, &bvh, &tris, &normals, &materials, &media, &lights, &pn, &solver_tris, &mean, &m2, &partial, &counters});
+    }
+
+    /// One dispatch; returns its wall time in seconds.
+    double dispatch(uint32_t sample, uint32_t first, uint32_t count, uint32_t stratum_first, uint32_t strata, bool last, bool reset) {
+        GpuDispatch d{};
+        d.work = glm::uvec4(sample, first, count, reset ? 1u : 0u);
+        d.strata = glm::uvec4(stratum_first, strata, last ? 1u : 0u, 0u);
+        auto t0 = std::chrono::steady_clock::now();
+        ctx->run_commands([&](VkCommandBuffer cb) {
+            pipeline->record(cb, &d, (count + 63) / 64);
+            compute_barrier(cb);
+        });
+        return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    }
+
+    /// Dispatches the next pixel range of the pass in progress (all its strata); true when the pass completed.
+    bool step() {
+        const uint32_t n = pixel_count();
+        const uint32_t K = std::max(1u, settings.volume_samples);
+        // A few strata per dispatch keep every invocation far below lavapipe's loop budget (docs/platform.md).
+        const uint32_t chunk = std::min(K, 4u);
+        const double target = 0.03;  // tens of milliseconds: responsive, and well inside any GPU watchdog
+        uint32_t count = std::min(pixels_per_dispatch, n - pass_first);
+        double seconds = 0;
+        for (uint32_t s0 = 0; s0 < K; s0 += chunk) {
+            uint32_t strata = std::min(chunk, K - s0);
+            seconds += dispatch(samples, pass_first, count, s0, strata, s0 + strata >= K, fresh);
+        }
+        // Adapt the pixel count so the next dispatch takes about `target`.
+        double per_pixel = seconds / std::max(1u, count) / ((K + chunk - 1) / chunk);
+        uint32_t want = per_pixel > 0 ? uint32_t(std::clamp(target / per_pixel, 64.0, double(n))) : n;
+        pixels_per_dispatch = std::max(64u, (want + 63) / 64 * 64);
+        pass_first += count;
+        if (pass_first < n) return false;
+        pass_first = 0;
+        fresh = false;
+        ++samples;
+        return true;
+    }
+
+    /// One eye sample for every pixel (finishing the pass in progress).
+    bool pass(const std::atomic<bool>* cancel) {
+        for (;;) {
+            if (cancel && cancel->load()) return false;
+            if (step()) return true;
+        }
+    }
+
+    void allocate_images() {
+        size_t pixels = size_t(settings.width) * size_t(settings.height);
+        mean = Buffer(*ctx, pixels * sizeof(glm::vec4));
+        m2 = Buffer(*ctx, pixels * sizeof(glm::vec4));
+        partial = Buffer(*ctx, pixels * sizeof(glm::vec4));
+    }
+
+    void init(const Scene& s, const RenderSettings& rs) {
+        scene = &s;
+        settings = rs;
+        if (rs.solver.oracle == solver::Oracle::guaranteed)
+            throw Error("the guaranteed (Krawczyk) oracle runs on the CPU only: use --backend cpu or --oracle heuristic");
+        if (rs.method == Method::pathtrace) {
+            bool sphere = false;
+            for (const Light& l : s.lights) sphere |= l.radius > 0;
+            if (!sphere) throw Error(s.source + ": method pathtrace needs a sphere light (SNELL_light_sphere radius > 0)");
+        }
+        if (!rs.solver.use_tree || !rs.solver.cull_sidedness || !rs.solver.cull_critical || !rs.solver.cull_spindle ||
+            !rs.solver.cull_hcone)
+            throw Error("culling ablations (--no-tree, --no-cull-*) are CPU-only: use --backend cpu");
+        for (uint32_t i = 0; i < s.boundaries.size(); ++i) meshes.push_back(solver::build_boundary_mesh(s, i));
+        data = build_gpu_scene(s, meshes);
+        Context& c = *ctx;
+        frame = Buffer(c, sizeof(GpuFrame));
+        bvh = make_buffer(c, data.bvh);
+        tris = make_buffer(c, data.triangles);
+        normals = make_buffer(c, data.normals);
+        materials = make_buffer(c, data.materials);
+        media = make_buffer(c, data.media);
+        lights = make_buffer(c, data.lights);
+        pn = make_buffer(c, data.pn_nodes);
+        solver_tris = make_buffer(c, data.solver_triangles);
+        counters = Buffer(c, SNELL_COUNTER_COUNT * sizeof(uint32_t));
+        allocate_images();
+        upload_frame();
+        build_pipeline();
+    }
+};
+
+GpuRenderer::GpuRenderer(const Scene& scene, const RenderSettings& settings, const ContextOptions& context)
+    : m_impl(std::make_unique<Impl>()) {
+    m_impl->owned = std::make_unique<Context>(context);
+    m_impl->ctx = m_impl->owned.get();
+    m_impl->init(scene, settings);
+    reset();
+}
+
+GpuRenderer::GpuRenderer(Context& context, const Scene& scene, const RenderSettings& settings)
+    : m_impl(std::make_unique<Impl>()) {
+    m_impl->ctx = &context;
+    m_impl->init(scene, settings);
+    reset();
+}
+
+GpuRenderer::~GpuRenderer() = default;
+
+void GpuRenderer::reset() {
+    m_impl->samples = 0;
+    m_impl->fresh = true;
+    m_impl->pass_first = 0;
+    m_impl->counters.fill_zero();
+}
+
+uint32_t GpuRenderer::work_for(double seconds) {
+    auto start = std::chrono::steady_clock::now();
+    uint32_t done = 0;
+    do {
+        if (m_impl->step()) ++done;
+    } while (std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() < seconds);
+    return done;
+}
+
+void GpuRenderer::resize(int width, int height) {
+    Impl& m = *m_impl;
+    if (width == m.settings.width && height == m.settings.height) return;
+    m.settings.width = std::max(1, width);
+    m.settings.height = std::max(1, height);
+    vkDeviceWaitIdle(m.ctx->device());
+    m.allocate_images();
+    m.pipeline->bind({&m.frame, &m.bvh, &m.tris, &m.normals, &m.materials, &m.media, &m.lights, &m.pn, &m.solver_tris, &m.mean,
+                      &m.m2, &m.partial, &m.counters});
+    m.upload_frame();
+    reset();
+}
+
+const Buffer& GpuRenderer::mean_buffer() const { return m_impl->mean; }
+int GpuRenderer::width() const { return m_impl->settings.width; }
+int GpuRenderer::height() const { return m_impl->settings.height; }
+
+bool GpuRenderer::add_samples(uint32_t n, const std::atomic<bool>* cancel) {
+    for (uint32_t i = 0; i < n; ++i)
+        if (!m_impl->pass(cancel)) return false;
+    return true;
+}
+
+uint32_t GpuRenderer::samples() const { return m_impl->samples; }
+
+Image GpuRenderer::read_mean() {
+    Impl& m = *m_impl;
+    std::vector<glm::vec4> v(m.pixel_count());
+    m.mean.download(v.data(), v.size() * sizeof(glm::vec4));
+    Image img(m.settings.width, m.settings.height);
+    for (size_t i = 0; i < v.size(); ++i) img.set(int(i % size_t(m.settings.width)), int(i / size_t(m.settings.width)), m.samples ? glm::vec3(v[i]) : glm::vec3(0.0f));
+    return img;
+}
+
+Image GpuRenderer::read_variance() {
+    Impl& m = *m_impl;
+    std::vector<glm::vec4> v(m.pixel_count());
+    m.m2.download(v.data(), v.size() * sizeof(glm::vec4));
+    Image img(m.settings.width, m.settings.height);
+    const double n = m.samples;
+    for (size_t i = 0; i < v.size(); ++i) {
+        // Variance of the mean: M2/(n − 1) is the sample variance, divided by n samples.
+        glm::vec3 var = n > 1 ? glm::max(glm::vec3(0.0f), glm::vec3(v[i]) / float((n - 1) * n)) : glm::vec3(0.0f);
+        img.set(int(i % size_t(m.settings.width)), int(i / size_t(m.settings.width)), var);
+    }
+    return img;
+}
+
+GpuCounters GpuRenderer::read_counters() {
+    uint32_t raw[SNELL_COUNTER_COUNT];
+    m_impl->counters.download(raw, sizeof raw);
+    GpuCounters c;
+    c.max_loop = raw[SNELL_COUNTER_MAX_LOOP];
+    c.budget_hits = raw[SNELL_COUNTER_BUDGET_HITS];
+    c.truncated = raw[SNELL_COUNTER_TRUNCATED];
+    c.receivers = raw[SNELL_COUNTER_RECEIVERS];
+    c.visible = raw[SNELL_COUNTER_VISIBLE];
+    c.leaks = raw[SNELL_COUNTER_LEAKS];
+    c.stack_overflows = raw[SNELL_COUNTER_STACK_OVERFLOW];
+    return c;
+}
+
+RenderResult GpuRenderer::render(const ProgressFn& progress, const std::atomic<bool>* cancel) {
+    Impl& m = *m_impl;
+    reset();
+    RenderResult r;
+    r.device = device_name();
+    auto start = std::chrono::steady_clock::now();
+    double excluded = 0;
+    for (uint32_t s = 0; s < m.settings.spp; ++s) {
+        if (!m.pass(cancel)) {
+            r.interrupted = true;
+            break;
+        }
+        double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() - excluded;
+        if (std::find(m.settings.snapshots.begin(), m.settings.snapshots.end(), m.samples) != m.settings.snapshots.end()) {
+            auto t0 = std::chrono::steady_clock::now();
+            r.snapshot_spp.push_back(m.samples);
+            r.snapshot_seconds.push_back(elapsed);
+            r.snapshot_means.push_back(read_mean());
+            excluded += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();  // readback is not rendering
+        }
+        if (progress) progress(double(m.samples) / m.settings.spp, m.samples);
+        if (m.settings.time_limit > 0 && elapsed >= m.settings.time_limit && m.samples < m.settings.spp) {
+            r.time_limited = true;
+            break;
+        }
+    }
+    r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() - excluded;
+    r.spp = m.samples;
+    r.mean = read_mean();
+    r.variance = read_variance();
+    GpuCounters c = read_counters();
+    r.stats.eye_samples = uint64_t(r.spp) * m.pixel_count();
+    r.stats.receivers = c.receivers;
+    r.stats.connections_visible = c.visible;
+    r.stats.path_leaks = c.leaks;
+    r.stats.solver.stack_overflows = c.stack_overflows;
+    r.gpu_max_loop = c.max_loop;
+    r.gpu_budget_hits = c.budget_hits;
+    r.gpu_truncated = c.truncated;
+    return r;
+}
+
+void GpuRenderer::update_scene(const Scene& scene) {
+    Impl& m = *m_impl;
+    auto sphere_lights = [](const Scene& s) {
+        for (const Light& l : s.lights)
+            if (l.radius > 0) return true;
+        return false;
+    };
+    bool rebuild = sphere_lights(scene) != sphere_lights(*m.scene);
+    m.scene = &scene;
+    // η changes the solver's data (index matching, the culls' limits), σ and g only the media.
+    for (size_t i = 0; i < m.meshes.size() && i < scene.media.size(); ++i) m.meshes[i].eta = scene.media[m.meshes[i].boundary].eta();
+    build_solver_data(scene, m.data.analysis, m.meshes, m.data.pn_nodes, m.data.solver_triangles, m.data.media);
+    update_gpu_lights_and_media(scene, m.data);
+    m.lights.upload(m.data.lights);
+    m.media.upload(m.data.media);
+    m.upload_frame();
+    if (rebuild) m.build_pipeline();
+    reset();
+}
+
+void GpuRenderer::set_method(Method method) {
+    Impl& m = *m_impl;
+    if (method == m.settings.method) return;
+    m.settings.method = method;
+    m.build_pipeline();
+    reset();
+}
+
+Context& GpuRenderer::context() { return *m_impl->ctx; }
+
+std::string GpuRenderer::device_name() const {
+    const DeviceInfo& d = m_impl->ctx->info();
+    return "vulkan: " + d.name + (d.software() ? " (software)" : "");
+}
+
+} // namespace snell::gpu

@@ -1,0 +1,368 @@
+// One eye sample of transport.md on the GPU: GLSL twin of renderer/cpu/transport.cpp, in float32. Reads like the
+// CPU file: light points, receivers (walter / naive / pathtrace by specialization constant), medium segments with
+// stratified distance samples (a chunk of strata per dispatch), opaque surfaces, and the eye chain.
+// The including shader provides the buffers, g_loop, loop_budget_left(), the k_* specialization constants and
+// find_connections() (lib/solver/connect.glsl).
+#ifndef SNELL_TRANSPORT_GLSL
+#define SNELL_TRANSPORT_GLSL
+
+// --- lights -----------------------------------------------------------------------------------------------------
+
+struct LightPoint {
+    vec3 y;
+    vec3 n;
+    vec3 weight;  ///< point light: I; sphere: L_e / pdf_A (times max(0, n·unit(P − y)) per root)
+    bool sphere;
+};
+
+vec3 sphere_radiance(GpuLight l) { return l.intensity.xyz / (SNELL_PI * l.position_radius.w * l.position_radius.w); }
+
+/// §9.7: for sphere lights, uniform in area over the cap visible from the medium's bounding sphere.
+LightPoint sample_light(GpuLight l, vec4 bound, inout Rng rng) {
+    LightPoint p;
+    float u0 = rng_next(rng), u1 = rng_next(rng);
+    p.sphere = false;
+    p.n = vec3(0.0);
+    p.y = l.position_radius.xyz;
+    p.weight = l.intensity.xyz;
+    float radius = l.position_radius.w;
+    if (!k_sphere_lights || !(radius > 0.0)) return p;
+    vec3 to_b = bound.xyz - p.y;
+    float b = length(to_b);
+    float c0 = b > 0.0 ? max(-1.0, (radius - bound.w) / b) : -1.0;
+    vec3 axis = b > 0.0 ? to_b / b : vec3(0, 0, 1);
+    p.n = sample_uniform_cap(axis, c0, u0, u1);
+    p.y = l.position_radius.xyz + radius * p.n;
+    float pdf_area = 1.0 / (2.0 * SNELL_PI * radius * radius * (1.0 - c0));
+    p.weight = sphere_radiance(l) / pdf_area;
+    p.sphere = true;
+    return p;
+}
+
+vec3 intensity_towards(LightPoint lp, vec3 p) {
+    if (!lp.sphere) return lp.weight;
+    return lp.weight * max(0.0, dot(lp.n, normalize(p - lp.y)));
+}
+
+float ray_sphere(vec3 o, vec3 d, vec3 c, float r) {
+    vec3 oc = o - c;
+    float b = dot(oc, d), cc = dot(oc, oc) - r * r;
+    float disc = b * b - cc;
+    if (disc < 0.0) return -1.0;
+    float s = sqrt(disc);
+    float t = -b - s;
+    if (t > 0.0) return t;
+    t = -b + s;
+    return t > 0.0 ? t : -1.0;
+}
+
+vec3 geometric_normal(uint tri) { return normalize(cross(scene_tris[tri].e1.xyz, scene_tris[tri].e2.xyz)); }
+
+vec3 interpolated_normal(uint tri, float u, float v, vec3 fallback) {
+    GpuTriangleNormals n = scene_normals[tri];
+    vec3 s = (1.0 - u - v) * n.n0.xyz + u * n.n1.xyz + v * n.n2.xyz;
+    float len = length(s);
+    return len > 0.0 ? s / len : fallback;
+}
+
+// --- receivers inside a medium ----------------------------------------------------------------------------------
+
+struct Receiver {
+    vec3 position;
+    bool surface;
+    vec3 towards_camera;  ///< volume: −d
+    vec3 normal;          ///< surface: facing the eye ray
+    vec3 albedo;
+    float g;
+};
+
+vec3 receiver_response(Receiver r, vec3 w) {
+    if (r.surface) return r.albedo * (max(0.0, -dot(r.normal, w)) / SNELL_PI);
+    return vec3(hg_phase(dot(w, r.towards_camera), r.g));
+}
+
+vec3 exp3(vec3 v) { return exp(v); }
+
+uint g_receivers = 0u;
+uint g_visible = 0u;
+
+vec3 receive_walter(uint medium, Receiver r, inout Rng rng) {
+    GpuMedium m = media[medium];
+    float eta = m.sigma_a_eta.w;
+    vec3 sigma_t = m.sigma_s_g.xyz + m.sigma_a_eta.xyz;
+    vec3 sum = vec3(0.0);
+    for (uint li = 0u; li < frame.size.z; ++li) {
+        // One pass of every loop inside find_connections is charged by lavapipe even when untaken (solver_types.glsl).
+        g_loop += 1u + k_loop_sites_find_connections;
+        LightPoint lp = sample_light(lights[li], m.bound, rng);
+        g_receivers++;
+        uint n = find_connections(medium, r.position, lp.y, frame.solver.y);
+        for (uint k = 0u; k < n; ++k) {
+            g_loop++;
+            Connection c = g_connections[k];
+            vec3 f = receiver_response(r, c.w_v);
+            if (f.x == 0.0 && f.y == 0.0 && f.z == 0.0) continue;
+            if (k_inner_visibility && (m.range.w & SNELL_MEDIUM_INNER_VISIBILITY) != 0u &&
+                !segment_clear(r.position, c.p, frame.camera_up.w))
+                continue;
+            if (!segment_clear(c.p + frame.camera_up.w * c.n_g, lp.y, frame.camera_up.w)) continue;
+            g_visible++;
+            vec3 irradiance = c.transmittance * eta * eta * intensity_towards(lp, c.p) / c.D;
+            sum += f * irradiance * exp3(-sigma_t * c.d_v);
+        }
+    }
+    return sum;
+}
+
+vec3 receive_naive(uint medium, Receiver r, inout Rng rng) {
+    GpuMedium m = media[medium];
+    float eta = m.sigma_a_eta.w;
+    vec3 sigma_t = m.sigma_s_g.xyz + m.sigma_a_eta.xyz;
+    float eps = frame.camera_up.w;
+    vec3 sum = vec3(0.0);
+    for (uint li = 0u; li < frame.size.z; ++li) {
+        g_loop++;
+        LightPoint lp = sample_light(lights[li], m.bound, rng);
+        g_receivers++;
+        vec3 to_l = lp.y - r.position;
+        float dist = length(to_l);
+        vec3 dir = to_l / dist;
+        float t = eps, inside_len = -1.0;
+        bool blocked = false;
+        for (int guard = 0; guard < 64; ++guard) {
+            if (!loop_budget_left()) break;
+            g_loop++;
+            Hit h = bvh_trace(r.position, dir, t, dist - eps, false);
+            if (!h.hit) break;
+            if (scene_tris[h.tri].info.z != 1u) {
+                blocked = true;
+                break;
+            }
+            if (inside_len < 0.0) inside_len = h.t;
+            t = h.t + eps;
+        }
+        if (blocked) continue;
+        if (inside_len < 0.0) inside_len = dist;
+        sum += receiver_response(r, -dir) * eta * eta * intensity_towards(lp, r.position) / (dist * dist) *
+               exp3(-sigma_t * inside_len);
+    }
+    return sum;
+}
+
+vec3 receive_pathtrace(uint medium, Receiver r, inout Rng rng) {
+    GpuMedium m = media[medium];
+    g_receivers++;
+    float u0 = rng_next(rng), u1 = rng_next(rng);
+    vec3 back, weight;
+    if (r.surface) {
+        back = sample_cosine_hemisphere(r.normal, u0, u1);
+        weight = r.albedo;
+    } else {
+        back = -hg_sample(r.towards_camera, r.g, u0, u1);
+        weight = vec3(1.0);
+    }
+    float eps = frame.camera_up.w;
+    Hit h = bvh_trace(r.position, back, eps, 1e30, false);
+    if (!h.hit || scene_tris[h.tri].info.z != 1u || scene_tris[h.tri].info.y != medium) return vec3(0.0);
+    vec3 p = r.position + h.t * back;
+    vec3 ng = geometric_normal(h.tri);
+    vec3 ns = interpolated_normal(h.tri, h.u, h.v, ng);
+    if (!(dot(back, ng) > 0.0) || !(dot(back, ns) > 0.0)) return vec3(0.0);
+    float eta = m.sigma_a_eta.w, cos_t = 0.0;
+    float F = fresnel_dielectric(dot(back, ns), eta, 1.0, cos_t);
+    if (F >= 1.0) return vec3(0.0);
+    vec3 dir_out = refract_direction(back, -ns, eta, 1.0, cos_t);
+    if (!(dot(dir_out, ng) > 0.0)) return vec3(0.0);
+    vec3 origin = p + eps * ng;
+    float best = 1e30;
+    int hit_light = -1;
+    for (uint li = 0u; li < frame.size.z; ++li) {
+        g_loop++;
+        if (!(lights[li].position_radius.w > 0.0)) continue;
+        float t = ray_sphere(origin, dir_out, lights[li].position_radius.xyz, lights[li].position_radius.w);
+        if (t > 0.0 && t < best) {
+            best = t;
+            hit_light = int(li);
+        }
+    }
+    if (hit_light < 0 || bvh_trace(origin, dir_out, eps, best, true).hit) return vec3(0.0);
+    vec3 sigma_t = m.sigma_s_g.xyz + m.sigma_a_eta.xyz;
+    return weight * (1.0 - F) * eta * eta * sphere_radiance(lights[hit_light]) * exp3(-sigma_t * h.t);
+}
+
+vec3 receive(uint medium, Receiver r, inout Rng rng) {
+    if (k_method == 1u) return receive_naive(medium, r, rng);
+    if (k_method == 2u) return receive_pathtrace(medium, r, rng);
+    return receive_walter(medium, r, rng);
+}
+
+// --- medium segments --------------------------------------------------------------------------------------------
+
+/// Strata [first, first + count) of K of the segment's single-scattering integral (transmittance-proportional
+/// distance samples of the mean σ_t, uniform when optically thin), each with its own RNG stream keyed on the
+/// segment and stratum so chunks of one eye sample split the work without changing it.
+vec3 medium_segment(uint medium, vec3 origin, vec3 d, float s_out, uint pixel, uint sample_index, uint segment) {
+    GpuMedium m = media[medium];
+    vec3 sigma_s = m.sigma_s_g.xyz;
+    if (sigma_s.x <= 0.0 && sigma_s.y <= 0.0 && sigma_s.z <= 0.0) return vec3(0.0);
+    vec3 sigma_t = sigma_s + m.sigma_a_eta.xyz;
+    float sbar = (sigma_t.x + sigma_t.y + sigma_t.z) / 3.0;
+    uint K = max(1u, frame.params.z);
+    bool uniform_s = sbar * s_out < 1e-4;
+    float norm = uniform_s ? 0.0 : 1.0 - exp(-sbar * s_out);
+    float eps = frame.camera_up.w;
+    vec3 sum = vec3(0.0);
+    uint first = dispatch.strata.x, last = min(K, dispatch.strata.x + dispatch.strata.y);
+    for (uint k = first; k < last; ++k) {
+        if (!loop_budget_left()) break;
+        g_loop++;
+        uint key = pcg4d(uvec4(segment, k, frame.params.x, 0x5e11u)).x;
+        Rng rng = rng_make(pixel, sample_index, key);
+        float xi = (float(k) + rng_next(rng)) / float(K);
+        float s, pdf;
+        if (uniform_s) {
+            s = xi * s_out;
+            pdf = 1.0 / s_out;
+        } else {
+            s = -log(1.0 - xi * norm) / sbar;
+            pdf = sbar * exp(-sbar * s) / norm;
+        }
+        s = clamp(s, eps, max(eps, s_out - eps));
+        Receiver r;
+        r.position = origin + s * d;
+        r.surface = false;
+        r.towards_camera = -d;
+        r.normal = vec3(0.0);
+        r.albedo = vec3(0.0);
+        r.g = m.sigma_s_g.w;
+        vec3 l_ss = receive(medium, r, rng);
+        sum += exp3(-sigma_t * s) * sigma_s * l_ss / (pdf * float(K));
+    }
+    return sum;
+}
+
+// --- opaque surfaces outside media ------------------------------------------------------------------------------
+
+vec3 direct_outside(vec3 x, vec3 n, vec3 albedo, inout Rng rng) {
+    vec3 sum = vec3(0.0);
+    float eps = frame.camera_up.w;
+    for (uint li = 0u; li < frame.size.z; ++li) {
+        g_loop++;
+        GpuLight l = lights[li];
+        float u0 = rng_next(rng), u1 = rng_next(rng);
+        vec3 to_c = l.position_radius.xyz - x;
+        float dist = length(to_c);
+        float radius = l.position_radius.w;
+        if (!k_sphere_lights || !(radius > 0.0)) {
+            vec3 w = to_c / dist;
+            float c = dot(n, w);
+            if (c <= 0.0 || !segment_clear(x, l.position_radius.xyz, eps)) continue;
+            sum += albedo / SNELL_PI * l.intensity.xyz * c / (dist * dist);
+            continue;
+        }
+        if (dist <= radius) continue;
+        float cos_max = sqrt(max(0.0, 1.0 - (radius / dist) * (radius / dist)));
+        vec3 w = sample_uniform_cap(to_c / dist, cos_max, u0, u1);
+        float c = dot(n, w);
+        if (c <= 0.0) continue;
+        float t = ray_sphere(x, w, l.position_radius.xyz, radius);
+        if (t <= 0.0 || bvh_trace(x, w, eps, t, true).hit) continue;
+        sum += albedo / SNELL_PI * sphere_radiance(l) * c * (2.0 * SNELL_PI * (1.0 - cos_max));
+    }
+    return sum;
+}
+
+// --- the eye chain ----------------------------------------------------------------------------------------------
+
+uint g_leaks = 0u;
+
+vec3 trace_eye_sample(uint pixel, uint sample_index) {
+    uint width = frame.size.x, height = frame.size.y;
+    uint px = pixel % width, py = pixel / width;
+    Rng rng = rng_make(pixel, sample_index, frame.params.x);
+    float fx = (float(px) + rng_next(rng)) / float(width), fy = (float(py) + rng_next(rng)) / float(height);
+    float t_half = frame.camera_forward.w, aspect = frame.camera_right.w;
+    vec3 dir = normalize(frame.camera_forward.xyz + (2.0 * fx - 1.0) * t_half * aspect * frame.camera_right.xyz +
+                         (1.0 - 2.0 * fy) * t_half * frame.camera_up.xyz);
+    vec3 pos = frame.camera_position.xyz;
+    vec3 throughput = vec3(1.0), radiance = vec3(0.0);
+    uint inside = SNELL_NO_MEDIUM;
+    float eps = frame.camera_up.w;
+    float t_near = frame.camera_position.w;
+    bool first_chunk = dispatch.strata.x == 0u;
+    uint max_depth = frame.params.y;
+    uint segment = 0u;
+    for (uint depth = 0u; depth <= max_depth; ++depth) {
+        if (!loop_budget_left()) break;
+        g_loop++;
+        Hit h = bvh_trace(pos, dir, t_near, 1e30, false);
+        t_near = eps;
+        if (inside != SNELL_NO_MEDIUM) {
+            if (!h.hit) {
+                g_leaks++;
+                break;
+            }
+            radiance += throughput * medium_segment(inside, pos, dir, h.t, pixel, sample_index, segment++);
+            GpuMedium m = media[inside];
+            throughput *= exp3(-(m.sigma_s_g.xyz + m.sigma_a_eta.xyz) * h.t);
+        }
+        if (!h.hit) break;
+        vec3 x = pos + h.t * dir;
+        vec3 ng = geometric_normal(h.tri);
+        GpuTriangle tr = scene_tris[h.tri];
+        if (tr.info.z != 1u) {
+            // Opaque Lambertian: counted once per eye sample (in the first chunk of strata).
+            if (!first_chunk) break;
+            vec3 n_face = dot(dir, ng) < 0.0 ? ng : -ng;
+            vec3 n = interpolated_normal(h.tri, h.u, h.v, n_face);
+            if (dot(n, n_face) < 0.0) n = -n;
+            vec3 albedo = materials[tr.info.x].albedo_kind.xyz;
+            vec3 at = x + eps * n_face;
+            if (inside != SNELL_NO_MEDIUM) {
+                if (k_opaque_inside) {
+                    Receiver r;
+                    r.position = at;
+                    r.surface = true;
+                    r.towards_camera = vec3(0.0);
+                    r.normal = n;
+                    r.albedo = albedo;
+                    r.g = 0.0;
+                    radiance += throughput * receive(inside, r, rng);
+                }
+            } else if (k_opaque_outside) {
+                radiance += throughput * direct_outside(at, n, albedo, rng);
+            }
+            break;
+        }
+        if (depth == max_depth) break;
+        uint medium = tr.info.y;
+        bool entering = dot(dir, ng) < 0.0;
+        if ((entering && inside != SNELL_NO_MEDIUM) || (!entering && inside != medium)) {
+            g_leaks++;
+            break;
+        }
+        float eta = media[medium].sigma_a_eta.w;
+        float n_i = entering ? 1.0 : eta, n_t = entering ? eta : 1.0;
+        vec3 ns = interpolated_normal(h.tri, h.u, h.v, ng);
+        vec3 n_face = entering ? ns : -ns;
+        float cos_i = -dot(dir, n_face);
+        if (!(cos_i > 0.0)) break;
+        float cos_t = 0.0;
+        float F = fresnel_dielectric(cos_i, n_i, n_t, cos_t);
+        bool do_reflect = rng_next(rng) < F;
+        vec3 next = do_reflect ? reflect_direction(dir, n_face) : refract_direction(dir, n_face, n_i, n_t, cos_t);
+        float side = dot(next, ng);
+        bool stays = entering ? side > 0.0 : side < 0.0;
+        if (do_reflect != stays) break;
+        if (!do_reflect) {
+            throughput *= (n_i / n_t) * (n_i / n_t);
+            inside = entering ? medium : SNELL_NO_MEDIUM;
+        }
+        dir = next;
+        pos = x + (side > 0.0 ? eps : -eps) * ng;
+        t_near = 0.0;
+    }
+    return radiance;
+}
+
+#endif

@@ -1,0 +1,78 @@
+// The progressive renderer's entry point: one eye sample (a chunk of its volume strata) per pixel per dispatch,
+// folded into per-pixel Welford mean and M2 buffers. Features absent from the scene are switched off by
+// specialization constants, so their code is not in the pipeline.
+#version 460
+#extension GL_GOOGLE_include_directive : require
+#include "shared/layouts.h"
+
+layout(local_size_x = 64) in;
+
+layout(constant_id = SNELL_SPEC_METHOD) const uint k_method = 0u;
+layout(constant_id = SNELL_SPEC_INNER_VISIBILITY) const bool k_inner_visibility = true;
+layout(constant_id = SNELL_SPEC_SPHERE_LIGHTS) const bool k_sphere_lights = true;
+layout(constant_id = SNELL_SPEC_OPAQUE_OUTSIDE) const bool k_opaque_outside = true;
+layout(constant_id = SNELL_SPEC_OPAQUE_INSIDE) const bool k_opaque_inside = true;
+
+layout(std430, binding = SNELL_BINDING_FRAME) readonly buffer FrameBuffer { GpuFrame frame; };
+layout(std430, binding = SNELL_BINDING_BVH) readonly buffer BvhBuffer { GpuBvhNode bvh_nodes[]; };
+layout(std430, binding = SNELL_BINDING_TRIANGLES) readonly buffer TriangleBuffer { GpuTriangle scene_tris[]; };
+layout(std430, binding = SNELL_BINDING_NORMALS) readonly buffer NormalBuffer { GpuTriangleNormals scene_normals[]; };
+layout(std430, binding = SNELL_BINDING_MATERIALS) readonly buffer MaterialBuffer { GpuMaterial materials[]; };
+layout(std430, binding = SNELL_BINDING_MEDIA) readonly buffer MediumBuffer { GpuMedium media[]; };
+layout(std430, binding = SNELL_BINDING_LIGHTS) readonly buffer LightBuffer { GpuLight lights[]; };
+layout(std430, binding = SNELL_BINDING_PN_NODES) readonly buffer PnNodeBuffer { GpuPnNode pn_nodes[]; };
+layout(std430, binding = SNELL_BINDING_SOLVER_TRIANGLES) readonly buffer SolverTriangleBuffer { GpuSolverTriangle solver_tris[]; };
+layout(std430, binding = SNELL_BINDING_ACCUM_MEAN) buffer MeanBuffer { vec4 accum_mean[]; };
+layout(std430, binding = SNELL_BINDING_ACCUM_M2) buffer M2Buffer { vec4 accum_m2[]; };
+layout(std430, binding = SNELL_BINDING_PARTIAL) buffer PartialBuffer { vec4 partial[]; };
+layout(std430, binding = SNELL_BINDING_COUNTERS) buffer CounterBuffer { uint counters[]; };
+
+layout(push_constant) uniform PushConstants { GpuDispatch dispatch; };
+
+/// Loop iterations of this invocation, shared by every loop (lavapipe's budget is per invocation, docs/platform.md).
+uint g_loop = 0u;
+bool loop_budget_left() { return g_loop < SNELL_LOOP_BUDGET; }
+
+#include "lib/rng.glsl"
+#include "lib/sampling.glsl"
+#include "lib/optics.glsl"
+#include "lib/phase.glsl"
+#include "lib/bvh.glsl"
+#include "lib/solver/connect.glsl"
+#include "lib/transport.glsl"
+
+void main() {
+    uint i = gl_GlobalInvocationID.x;
+    if (i >= dispatch.work.z) return;
+    uint pixel = dispatch.work.y + i;
+    uint sample_index = dispatch.work.x;
+    vec3 value = trace_eye_sample(pixel, sample_index);
+    if (any(isnan(value)) || any(isinf(value))) value = vec3(0.0);  // never poison a pixel (the CPU does the same)
+
+    if (dispatch.strata.z == 0u) {
+        // Not the last chunk of this eye sample: keep the partial sum.
+        partial[pixel] = (dispatch.strata.x == 0u ? vec4(0.0) : partial[pixel]) + vec4(value, 0.0);
+    } else {
+        vec3 v = value + (dispatch.strata.x == 0u ? vec3(0.0) : partial[pixel].xyz);
+        // Welford's online mean and M2 (stable in float where Σx² − n·mean² is not).
+        vec4 mean = (dispatch.work.w & 1u) != 0u ? vec4(0.0) : accum_mean[pixel];
+        vec4 m2 = (dispatch.work.w & 1u) != 0u ? vec4(0.0) : accum_m2[pixel];
+        float n = mean.w + 1.0;
+        vec3 delta = v - mean.xyz;
+        vec3 new_mean = mean.xyz + delta / n;
+        accum_mean[pixel] = vec4(new_mean, n);
+        accum_m2[pixel] = vec4(m2.xyz + delta * (v - new_mean), 0.0);
+    }
+    atomicMax(counters[SNELL_COUNTER_MAX_LOOP], g_loop);
+    // Two counts. BUDGET_HITS: this invocation stopped itself at SNELL_LOOP_BUDGET (a rare, reported loss of
+    // roots on pathological meshes). TRUNCATED, the real detector: lavapipe ends every loop silently once the SIMD
+    // group has used its 65 535 iterations (shaders/lib/solver/solver_types.glsl); a 16-iteration loop that does
+    // not finish means work was cut short without our knowing. Tests require TRUNCATED = 0 everywhere.
+    uint probe = 0u;
+    for (uint k = 0u; k < 16u; ++k) probe++;
+    if (probe != 16u) atomicAdd(counters[SNELL_COUNTER_TRUNCATED], 1u);
+    if (g_loop >= SNELL_LOOP_BUDGET) atomicAdd(counters[SNELL_COUNTER_BUDGET_HITS], 1u);
+    if (g_receivers > 0u) atomicAdd(counters[SNELL_COUNTER_RECEIVERS], g_receivers);
+    if (g_visible > 0u) atomicAdd(counters[SNELL_COUNTER_VISIBLE], g_visible);
+    if (g_leaks > 0u) atomicAdd(counters[SNELL_COUNTER_LEAKS], g_leaks);
+}

@@ -1,0 +1,143 @@
+// The Vulkan renderer against the CPU reference (testing.md layers 5c, 5d, 7): every committed scene agrees per
+// pixel (Šidák-corrected z-test) and in the image mean, with no NaN/Inf; no invocation reaches lavapipe's loop
+// budget; the accumulation API restarts cleanly; stored baselines per backend class. Skipped without Vulkan.
+#include "core/error.h"
+#include "core/image_compare.h"
+#include "cpu/cpu_renderer.h"
+#include "gpu/gpu_renderer.h"
+#include "scene/gltf_loader.h"
+#include "tests/support/render_compare.h"
+
+#include <cstdio>
+#include <filesystem>
+#include <gtest/gtest.h>
+
+namespace snell {
+
+namespace {
+
+const std::string k_assets = std::string(SNELL_SOURCE_DIR) + "/assets/";
+
+/// A renderer, or a skip when this machine has no Vulkan device.
+std::unique_ptr<gpu::GpuRenderer> make_gpu(const Scene& scene, const RenderSettings& s) {
+    try {
+        return std::make_unique<gpu::GpuRenderer>(scene, s);
+    } catch (const Error& e) {
+        std::string m = e.what();
+        if (m.find("Vulkan") != std::string::npos || m.find("vulkan") != std::string::npos) return nullptr;
+        throw;
+    }
+}
+
+#define REQUIRE_GPU(ptr) \
+    if (!(ptr)) GTEST_SKIP() << "no Vulkan device on this machine"
+
+struct Case {
+    const char* scene;
+    int size;
+    uint32_t spp;
+    uint32_t volume_samples;
+};
+
+void gpu_matches_cpu(const Case& c) {
+    Scene scene = load_scene(k_assets + c.scene + ".glb");
+    RenderSettings s;
+    s.width = s.height = c.size;
+    s.spp = c.spp;
+    s.volume_samples = c.volume_samples;
+    s.seed = 21;
+    auto gpu = make_gpu(scene, s);
+    REQUIRE_GPU(gpu);
+    RenderResult g = gpu->render();
+    gpu::GpuCounters counters = gpu->read_counters();
+    s.seed = 22;
+    RenderResult cpu = cpu::CpuRenderer(scene, s).render();
+    std::printf("%s: gpu %.2fs (max loop %u, budget hits %u of %u invocations) cpu %.2fs\n", c.scene, g.seconds, counters.max_loop,
+                counters.budget_hits, c.size * c.size * c.spp, cpu.seconds);
+    EXPECT_EQ(count_nonfinite(g.mean), 0u) << c.scene;
+    // lavapipe must never cut an invocation short (that would be a silent wrong image)...
+    EXPECT_EQ(counters.truncated, 0u) << c.scene << ": the driver truncated invocations";
+    // ...and the solver's own budget stops (reported, roots lost) happen only on sphere_80, whose 80 triangles turn
+    // their normals by ~25° each: a handful of fold receivers there need more than one invocation's budget
+    // (measured 2 of 32 768). Every other committed scene stays well inside it.
+    if (std::string(c.scene) == "sphere_80") EXPECT_LE(counters.budget_hits, uint32_t(c.size * c.size * c.spp) / 1000) << c.scene;
+    else EXPECT_EQ(counters.budget_hits, 0u) << c.scene << ": invocations reached the loop budget";
+    EXPECT_LT(counters.max_loop, 65535u) << c.scene;
+    EXPECT_EQ(gpu->context().validation_message_count(), 0u) << c.scene << ": validation-layer messages";
+    // Per pixel z-test, and the image mean within 1% (or within 4 standard errors when the mean is that noisy).
+    test::StatCompare z = test::compare_statistically(g.mean, g.variance, cpu.mean, cpu.variance, 1);
+    std::printf("  %s\n", z.report().c_str());
+    EXPECT_GE(z.pass_fraction, 0.9975) << c.scene << ": " << z.report();
+    for (int k = 0; k < 3; ++k) {
+        double tol = std::max(0.01 * std::abs(z.mean_b[k]), 4 * z.mean_sigma[k]);
+        EXPECT_NEAR(z.mean_a[k], z.mean_b[k], tol) << c.scene << " channel " << k;
+    }
+    if (z.pass_fraction < 0.9975) test::write_failure_images(std::string("gpu_vs_cpu_") + c.scene, g.mean, cpu.mean);
+}
+
+} // namespace
+
+class GpuVsCpu : public ::testing::TestWithParam<Case> {};
+
+TEST_P(GpuVsCpu, AgreesStatistically) { gpu_matches_cpu(GetParam()); }
+
+INSTANTIATE_TEST_SUITE_P(
+    EveryCommittedScene, GpuVsCpu,
+    ::testing::Values(Case{"cuboctahedron", 32, 32, 1}, Case{"cuboctahedron_sphere_light", 32, 32, 1}, Case{"teapot", 32, 32, 1},
+                      Case{"teapot_sphere_light", 32, 32, 1}, Case{"amber", 32, 32, 1}, Case{"glass_tile", 32, 32, 1},
+                      Case{"glass_tile_sphere_light", 32, 32, 1}, Case{"glass_mosaic", 32, 16, 1}, Case{"pool", 32, 16, 1},
+                      Case{"pool_sphere_light", 32, 16, 1}, Case{"bumpy_sphere", 32, 16, 1}, Case{"bumpy_sphere_sphere_light", 32, 16, 1},
+                      Case{"index_matched_box", 32, 32, 1}, Case{"index_matched_box_sphere_light", 32, 32, 1},
+                      Case{"flat_slab", 32, 32, 1}, Case{"flat_slab_sphere_light", 32, 32, 1}, Case{"sphere_80", 32, 32, 1},
+                      Case{"sphere_1280", 32, 16, 1}, Case{"sphere_1280_sphere_light", 32, 16, 1}, Case{"sphere_20480", 32, 16, 1}),
+    [](const ::testing::TestParamInfo<Case>& i) { return std::string(i.param.scene); });
+
+TEST(GpuRenderer, VolumeStrataSplitAcrossDispatchesMatchOneChunk) {
+    // Ten strata run as chunks of four: the same estimator as the CPU's ten stratified samples.
+    gpu_matches_cpu({"cuboctahedron", 24, 16, 10});
+}
+
+TEST(GpuRenderer, AccumulationRestartsAndIsDeterministic) {
+    Scene scene = load_scene(k_assets + "cuboctahedron.glb");
+    RenderSettings s;
+    s.width = 20, s.height = 16, s.spp = 3, s.seed = 5;
+    auto gpu = make_gpu(scene, s);
+    REQUIRE_GPU(gpu);
+    gpu->add_samples(3);
+    Image first = gpu->read_mean();
+    EXPECT_EQ(gpu->samples(), 3u);
+    gpu->reset();
+    EXPECT_EQ(gpu->samples(), 0u);
+    gpu->add_samples(3);
+    Image second = gpu->read_mean();
+    // Same seed, same samples: the counter-based RNG makes the GPU image reproducible (same device).
+    EXPECT_EQ(first.rgb, second.rgb);
+    double sum = 0;
+    for (float v : first.rgb) sum += v;
+    EXPECT_GT(sum, 0.0);
+    // work_for continues a pass across calls.
+    gpu->reset();
+    uint32_t passes = 0;
+    for (int i = 0; i < 1000 && passes < 2; ++i) passes += gpu->work_for(0.001);
+    EXPECT_EQ(gpu->samples(), 2u);
+}
+
+TEST(GpuRenderer, MethodSwitchAndLightMoveRestart) {
+    Scene scene = load_scene(k_assets + "glass_tile.glb");
+    RenderSettings s;
+    s.width = 16, s.height = 16, s.spp = 2;
+    auto gpu = make_gpu(scene, s);
+    REQUIRE_GPU(gpu);
+    gpu->add_samples(2);
+    Image walter = gpu->read_mean();
+    gpu->set_method(Method::naive);
+    EXPECT_EQ(gpu->samples(), 0u);
+    gpu->add_samples(2);
+    Image naive = gpu->read_mean();
+    EXPECT_NE(walter.rgb, naive.rgb);
+    scene.lights[0].position += glm::dvec3(0.05, 0.0, 0.0);
+    gpu->update_scene(scene);
+    EXPECT_EQ(gpu->samples(), 0u);
+}
+
+} // namespace snell
