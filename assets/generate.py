@@ -724,7 +724,7 @@ def scene_amber():
 
 def scene_glass_tile():
     """One glass tile with a smooth wavy top (shading normals) 1 mm above an opaque floor (W09 'glass tile')."""
-    IOR, SIGMA_S, SIGMA_A, G = 1.5, (8.0, 8.0, 8.0), (0.5, 0.4, 0.3), 0.2
+    IOR, SIGMA_S, SIGMA_A, G = 1.5, (60.0, 60.0, 60.0), (0.5, 0.4, 0.3), 0.2
     SIZE, THICKNESS, DOME, N = 0.12, 0.025, 0.003, 19       # 2*19*19 = 722 top triangles
     # (wavelength, amplitude) in m: curvature ~ 100/m, so the top focuses light ~3 cm deep (near the bottom)
     WAVES = [(0.045, 0.0015), (0.035, 0.0012), (0.028, 0.0008)]
@@ -751,7 +751,7 @@ def scene_glass_tile():
 
 def scene_glass_mosaic():
     """8 x 8 small glass tiles (domed wavy tops, 4 tints) over an opaque grout floor (W09 'glass mosaic')."""
-    IOR, SIGMA_S, G = 1.5, (10.0, 10.0, 10.0), 0.2
+    IOR, SIGMA_S, G = 1.5, (80.0, 80.0, 80.0), 0.2
     TINTS = [("clear", (0.5, 0.5, 0.5)), ("blue", (40.0, 15.0, 3.0)),
              ("green", (30.0, 4.0, 25.0)), ("amber", (3.0, 12.0, 35.0))]   # σ_a per tint (1/m)
     N_TILES, TILE, GAP, THICKNESS = 8, 0.05, 0.006, 0.008
