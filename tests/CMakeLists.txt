@@ -65,6 +65,7 @@ snell_add_test(snell_render_tests LABEL render TIMEOUT 1500
 snell_add_test(snell_app_tests LABEL app TIMEOUT 600
     SOURCES
         app/cli_test.cpp
+        app/viewer_test.cpp
     LIBS snell::core)
 add_dependencies(snell_app_tests snell)
 
