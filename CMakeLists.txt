@@ -19,7 +19,10 @@ option(SNELL_BUILD_TESTS "Build the test suite" ON)
 add_library(snell_warnings INTERFACE)
 target_compile_options(snell_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor
                                                 -Wcast-align -Wunused -Woverloaded-virtual
-                                                -Wformat=2 -Wimplicit-fallthrough)
+                                                -Wformat=2 -Wimplicit-fallthrough
+                                                # Vulkan structs are initialised as {VK_STRUCTURE_TYPE_...} with the
+                                                # other members zero by design.
+                                                -Wno-missing-field-initializers)
 if(SNELL_WERROR)
     target_compile_options(snell_warnings INTERFACE -Werror)
 endif()

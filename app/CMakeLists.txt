@@ -24,5 +24,3 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
 target_link_libraries(snell PRIVATE snell::gpu snell::cpu snell::solver snell::scene snell::core snell::shaders
                       snell::shader_layouts snell::glfw PkgConfig::IMGUI snell::warnings)
-# Vulkan structs are initialised as {VK_STRUCTURE_TYPE_...}: the remaining members are zero by design.
-set_source_files_properties(viewer/vulkan_window.cpp viewer/viewer.cpp PROPERTIES COMPILE_OPTIONS -Wno-missing-field-initializers)

@@ -128,9 +128,11 @@ int run_benchmark(const BenchOptions& o) {
         std::string key = hex(fnv1a(slurp(path) + "|" + std::to_string(o.width) + "x" + std::to_string(o.height) + "|" +
                                     std::to_string(o.reference_spp) + "|" + std::to_string(o.volume_samples) + "|v1"));
         fs::path cache = fs::path(o.out) / "cache" / (stem + "-" + key + ".exr");
-        Image reference;
-        if (fs::exists(cache)) {
+        fs::path cache_var = fs::path(o.out) / "cache" / (stem + "-" + key + "-variance.exr");
+        Image reference, reference_var;
+        if (fs::exists(cache) && fs::exists(cache_var)) {
             reference = read_image(cache.string());
+            reference_var = read_image(cache_var.string());
             if (reference.metadata["snell.bench_key"] != key) reference = Image();
         }
         if (reference.width == 0) {
@@ -144,8 +146,16 @@ int run_benchmark(const BenchOptions& o) {
             reference.metadata["snell.scene"] = path;
             reference.metadata["snell.reference_seconds"] =
                 fmt(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-            write_image(cache.string(), reference);
+            reference_var = r.variance;
+            reference_var.metadata["snell.bench_key"] = key;
+            write_image(cache_var.string(), reference_var);
+            write_image(cache.string(), reference);  // last: a cache entry is complete only with its variance
         }
+        // The reference's own noise: the relative RMSE a perfect renderer would still show against it.
+        double var_sum = 0;
+        for (float v : reference_var.rgb) var_sum += v;
+        const double ref_noise = std::sqrt(var_sum / double(std::max<size_t>(1, reference_var.rgb.size()))) /
+                                 std::max(1e-30, (reference.mean().x + reference.mean().y + reference.mean().z) / 3.0);
 
         // --- sweeps ------------------------------------------------------------------------------------------
         std::vector<Curve> curves;
@@ -245,6 +255,8 @@ int run_benchmark(const BenchOptions& o) {
         // --- summary -------------------------------------------------------------------------------------------
         md << "## " << stem << "\n\n";
         if (auto it = paper_notes().find(stem); it != paper_notes().end()) md << "Paper: " << it->second << ".\n\n";
+        md << "Reference: " << reference.metadata["snell.spp"] << " spp, its own noise " << fmt(100 * ref_noise)
+           << "% relative RMSE (the floor under every curve below).\n\n";
         if (have_plot) md << "![" << stem << "](" << (have_png ? stem + ".png" : stem + ".svg") << ")\n\n";
         md << "| backend | method | samples/s | time to 5% | time to 1% | ratio to walter (time to 5%) | final rel. RMSE | final 1-SSIM | device |\n";
         md << "|---|---|---|---|---|---|---|---|---|\n";

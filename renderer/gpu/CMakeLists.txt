@@ -11,5 +11,3 @@ add_library(snell_gpu STATIC
 target_link_libraries(snell_gpu PUBLIC snell::solver snell::scene snell::core snell::vulkan
                       PRIVATE snell::shaders snell::shader_layouts snell::warnings)
 add_library(snell::gpu ALIAS snell_gpu)
-# Vulkan structs are initialised as {VK_STRUCTURE_TYPE_...}: the remaining members are zero by design.
-target_compile_options(snell_gpu PRIVATE -Wno-missing-field-initializers)

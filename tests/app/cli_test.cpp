@@ -4,11 +4,13 @@
 #include "core/image.h"
 #include "tests/support/gltf_writer.h"
 
+#include <algorithm>
 #include <csignal>
 #include <fcntl.h>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <thread>
@@ -187,6 +189,40 @@ TEST(Cli, DiffExitCodes) {
     Image small(4, 4, 1.0f);
     write_image(dir + "/s.exr", small);
     EXPECT_EQ(snell("diff " + dir + "/a.exr " + dir + "/s.exr").code, 2);
+}
+
+} // namespace snell
+
+namespace snell {
+
+TEST(Cli, BenchQuickProducesWellFormedOutputs) {
+    // The CI smoke run of the benchmark: only that every output exists and is well formed (benchmarks never
+    // assert timings).
+    std::string dir = test::make_temp_dir("bench");
+    CliRun r = snell("bench --quick --out " + dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    std::string csv = slurp(dir + "/bench.csv");
+    ASSERT_EQ(csv.rfind("scene,backend,method,variant,spp,seconds,samples_per_second,rel_rmse,one_minus_ssim\n", 0), 0u) << csv;
+    int rows = 0, cpu_walter = 0;
+    std::istringstream in(csv);
+    std::string line;
+    std::getline(in, line);
+    while (std::getline(in, line)) {
+        ++rows;
+        EXPECT_EQ(std::count(line.begin(), line.end(), ','), 8) << line;
+        if (line.find(",cpu,walter,default,") != std::string::npos) ++cpu_walter;
+    }
+    EXPECT_GT(rows, 10);
+    EXPECT_GT(cpu_walter, 2);
+    std::string md = slurp(dir + "/summary.md");
+    for (const char* s : {"## cuboctahedron_sphere_light", "## glass_tile_sphere_light", "time to 1%", "ablations", "no hierarchy"})
+        EXPECT_NE(md.find(s), std::string::npos) << s;
+    EXPECT_TRUE(std::filesystem::exists(dir + "/cuboctahedron_sphere_light.svg"));
+    EXPECT_NE(slurp(dir + "/cuboctahedron_sphere_light.svg").find("<polyline"), std::string::npos);
+    // A second run reuses the cached references.
+    CliRun again = snell("bench --quick --out " + dir + " --backends cpu --methods walter --no-ablations");
+    EXPECT_EQ(again.code, 0) << again.err;
+    EXPECT_EQ(again.err.find("reference"), std::string::npos) << "the reference was rendered again:\n" << again.err;
 }
 
 } // namespace snell
