@@ -20,7 +20,7 @@ struct Signature {
 
 const std::map<std::string, Signature>& signatures() {
     static const std::map<std::string, Signature> s = {
-        {"frames", {1, 0}}, {"orbit", {2, 0}}, {"pan", {2, 0}}, {"zoom", {1, 0}}, {"reset", {0, 0}},
+        {"frames", {1, 0}}, {"spp", {1, 0}}, {"orbit", {2, 0}}, {"pan", {2, 0}}, {"zoom", {1, 0}}, {"reset", {0, 0}},
         {"light", {3, 0}}, {"light-drag", {2, 0}}, {"light-push", {1, 0}}, {"method", {0, 1}}, {"compare", {0, 1}},
         {"exposure", {1, 0}}, {"tonemap", {0, 1}}, {"resize", {2, 0}}, {"minimize", {0, 0}}, {"restore", {0, 0}},
         {"overlay", {0, 1}}, {"screenshot", {0, 1}},
@@ -57,7 +57,7 @@ std::vector<ScriptCommand> parse_script(const std::string& path) {
             fail(path, where, "'" + c.name + "' takes " + std::to_string(it->second.numbers + it->second.words) + " arguments");
         for (size_t i = 0; i < it->second.numbers; ++i)
             if (!is_number(c.args[i])) fail(path, where, "'" + c.args[i] + "' is not a number");
-        if ((c.name == "frames" && std::atof(c.args[0].c_str()) < 0) ||
+        if (((c.name == "frames" || c.name == "spp") && std::atof(c.args[0].c_str()) < 0) ||
             (c.name == "resize" && (std::atof(c.args[0].c_str()) < 1 || std::atof(c.args[1].c_str()) < 1)))
             fail(path, where, "value out of range");
         out.push_back(c);

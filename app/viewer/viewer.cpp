@@ -149,12 +149,14 @@ std::string expand_template(const std::string& t, const State& s, uint32_t spp, 
     return out;
 }
 
-/// Applies one script command; returns the number of frames to run before the next one.
-int apply_script(const ScriptCommand& c, State& s, GLFWwindow* window, std::string& screenshot_out) {
+/// Applies one script command; returns the number of frames to run before the next one ("spp N" instead sets the
+/// sample count the shown accumulation must reach first).
+int apply_script(const ScriptCommand& c, State& s, GLFWwindow* window, std::string& screenshot_out, uint32_t& spp_out) {
     auto num = [&](size_t i) { return script_number(c, i); };
     const std::string& n = c.name;
     if (n == "frames") return int(num(0));
-    if (n == "orbit") s.control->orbit(num(0), num(1), s.fb_height), s.scene_dirty = true;
+    if (n == "spp") spp_out = uint32_t(num(0));
+    else if (n == "orbit") s.control->orbit(num(0), num(1), s.fb_height), s.scene_dirty = true;
     else if (n == "pan") s.control->pan(num(0), num(1), s.fb_height), s.scene_dirty = true;
     else if (n == "zoom") s.control->zoom(num(0)), s.scene_dirty = true;
     else if (n == "reset") s.control->reset(), s.scene_dirty = true;
@@ -287,6 +289,7 @@ int run_viewer(const ViewerOptions& options, Scene scene_in) {
     const std::string scene_name = std::filesystem::path(options.scene_path).stem().string();
     size_t script_pos = 0;
     int script_wait = 0;
+    uint32_t script_wait_spp = 0;  // "spp N": the shown accumulation must reach N samples before the script goes on
     int frames = 0;
     double frame_ms = 0, work_ms = 0, samples_per_second = 0;
     std::string script_screenshot;
@@ -322,13 +325,20 @@ int run_viewer(const ViewerOptions& options, Scene scene_in) {
         if (vw.minimized()) glfwWaitEventsTimeout(0.05);
         else glfwPollEvents();
 
-        // Scripted input: each command applies before the next frame; "frames N" waits N frames.
+        // Scripted input: each command applies before the next frame; "frames N" waits N frames, "spp N" waits until
+        // the shown image has N samples per pixel, and a screenshot waits for at least one (on a loaded machine a
+        // frame's budget may cover only part of the image, and an empty accumulation is no picture).
+        const gpu::GpuRenderer& shown_now =
+            (s.compare == Compare::toggle && s.show_naive && naive_renderer) ? *naive_renderer : *main_renderer;
         if (script_wait > 0) --script_wait;
-        else
-            while (script_pos < script.size() && script_wait == 0) {
-                script_wait = apply_script(script[script_pos++], s, window, script_screenshot);
+        else if (script_wait_spp > 0 && shown_now.samples() < script_wait_spp) {
+        } else if (script_screenshot.empty()) {
+            script_wait_spp = 0;
+            while (script_pos < script.size() && script_wait == 0 && script_wait_spp == 0) {
+                script_wait = apply_script(script[script_pos++], s, window, script_screenshot, script_wait_spp);
                 if (!script_screenshot.empty()) break;
             }
+        }
 
         // Resize: new swapchain and accumulation buffers.
         if (!vw.minimized() && (uint32_t(s.fb_width) != vw.extent().width || uint32_t(s.fb_height) != vw.extent().height))
@@ -355,8 +365,9 @@ int run_viewer(const ViewerOptions& options, Scene scene_in) {
         uint32_t image = 0;
         if (!vw.begin_frame(cb, image)) {
             if (!vw.minimized()) continue;
-            // Minimised: keep refining quietly so the picture is better when it comes back.
-            main_renderer->work_for(0.01);
+            // Minimised: keep refining quietly what is shown, so the picture is better when it comes back (and a
+            // script waiting for samples goes on).
+            ((s.compare == Compare::toggle && s.show_naive && naive_renderer) ? *naive_renderer : *main_renderer).work_for(0.01);
             continue;
         }
         VkExtent2D ext = vw.extent();
@@ -476,7 +487,9 @@ int run_viewer(const ViewerOptions& options, Scene scene_in) {
         frame_ms = std::chrono::duration<double, std::milli>(now - last_frame).count();
         last_frame = now;
 
-        if (s.screenshot_requested || !script_screenshot.empty()) {
+        const bool script_shot_ready = !script_screenshot.empty() && !s.scene_dirty && !s.method_dirty &&
+                                       (s.compare == Compare::toggle && s.show_naive && naive_renderer ? *naive_renderer : *main_renderer).samples() > 0;
+        if (s.screenshot_requested || script_shot_ready) {
             vkDeviceWaitIdle(ctx.device());
             std::string path = script_screenshot.empty()
                                    ? expand_template(options.screenshot_template, s, a.samples(), scene_name) + ".png"
@@ -487,7 +500,9 @@ int run_viewer(const ViewerOptions& options, Scene scene_in) {
             s.screenshot_requested = false;
             script_screenshot.clear();
         }
-        if (options.frames >= 0 && frames >= options.frames && script_pos >= script.size() && script_wait == 0) break;
+        if (options.frames >= 0 && frames >= options.frames && script_pos >= script.size() && script_wait == 0 &&
+            script_wait_spp == 0 && script_screenshot.empty())
+            break;
     }
     vkDeviceWaitIdle(ctx.device());
     if (!options.screenshot.empty()) write_screenshot(options.screenshot);

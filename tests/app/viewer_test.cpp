@@ -105,13 +105,14 @@ TEST(Viewer, ScreenshotMatchesAHeadlessRenderOfTheSameView) {
     REQUIRE_VIEWER();
     std::string dir = test::make_temp_dir("viewer-parity");
     // The light moves by script (an absolute position render --light can reproduce); the camera stays.
-    std::string script = write_script(dir, "light 1.1 0.9 2.2\nframes 60\n");
+    // "spp 8" waits for eight samples per pixel however loaded the machine is (frames alone may not get there).
+    std::string script = write_script(dir, "light 1.1 0.9 2.2\nframes 2\nspp 8\n");
     std::string err;
     ASSERT_EQ(view(k_assets + "cuboctahedron.glb --size 64x64 --script " + script + " --frames 1 --screenshot " + dir + "/view.exr", err), 0)
         << err;
     Image shown = read_image(dir + "/view.exr");
     int n_view = std::stoi(shown.metadata["snell.spp"]);
-    ASSERT_GT(n_view, 0);
+    ASSERT_GE(n_view, 8);
     std::string render = k_snell + " render " + k_assets + "cuboctahedron.glb --size 64x64 --spp 64 --seed 77 --light 1.1,0.9,2.2 --out " +
                          dir + "/ref.exr --variance " + dir + "/ref_var.exr --quiet";
     ASSERT_EQ(std::system(render.c_str()), 0);
