@@ -5,6 +5,11 @@ find_package(nlohmann_json 3 REQUIRED)
 include(GoogleTest)
 
 set(SNELL_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH "The project's shared folder (docs, assets-external, peer-reference)")
+if(NOT EXISTS "${SNELL_SHARED_DIR}/assets-external" OR NOT EXISTS "${SNELL_SHARED_DIR}/peer-reference")
+    # The external-file and peer-reference tests fail (not skip) without it: say why at configure time.
+    message(WARNING "SNELL_SHARED_DIR=${SNELL_SHARED_DIR} has no assets-external/ or peer-reference/: the ExternalFiles "
+                    "and PeerReference tests will fail. Clone next to the shared folder or pass -DSNELL_SHARED_DIR=...")
+endif()
 
 add_library(snell_test_support STATIC support/gltf_writer.cpp support/solver_fixtures.cpp support/render_compare.cpp)
 target_include_directories(snell_test_support PUBLIC ${PROJECT_SOURCE_DIR})
