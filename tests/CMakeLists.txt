@@ -90,6 +90,11 @@ snell_add_test(snell_gpu_render_tests LABEL render TIMEOUT 1500
 add_test(NAME gpu_render_tests_under_validation
     COMMAND snell_gpu_render_tests --gtest_filter=GpuRenderer.*:EveryCommittedScene/GpuVsCpu.AgreesStatistically/cuboctahedron*:EveryCommittedScene/GpuVsCpu.AgreesStatistically/glass_tile
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-set_tests_properties(gpu_render_tests_under_validation PROPERTIES LABELS robustness ENVIRONMENT SNELL_VK_VALIDATION=1 TIMEOUT 1200)
+# Under the asan preset LeakSanitizer reports 128 bytes per compute pipeline realloc'ed from lavapipe's JIT-compiled
+# shader code (frames in an "<unknown module>" at each pipeline's code address, so no suppression file can name
+# it); leak detection is off for this one test, ASan's memory-error checks stay on. Our own Vulkan objects are
+# checked by the validation layer (object tracking at vkDestroyDevice) and the viewer's bounded-memory test.
+set_tests_properties(gpu_render_tests_under_validation PROPERTIES LABELS robustness TIMEOUT 1200
+    ENVIRONMENT "SNELL_VK_VALIDATION=1;ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
 
 add_subdirectory(fuzz)

@@ -278,8 +278,15 @@ Scene parse(const uint8_t* data, size_t size, const std::string& name, bool bina
     std::string err, warn;
     // tinygltf joins base_dir and the uri itself; give it the real folder (or a path that resolves nowhere).
     std::string search_dir = box.root.empty() ? std::string("/nonexistent-snell-sandbox") : box.root;
-    bool ok = binary ? loader.LoadBinaryFromMemory(&model, &err, &warn, glb.data(), unsigned(glb.size()), search_dir)
-                     : loader.LoadASCIIFromString(&model, &err, &warn, json.data(), unsigned(json.size()), search_dir);
+    bool ok = false;
+    try {
+        ok = binary ? loader.LoadBinaryFromMemory(&model, &err, &warn, glb.data(), unsigned(glb.size()), search_dir)
+                    : loader.LoadASCIIFromString(&model, &err, &warn, json.data(), unsigned(json.size()), search_dir);
+    } catch (const std::exception& e) {
+        // tinygltf 2.8 indexes some malformed inputs with vector::at (a GLB buffer 0 of byteLength 0 over a BIN
+        // chunk: fuzz regression glb-empty-bin-buffer); any such throw is a malformed file, not a crash.
+        ctx.error("", std::string("glTF parse error: malformed file (") + one_line(e.what()) + ")");
+    }
     if (!ok || !err.empty()) ctx.error("", "glTF parse error: " + one_line(err.empty() ? "unknown" : err));
     if (!warn.empty()) ctx.warn("tinygltf: " + one_line(warn));
 
