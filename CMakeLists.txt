@@ -36,6 +36,11 @@ endif()
 if(SNELL_FUZZ AND NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
     message(FATAL_ERROR "SNELL_FUZZ needs clang (libFuzzer); use the asan preset")
 endif()
+if(SNELL_FUZZ)
+    # Coverage counters in every translation unit (the loader, tinygltf's, stb's), not only the fuzz entry: without
+    # them libFuzzer sees 77 edges and mutates blindly. Linking libFuzzer's main stays with the fuzz targets.
+    add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 
 find_package(Threads REQUIRED)
 
