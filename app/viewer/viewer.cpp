@@ -294,6 +294,7 @@ int run_viewer(const ViewerOptions& options, Scene scene_in) {
     double frame_ms = 0, work_ms = 0, samples_per_second = 0;
     std::string script_screenshot;
     auto last_frame = clock_type::now();
+    const auto loop_start = last_frame;
 
     auto write_screenshot = [&](const std::string& path) {
         // PNG: exactly the displayed image (without the overlay); EXR: the accumulated mean with its spp.
@@ -505,6 +506,12 @@ int run_viewer(const ViewerOptions& options, Scene scene_in) {
             break;
     }
     vkDeviceWaitIdle(ctx.device());
+    {
+        // One line for scripts and benchmarks: frame rate over the whole session and what the accumulation reached.
+        double seconds = std::chrono::duration<double>(clock_type::now() - loop_start).count();
+        std::fprintf(stderr, "snell view: %d frames in %.2f s (%.1f fps), %u spp at %ux%u\n", frames, seconds,
+                     seconds > 0 ? frames / seconds : 0.0, main_renderer->samples(), vw.extent().width, vw.extent().height);
+    }
     if (!options.screenshot.empty()) write_screenshot(options.screenshot);
     if (ctx.validation_enabled() && ctx.validation_message_count()) {
         for (const std::string& m : ctx.validation_messages()) std::fprintf(stderr, "snell view: validation: %s\n", m.c_str());

@@ -34,15 +34,21 @@ bool intersect_triangle(vec3 o, vec3 d, GpuTriangle tr, float t_min, inout float
     return true;
 }
 
-bool ray_box(vec3 o, vec3 inv_d, vec3 lo, vec3 hi, float t_min, float t_max) {
+const float k_box_miss = 3.0e38;
+
+/// Entry distance of the ray into the box within [t_min, t_max], or k_box_miss when it misses.
+float ray_box_entry(vec3 o, vec3 inv_d, vec3 lo, vec3 hi, float t_min, float t_max) {
     vec3 a = (lo - o) * inv_d, b = (hi - o) * inv_d;
     vec3 near = min(a, b), far = max(a, b);
     float t0 = max(max(near.x, near.y), max(near.z, t_min));
     float t1 = min(min(far.x, far.y), min(far.z, t_max));
-    return t0 <= t1;
+    return t0 <= t1 ? t0 : k_box_miss;
 }
 
-/// Closest hit in (t_min, t_max), or any hit when `any_hit` (then only .hit is meaningful).
+/// Closest hit in (t_min, t_max), or any hit when `any_hit` (then only .hit is meaningful). Front-to-back: both
+/// children's boxes are tested before they are pushed, the nearer is visited first, and a popped node whose entry
+/// lies beyond the closest hit found since it was pushed is skipped. Against the unordered traversal that tested
+/// each box when popped, this cut the Teapot's `naive` render (eye and shadow rays only) by ~30% on lavapipe.
 Hit bvh_trace(vec3 o, vec3 d, float t_min, float t_max, bool any_hit) {
     Hit h;
     h.hit = false;
@@ -51,14 +57,20 @@ Hit bvh_trace(vec3 o, vec3 d, float t_min, float t_max, bool any_hit) {
     h.u = 0.0;
     h.v = 0.0;
     vec3 inv_d = 1.0 / max(abs(d), vec3(1e-30)) * sign(d + vec3(1e-38));
+    GpuBvhNode root = bvh_nodes[0];
+    float t_root = ray_box_entry(o, inv_d, root.lo.xyz, root.hi.xyz, t_min, h.t);
+    if (t_root == k_box_miss) return h;
     uint stack[64];
+    float entry[64];
     int sp = 0;
-    stack[sp++] = 0u;
+    stack[sp] = 0u;
+    entry[sp++] = t_root;
     while (sp > 0) {
         if (!loop_budget_left()) break;
         g_loop++;
-        GpuBvhNode n = bvh_nodes[stack[--sp]];
-        if (!ray_box(o, inv_d, n.lo.xyz, n.hi.xyz, t_min, h.t)) continue;
+        --sp;
+        if (entry[sp] > h.t) continue;  // a closer hit was found after this node was pushed
+        GpuBvhNode n = bvh_nodes[stack[sp]];
         if (n.link.z == 1u) {
             for (uint i = 0u; i < n.link.y; ++i) {
                 g_loop++;
@@ -73,12 +85,24 @@ Hit bvh_trace(vec3 o, vec3 d, float t_min, float t_max, bool any_hit) {
             }
             continue;
         }
+        GpuBvhNode a = bvh_nodes[n.link.x], b = bvh_nodes[n.link.y];
+        float ta = ray_box_entry(o, inv_d, a.lo.xyz, a.hi.xyz, t_min, h.t);
+        float tb = ray_box_entry(o, inv_d, b.lo.xyz, b.hi.xyz, t_min, h.t);
         if (sp + 2 > 64) {
             atomicAdd(counters[SNELL_COUNTER_STACK_OVERFLOW], 1u);
             continue;
         }
-        stack[sp++] = n.link.y;
-        stack[sp++] = n.link.x;
+        // Push the farther first so that the nearer is popped next.
+        uint near_id = ta <= tb ? n.link.x : n.link.y, far_id = ta <= tb ? n.link.y : n.link.x;
+        float t_near = min(ta, tb), t_far = max(ta, tb);
+        if (t_far != k_box_miss) {
+            stack[sp] = far_id;
+            entry[sp++] = t_far;
+        }
+        if (t_near != k_box_miss) {
+            stack[sp] = near_id;
+            entry[sp++] = t_near;
+        }
     }
     return h;
 }
