@@ -44,7 +44,10 @@ bool loop_budget_left() { return g_loop < SNELL_LOOP_BUDGET; }
 void main() {
     uint i = gl_GlobalInvocationID.x;
     if (i >= dispatch.work.z) return;
-    uint pixel = dispatch.work.y + i;
+    // Pass position → pixel through the row stride (layouts.h): a dispatch covers rows spread over the image, so its
+    // cost predicts the next one's and the renderer's dispatch sizing holds a frame budget.
+    uint j = dispatch.work.y + i, width = frame.size.x;
+    uint pixel = (((j / width) * dispatch.strata.w) % frame.size.y) * width + j % width;
     uint sample_index = dispatch.work.x;
     vec3 value = trace_eye_sample(pixel, sample_index);
     if (any(isnan(value)) || any(isinf(value))) value = vec3(0.0);  // never poison a pixel (the CPU does the same)

@@ -292,6 +292,7 @@ int run_viewer(const ViewerOptions& options, Scene scene_in) {
     uint32_t script_wait_spp = 0;  // "spp N": the shown accumulation must reach N samples before the script goes on
     int frames = 0;
     double frame_ms = 0, work_ms = 0, samples_per_second = 0;
+    double acquire_seconds = 0, work_seconds = 0;  // totals for the exit line: waiting for the swapchain, rendering
     std::string script_screenshot;
     auto last_frame = clock_type::now();
     const auto loop_start = last_frame;
@@ -364,7 +365,10 @@ int run_viewer(const ViewerOptions& options, Scene scene_in) {
 
         VkCommandBuffer cb;
         uint32_t image = 0;
-        if (!vw.begin_frame(cb, image)) {
+        auto acquire_start = clock_type::now();
+        const bool acquired = vw.begin_frame(cb, image);
+        acquire_seconds += std::chrono::duration<double>(clock_type::now() - acquire_start).count();
+        if (!acquired) {
             if (!vw.minimized()) continue;
             // Minimised: keep refining quietly what is shown, so the picture is better when it comes back (and a
             // script waiting for samples goes on).
@@ -391,6 +395,7 @@ int run_viewer(const ViewerOptions& options, Scene scene_in) {
             main_renderer->work_for(budget);
         }
         work_ms = std::chrono::duration<double, std::milli>(clock_type::now() - work_start).count();
+        work_seconds += work_ms / 1000.0;
         if (work_ms > 0) samples_per_second = double(main_renderer->samples() - before) * ext.width * ext.height / (work_ms / 1000.0);
 
         // Tone-map into the pixel buffer, copy to the swapchain image, draw the overlay.
@@ -509,8 +514,11 @@ int run_viewer(const ViewerOptions& options, Scene scene_in) {
     {
         // One line for scripts and benchmarks: frame rate over the whole session and what the accumulation reached.
         double seconds = std::chrono::duration<double>(clock_type::now() - loop_start).count();
-        std::fprintf(stderr, "snell view: %d frames in %.2f s (%.1f fps), %u spp at %ux%u\n", frames, seconds,
-                     seconds > 0 ? frames / seconds : 0.0, main_renderer->samples(), vw.extent().width, vw.extent().height);
+        double per = frames > 0 ? 1000.0 / frames : 0.0;
+        std::fprintf(stderr, "snell view: %d frames in %.2f s (%.1f fps), %u spp at %ux%u; per frame %.1f ms rendering, "
+                     "%.1f ms waiting for the swapchain, %.1f ms the rest\n", frames, seconds,
+                     seconds > 0 ? frames / seconds : 0.0, main_renderer->samples(), vw.extent().width, vw.extent().height,
+                     work_seconds * per, acquire_seconds * per, (seconds - work_seconds - acquire_seconds) * per);
     }
     if (!options.screenshot.empty()) write_screenshot(options.screenshot);
     if (ctx.validation_enabled() && ctx.validation_message_count()) {

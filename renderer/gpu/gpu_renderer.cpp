@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <numeric>
 
 namespace snell::gpu {
 
@@ -34,7 +35,8 @@ struct GpuRenderer::Impl {
     Buffer frame, bvh, tris, normals, materials, media, lights, pn, solver_tris, mean, m2, partial, counters;
     std::unique_ptr<ComputePipeline> pipeline;
     uint32_t samples = 0;
-    uint32_t pixels_per_dispatch = 4096;
+    uint32_t pixels_per_dispatch = 4096;  ///< pixels of the last step before the end of the pass cut it short
+    double seconds_per_pixel = 0;          ///< the last step's wall time per pixel, all strata (0: not measured)
     bool fresh = true;  ///< the next pass resets the accumulators
     uint32_t pass_first = 0;  ///< next pixel of the pass in progress (work_for)
 
@@ -76,11 +78,20 @@ struct GpuRenderer::Impl {
         pipeline->bind({&frame, &bvh, &tris, &normals, &materials, &media, &lights, &pn, &solver_tris, &mean, &m2, &partial, &counters});
     }
 
+    /// The pass order's row stride (layouts.h, GpuDispatch::strata.w): the integer nearest H/φ that is coprime to H,
+    /// so consecutive rows of the pass lie far apart and every row is visited once per pass.
+    static uint32_t row_stride(uint32_t height) {
+        if (height <= 2) return 1;
+        uint32_t s = std::max(1u, uint32_t(std::lround(double(height) * 0.6180339887498949)));
+        while (std::gcd(s, height) != 1) ++s;
+        return s % height;
+    }
+
     /// One dispatch; returns its wall time in seconds.
     double dispatch(uint32_t sample, uint32_t first, uint32_t count, uint32_t stratum_first, uint32_t strata, bool last, bool reset) {
         GpuDispatch d{};
         d.work = glm::uvec4(sample, first, count, reset ? 1u : 0u);
-        d.strata = glm::uvec4(stratum_first, strata, last ? 1u : 0u, 0u);
+        d.strata = glm::uvec4(stratum_first, strata, last ? 1u : 0u, row_stride(uint32_t(settings.height)));
         auto t0 = std::chrono::steady_clock::now();
         ctx->run_commands([&](VkCommandBuffer cb) {
             pipeline->record(cb, &d, (count + 63) / 64);
@@ -89,23 +100,26 @@ struct GpuRenderer::Impl {
         return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     }
 
-    /// Dispatches the next pixel range of the pass in progress (all its strata); true when the pass completed.
-    bool step() {
+    /// Dispatches the next pixel range of the pass in progress (all its strata), sized to take about `target`
+    /// seconds; true when the pass completed.
+    bool step(double target) {
         const uint32_t n = pixel_count();
         const uint32_t K = std::max(1u, settings.volume_samples);
         // A few strata per dispatch keep every invocation far below lavapipe's loop budget (docs/platform.md).
         const uint32_t chunk = std::min(K, 4u);
-        const double target = 0.03;  // tens of milliseconds: responsive, and well inside any GPU watchdog
+        // Size this step so that all its strata together take about `target`, from the cost per pixel the last
+        // step measured, growing at most 2x per step: the cost per pixel differs by 100x between empty rows and the
+        // medium (the row stride of the pass order spreads each step over the image, the cap guards what is left).
+        if (seconds_per_pixel > 0)
+            pixels_per_dispatch = uint32_t(std::clamp(target / seconds_per_pixel, 64.0, std::max(64.0, 2.0 * pixels_per_dispatch)));
+        pixels_per_dispatch = std::min(std::max(64u, (pixels_per_dispatch + 63) / 64 * 64), n);
         uint32_t count = std::min(pixels_per_dispatch, n - pass_first);
         double seconds = 0;
         for (uint32_t s0 = 0; s0 < K; s0 += chunk) {
             uint32_t strata = std::min(chunk, K - s0);
             seconds += dispatch(samples, pass_first, count, s0, strata, s0 + strata >= K, fresh);
         }
-        // Adapt the pixel count so the next dispatch takes about `target`.
-        double per_pixel = seconds / std::max(1u, count) / ((K + chunk - 1) / chunk);
-        uint32_t want = per_pixel > 0 ? uint32_t(std::clamp(target / per_pixel, 64.0, double(n))) : n;
-        pixels_per_dispatch = std::max(64u, (want + 63) / 64 * 64);
+        seconds_per_pixel = seconds / std::max(1u, count);
         pass_first += count;
         if (pass_first < n) return false;
         pass_first = 0;
@@ -118,7 +132,9 @@ struct GpuRenderer::Impl {
     bool pass(const std::atomic<bool>* cancel) {
         for (;;) {
             if (cancel && cancel->load()) return false;
-            if (step()) return true;
+            // Headless: dispatches of ~0.2 s (a small dispatch costs lavapipe ~20% in fixed overhead and idle
+            // cores at its tail); Ctrl-C is still answered within a fraction of a second, well inside any GPU watchdog.
+            if (step(0.2)) return true;
         }
     }
 
@@ -188,9 +204,13 @@ void GpuRenderer::reset() {
 uint32_t GpuRenderer::work_for(double seconds) {
     auto start = std::chrono::steady_clock::now();
     uint32_t done = 0;
+    double left = seconds;
     do {
-        if (m_impl->step()) ++done;
-    } while (std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() < seconds);
+        // Interactive: each dispatch sized to what is left of the budget, at most 30 ms, so that a frame ends near
+        // its budget instead of one dispatch past it (at least one dispatch, of at least 5 ms, per call).
+        if (m_impl->step(std::clamp(left, 0.005, 0.03))) ++done;
+        left = seconds - std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    } while (left > 0.005);
     return done;
 }
 

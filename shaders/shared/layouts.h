@@ -92,7 +92,9 @@ struct GpuFrame {
 /// Per-dispatch constants (push constants). 32 bytes.
 struct GpuDispatch {
     uvec4 work;           ///< x: sample index, y: first pixel, z: pixel count, w: flags (1 = reset the pixel's accumulator)
-    uvec4 strata;         ///< x: first volume stratum, y: strata in this dispatch, z: 1 = last chunk of this sample, w: unused
+    uvec4 strata;         ///< x: first volume stratum, y: strata in this dispatch, z: 1 = last chunk of this sample,
+                          ///< w: row stride S of the pass order, coprime to the height H: pass position j is the pixel
+                          ///< ((j / W)·S mod H)·W + j mod W, so that any range of positions samples rows all over the image
 };
 
 SNELL_CONST(uint, SNELL_NO_MEDIUM, 0xffffffffu)
