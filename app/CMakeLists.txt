@@ -17,6 +17,7 @@ add_executable(snell
     viewer/viewer.cpp
     bench/bench.cpp
     bench/plot_svg.cpp
+    bench/error_curve.cpp
 )
 target_include_directories(snell PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(snell PRIVATE SNELL_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
@@ -24,3 +25,20 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
 target_link_libraries(snell PRIVATE snell::gpu snell::cpu snell::solver snell::scene snell::core snell::shaders
                       snell::shader_layouts snell::glfw PkgConfig::IMGUI snell::warnings)
+
+# The benchmark as build targets: `cmake --build build/release --target bench` runs `snell bench` with
+# SNELL_BENCH_ARGS (default: the full run over the seven analogues, hours on 2 cores; see docs/benchmarks.md for
+# the reduced settings that were measured), `--target bench-quick` the two-minute smoke run. Outputs go to
+# BUILD/snell-bench and BUILD/snell-bench-quick.
+set(SNELL_BENCH_ARGS "" CACHE STRING "extra arguments of the 'bench' target, e.g. --size 64x64 --curve-seconds 20")
+separate_arguments(snell_bench_args UNIX_COMMAND "${SNELL_BENCH_ARGS}")
+add_custom_target(bench
+    COMMAND snell bench --out ${CMAKE_BINARY_DIR}/snell-bench ${snell_bench_args}
+    DEPENDS snell
+    USES_TERMINAL
+    COMMENT "snell bench -> ${CMAKE_BINARY_DIR}/snell-bench")
+add_custom_target(bench-quick
+    COMMAND snell bench --quick --out ${CMAKE_BINARY_DIR}/snell-bench-quick
+    DEPENDS snell
+    USES_TERMINAL
+    COMMENT "snell bench --quick -> ${CMAKE_BINARY_DIR}/snell-bench-quick")

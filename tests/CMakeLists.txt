@@ -41,6 +41,8 @@ snell_add_test(snell_unit_tests LABEL unit
         unit/loader_test.cpp
         unit/assets_test.cpp
         unit/pn_tree_test.cpp
+        unit/error_curve_test.cpp
+        ${PROJECT_SOURCE_DIR}/app/bench/error_curve.cpp
     LIBS snell::solver snell::scene snell::core)
 add_dependencies(snell_unit_tests snell)
 

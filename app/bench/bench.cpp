@@ -1,5 +1,7 @@
 // The speed-against-error benchmark (see bench.h).
 #include "app/bench/bench.h"
+#include "app/bench/error_curve.h"
+#include "app/progress.h"
 
 #include "app/bench/plot_svg.h"
 #include "core/error.h"
@@ -86,20 +88,6 @@ constexpr int k_fixed = 1, k_precise = 2;
 
 } // namespace
 
-double time_to_error(const std::vector<double>& t, const std::vector<double>& e, double level, bool& extrapolated) {
-    extrapolated = false;
-    if (t.empty()) return -1;
-    for (size_t i = 0; i < t.size(); ++i) {
-        if (e[i] > level) continue;
-        if (i == 0) return t[0];  // already below at the first point (an upper bound)
-        double a = std::log(e[i - 1]), b = std::log(e[i]), f = (std::log(level) - a) / (b - a);
-        return std::exp(std::log(t[i - 1]) + f * (std::log(t[i]) - std::log(t[i - 1])));
-    }
-    extrapolated = true;
-    double r = e.back() / level;
-    return t.back() * r * r;  // error ∝ t^(−1/2)
-}
-
 int run_benchmark(const BenchOptions& o) {
     fs::create_directories(o.out);
     fs::create_directories(fs::path(o.out) / "cache");
@@ -111,7 +99,9 @@ int run_benchmark(const BenchOptions& o) {
        << " spp; sweeps up to " << o.max_spp << " spp or " << o.curve_seconds << " s per curve; volume samples "
        << o.volume_samples << (o.quick ? "; quick mode" : "") << ".\n";
     md << "Errors: relative RMSE (RMSE over pixel-channels / mean of the reference) and 1 - SSIM of the tone-mapped "
-          "images. Time-to-X% marked ~ is extrapolated with error ~ t^-1/2 beyond the last measured point.\n\n";
+          "images. Time-to-X% is read off each curve's own error, sqrt(e^2 - e_ref^2) with e_ref the reference's noise, "
+          "interpolated log-log; marked ~ it is extrapolated with error ~ t^-1/2 beyond the last measured point; a curve "
+          "whose error falls slower than t^-1/4 over its last half is biased and \"stalls\" (never reaches the level).\n\n";
 
     for (const std::string& name : o.scenes) {
         std::string path = fs::exists(name) ? name : o.assets_dir + "/" + name + ".glb";
@@ -137,9 +127,12 @@ int run_benchmark(const BenchOptions& o) {
         }
         if (reference.width == 0) {
             auto t0 = std::chrono::steady_clock::now();
+            // A bar with ETA on a terminal, a line every ~10% in a log (the reference is the long part of a run).
+            Progress progress("  " + stem + " reference", false);
             RenderResult r = cpu::CpuRenderer(scene, ref_settings).render(
-                [&](double f, uint32_t) { std::fprintf(stderr, "\r  reference %3.0f%%", 100 * f); });
-            std::fprintf(stderr, "\n");
+                [&](double f, uint32_t spp) { progress.update(f, std::to_string(spp) + "/" + std::to_string(o.reference_spp) + " spp"); });
+            progress.finish(std::to_string(r.spp) + " spp in " +
+                            fmt(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()) + " s");
             reference = r.mean;
             reference.metadata["snell.bench_key"] = key;
             reference.metadata["snell.spp"] = std::to_string(r.spp);
@@ -197,7 +190,7 @@ int run_benchmark(const BenchOptions& o) {
                     p.rel_rmse = cr.rel_rmse;
                     p.dssim = 1.0 - mean_ssim(r.snapshot_means[i], reference);
                     c.points.push_back(p);
-                    csv << stem << "," << backend << "," << method_name(m) << ",default," << p.spp << "," << fmt(p.seconds, k_precise) << ","
+                    csv << stem << "," << backend << "," << method_name(m) << ",sweep," << p.spp << "," << fmt(p.seconds, k_precise) << ","
                         << fmt(p.samples_per_second, k_precise) << "," << fmt(p.rel_rmse, k_precise) << "," << fmt(p.dssim, k_precise) << "\n";
                 }
                 std::fprintf(stderr, "  %s: %zu points, last %.3g s rel RMSE %.3g\n", c.label.c_str(), c.points.size(),
@@ -211,7 +204,7 @@ int run_benchmark(const BenchOptions& o) {
             void (*apply)(solver::SolverOptions&);
         };
         const Variant variants[] = {
-            {"default", [](solver::SolverOptions&) {}},
+            {"all components", [](solver::SolverOptions&) {}},
             {"no hierarchy", [](solver::SolverOptions& v) { v.use_tree = false; }},
             {"no sidedness cull", [](solver::SolverOptions& v) { v.cull_sidedness = false; }},
             {"no critical-angle cull", [](solver::SolverOptions& v) { v.cull_critical = false; }},
@@ -258,31 +251,44 @@ int run_benchmark(const BenchOptions& o) {
         md << "Reference: " << reference.metadata["snell.spp"] << " spp, its own noise " << fmt(100 * ref_noise)
            << "% relative RMSE (the floor under every curve below).\n\n";
         if (have_plot) md << "![" << stem << "](" << (have_png ? stem + ".png" : stem + ".svg") << ")\n\n";
-        md << "| backend | method | samples/s | time to 5% | time to 1% | ratio to walter (time to 5%) | final rel. RMSE | final 1-SSIM | device |\n";
-        md << "|---|---|---|---|---|---|---|---|---|\n";
-        std::map<std::string, double> walter_t5;
-        auto t_of = [](const Curve& c, double level, bool& ex) {
+        md << "| backend | method | samples/s | time to 5% | time to 1% | ratio to walter (time to 5%) | final rel. RMSE | "
+              "final rel. RMSE, reference noise removed | final 1-SSIM | device |\n";
+        md << "|---|---|---|---|---|---|---|---|---|---|\n";
+        // The measured error is the curve's own and the reference's noise together (independent, so their squares
+        // add); time-to-X uses the curve's own, sqrt(e² − e_ref²), floored at 1e-6 where the two are equal. Without
+        // this a 1% level under the reference's noise would never be reached however long the curve ran.
+        auto own_error = [&](double e) { return std::sqrt(std::max(1e-12, e * e - ref_noise * ref_noise)); };
+        auto t_of = [&](const Curve& c, double level, CurveReach& reach) {
             std::vector<double> t, e;
-            for (const Point& p : c.points) t.push_back(p.seconds), e.push_back(p.rel_rmse);
-            return time_to_error(t, e, level, ex);
+            for (const Point& p : c.points) t.push_back(p.seconds), e.push_back(own_error(p.rel_rmse));
+            return time_to_error(t, e, level, reach);
         };
+        // "~" marks an extrapolation, "> T (stalls)" a curve whose error stopped falling (a biased method).
+        auto t_text = [](double t, CurveReach reach) {
+            if (reach == CurveReach::stalls) return "not reached, stalls (> " + fmt(t) + " s)";
+            return std::string(reach == CurveReach::extrapolated ? "~" : "") + fmt(t) + " s";
+        };
+        std::map<std::string, double> walter_t5;
         for (const Curve& c : curves)
             if (c.method == Method::walter && !c.points.empty()) {
-                bool ex;
-                walter_t5[c.backend] = t_of(c, 0.05, ex);
+                CurveReach reach;
+                double t = t_of(c, 0.05, reach);
+                if (reach == CurveReach::measured || reach == CurveReach::extrapolated) walter_t5[c.backend] = t;
             }
         for (const Curve& c : curves) {
             if (c.points.empty()) {
-                md << "| " << c.backend << " | " << method_name(c.method) << " | – | – | – | – | – | – | " << c.note << " |\n";
+                md << "| " << c.backend << " | " << method_name(c.method) << " | – | – | – | – | – | – | – | " << c.note << " |\n";
                 continue;
             }
-            bool ex5, ex1;
-            double t5 = t_of(c, 0.05, ex5), t1 = t_of(c, 0.01, ex1);
+            CurveReach r5, r1;
+            double t5 = t_of(c, 0.05, r5), t1 = t_of(c, 0.01, r1);
             const Point& last = c.points.back();
-            double ratio = walter_t5.count(c.backend) && walter_t5[c.backend] > 0 ? t5 / walter_t5[c.backend] : 0;
+            std::string ratio = "–";
+            if (walter_t5.count(c.backend) && walter_t5[c.backend] > 0)
+                ratio = (r5 == CurveReach::stalls ? "> " : "") + fmt(t5 / walter_t5[c.backend], k_fixed);
             md << "| " << c.backend << " | " << method_name(c.method) << " | " << fmt(last.samples_per_second) << " | "
-               << (ex5 ? "~" : "") << fmt(t5) << " s | " << (ex1 ? "~" : "") << fmt(t1) << " s | " << fmt(ratio, k_fixed) << " | "
-               << fmt(last.rel_rmse) << " | " << fmt(last.dssim) << " | " << c.note << " |\n";
+               << t_text(t5, r5) << " | " << t_text(t1, r1) << " | " << ratio << " | " << fmt(last.rel_rmse) << " | "
+               << fmt(own_error(last.rel_rmse)) << " | " << fmt(last.dssim) << " | " << c.note << " |\n";
         }
         if (!ablation.empty()) {
             md << "\nComponent ablations (CPU walter, " << o.ablation_spp << " spp; time ratio to the default; W09 Pool: "

@@ -31,9 +31,4 @@ struct BenchOptions {
 /// Runs the benchmark; returns the exit code.
 int run_benchmark(const BenchOptions& options);
 
-/// Time at which a decreasing error curve first reaches `level` (log–log interpolation); beyond the last point it
-/// is extrapolated with the Monte Carlo rate error ∝ time^(−1/2) and `extrapolated` is set. −1 when the curve is
-/// empty.
-double time_to_error(const std::vector<double>& seconds, const std::vector<double>& errors, double level, bool& extrapolated);
-
 } // namespace snell::app
