@@ -101,7 +101,7 @@ int run_benchmark(const BenchOptions& o) {
     md << "Errors: relative RMSE (RMSE over pixel-channels / mean of the reference) and 1 - SSIM of the tone-mapped "
           "images. Time-to-X% is read off each curve's own error, sqrt(e^2 - e_ref^2) with e_ref the reference's noise, "
           "interpolated log-log; marked ~ it is extrapolated with error ~ t^-1/2 beyond the last measured point; a curve "
-          "whose error falls slower than t^-1/4 over its last half is biased and \"stalls\" (never reaches the level).\n\n";
+          "whose error falls slower than t^-0.15 over its last 4x of time is biased and \"stalls\" (never reaches the level).\n\n";
 
     for (const std::string& name : o.scenes) {
         std::string path = fs::exists(name) ? name : o.assets_dir + "/" + name + ".glb";
@@ -181,14 +181,21 @@ int run_benchmark(const BenchOptions& o) {
                     std::fprintf(stderr, "  %s: %s\n", c.label.c_str(), c.note.c_str());
                     continue;
                 }
-                for (size_t i = 0; i < r.snapshot_spp.size(); ++i) {
+                // The powers-of-two snapshots, then the final image when the time limit stopped between two of them
+                // (otherwise up to half of each curve's time would go unrecorded).
+                std::vector<std::pair<uint32_t, double>> at;
+                for (size_t i = 0; i < r.snapshot_spp.size(); ++i) at.emplace_back(r.snapshot_spp[i], r.snapshot_seconds[i]);
+                const bool final_point = r.spp > 0 && (at.empty() || r.spp > at.back().first);
+                if (final_point) at.emplace_back(r.spp, r.seconds);
+                for (size_t i = 0; i < at.size(); ++i) {
+                    const Image& mean = i < r.snapshot_means.size() ? r.snapshot_means[i] : r.mean;
                     Point p;
-                    p.spp = r.snapshot_spp[i];
-                    p.seconds = r.snapshot_seconds[i];
+                    p.spp = at[i].first;
+                    p.seconds = at[i].second;
                     p.samples_per_second = p.seconds > 0 ? double(p.spp) * o.width * o.height / p.seconds : 0;
-                    CompareResult cr = compare_images(r.snapshot_means[i], reference);
+                    CompareResult cr = compare_images(mean, reference);
                     p.rel_rmse = cr.rel_rmse;
-                    p.dssim = 1.0 - mean_ssim(r.snapshot_means[i], reference);
+                    p.dssim = 1.0 - mean_ssim(mean, reference);
                     c.points.push_back(p);
                     csv << stem << "," << backend << "," << method_name(m) << ",sweep," << p.spp << "," << fmt(p.seconds, k_precise) << ","
                         << fmt(p.samples_per_second, k_precise) << "," << fmt(p.rel_rmse, k_precise) << "," << fmt(p.dssim, k_precise) << "\n";
@@ -285,7 +292,7 @@ int run_benchmark(const BenchOptions& o) {
             const Point& last = c.points.back();
             std::string ratio = "–";
             if (walter_t5.count(c.backend) && walter_t5[c.backend] > 0)
-                ratio = (r5 == CurveReach::stalls ? "> " : "") + fmt(t5 / walter_t5[c.backend], k_fixed);
+                ratio = r5 == CurveReach::stalls ? std::string("never (biased)") : fmt(t5 / walter_t5[c.backend], k_fixed);
             md << "| " << c.backend << " | " << method_name(c.method) << " | " << fmt(last.samples_per_second) << " | "
                << t_text(t5, r5) << " | " << t_text(t1, r1) << " | " << ratio << " | " << fmt(last.rel_rmse) << " | "
                << fmt(own_error(last.rel_rmse)) << " | " << fmt(last.dssim) << " | " << c.note << " |\n";

@@ -17,16 +17,18 @@ double time_to_error(const std::vector<double>& t, const std::vector<double>& e,
         double a = std::log(e[i - 1]), b = std::log(e[i]), f = (std::log(level) - a) / (b - a);
         return std::exp(std::log(t[i - 1]) + f * (std::log(t[i]) - std::log(t[i - 1])));
     }
-    // Extrapolate only a tail that behaves like noise. An unbiased estimator's error falls as t^(−1/2); with the
-    // scatter of one sweep the measured slope of the last doubling lands within ±0.15 of −0.5, so a tail flatter
-    // than −1/4 (over the last half of the curve's time, at least two points) is a bias floor, which no amount of
-    // time removes.
-    size_t k = t.size() - 1, j = k;
-    while (j > 0 && t[j - 1] > 0.5 * t[k]) --j;
-    if (j == k && j > 0) --j;
+    // Extrapolate only a tail that behaves like noise. An unbiased estimator's error falls as t^(−1/2); a biased one
+    // (`naive`) flattens onto its bias, which no amount of time removes. The slope is measured over the last 4x of
+    // the curve's time (or all of it) so that one noisy point does not decide: in the eleven-scene 64² run of
+    // docs/benchmarks.md it was −1.26 … −0.28 for `walter`, −0.53 … −0.44 for `pathtrace` and −0.01 … 0.00 for
+    // `naive`; −0.15 separates them with margin on both sides.
+    const size_t k = t.size() - 1;
+    size_t j = 0;
+    for (size_t i = 0; i < k; ++i)
+        if (t[i] <= 0.25 * t[k]) j = i;
     if (j < k && t[j] > 0 && t[k] > t[j] && e[j] > 0 && e[k] > 0) {
         double slope = std::log(e[k] / e[j]) / std::log(t[k] / t[j]);
-        if (slope > -0.25) {
+        if (slope > -0.15) {
             reach = CurveReach::stalls;
             return t[k];
         }

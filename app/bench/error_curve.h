@@ -8,7 +8,7 @@ namespace snell::app {
 enum class CurveReach {
     measured,      ///< a measured point is at or below the level (log–log interpolation between two points)
     extrapolated,  ///< beyond the last point, with the Monte Carlo rate error ∝ time^(−1/2)
-    stalls,        ///< not reached, and the curve's tail falls slower than time^(−1/4): bias, not noise (e.g. `naive`)
+    stalls,        ///< not reached, and the curve's tail falls slower than time^(−0.15): bias, not noise (e.g. `naive`)
     empty,         ///< no points
 };
 

@@ -34,7 +34,8 @@ TEST(ErrorCurve, ExtrapolatesAnUnbiasedCurveAtTheMonteCarloRate) {
     CurveReach reach;
     EXPECT_NEAR(time_to_error(t, e, 0.01, reach), 1e4, 1e-6);
     EXPECT_EQ(reach, CurveReach::extrapolated);
-    // A noisy but unbiased tail (the last point 10% high: slope ≈ -0.36) is still extrapolated.
+    // A noisy but unbiased tail (the last point 10% high: slope ≈ -0.43 over the last 4x of time) is still
+    // extrapolated.
     e.back() *= 1.1;
     time_to_error(t, e, 0.01, reach);
     EXPECT_EQ(reach, CurveReach::extrapolated);
@@ -65,4 +66,16 @@ TEST(ErrorCurve, AFirstPointAlreadyBelowTheLevelIsAnUpperBound) {
     CurveReach reach;
     EXPECT_EQ(time_to_error({0.5, 1.0}, {0.01, 0.007}, 0.05, reach), 0.5);
     EXPECT_EQ(reach, CurveReach::measured);
+}
+
+TEST(ErrorCurve, AShortFinalStepWithLittleProgressDoesNotMakeAnUnbiasedCurveStall) {
+    // A time-limited curve ends with a point only 1.33x after the last power of two, barely lower (amber, 64²):
+    // measured over the last 4x of time the curve still falls like noise.
+    std::vector<double> t, e;
+    mc_curve(1.0, 10, t, e);
+    t.push_back(1.33 * t.back());
+    e.push_back(0.97 * e.back());
+    CurveReach reach;
+    time_to_error(t, e, 0.01, reach);
+    EXPECT_EQ(reach, CurveReach::extrapolated);
 }
