@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Puts a `snell bench` run into docs/benchmarks.md: the run's summary.md replaces the text between the
-`<!-- snell-bench:begin -->` and `<!-- snell-bench:end -->` markers (headings moved two levels down, plots linked to
+`<!-- snell-bench:begin -->` and `<!-- snell-bench:end -->` markers (headings moved one level down, plots linked to
 docs/bench/SCENE.svg, which are copied there), preceded by the command line and the date.
 
 Usage: tests/bench/update_docs.py OUT_DIR "COMMAND THAT MADE IT"
@@ -36,7 +36,7 @@ def main() -> int:
         if line.startswith("# snell bench"):
             continue
         if line.startswith("#"):
-            line = "##" + line
+            line = "#" + line  # "## scene" becomes "### scene", under the doc's "## 4."
         m = re.match(r"!\[(.*)\]\((.*)\.(png|svg)\)", line)
         if m:
             svg = out / (m.group(2) + ".svg")
