@@ -210,7 +210,7 @@ TEST(Cli, BenchQuickProducesWellFormedOutputs) {
     while (std::getline(in, line)) {
         ++rows;
         EXPECT_EQ(std::count(line.begin(), line.end(), ','), 8) << line;
-        if (line.find(",cpu,walter,default,") != std::string::npos) ++cpu_walter;
+        if (line.find(",cpu,walter,sweep,") != std::string::npos) ++cpu_walter;
     }
     EXPECT_GT(rows, 10);
     EXPECT_GT(cpu_walter, 2);
