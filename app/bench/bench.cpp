@@ -249,7 +249,7 @@ int run_benchmark(const BenchOptions& o) {
         std::string svg = (fs::path(o.out) / (stem + ".svg")).string(), png = (fs::path(o.out) / (stem + ".png")).string();
         bool have_plot = write_loglog_svg(svg, stem + ": relative RMSE against time (" + std::to_string(o.width) + "x" +
                                                    std::to_string(o.height) + ")",
-                                          "wall time (s)", "relative RMSE", plot, {0.01, 0.05});
+                                          "wall time (s)", "relative RMSE", plot, {0.01, 0.05}, ref_noise);
         bool have_png = have_plot && svg_to_png(svg, png);
 
         // --- summary -------------------------------------------------------------------------------------------

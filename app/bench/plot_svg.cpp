@@ -24,13 +24,14 @@ std::string escape(const std::string& s) {
 } // namespace
 
 bool write_loglog_svg(const std::string& path, const std::string& title, const std::string& x_label, const std::string& y_label,
-                      const std::vector<PlotCurve>& curves, const std::vector<double>& y_marks) {
+                      const std::vector<PlotCurve>& curves, const std::vector<double>& y_marks, double y_floor) {
     double x0 = 1e300, x1 = 0, y0 = 1e300, y1 = 0;
     for (const PlotCurve& c : curves)
         for (size_t i = 0; i < c.x.size(); ++i)
             if (c.x[i] > 0 && c.y[i] > 0) x0 = std::min(x0, c.x[i]), x1 = std::max(x1, c.x[i]), y0 = std::min(y0, c.y[i]), y1 = std::max(y1, c.y[i]);
     if (!(x1 > 0)) return false;
     for (double m : y_marks) y0 = std::min(y0, m), y1 = std::max(y1, m);
+    if (y_floor > 0) y0 = std::min(y0, y_floor), y1 = std::max(y1, y_floor);
     // Whole decades around the data.
     double lx0 = std::floor(std::log10(x0)), lx1 = std::ceil(std::log10(x1)), ly0 = std::floor(std::log10(y0)), ly1 = std::ceil(std::log10(y1));
     if (lx1 <= lx0) lx1 = lx0 + 1;
@@ -55,6 +56,11 @@ bool write_loglog_svg(const std::string& path, const std::string& title, const s
     for (double m : y_marks) {
         s << "<line x1=\"" << L << "\" y1=\"" << py(m) << "\" x2=\"" << W - R << "\" y2=\"" << py(m) << "\" stroke=\"#888\" stroke-dasharray=\"4 4\"/>\n";
         s << "<text x=\"" << W - R + 4 << "\" y=\"" << py(m) + 4 << "\" fill=\"#666\">" << m * 100 << "%</text>\n";
+    }
+    if (y_floor > 0) {
+        s << "<line x1=\"" << L << "\" y1=\"" << py(y_floor) << "\" x2=\"" << W - R << "\" y2=\"" << py(y_floor)
+          << "\" stroke=\"#c33\" stroke-dasharray=\"1 3\"/>\n";
+        s << "<text x=\"" << W - R + 4 << "\" y=\"" << py(y_floor) + 4 << "\" fill=\"#c33\">reference noise</text>\n";
     }
     s << "<rect x=\"" << L << "\" y=\"" << T << "\" width=\"" << W - L - R << "\" height=\"" << H - T - B << "\" fill=\"none\" stroke=\"black\"/>\n";
     s << "<text x=\"" << (L + W - R) / 2 - 40 << "\" y=\"" << H - 16 << "\">" << escape(x_label) << "</text>\n";

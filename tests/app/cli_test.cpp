@@ -219,6 +219,8 @@ TEST(Cli, BenchQuickProducesWellFormedOutputs) {
         EXPECT_NE(md.find(s), std::string::npos) << s;
     EXPECT_TRUE(std::filesystem::exists(dir + "/cuboctahedron_sphere_light.svg"));
     EXPECT_NE(slurp(dir + "/cuboctahedron_sphere_light.svg").find("<polyline"), std::string::npos);
+    // The reference's own noise is drawn: the floor that every curve flattens onto.
+    EXPECT_NE(slurp(dir + "/cuboctahedron_sphere_light.svg").find("reference noise"), std::string::npos);
     // A second run reuses the cached references.
     CliRun again = snell("bench --quick --out " + dir + " --backends cpu --methods walter --no-ablations");
     EXPECT_EQ(again.code, 0) << again.err;
