@@ -134,6 +134,17 @@ void put_query(ParityCases& cases, size_t c, const solver::TriangleQuery& q) {
     cases.f(c, 1, f4(q.l, q.eps_len));
 }
 
+/// One case per configuration: its query, and in word 2 the index of its triangle in the solver data.
+ParityCases triangle_cases(const std::vector<Config>& configs) {
+    ParityCases cases;
+    for (size_t i = 0; i < configs.size(); ++i) {
+        size_t c = cases.add();
+        put_query(cases, c, configs[i].q);
+        cases.u(c, 2, glm::uvec4(uint32_t(i), 0, 0, 0));
+    }
+    return cases;
+}
+
 /// The serial runner (one invocation per workgroup): lavapipe's loop limit then applies to each case alone
 /// (solver_types.glsl), and a heavy triangle cannot cut a neighbour's loops short.
 test::ParityRunner& runner_with(const std::vector<GpuSolverTriangle>& triangles) {
@@ -250,12 +261,7 @@ TEST(SolverParity, FlatPlaneSolveMatches) {
     SNELL_PARITY_REQUIRE_VULKAN();
     std::vector<GpuSolverTriangle> gpu;
     std::vector<Config> configs = flat_configs(400, gpu);
-    ParityCases cases;
-    for (size_t i = 0; i < configs.size(); ++i) {
-        size_t c = cases.add();
-        put_query(cases, c, configs[i].q);
-        cases.u(c, 2, glm::uvec4(uint32_t(i), 0, 0, 0));
-    }
+    ParityCases cases = triangle_cases(configs);
     test::ParityResults res = runner_with(gpu).run(ParityMode::flat, cases, 8);
     int ok_mismatch = 0, solved = 0, cpu_unconverged = 0;
     double worst = 0;
@@ -423,12 +429,7 @@ TEST(SolverParity, SolveTriangleFindsTheSameRoots) {
     SNELL_PARITY_REQUIRE_VULKAN();
     std::vector<GpuSolverTriangle> gpu;
     std::vector<Config> configs = shading_configs(400, gpu);
-    ParityCases cases;
-    for (size_t i = 0; i < configs.size(); ++i) {
-        size_t c = cases.add();
-        put_query(cases, c, configs[i].q);
-        cases.u(c, 2, glm::uvec4(uint32_t(i), 0, 0, 0));
-    }
+    ParityCases cases = triangle_cases(configs);
     test::ParityRunner& runner = runner_with(gpu);
     ParityCases none;
     none.u(none.add(), 0, glm::uvec4(0u));
