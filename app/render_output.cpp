@@ -42,6 +42,7 @@ std::map<std::string, std::string> render_metadata(const RenderSettings& s, cons
     m["snell.time_seconds"] = num(r.seconds);
     m["snell.size"] = std::to_string(s.width) + "x" + std::to_string(s.height);
     m["snell.volume_samples"] = std::to_string(s.volume_samples);
+    m["snell.volume_estimator"] = volume_estimator_name(s.volume_estimator);
     m["snell.oracle"] = s.solver.oracle == solver::Oracle::guaranteed ? "guaranteed" : "heuristic";
     m["snell.interrupted"] = r.interrupted ? "true" : "false";
     // A clamp is always reported (method.md §8.6): its value and how many contributions it changed.
@@ -60,6 +61,7 @@ std::string stats_json(const RenderSettings& s, const RenderResult& r, const std
     kv("backend", json_string(backend));
     kv("device", json_string(r.device));
     kv("method", json_string(method_name(s.method)));
+    kv("volume_estimator", json_string(volume_estimator_name(s.volume_estimator)));
     kv("oracle", json_string(s.solver.oracle == solver::Oracle::guaranteed ? "guaranteed" : "heuristic"));
     kv("width", std::to_string(s.width));
     kv("height", std::to_string(s.height));
@@ -96,6 +98,14 @@ std::string stats_json(const RenderSettings& s, const RenderResult& r, const std
     kv("root_overflows", std::to_string(v.root_overflows));
     kv("d_eff_min", num(s.solver.d_eff_min));
     kv("clamped_contributions", std::to_string(v.clamped));
+    // integrate: the pieces followed along eye segments, how they ended, and the quadrature's error estimate (the
+    // difference to the same rule on every other node, relative to the pieces' total; docs/volume_estimator.md).
+    kv("pieces_traced", std::to_string(v.pieces_traced));
+    kv("piece_nodes", std::to_string(v.piece_nodes));
+    kv("piece_crossings", std::to_string(v.piece_crossings));
+    kv("piece_ends", "{\"segment\": " + std::to_string(v.piece_ends[0]) + ", \"edge\": " + std::to_string(v.piece_ends[1]) +
+                         ", \"vanished\": " + std::to_string(v.piece_ends[2]) + ", \"budget\": " + std::to_string(v.piece_ends[3]) + "}");
+    kv("quadrature_relative_error", num(r.stats.piece_integral > 0 ? r.stats.piece_error / r.stats.piece_integral : 0));
     kv("path_leaks", std::to_string(r.stats.path_leaks));
     kv("gpu_max_loop_iterations", std::to_string(r.gpu_max_loop));
     kv("gpu_loop_budget_hits", std::to_string(r.gpu_budget_hits));

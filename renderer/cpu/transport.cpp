@@ -102,27 +102,31 @@ struct Receiver {
     }
 };
 
+/// The radiance one walter connection brings to a receiver (before the segment's Tr·σ_s): the receiver's response,
+/// both visibility tests, Fresnel, the effective distance and the attenuation over the inner leg.
+dvec3 connection_radiance(const TransportContext& c, uint32_t medium, const Receiver& r, const LightPoint& lp,
+                          const solver::Connection& k, RenderStats& stats) {
+    const Medium& m = c.scene->media[medium];
+    dvec3 f = r.response(k.w_v);
+    if (f.x == 0 && f.y == 0 && f.z == 0) return dvec3(0.0);
+    if (c.inner_visibility[medium] && !segment_clear(c, r.position, k.p)) return dvec3(0.0);
+    if (!segment_clear(c, k.p + c.ray_eps * k.n_g, lp.y)) return dvec3(0.0);
+    ++stats.connections_visible;
+    const double eta = m.eta();
+    dvec3 irradiance = k.transmittance * eta * eta * intensity_towards(lp, k.p) / k.D;
+    return f * irradiance * exp3(-m.sigma_t() * k.d_v);
+}
+
 /// walter: every refraction connection to each light (the solver), with both visibility tests.
 dvec3 receive_walter(const TransportContext& c, uint32_t medium, const Receiver& r, Rng& rng, Scratch& scratch, RenderStats& stats) {
-    const Medium& m = c.scene->media[medium];
     const solver::BoundaryMesh& mesh = c.meshes[medium];
-    const double eta = m.eta();
-    const dvec3 sigma_t = m.sigma_t();
     dvec3 sum(0.0);
     for (const Light& light : c.scene->lights) {
         LightPoint lp = sample_light(light, mesh.bound_center, mesh.bound_radius, rng);
         ++stats.receivers;
         solver::find_connections(mesh, r.position, lp.y, c.settings.solver, scratch.connections, stats.solver);
         stats.connections += scratch.connections.size();
-        for (const solver::Connection& k : scratch.connections) {
-            dvec3 f = r.response(k.w_v);
-            if (f.x == 0 && f.y == 0 && f.z == 0) continue;
-            if (c.inner_visibility[medium] && !segment_clear(c, r.position, k.p)) continue;
-            if (!segment_clear(c, k.p + c.ray_eps * k.n_g, lp.y)) continue;
-            ++stats.connections_visible;
-            dvec3 irradiance = k.transmittance * eta * eta * intensity_towards(lp, k.p) / k.D;
-            sum += f * irradiance * exp3(-sigma_t * k.d_v);
-        }
+        for (const solver::Connection& k : scratch.connections) sum += connection_radiance(c, medium, r, lp, k, stats);
     }
     return sum;
 }
@@ -212,35 +216,108 @@ dvec3 receive(const TransportContext& c, uint32_t medium, const Receiver& r, Rng
 
 // --- medium segments ------------------------------------------------------------------------------------------
 
-/// ∫₀^s_out Tr(0,s)·σ_s·L_ss(V(s), −d) ds with `volume_samples` stratified samples, proportional to transmittance
-/// of the mean σ_t (uniform when the segment is optically thin).
+/// The distance pdf of a medium segment's anchors: proportional to the transmittance of the mean σ_t (uniform when
+/// the segment is optically thin), with its CDF for the probability that an anchor lands on a piece.
+struct DistancePdf {
+    double s_out = 0, sbar = 0, norm = 0;
+    bool uniform = true;
+
+    DistancePdf(double segment, double sigma_bar) : s_out(segment), sbar(sigma_bar) {
+        uniform = sbar * s_out < 1e-4;
+        norm = uniform ? 0.0 : -std::expm1(-sbar * s_out);  // 1 − e^{−σ̄ s_out}
+    }
+    double sample(double xi) const { return uniform ? xi * s_out : -std::log1p(-xi * norm) / sbar; }
+    double pdf(double s) const { return uniform ? 1.0 / s_out : sbar * std::exp(-sbar * s) / norm; }
+    double cdf(double s) const {
+        s = std::clamp(s, 0.0, s_out);
+        return uniform ? s / s_out : -std::expm1(-sbar * s) / norm;
+    }
+};
+
+double luminance(const dvec3& v) { return (v.x + v.y + v.z) / 3.0; }
+
+/// integrate (docs/volume_estimator.md): every root found at the anchor V(s) is followed along the segment to the
+/// ends of its piece; the piece's ∫ Tr·σ_s·(its contribution) dt, divided by the probability that an anchor lands
+/// on the piece, replaces the point value over the pdf. Unbiased, and a fold's |t − t_f|^(−1/2) is integrated
+/// instead of sampled (the round-1 estimator's log-infinite variance).
+dvec3 integrate_walter(const TransportContext& c, uint32_t medium, const dvec3& origin, const dvec3& d, double s,
+                       const DistancePdf& pdf, uint32_t n, Rng& rng, Scratch& scratch, RenderStats& stats) {
+    const Medium& m = c.scene->media[medium];
+    const solver::BoundaryMesh& mesh = c.meshes[medium];
+    const dvec3 sigma_t = m.sigma_t();
+    solver::ReceiverLine line;
+    line.origin = origin, line.dir = d;
+    line.t_lo = c.ray_eps, line.t_hi = std::max(c.ray_eps, pdf.s_out - c.ray_eps);  // receivers ε_len inside (§10)
+    Receiver r;
+    r.towards_camera = -d;
+    r.g = m.g;
+    dvec3 sum(0.0);
+    for (const Light& light : c.scene->lights) {
+        LightPoint lp = sample_light(light, mesh.bound_center, mesh.bound_radius, rng);
+        ++stats.receivers;
+        r.position = line.at(s);
+        solver::find_connections(mesh, r.position, lp.y, c.settings.solver, scratch.connections, stats.solver);
+        stats.connections += scratch.connections.size();
+        const std::vector<solver::Connection> anchors = scratch.connections;  // tracing reuses the scratch
+        for (const solver::Connection& k : anchors) {
+            dvec3 piece(0.0), coarse(0.0);
+            double t_min = s, t_max = s;
+            for (int direction : {-1, 1}) {
+                solver::HalfPiece& half = scratch.half;
+                solver::trace_half_piece(mesh, line, lp.y, s, k, direction, c.settings.solver, scratch.trace, half, stats.solver);
+                scratch.t.clear(), scratch.value.clear();
+                for (const solver::PieceNode& node : half.nodes) {
+                    r.position = line.at(node.t);
+                    scratch.t.push_back(node.t);
+                    // The anchor's own value was counted visible once, in the point query's statistics.
+                    scratch.value.push_back(exp3(-sigma_t * node.t) * m.sigma_s * connection_radiance(c, medium, r, lp, node.c, stats));
+                }
+                piece += solver::integrate_half_piece(scratch.t, scratch.value, half.t_end, half.end);
+                coarse += solver::integrate_half_piece(scratch.t, scratch.value, half.t_end, half.end, 2);
+                (direction < 0 ? t_min : t_max) = half.t_end;
+            }
+            const double mass = pdf.cdf(t_max) - pdf.cdf(t_min);  // P(an anchor lands on this piece) · n
+            stats.piece_integral += luminance(piece);
+            stats.piece_error += std::abs(luminance(piece) - luminance(coarse));
+            if (mass > 0) {
+                sum += piece / (mass * n);
+            } else {
+                // A piece narrower than rounding: the point estimate, which is what the piece integral tends to.
+                r.position = line.at(s);
+                sum += exp3(-sigma_t * s) * m.sigma_s * connection_radiance(c, medium, r, lp, k, stats) / (pdf.pdf(s) * n);
+            }
+        }
+    }
+    return sum;
+}
+
+/// ∫₀^s_out Tr(0,s)·σ_s·L_ss(V(s), −d) ds with `volume_samples` stratified anchors distributed by DistancePdf:
+/// for walter's `integrate` estimator each anchor's roots are integrated over their pieces; otherwise (walter's
+/// `sample`, naive, pathtrace) the anchor's value is divided by its pdf.
 dvec3 medium_segment(const TransportContext& c, uint32_t medium, const dvec3& origin, const dvec3& d, double s_out, Rng& rng,
                      Scratch& scratch, RenderStats& stats) {
     const Medium& m = c.scene->media[medium];
     if (m.sigma_s.x <= 0 && m.sigma_s.y <= 0 && m.sigma_s.z <= 0) return dvec3(0.0);
     const dvec3 sigma_t = m.sigma_t();
-    const double sbar = (sigma_t.x + sigma_t.y + sigma_t.z) / 3.0;
+    const DistancePdf pdf(s_out, (sigma_t.x + sigma_t.y + sigma_t.z) / 3.0);
     const uint32_t n = std::max(1u, c.settings.volume_samples);
-    const bool uniform = sbar * s_out < 1e-4;
-    const double norm = uniform ? 0.0 : -std::expm1(-sbar * s_out);  // 1 − e^{−σ̄ s_out}
+    const bool integrate = c.settings.method == Method::walter && c.settings.volume_estimator == VolumeEstimator::integrate;
     dvec3 sum(0.0);
     for (uint32_t k = 0; k < n; ++k) {
         double xi = (k + rng.next_double()) / n;
-        double s, pdf;
-        if (uniform) {
-            s = xi * s_out;
-            pdf = 1.0 / s_out;
-        } else {
-            s = -std::log1p(-xi * norm) / sbar;
-            pdf = sbar * std::exp(-sbar * s) / norm;
-        }
+        double s = pdf.sample(xi);
+        const double p = pdf.pdf(s);
         s = std::clamp(s, c.ray_eps, std::max(c.ray_eps, s_out - c.ray_eps));  // receivers at least ε_len inside (§10)
+        if (integrate) {
+            sum += integrate_walter(c, medium, origin, d, s, pdf, n, rng, scratch, stats);
+            continue;
+        }
         Receiver r;
         r.position = origin + s * d;
         r.towards_camera = -d;
         r.g = m.g;
         dvec3 l_ss = receive(c, medium, r, rng, scratch, stats);
-        sum += exp3(-sigma_t * s) * m.sigma_s * l_ss / (pdf * n);
+        sum += exp3(-sigma_t * s) * m.sigma_s * l_ss / (p * n);
     }
     return sum;
 }

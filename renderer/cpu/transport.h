@@ -10,6 +10,7 @@
 #include "solver/boundary_mesh.h"
 #include "solver/connect.h"
 #include "solver/render_settings.h"
+#include "solver/root_curve.h"
 
 #include <vector>
 
@@ -27,9 +28,13 @@ struct TransportContext {
     double ray_eps = 1e-5;                        ///< offset for spawned rays and shortened segments (scene units)
 };
 
-/// Per-thread scratch (reused connection lists).
+/// Per-thread scratch (reused connection lists, the half piece being followed and its values).
 struct Scratch {
     std::vector<solver::Connection> connections;
+    solver::HalfPiece half;
+    solver::TraceOptions trace;
+    std::vector<double> t;
+    std::vector<glm::dvec3> value;
 };
 
 /// Radiance arriving at the camera through film point (fx, fy) of an image of aspect `aspect`.

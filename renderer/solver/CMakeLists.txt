@@ -6,6 +6,7 @@ add_library(snell_solver STATIC
     krawczyk.cpp
     effective_distance.cpp
     connect.cpp
+    root_curve.cpp
     render_settings.cpp
 )
 target_link_libraries(snell_solver PUBLIC snell::scene snell::core PRIVATE snell::warnings)

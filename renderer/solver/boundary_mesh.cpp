@@ -178,6 +178,26 @@ BoundaryMesh build_boundary_mesh(const Scene& scene, uint32_t boundary, const Pn
     };
     if (!items.empty()) build(0, uint32_t(items.size()), 0);
     else mesh.nodes.emplace_back();
+    // Neighbours across each welded edge, by solver (tree-order) index; an edge shared by more than two triangles
+    // (non-manifold) has none. The leaves hold the triangles in the order `items` ended in.
+    {
+        std::vector<uint32_t> solver_index(tris.size());
+        uint32_t next = 0;
+        for (const PnNode& node : mesh.nodes)
+            if (node.leaf())
+                for (uint32_t i = 0; i < node.count; ++i) solver_index[items[node.first + i].index] = next++;
+        std::map<std::pair<uint32_t, uint32_t>, std::vector<std::pair<uint32_t, int>>> edges;
+        for (uint32_t t = 0; t < tris.size(); ++t)
+            for (int k = 0; k < 3; ++k) {
+                uint32_t a = weld[3 * t + uint32_t((k + 1) % 3)], c = weld[3 * t + uint32_t((k + 2) % 3)];
+                edges[std::minmax(a, c)].emplace_back(solver_index[t], k);
+            }
+        for (const auto& [key, list] : edges)
+            if (list.size() == 2) {
+                mesh.triangles[list[0].first].neighbor[list[0].second] = list[1].first;
+                mesh.triangles[list[1].first].neighbor[list[1].second] = list[0].first;
+            }
+    }
     // Bounds bottom-up (children have larger indices than their parent).
     for (size_t i = mesh.nodes.size(); i-- > 0;) {
         PnNode& node = mesh.nodes[i];
@@ -232,6 +252,10 @@ void SolverStats::merge(const SolverStats& o) {
     rejected_sidedness += o.rejected_sidedness;
     clamped += o.clamped;
     root_overflows += o.root_overflows;
+    pieces_traced += o.pieces_traced;
+    piece_nodes += o.piece_nodes;
+    piece_crossings += o.piece_crossings;
+    for (int i = 0; i < 4; ++i) piece_ends[i] += o.piece_ends[i];
 }
 
 } // namespace snell::solver

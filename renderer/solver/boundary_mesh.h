@@ -42,6 +42,8 @@ struct SolverTriangle {
     uint8_t owns_edge = 0;                 ///< bit i: this triangle owns edge i (opposite vertex i), §4.7
     uint8_t owns_vertex = 0;               ///< bit i: this triangle owns vertex i
     uint32_t scene_triangle = 0;
+    uint32_t neighbor[3] = {UINT32_MAX, UINT32_MAX, UINT32_MAX};  ///< across edge i (opposite vertex i): the one
+                                                                  ///< other triangle sharing it, by solver index
 };
 
 /// A position–normal tree node. Leaves hold 1..4 consecutive triangles.

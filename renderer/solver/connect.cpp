@@ -14,23 +14,6 @@ namespace snell::solver {
 
 namespace {
 
-/// Segment V–L against a triangle's plane (Möller–Trumbore, double): the straight connection of an index-matched
-/// boundary. Whether the point lies inside is left to the half-open ownership test (§4.7): rejecting slightly
-/// negative barycentrics here left gaps at shared vertices and edges, where rounding put the hit outside every
-/// incident triangle (tests/solver/hard_cases_geometry_test.cpp, RootsOnSharedEdges).
-bool segment_hits_plane(const SolverTriangle& t, const glm::dvec3& v, const glm::dvec3& l, glm::dvec3& p) {
-    glm::dvec3 d = l - v, e1 = t.p1 - t.p0, e2 = t.p2 - t.p0;
-    glm::dvec3 pv = glm::cross(d, e2);
-    double det = glm::dot(e1, pv);
-    if (std::abs(det) < 1e-300) return false;
-    glm::dvec3 tv = v - t.p0;
-    glm::dvec3 qv = glm::cross(tv, e1);
-    double s = glm::dot(e2, qv) / det;
-    if (!(s > 0 && s < 1)) return false;
-    p = v + s * d;
-    return true;
-}
-
 struct Query {
     const BoundaryMesh& mesh;
     const SolverOptions& o;
@@ -93,6 +76,58 @@ void solve(Query& q, uint32_t index) {
 
 } // namespace
 
+// Whether the point lies inside is left to the half-open ownership test (§4.7): rejecting slightly
+// negative barycentrics here left gaps at shared vertices and edges, where rounding put the hit outside every
+// incident triangle (tests/solver/hard_cases_geometry_test.cpp, RootsOnSharedEdges).
+bool segment_hits_plane(const SolverTriangle& t, const glm::dvec3& v, const glm::dvec3& l, glm::dvec3& p) {
+    glm::dvec3 d = l - v, e1 = t.p1 - t.p0, e2 = t.p2 - t.p0;
+    glm::dvec3 pv = glm::cross(d, e2);
+    double det = glm::dot(e1, pv);
+    if (std::abs(det) < 1e-300) return false;
+    glm::dvec3 tv = v - t.p0;
+    glm::dvec3 qv = glm::cross(tv, e1);
+    double s = glm::dot(e2, qv) / det;
+    if (!(s > 0 && s < 1)) return false;
+    p = v + s * d;
+    return true;
+}
+
+bool build_connection(const BoundaryMesh& mesh, uint32_t triangle, const Root& r, const glm::dvec3& v, const glm::dvec3& l,
+                      const SolverOptions& o, Connection& c, SolverStats& stats) {
+    const SolverTriangle& t = mesh.triangles[triangle];
+    const double eta = mesh.eta;
+    const double eps_len = tol::length_rel * mesh.scale;
+    const bool index_matched = std::abs(eta - 1.0) < tol::index_matched;
+    c = Connection{};
+    c.p = r.p;
+    c.uv = r.uv;
+    c.triangle = triangle;
+    c.scene_triangle = t.scene_triangle;
+    c.flat = t.flat;
+    c.certified = r.certified;
+    c.n_g = t.ng;
+    c.n_s = t.flat ? t.ng : glm::normalize((1.0 - r.uv.x - r.uv.y) * t.n0 + r.uv.x * t.n1 + r.uv.y * t.n2);
+    // The receiver the root was solved for: V pushed under this triangle's plane when it lies on it (§10).
+    glm::dvec3 to_v = effective_receiver(t, v, eps_len) - r.p, to_l = l - r.p;
+    c.d_v = glm::length(to_v), c.d_l = glm::length(to_l);
+    if (!(c.d_v > eps_len) || !(c.d_l > eps_len)) return false;
+    c.w_v = to_v / c.d_v, c.w_l = to_l / c.d_l;
+    c.cos_l = glm::dot(c.w_l, c.n_s);
+    c.cos_v = -glm::dot(c.w_v, c.n_s);
+    if (!(c.cos_l > tol::grazing) || !(c.cos_v > 0)) return false;  // grazing: T → 0 and D → ∞ (§8.5)
+    c.transmittance = fresnel_transmittance_connection(c.cos_l, c.cos_v, eta);
+    if (index_matched) c.D = (c.d_v + c.d_l) * (c.d_v + c.d_l);
+    else if (t.flat) c.D = effective_distance_flat(c.d_v, c.d_l, c.cos_l, c.cos_v, eta);
+    else c.D = effective_distance_ray_differential(t, r.p, c.w_v, c.w_l, c.d_v, c.d_l, eta);
+    if (!(c.D > 0) || !std::isfinite(c.D)) return false;
+    double floor = eta * eta * o.d_eff_min * o.d_eff_min;
+    if (o.d_eff_min > 0 && c.D < floor) {
+        c.D = floor;
+        ++stats.clamped;
+    }
+    return true;
+}
+
 void find_connections(const BoundaryMesh& mesh, const glm::dvec3& v, const glm::dvec3& l, const SolverOptions& o,
                       std::vector<Connection>& out, SolverStats& stats) {
     out.clear();
@@ -126,36 +161,9 @@ void find_connections(const BoundaryMesh& mesh, const glm::dvec3& v, const glm::
         }
     }
 
-    const double eta = mesh.eta;
     for (size_t i = 0; i < q.roots.size(); ++i) {
-        const Root& r = q.roots[i];
-        const SolverTriangle& t = mesh.triangles[q.root_triangle[i]];
         Connection c;
-        c.p = r.p;
-        c.triangle = q.root_triangle[i];
-        c.scene_triangle = t.scene_triangle;
-        c.flat = t.flat;
-        c.certified = r.certified;
-        c.n_g = t.ng;
-        c.n_s = t.flat ? t.ng : glm::normalize((1.0 - r.uv.x - r.uv.y) * t.n0 + r.uv.x * t.n1 + r.uv.y * t.n2);
-        // The receiver the root was solved for: V pushed under this triangle's plane when it lies on it (§10).
-        glm::dvec3 to_v = effective_receiver(t, v, q.tq.eps_len) - r.p, to_l = l - r.p;
-        c.d_v = glm::length(to_v), c.d_l = glm::length(to_l);
-        if (!(c.d_v > q.tq.eps_len) || !(c.d_l > q.tq.eps_len)) continue;
-        c.w_v = to_v / c.d_v, c.w_l = to_l / c.d_l;
-        c.cos_l = glm::dot(c.w_l, c.n_s);
-        c.cos_v = -glm::dot(c.w_v, c.n_s);
-        if (!(c.cos_l > tol::grazing) || !(c.cos_v > 0)) continue;  // grazing: T → 0 and D → ∞ (§8.5)
-        c.transmittance = fresnel_transmittance_connection(c.cos_l, c.cos_v, eta);
-        if (q.index_matched) c.D = (c.d_v + c.d_l) * (c.d_v + c.d_l);
-        else if (t.flat) c.D = effective_distance_flat(c.d_v, c.d_l, c.cos_l, c.cos_v, eta);
-        else c.D = effective_distance_ray_differential(t, r.p, c.w_v, c.w_l, c.d_v, c.d_l, eta);
-        if (!(c.D > 0) || !std::isfinite(c.D)) continue;
-        double floor = eta * eta * o.d_eff_min * o.d_eff_min;
-        if (o.d_eff_min > 0 && c.D < floor) {
-            c.D = floor;
-            ++stats.clamped;
-        }
+        if (!build_connection(mesh, q.root_triangle[i], q.roots[i], v, l, o, c, stats)) continue;
         if (out.size() >= k_max_connections) {
             ++stats.root_overflows;
             continue;

@@ -21,6 +21,14 @@ const char* method_name(Method m) {
     return "?";
 }
 
+VolumeEstimator parse_volume_estimator(const std::string& name) {
+    if (name == "integrate") return VolumeEstimator::integrate;
+    if (name == "sample") return VolumeEstimator::sample;
+    throw Error("unknown volume estimator '" + name + "' (expected integrate or sample)");
+}
+
+const char* volume_estimator_name(VolumeEstimator e) { return e == VolumeEstimator::integrate ? "integrate" : "sample"; }
+
 void RenderStats::merge(const RenderStats& o) {
     eye_samples += o.eye_samples;
     receivers += o.receivers;
@@ -28,6 +36,8 @@ void RenderStats::merge(const RenderStats& o) {
     connections_visible += o.connections_visible;
     path_leaks += o.path_leaks;
     shading_kills += o.shading_kills;
+    piece_integral += o.piece_integral;
+    piece_error += o.piece_error;
     solver.merge(o.solver);
 }
 

@@ -23,6 +23,15 @@ enum class Method : uint32_t {
 Method parse_method(const std::string& name);  ///< throws snell::Error
 const char* method_name(Method m);
 
+/// How `walter` estimates ∫ Tr·σ_s·L_ss(V(t)) dt over an eye segment in a medium (docs/volume_estimator.md).
+enum class VolumeEstimator : uint32_t {
+    integrate = 0,  ///< each root found at a random anchor is followed along t and its piece integrated (default)
+    sample = 1,     ///< round 1: L_ss at the anchor divided by the anchor's pdf (the paper's estimator)
+};
+
+VolumeEstimator parse_volume_estimator(const std::string& name);  ///< throws snell::Error
+const char* volume_estimator_name(VolumeEstimator e);
+
 struct RenderSettings {
     int width = 512;
     int height = 512;
@@ -30,6 +39,7 @@ struct RenderSettings {
     uint32_t seed = 0;                ///< the RNG key: same seed, same image on any run and thread count
     Method method = Method::walter;
     uint32_t volume_samples = 1;      ///< distance samples per medium segment per eye sample (stratified)
+    VolumeEstimator volume_estimator = VolumeEstimator::integrate;  ///< walter only; naive/pathtrace sample
     uint32_t max_specular_depth = 8;  ///< reflect/refract events on the eye chain before the path ends
     double time_limit = 0.0;          ///< seconds; 0 = none. Stops after the pass that crosses it.
     uint32_t threads = 0;             ///< CPU worker threads; 0 = all hardware threads
@@ -45,6 +55,8 @@ struct RenderStats {
     uint64_t connections_visible = 0;  ///< connections that passed both visibility tests
     uint64_t path_leaks = 0;           ///< eye paths ended by an inconsistent medium transition (rounding)
     uint64_t shading_kills = 0;        ///< eye paths ended because a shading normal sent them the wrong way
+    double piece_integral = 0;         ///< integrate: Σ over pieces of their integral's luminance (the scale of the next)
+    double piece_error = 0;            ///< integrate: Σ |integral − integral from every other node| (error estimate)
     solver::SolverStats solver;
     void merge(const RenderStats& o);
 };

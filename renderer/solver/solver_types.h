@@ -17,6 +17,7 @@ struct Connection {
     glm::dvec3 w_l{0.0};       ///< unit, from P to L
     glm::dvec3 n_s{0.0};       ///< unit outward shading normal at P
     glm::dvec3 n_g{0.0};       ///< unit outward geometric normal of the triangle
+    glm::dvec2 uv{0.0};        ///< barycentrics of p in the triangle (the seed for following the root)
     double d_v = 0, d_l = 0;   ///< |V − P|, |L − P|
     double cos_l = 0;          ///< w_l·n_s > 0 (outside)
     double cos_v = 0;          ///< −w_v·n_s > 0 (inside)
@@ -67,6 +68,10 @@ struct SolverStats {
     uint64_t rejected_sidedness = 0;          ///< converged but failed S1–S5 or the mirror-root test
     uint64_t clamped = 0;                     ///< contributions whose D was clamped (§8.6)
     uint64_t root_overflows = 0;
+    uint64_t pieces_traced = 0;               ///< half pieces followed along an eye segment (root_curve.h)
+    uint64_t piece_nodes = 0;                 ///< nodes beyond the anchors on those half pieces
+    uint64_t piece_crossings = 0;             ///< times a followed root went on into a neighbouring triangle
+    uint64_t piece_ends[4] = {0, 0, 0, 0};    ///< by PieceEnd: segment, edge, vanished, budget
 
     void merge(const SolverStats& o);
 };

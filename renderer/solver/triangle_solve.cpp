@@ -244,16 +244,22 @@ glm::dvec3 normal_at(const SolverTriangle& t, const glm::dvec2& uv) {
 
 } // namespace
 
-bool jacobian_keeps_sign(const SolverTriangle& t, const TriangleQuery& q, const SubTriangle& s, double ratio) {
+bool projected_jacobian_det(const SolverTriangle& t, const TriangleQuery& q, const glm::dvec2& uv, double& det) {
     const glm::dvec3 t1 = glm::normalize(t.p1 - t.p0), t2 = glm::cross(t.ng, t1);
+    Residual r = evaluate_residual(t, q, uv);
+    if (!r.valid) return false;
+    glm::dvec3 ju, jv;
+    residual_jacobian(t, q, r, ju, jv);
+    det = glm::dot(t1, ju) * glm::dot(t2, jv) - glm::dot(t1, jv) * glm::dot(t2, ju);
+    return true;
+}
+
+bool jacobian_keeps_sign(const SolverTriangle& t, const TriangleQuery& q, const SubTriangle& s, double ratio) {
     const glm::dvec2 points[4] = {s.a, s.b, s.c, (s.a + s.b + s.c) / 3.0};
     double lo = 1e300, hi = -1e300;
     for (const glm::dvec2& uv : points) {
-        Residual r = evaluate_residual(t, q, uv);
-        if (!r.valid) return false;
-        glm::dvec3 ju, jv;
-        residual_jacobian(t, q, r, ju, jv);
-        double det = glm::dot(t1, ju) * glm::dot(t2, jv) - glm::dot(t1, jv) * glm::dot(t2, ju);
+        double det = 0;
+        if (!projected_jacobian_det(t, q, uv, det)) return false;
         lo = std::min(lo, det), hi = std::max(hi, det);
     }
     // One sign, and the smallest magnitude at least `ratio` of the largest (0: the sign alone). The factors used

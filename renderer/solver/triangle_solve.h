@@ -81,6 +81,10 @@ bool inside_sub(const SubTriangle& s, const glm::dvec2& uv);
 /// §5.2 heuristic oracle: true when one Gauss–Newton suffices for this sub-triangle.
 bool heuristic_accepts(const SolverTriangle& t, const TriangleQuery& q, const SubTriangle& s, double kappa, int cap);
 
+/// det(BᵀJ): the residual's Jacobian projected on the facet's tangent basis B at (u, v). Its sign tells the two
+/// roots born at a fold apart (it vanishes at the fold). False when the residual is invalid there.
+bool projected_jacobian_det(const SolverTriangle& t, const TriangleQuery& q, const glm::dvec2& uv, double& det);
+
 /// True when det(Bᵀ J) of the projected residual keeps one sign, well away from zero, over the sub-triangle's
 /// corners and centroid (no fold inside: at most one root).
 bool jacobian_keeps_sign(const SolverTriangle& t, const TriangleQuery& q, const SubTriangle& s, double ratio);

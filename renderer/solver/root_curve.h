@@ -1,0 +1,72 @@
+// Following one refraction root along a line of receivers V(t) = o + t·d (an eye segment in a medium) from the
+// root a point query found, to the ends of its piece, and the quadrature over t that matches those ends
+// (convergence.md; Holzschuch 2015: one triangle's contribution is smooth in t where its root exists).
+//
+// A *piece* is a maximal t-interval on which one root of one triangle exists, stays inside the triangle (the
+// half-open ownership test), and keeps the sign of det(BᵀJ) (shading normals: the two roots born at a fold have
+// opposite signs, so a piece ends at a fold instead of turning back into the other root). Every root lies on
+// exactly one piece, so an estimator that credits a root found at a random anchor t_k with the piece's integral
+// divided by the anchor's probability of landing on the piece is unbiased (volume_estimator.md in docs/).
+#pragma once
+
+#include "solver/boundary_mesh.h"
+#include "solver/solver_types.h"
+
+#include <cstdint>
+#include <glm/glm.hpp>
+#include <vector>
+
+namespace snell::solver {
+
+/// Why a traced half piece ended.
+enum class PieceEnd : uint32_t {
+    segment = 0,   ///< at the end of the receiver line; the last node lies there
+    edge = 1,      ///< the root crossed an edge out of the triangle: the end is where the barycentric crosses 0
+    vanished = 2,  ///< no root any more (a fold, the light leg grazing, sidedness): bracketed by halving
+    budget = 3,    ///< the node budget ran out (counted in SolverStats::piece_ends[3]; should stay 0)
+};
+
+/// The receiver line, t ∈ [t_lo, t_hi], with `dir` a unit vector.
+struct ReceiverLine {
+    glm::dvec3 origin{0.0}, dir{0.0, 0.0, 1.0};
+    double t_lo = 0, t_hi = 1;
+    glm::dvec3 at(double t) const { return origin + t * dir; }
+};
+
+/// Step control for following a root. Every length is a fraction of the line's length t_hi − t_lo.
+struct TraceOptions {
+    double target_move = 0.5;       ///< barycentric distance the root should move per step (≈ 2 nodes per triangle)
+    double first_step = 1.0 / 64;   ///< the first step from the anchor (grows ×2 per step while the root is slow)
+    double max_step = 0.25;         ///< the largest step (the contribution's exp(−σ_t t) and phase vary along t)
+    double vanish_resolution = 1e-5;  ///< a vanishing root's end is bracketed to this (error ∝ √ of it at a fold)
+    int max_nodes = 1024;           ///< per half piece
+};
+
+/// One point of a half piece: the receiver parameter and the completed connection there.
+struct PieceNode {
+    double t = 0;
+    Connection c;
+};
+
+/// The nodes from the anchor to one end (t monotone away from nodes[0].t), and that end.
+struct HalfPiece {
+    std::vector<PieceNode> nodes;
+    double t_end = 0;
+    PieceEnd end = PieceEnd::segment;
+};
+
+/// Follows the root of `start` (found for receiver line.at(t0) and light point l) in direction ±1 until its piece
+/// ends. Counts nodes, ends and solver work in `stats`.
+void trace_half_piece(const BoundaryMesh& mesh, const ReceiverLine& line, const glm::dvec3& l, double t0,
+                      const Connection& start, int direction, const SolverOptions& o, const TraceOptions& to,
+                      HalfPiece& out, SolverStats& stats);
+
+/// ∫ value dt from nodes[0].t to t_end (|dt|: always ≥ 0 for values ≥ 0), by the rule matching the end:
+/// trapezoids in t to a segment end; trapezoids plus the last node's value held to an edge end; and, to a
+/// vanished end, trapezoids in u = √|t_end − t| on g = 2u·value (the fold's |t − t_f|^(−1/2) is finite in u),
+/// with g at u = 0 extrapolated linearly from the last two nodes (clamped at 0). `stride` 2 uses every other node
+/// (with the first and last kept): the difference of the two is the error estimate the renderer reports.
+glm::dvec3 integrate_half_piece(const std::vector<double>& t, const std::vector<glm::dvec3>& value, double t_end,
+                                PieceEnd end, int stride = 1);
+
+} // namespace snell::solver
