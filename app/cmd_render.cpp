@@ -68,7 +68,6 @@ int run_render(int argc, char** argv, int first) {
 
     Scene scene = load_scene(scene_path);
     RenderSettings settings = parse_render_settings(cmd, scene);
-    apply_backend_defaults(cmd, settings, backend == "vulkan");
     if (!quiet)
         for (const std::string& w : scene.warnings) std::fprintf(stderr, "snell render: warning: %s\n", w.c_str());
     if (cmd.has("--device") && backend != "vulkan") throw UsageError("--device applies to --backend vulkan only");

@@ -55,7 +55,6 @@ int run_view(int argc, char** argv, int first) {
     v.context.device = cmd.get("--device");
     Scene scene = load_scene(v.scene_path);
     v.settings = parse_render_settings(cmd, scene);
-    apply_backend_defaults(cmd, v.settings, true);
     if (cmd.has("--size")) {
         auto [w, h] = parse_size("--size", cmd.get("--size"), 8192);
         v.settings.width = w, v.settings.height = h;

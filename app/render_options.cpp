@@ -16,7 +16,7 @@ std::vector<OptionSpec> render_option_specs() {
         {"--light", "X,Y,Z", "move the first light to this world position (it must stay outside every medium)"},
         {"--time-limit", "SEC", "stop after the pass that crosses SEC seconds; the image keeps its true spp"},
         {"--oracle", "NAME", "subdivision oracle for shading normals: heuristic (default) | guaranteed (Krawczyk, CPU only)"},
-        {"--volume-estimator", "NAME", "walter inside media: integrate (default: follow each root along the eye ray and integrate it) | sample (round 1: one point per distance sample)"},
+        {"--volume-estimator", "NAME", "walter inside media: sample (default: the point value at each distance sample) | integrate (CPU only: follow each root found there along the eye ray and integrate its piece; docs/volume_estimator.md)"},
         {"--volume-samples", "K", "distance samples per medium segment per eye sample (default 1)"},
         {"--max-depth", "N", "specular events on the eye chain (default 8)"},
         {"--d-eff-min", "D", "clamp effective distances below D (scene units; default 0 = off; clamps are reported)"},
@@ -27,12 +27,6 @@ std::vector<OptionSpec> render_option_specs() {
         {"--no-cull-hcone", "", "ablation: disable the half-vector cone (interval) culling test"},
         {"--threads", "N", "CPU worker threads (default: all cores)"},
     };
-}
-
-void apply_backend_defaults(const Command& cmd, RenderSettings& s, bool vulkan) {
-    // The Vulkan twin of the integrating estimator is not written yet (docs/volume_estimator.md): the Vulkan
-    // backend samples unless told otherwise, and GpuRenderer refuses `integrate` with a one-line error.
-    if (vulkan && !cmd.has("--volume-estimator")) s.volume_estimator = VolumeEstimator::sample;
 }
 
 RenderSettings parse_render_settings(const Command& cmd, Scene& scene) {
@@ -51,7 +45,7 @@ RenderSettings parse_render_settings(const Command& cmd, Scene& scene) {
     s.solver.oracle = cmd.get_choice("--oracle", "heuristic", {"heuristic", "guaranteed"}) == "guaranteed" ? solver::Oracle::guaranteed
                                                                                                        : solver::Oracle::heuristic;
     s.volume_samples = uint32_t(cmd.get_int("--volume-samples", 1, 1, 4096));
-    s.volume_estimator = parse_volume_estimator(cmd.get_choice("--volume-estimator", "integrate", {"integrate", "sample"}));
+    s.volume_estimator = parse_volume_estimator(cmd.get_choice("--volume-estimator", "sample", {"sample", "integrate"}));
     s.max_specular_depth = uint32_t(cmd.get_int("--max-depth", 8, 0, 64));
     s.solver.d_eff_min = cmd.get_double("--d-eff-min", 0.0, 0.0, 1e30);
     s.solver.use_tree = !cmd.has("--no-tree");

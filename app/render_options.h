@@ -16,8 +16,4 @@ std::vector<OptionSpec> render_option_specs();
 /// --light. Throws UsageError on impossible values and snell::Error on an invalid light position.
 RenderSettings parse_render_settings(const Command& cmd, Scene& scene);
 
-/// Defaults that depend on the backend: the volume estimator is `integrate` on the CPU and `sample` on Vulkan
-/// (whose integrating twin is not written yet) unless --volume-estimator says otherwise.
-void apply_backend_defaults(const Command& cmd, RenderSettings& settings, bool vulkan);
-
 } // namespace snell::app

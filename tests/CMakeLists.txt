@@ -60,6 +60,7 @@ snell_add_test(snell_solver_tests LABEL solver TIMEOUT 1200
         solver/hard_cases_geometry_test.cpp
         solver/effective_distance_test.cpp
         solver/mesh_query_test.cpp
+        solver/root_curve_test.cpp
     LIBS snell::solver)
 
 snell_add_test(snell_render_tests LABEL render TIMEOUT 1500
@@ -67,6 +68,7 @@ snell_add_test(snell_render_tests LABEL render TIMEOUT 1500
         render/analytic_radiance_test.cpp
         render/reference_comparison_test.cpp
         render/determinism_test.cpp
+        render/volume_estimator_test.cpp
     LIBS snell::cpu)
 
 snell_add_test(snell_app_tests LABEL app TIMEOUT 600

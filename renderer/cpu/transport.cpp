@@ -280,7 +280,10 @@ dvec3 integrate_walter(const TransportContext& c, uint32_t medium, const dvec3& 
             stats.piece_integral += luminance(piece);
             stats.piece_error += std::abs(luminance(piece) - luminance(coarse));
             if (mass > 0) {
-                sum += piece / (mass * n);
+                // Richardson: the trapezoids' O(h²) error is about (fine − coarse)/3. Near folds the integrand is
+                // convex and the plain trapezoids overestimate (+1.8% image mean on the bumpy sphere at 32², 64 spp;
+                // +0.4%, within noise, with the correction); clamped at 0 where a visibility jump makes it overshoot.
+                sum += glm::max(piece + (piece - coarse) / 3.0, dvec3(0.0)) / (mass * n);
             } else {
                 // A piece narrower than rounding: the point estimate, which is what the piece integral tends to.
                 r.position = line.at(s);

@@ -25,8 +25,8 @@ const char* method_name(Method m);
 
 /// How `walter` estimates ∫ Tr·σ_s·L_ss(V(t)) dt over an eye segment in a medium (docs/volume_estimator.md).
 enum class VolumeEstimator : uint32_t {
-    integrate = 0,  ///< each root found at a random anchor is followed along t and its piece integrated (default)
-    sample = 1,     ///< round 1: L_ss at the anchor divided by the anchor's pdf (the paper's estimator)
+    sample = 0,     ///< round 1: L_ss at the anchor divided by the anchor's pdf (the paper's estimator; default)
+    integrate = 1,  ///< each root found at the anchor is followed along t and its piece integrated (CPU only)
 };
 
 VolumeEstimator parse_volume_estimator(const std::string& name);  ///< throws snell::Error
@@ -39,7 +39,7 @@ struct RenderSettings {
     uint32_t seed = 0;                ///< the RNG key: same seed, same image on any run and thread count
     Method method = Method::walter;
     uint32_t volume_samples = 1;      ///< distance samples per medium segment per eye sample (stratified)
-    VolumeEstimator volume_estimator = VolumeEstimator::integrate;  ///< walter only; naive/pathtrace sample
+    VolumeEstimator volume_estimator = VolumeEstimator::sample;  ///< walter only; naive/pathtrace always sample
     uint32_t max_specular_depth = 8;  ///< reflect/refract events on the eye chain before the path ends
     double time_limit = 0.0;          ///< seconds; 0 = none. Stops after the pass that crosses it.
     uint32_t threads = 0;             ///< CPU worker threads; 0 = all hardware threads

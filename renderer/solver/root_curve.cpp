@@ -74,21 +74,24 @@ double edge_crossing(const glm::dvec2& in, const glm::dvec2& out) {
     return std::clamp(s, 0.0, 1.0);
 }
 
-/// Triangles a followed root may cross within one step (near a vertex it passes several).
-constexpr int k_hops = 4;
+/// Triangles the point location may walk across in one step (a step may cross several small triangles).
+constexpr int k_walk = 32;
 
-/// Which edge the root leaves by: the barycentric that crosses 0 first on the step from `in` to `out` (−1: none).
-int crossed_edge(const glm::dvec2& in, const glm::dvec2& out) {
-    const double w_in[3] = {1.0 - in.x - in.y, in.x, in.y};
-    const double w_out[3] = {1.0 - out.x - out.y, out.x, out.y};
-    int edge = -1;
-    double s = 2.0;
-    for (int i = 0; i < 3; ++i) {
-        if (!(w_out[i] < 0)) continue;
-        double a = std::max(w_in[i], 0.0), si = a / (a - w_out[i]);
-        if (si < s) s = si, edge = i;
+/// The triangle of the mesh near a point of the surface: walk from `from` across the edge of the most negative
+/// barycentric until the point is inside (shading-normal neighbours only), at most k_walk steps. Returns the
+/// triangle reached and the point's barycentrics there.
+uint32_t locate(const BoundaryMesh& mesh, uint32_t from, const glm::dvec3& p, glm::dvec2& uv) {
+    uint32_t cur = from;
+    for (int hop = 0;; ++hop) {
+        const SolverTriangle& t = mesh.triangles[cur];
+        uv = barycentrics(t, p);
+        const double w[3] = {1.0 - uv.x - uv.y, uv.x, uv.y};
+        int edge = int(std::min_element(w, w + 3) - w);
+        if (!(w[edge] < 0) || hop >= k_walk) return cur;
+        uint32_t nb = t.neighbor[edge];
+        if (nb == UINT32_MAX || mesh.triangles[nb].flat) return cur;
+        cur = nb;
     }
-    return edge;
 }
 
 } // namespace
@@ -98,26 +101,20 @@ void trace_half_piece(const BoundaryMesh& mesh, const ReceiverLine& line, const 
                       HalfPiece& out, SolverStats& stats) {
     const bool index_matched = std::abs(mesh.eta - 1.0) < tol::index_matched;
     uint32_t tri_index = start.triangle;
-    const SolverTriangle* tri = &mesh.triangles[tri_index];
-    const bool shading = !tri->flat && !index_matched;
+    const bool shading = !mesh.triangles[tri_index].flat && !index_matched;
     const double len = std::max(line.t_hi - line.t_lo, 0.0);
     const double bound = direction > 0 ? line.t_hi : line.t_lo;
     out.nodes.clear();
     out.nodes.push_back({t0, start});
     ++stats.pieces_traced;
     int sign0 = 0;
-    if (shading) sign0 = det_sign(*tri, make_query(mesh, *tri, line.at(t0), l), start.uv);
+    if (shading) sign0 = det_sign(mesh.triangles[tri_index], make_query(mesh, mesh.triangles[tri_index], line.at(t0), l), start.uv);
 
     double t = t0, t_prev = t0, h = to.first_step * len;
-    glm::dvec2 uv = start.uv, uv_prev = start.uv;
+    glm::dvec2 uv = start.uv;
+    glm::dvec3 p = start.p, p_prev = start.p;
+    double D = start.D;
     bool have_prev = false;
-    auto accept = [&](double t_new, const Probe& pr) {
-        Connection c;
-        if (!build_connection(mesh, tri_index, Root{pr.p, pr.uv, true}, line.at(t_new), l, o, c, stats)) return false;
-        out.nodes.push_back({t_new, c});
-        ++stats.piece_nodes;
-        return true;
-    };
     for (;;) {
         if (direction * (bound - t) <= 0) {
             out.end = PieceEnd::segment, out.t_end = bound;
@@ -130,62 +127,45 @@ void trace_half_piece(const BoundaryMesh& mesh, const ReceiverLine& line, const 
         double t_try = t + direction * h;
         if (direction * (t_try - bound) >= 0) t_try = bound;
         const double step = std::abs(t_try - t);
-        glm::dvec2 predicted = have_prev ? uv + (uv - uv_prev) * ((t_try - t) / (t - t_prev)) : uv;
-        Probe pr = probe(mesh, *tri, line.at(t_try), l, predicted, stats);
+        // Predict P linearly in t (world space), find the triangle holding the prediction, solve there.
+        const glm::dvec3 p_pred = have_prev ? p + (p - p_prev) * ((t_try - t) / (t - t_prev)) : p;
+        uint32_t cand = tri_index;
+        glm::dvec2 uv_pred = uv;
+        if (shading) cand = locate(mesh, tri_index, p_pred, uv_pred);
+        Probe pr = probe(mesh, mesh.triangles[cand], line.at(t_try), l, uv_pred, stats);
+        // Gauss–Newton may land just outside the predicted triangle: relocate once from where it landed.
+        if (shading && pr.converged && !pr.inside) {
+            glm::dvec2 uv2;
+            uint32_t c2 = locate(mesh, cand, pr.p, uv2);
+            if (c2 != cand) {
+                Probe p2 = probe(mesh, mesh.triangles[c2], line.at(t_try), l, uv2, stats);
+                if (p2.converged) pr = p2, cand = c2;
+            }
+        }
         // The same root: near the prediction (relative to how far it moved on the last step) and on the same side
-        // of any fold. A root of another branch or another part of the triangle is not this piece.
-        const double last_move = have_prev ? glm::length(uv - uv_prev) : 0.0;
-        bool same = pr.converged &&
-                    (!shading || (pr.sign == sign0 && glm::length(pr.uv - predicted) <= std::max(0.1, 2.0 * last_move)));
+        // of any fold. A root of another branch or another part of the surface is not this piece.
+        const double radius = mesh.triangles[cand].radius;
+        const bool same = pr.converged &&
+                          (!shading || (pr.sign == sign0 && glm::length(pr.p - p_pred) <= std::max(0.2 * radius, 2.0 * glm::length(p - p_prev))));
         if (same && pr.inside) {
-            const glm::dvec2 before = uv;
-            if (accept(t_try, pr)) {
-                uv_prev = uv, t_prev = t;
-                uv = pr.uv, t = t_try;
+            Connection c;
+            if (build_connection(mesh, cand, Root{pr.p, pr.uv, true}, line.at(t_try), l, o, c, stats)) {
+                out.nodes.push_back({t_try, c});
+                ++stats.piece_nodes;
+                if (cand != tri_index) ++stats.piece_crossings;
+                // Step control on the irradiance (1/D) and, for flat triangles, on the distance to the edges.
+                double change = std::abs(c.D / D - 1.0);
+                if (!shading) change = std::max(change, glm::length(pr.uv - uv) / to.target_move);
+                t_prev = t, p_prev = p;
+                t = t_try, p = pr.p, uv = pr.uv, D = c.D, tri_index = cand;
                 have_prev = true;
-                double move = glm::length(pr.uv - before);
-                h = std::min(to.max_step * len, step * std::clamp(to.target_move / std::max(move, 1e-12), 0.5, 2.0));
+                h = std::min(to.max_step * len, step * std::clamp(to.target_change / std::max(change, 1e-12), 0.5, 2.0));
                 continue;
             }
-        } else if (same) {
-            // Left the triangle across an edge between t and t_try. With shading normals the root goes on in the
-            // neighbour (the normals are continuous there): the piece follows it when the neighbour has the root
-            // at t_try on the same side of the fold. Otherwise the piece ends at the edge, where the barycentric is
-            // smooth in t over a step of at most ~2·target_move, so its linear zero is the crossing to O(step²).
-            // Near a vertex the root may pass through several triangles in one step: walk up to k_hops of them.
-            bool crossed = false;
-            if (shading) {
-                glm::dvec2 from = uv, to_uv = pr.uv;
-                glm::dvec3 p_out = pr.p;
-                const SolverTriangle* cur = tri;
-                for (int hop = 0; hop < k_hops && !crossed; ++hop) {
-                    const int edge = crossed_edge(from, to_uv);
-                    const uint32_t nb = edge >= 0 ? cur->neighbor[edge] : UINT32_MAX;
-                    if (nb == UINT32_MAX || mesh.triangles[nb].flat) break;
-                    const SolverTriangle& next = mesh.triangles[nb];
-                    Probe pn = probe(mesh, next, line.at(t_try), l, barycentrics(next, p_out), stats);
-                    if (!pn.converged || pn.sign != sign0) break;
-                    if (!pn.inside) {  // on through the next edge of that triangle
-                        from = barycentrics(next, cur == tri ? tri->p0 + uv.x * (tri->p1 - tri->p0) + uv.y * (tri->p2 - tri->p0) : p_out);
-                        to_uv = pn.uv, p_out = pn.p, cur = &next;
-                        continue;
-                    }
-                    const SolverTriangle* old_tri = tri;
-                    const uint32_t old_index = tri_index;
-                    tri = &next, tri_index = nb;
-                    if (accept(t_try, pn)) {
-                        ++stats.piece_crossings;
-                        t_prev = t, t = t_try;
-                        uv = uv_prev = pn.uv;
-                        have_prev = false;  // the prediction restarts in the neighbour's barycentrics
-                        crossed = true;
-                    } else {
-                        tri = old_tri, tri_index = old_index;
-                        break;
-                    }
-                }
-            }
-            if (crossed) continue;
+        } else if (same && !shading) {
+            // A flat triangle's root left it across an edge between t and t_try: the barycentric is smooth in t over
+            // a step of at most ~2·target_move, so its linear zero is the crossing to O(step²). (With shading normals
+            // the root goes on in the neighbour, found above; where there is none the bracketing below ends it.)
             out.end = PieceEnd::edge;
             out.t_end = t + direction * step * edge_crossing(uv, pr.uv);
             break;

@@ -35,7 +35,8 @@ struct ReceiverLine {
 
 /// Step control for following a root. Every length is a fraction of the line's length t_hi − t_lo.
 struct TraceOptions {
-    double target_move = 0.5;       ///< barycentric distance the root should move per step (≈ 2 nodes per triangle)
+    double target_change = 0.1;     ///< relative change of the irradiance (1/D) per step the step size aims at
+    double target_move = 0.25;      ///< flat triangles: barycentric distance per step (edge crossings stay linear)
     double first_step = 1.0 / 64;   ///< the first step from the anchor (grows ×2 per step while the root is slow)
     double max_step = 0.25;         ///< the largest step (the contribution's exp(−σ_t t) and phase vary along t)
     double vanish_resolution = 1e-5;  ///< a vanishing root's end is bracketed to this (error ∝ √ of it at a fold)

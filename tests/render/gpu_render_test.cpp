@@ -42,7 +42,6 @@ struct Case {
 void gpu_matches_cpu(const Case& c) {
     Scene scene = load_scene(k_assets + c.scene + ".glb");
     RenderSettings s;
-    s.volume_estimator = VolumeEstimator::sample;  // the Vulkan twin of integrate is not written yet
     s.width = s.height = c.size;
     s.spp = c.spp;
     s.volume_samples = c.volume_samples;
@@ -101,7 +100,6 @@ TEST(GpuRenderer, VolumeStrataSplitAcrossDispatchesMatchOneChunk) {
 TEST(GpuRenderer, AccumulationRestartsAndIsDeterministic) {
     Scene scene = load_scene(k_assets + "cuboctahedron.glb");
     RenderSettings s;
-    s.volume_estimator = VolumeEstimator::sample;  // the Vulkan twin of integrate is not written yet
     s.width = 20, s.height = 16, s.spp = 3, s.seed = 5;
     auto gpu = make_gpu(scene, s);
     REQUIRE_GPU(gpu);
@@ -127,7 +125,6 @@ TEST(GpuRenderer, AccumulationRestartsAndIsDeterministic) {
 TEST(GpuRenderer, MethodSwitchAndLightMoveRestart) {
     Scene scene = load_scene(k_assets + "glass_tile.glb");
     RenderSettings s;
-    s.volume_estimator = VolumeEstimator::sample;  // the Vulkan twin of integrate is not written yet
     s.width = 16, s.height = 16, s.spp = 2;
     auto gpu = make_gpu(scene, s);
     REQUIRE_GPU(gpu);

@@ -1,0 +1,80 @@
+// walter's two volume estimators converge to the same image (docs/volume_estimator.md): `integrate` (each root
+// followed along the eye segment and its piece integrated) against `sample` (round 1), by the image-mean z-test
+// and 8×8 block z-tests, each with a power floor: the same test must fail on `integrate` scaled by a known bias.
+#include "cpu/cpu_renderer.h"
+#include "scene/gltf_loader.h"
+#include "tests/support/render_compare.h"
+
+#include <cmath>
+#include <cstdio>
+#include <gtest/gtest.h>
+
+namespace snell {
+
+namespace {
+
+struct Case {
+    const char* scene;
+    int size;
+    uint32_t spp;
+    double bias;        ///< a render scaled by 1 + bias must fail the mean test (the power floor)
+    bool block_test;    ///< also 8×8 blocks (off where heavy tails make the per-block variances unreliable)
+};
+
+RenderResult render(const Scene& scene, const Case& c, VolumeEstimator e, uint32_t seed) {
+    RenderSettings s;
+    s.width = s.height = c.size;
+    s.spp = c.spp;
+    s.seed = seed;
+    s.volume_estimator = e;
+    return cpu::CpuRenderer(scene, s).render();
+}
+
+/// z of the difference of the two images' means (all channels together), from their variance images.
+double mean_z(const Image& a, const Image& va, const Image& b, const Image& vb, double scale_b = 1.0) {
+    double ma = 0, mb = 0, v = 0;
+    for (size_t i = 0; i < a.rgb.size(); ++i) {
+        ma += a.rgb[i], mb += scale_b * b.rgb[i];
+        v += va.rgb[i] + scale_b * scale_b * vb.rgb[i];
+    }
+    return (ma - mb) / std::sqrt(v);
+}
+
+class VolumeEstimators : public ::testing::TestWithParam<Case> {};
+
+} // namespace
+
+TEST_P(VolumeEstimators, IntegrateAndSampleAgree) {
+    const Case c = GetParam();
+    Scene scene = load_scene(std::string(SNELL_SOURCE_DIR) + "/assets/" + c.scene + ".glb");
+    RenderResult s = render(scene, c, VolumeEstimator::sample, 31);
+    RenderResult i = render(scene, c, VolumeEstimator::integrate, 32);
+    ASSERT_GT(i.stats.solver.pieces_traced, 0u);
+    EXPECT_EQ(i.stats.solver.piece_ends[3], 0u) << "pieces cut by the node budget depend on their anchor (bias)";
+    const double z = mean_z(i.mean, i.variance, s.mean, s.variance);
+    const double z_biased = mean_z(i.mean, i.variance, s.mean, s.variance, 1.0 + c.bias);
+    std::printf("%s: sample %.2fs, integrate %.2fs (quadrature error estimate %.2g); mean z %.2f, with a %.1f%% bias %.2f\n",
+                c.scene, s.seconds, i.seconds, i.stats.piece_error / std::max(1e-300, i.stats.piece_integral), z,
+                100 * c.bias, z_biased);
+    // 4σ: a false failure is a 6e-5 event. The power floor: the same test fails on a known bias.
+    EXPECT_LT(std::abs(z), 4.0);
+    EXPECT_GT(std::abs(z_biased), 4.0) << "the mean test has no power at this sample count";
+    if (!c.block_test) return;
+    test::StatCompare blocks = test::compare_statistically(i.mean, i.variance, s.mean, s.variance, 8);
+    EXPECT_EQ(blocks.failing, 0u) << blocks.report();
+    // Power of the blocks: a 10% bias in one 8×8 block (local, invisible in the mean) must fail.
+    Image local = i.mean;
+    for (int y = 8; y < 16; ++y)
+        for (int x = 8; x < 16; ++x) local.set(x, y, local.at(x, y) * 1.10f);
+    EXPECT_GT(test::compare_statistically(local, i.variance, s.mean, s.variance, 8).failing, 0u)
+        << "the block test has no power at this sample count";
+}
+
+// cuboctahedron: flat faces, pieces end at edges, the quadrature error estimate is ~2e-4: a 1% bias must fail.
+// bumpy_sphere: 9 680 shading-normal triangles with folds; the noise is heavy-tailed, so the mean test is the
+// check (at 24², 256 spp its σ is ~0.5%) and a 3% bias must fail.
+INSTANTIATE_TEST_SUITE_P(Scenes, VolumeEstimators,
+                         ::testing::Values(Case{"cuboctahedron", 48, 160, 0.01, true}, Case{"bumpy_sphere", 24, 256, 0.03, false}),
+                         [](const ::testing::TestParamInfo<Case>& p) { return std::string(p.param.scene); });
+
+} // namespace snell

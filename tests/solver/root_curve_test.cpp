@@ -1,0 +1,174 @@
+// Following roots along a receiver line and integrating their pieces (solver/root_curve.h): the quadrature rules
+// on functions with known integrals (smooth, an edge jump, a fold's 1/√ end), a flat triangle whose piece ends at
+// an edge found by a fine scan, and the integrating estimator along eye lines through a smooth sphere with folds
+// against a fine brute-force integration of every root's contribution.
+#include "core/rng.h"
+#include "solver/connect.h"
+#include "solver/root_curve.h"
+#include "tests/support/solver_fixtures.h"
+
+#include <cmath>
+#include <cstdio>
+#include <gtest/gtest.h>
+#include <vector>
+
+namespace snell {
+
+namespace {
+
+using solver::Connection;
+using solver::HalfPiece;
+using solver::PieceEnd;
+using solver::ReceiverLine;
+
+glm::dvec3 integrate(const std::vector<double>& t, const std::vector<double>& f, double t_end, PieceEnd end, int stride = 1) {
+    std::vector<glm::dvec3> v;
+    for (double x : f) v.emplace_back(x);
+    return solver::integrate_half_piece(t, v, t_end, end, stride);
+}
+
+/// The contribution the tests integrate: what the renderer's irradiance is made of (T/D), no visibility.
+double weight(const Connection& c) { return c.transmittance / c.D; }
+
+/// ∫ weight dt over the whole piece of `start` at t0 (both halves), and the piece's ends.
+double piece_integral(const solver::BoundaryMesh& mesh, const ReceiverLine& line, const glm::dvec3& l, double t0,
+                      const Connection& start, double& t_min, double& t_max, solver::SolverStats& stats, int* vanished = nullptr) {
+    double sum = 0;
+    for (int direction : {-1, 1}) {
+        HalfPiece half;
+        solver::trace_half_piece(mesh, line, l, t0, start, direction, {}, {}, half, stats);
+        std::vector<double> t, f;
+        for (const solver::PieceNode& n : half.nodes) t.push_back(n.t), f.push_back(weight(n.c));
+        sum += integrate(t, f, half.t_end, half.end).x;
+        (direction < 0 ? t_min : t_max) = half.t_end;
+        if (vanished && half.end == PieceEnd::vanished) ++*vanished;
+    }
+    return sum;
+}
+
+} // namespace
+
+TEST(PieceQuadrature, SmoothToASegmentEnd) {
+    // e^{−t} on [0, 1] with 33 nodes: the trapezoid error is h²/12·(f(1) − f(0))' ≈ 5e-5 relative.
+    std::vector<double> t, f;
+    for (int i = 0; i <= 32; ++i) t.push_back(i / 32.0), f.push_back(std::exp(-i / 32.0));
+    EXPECT_NEAR(integrate(t, f, 1.0, PieceEnd::segment).x, 1.0 - std::exp(-1.0), 1e-4);
+    // Every other node: four times the error, which is what the renderer's error estimate measures.
+    double coarse = integrate(t, f, 1.0, PieceEnd::segment, 2).x;
+    EXPECT_NEAR(coarse, 1.0 - std::exp(-1.0), 4e-4);
+    EXPECT_GT(std::abs(coarse - (1.0 - std::exp(-1.0))), 1e-5);
+    // Backwards (a half piece in −t) integrates |dt|.
+    std::vector<double> tr(t.rbegin(), t.rend()), fr(f.rbegin(), f.rend());
+    EXPECT_NEAR(integrate(tr, fr, 0.0, PieceEnd::segment).x, 1.0 - std::exp(-1.0), 1e-4);
+}
+
+TEST(PieceQuadrature, EdgeEndHoldsTheLastValue) {
+    // A constant 2 on nodes up to 0.5 and an edge at 0.6: exactly 1.2 (the contribution jumps to 0 at the edge).
+    std::vector<double> t = {0.0, 0.25, 0.5}, f = {2.0, 2.0, 2.0};
+    EXPECT_DOUBLE_EQ(integrate(t, f, 0.6, PieceEnd::edge).x, 1.2);
+}
+
+TEST(PieceQuadrature, FoldEndIsIntegratedInSqrtDistance) {
+    // 1/√(1 − t) on [0, 1): ∫ = 2. Nodes approach the fold geometrically, as the halving does, down to 1e-5.
+    std::vector<double> t, f;
+    for (double d = 1.0; d > 1e-5; d *= 0.5) t.push_back(1.0 - d), f.push_back(1.0 / std::sqrt(d));
+    const double t_end = 1.0;
+    EXPECT_NEAR(integrate(t, f, t_end, PieceEnd::vanished).x, 2.0, 2e-3);
+    // The plain trapezoid in t on the same nodes, held to the end, is what the substitution replaces: it is off by
+    // several percent (this is the check that the rule above is the one doing the work).
+    EXPECT_GT(std::abs(integrate(t, f, t_end, PieceEnd::edge).x - 2.0), 2e-2);
+    // A smooth end treated as a fold still integrates: 1 on [0, 1] → 1 (g = 2u extrapolates to 0 at u = 0).
+    std::vector<double> ones(t.size(), 1.0);
+    EXPECT_NEAR(integrate(t, ones, t_end, PieceEnd::vanished).x, 1.0, 1e-3);
+}
+
+TEST(RootCurve, FlatTrianglePieceEndsAtTheEdgeFoundByAFineScan) {
+    // One flat triangle of the plane z = 0 (corners ±2), V on a line 0.5 below it, the light above: the root
+    // moves with V and leaves the triangle across an edge; a 20 000-point scan of point queries finds the same
+    // interval, and the piece's integral matches the scan's midpoint sum.
+    solver::SolverTriangle tri = test::make_triangle({-2, -2, 0}, {2, -2, 0}, {-2, 2, 0});
+    solver::BoundaryMesh mesh = test::triangle_mesh({tri}, 1.5);
+    const glm::dvec3 l(0.3, 0.2, 3.0);
+    ReceiverLine line;
+    line.origin = {-4.0, -1.5, -0.5}, line.dir = glm::normalize(glm::dvec3(1.0, 0.2, 0.0));
+    line.t_lo = 0, line.t_hi = 8;
+    auto roots_at = [&](double t) { return test::connect(mesh, line.at(t), l); };
+    std::vector<Connection> anchor = roots_at(3.0);
+    ASSERT_EQ(anchor.size(), 1u);
+    solver::SolverStats stats;
+    double t_min = 0, t_max = 0;
+    double piece = piece_integral(mesh, line, l, 3.0, anchor[0], t_min, t_max, stats);
+    const int n = 20000;
+    const double h = (line.t_hi - line.t_lo) / n;
+    double scan = 0, first = -1, last = -1;
+    for (int i = 0; i < n; ++i) {
+        double t = line.t_lo + (i + 0.5) * h;
+        std::vector<Connection> c = roots_at(t);
+        if (c.empty()) continue;
+        if (first < 0) first = t;
+        last = t;
+        scan += h * weight(c[0]);
+    }
+    ASSERT_GT(first, line.t_lo + 0.1);  // the interval ends inside the line at both ends: two edges
+    ASSERT_LT(last, line.t_hi - 0.1);
+    EXPECT_EQ(stats.piece_ends[uint32_t(PieceEnd::edge)], 2u);
+    // The ends to the scan's resolution (h = 4e-4) plus the linear interpolation's O(step²).
+    EXPECT_NEAR(t_min, first, 2 * h);
+    EXPECT_NEAR(t_max, last, 2 * h);
+    // The integral: the scan's own error is about h·(the value at the ends) ≈ 1e-4 relative; 1e-3 allows both.
+    EXPECT_NEAR(piece / scan, 1.0, 1e-3) << "piece " << piece << " scan " << scan;
+}
+
+TEST(RootCurve, IntegratingEstimatorMatchesBruteForceThroughFolds) {
+    // A smooth glass sphere (η = 1.5, 1 280 triangles, radius 1) lit from 4 radii away focuses light into a caustic
+    // inside it: eye lines across its back half meet folds, where two roots are born together and the irradiance
+    // diverges like |t − t_f|^(−1/2). The estimator averaged over 400 stratified anchors (each root's piece
+    // integral over the anchor's probability of landing on the piece) must match a 40 000-point midpoint sum of
+    // every root's T/D along the line; the folds make the sum's own error about √(h/L) of the singular part.
+    Scene scene = test::geodesic_sphere_scene(8, 1.5, true);
+    solver::BoundaryMesh mesh = solver::build_boundary_mesh(scene, 0);
+    const glm::dvec3 l(0.0, 0.0, 4.0);
+    Rng rng(7, 0, 2026);
+    int lines_with_folds = 0;
+    for (int attempt = 0; attempt < 40 && lines_with_folds < 2; ++attempt) {
+        ReceiverLine line;
+        // Lines through the back half of the sphere (z < 0), where the refracted light converges.
+        glm::dvec3 a(2 * rng.next_double() - 1, 2 * rng.next_double() - 1, -0.3 - 0.5 * rng.next_double());
+        glm::dvec3 b(2 * rng.next_double() - 1, 2 * rng.next_double() - 1, -0.3 - 0.5 * rng.next_double());
+        a *= 0.8 / std::max(1.0, glm::length(a)), b *= 0.8 / std::max(1.0, glm::length(b));
+        line.origin = a, line.dir = glm::normalize(b - a), line.t_lo = 0, line.t_hi = glm::length(b - a);
+        if (line.t_hi < 0.3) continue;
+        const double len = line.t_hi;
+        const int anchors = 400;
+        double estimate = 0;
+        int vanished = 0;
+        solver::SolverStats stats;
+        for (int k = 0; k < anchors; ++k) {
+            double t0 = (k + rng.next_double()) / anchors * len;
+            for (const Connection& c : test::connect(mesh, line.at(t0), l)) {
+                double t_min = t0, t_max = t0;
+                double piece = piece_integral(mesh, line, l, t0, c, t_min, t_max, stats, &vanished);
+                double mass = (t_max - t_min) / len;  // uniform anchors: P(landing on the piece)
+                estimate += mass > 0 ? piece / mass / anchors : weight(c) * len / anchors;
+            }
+        }
+        if (vanished < 20) continue;  // no fold on this line worth the test
+        const int n = 40000;
+        const double h = len / n;
+        double brute = 0;
+        for (int i = 0; i < n; ++i)
+            for (const Connection& c : test::connect(mesh, line.at((i + 0.5) * h), l)) brute += h * weight(c);
+        std::printf("line %d: %d vanished ends of %llu half pieces, %llu crossings; estimate %.6g brute force %.6g (ratio %.4f)\n",
+                    attempt, vanished, (unsigned long long)stats.pieces_traced, (unsigned long long)stats.piece_crossings,
+                    estimate, brute, estimate / brute);
+        EXPECT_EQ(stats.piece_ends[uint32_t(PieceEnd::budget)], 0u);
+        EXPECT_GT(stats.piece_crossings, 0u);  // the pieces go on across the sphere's edges
+        // 2%: the brute force's fold error (~0.5%), the estimator's remaining noise over 400 anchors (which pieces
+        // they land on, ~0.5%) and the trapezoids' convexity error at the default step (~1%, see --stats).
+        EXPECT_NEAR(estimate / brute, 1.0, 0.02);
+        ++lines_with_folds;
+    }
+    EXPECT_EQ(lines_with_folds, 2) << "no eye line met enough folds: the test lost its power";
+}
+
+} // namespace snell
