@@ -17,7 +17,9 @@ std::vector<OptionSpec> render_option_specs() {
         {"--time-limit", "SEC", "stop after the pass that crosses SEC seconds; the image keeps its true spp"},
         {"--oracle", "NAME", "subdivision oracle for shading normals: heuristic (default) | guaranteed (Krawczyk, CPU only)"},
         {"--volume-estimator", "NAME", "walter inside media: sample (default: the point value at each distance sample) | integrate (CPU only: follow each root found there along the eye ray and integrate its piece; docs/volume_estimator.md)"},
+        {"--anchors", "K", "integrate: stratified anchors per medium segment whose roots' pieces are followed (default 4, at most 64)"},
         {"--volume-samples", "K", "distance samples per medium segment per eye sample (default 1)"},
+        {"--split-depth", "N", "CPU: follow both the reflected and the transmitted branch (Fresnel weighted) at the first N boundary events instead of choosing one (default 0)"},
         {"--max-depth", "N", "specular events on the eye chain (default 8)"},
         {"--d-eff-min", "D", "clamp effective distances below D (scene units; default 0 = off; clamps are reported)"},
         {"--no-tree", "", "ablation: test every boundary triangle instead of traversing the position-normal tree"},
@@ -45,8 +47,10 @@ RenderSettings parse_render_settings(const Command& cmd, Scene& scene) {
     s.solver.oracle = cmd.get_choice("--oracle", "heuristic", {"heuristic", "guaranteed"}) == "guaranteed" ? solver::Oracle::guaranteed
                                                                                                        : solver::Oracle::heuristic;
     s.volume_samples = uint32_t(cmd.get_int("--volume-samples", 1, 1, 4096));
+    s.anchors = uint32_t(cmd.get_int("--anchors", 4, 1, 64));
     s.volume_estimator = parse_volume_estimator(cmd.get_choice("--volume-estimator", "sample", {"sample", "integrate"}));
     s.max_specular_depth = uint32_t(cmd.get_int("--max-depth", 8, 0, 64));
+    s.split_depth = uint32_t(cmd.get_int("--split-depth", 0, 0, 8));
     s.solver.d_eff_min = cmd.get_double("--d-eff-min", 0.0, 0.0, 1e30);
     s.solver.use_tree = !cmd.has("--no-tree");
     s.solver.cull_sidedness = !cmd.has("--no-cull-sidedness");

@@ -43,6 +43,7 @@ std::map<std::string, std::string> render_metadata(const RenderSettings& s, cons
     m["snell.size"] = std::to_string(s.width) + "x" + std::to_string(s.height);
     m["snell.volume_samples"] = std::to_string(s.volume_samples);
     m["snell.volume_estimator"] = volume_estimator_name(s.volume_estimator);
+    if (s.volume_estimator == VolumeEstimator::integrate) m["snell.anchors"] = std::to_string(s.anchors);
     m["snell.oracle"] = s.solver.oracle == solver::Oracle::guaranteed ? "guaranteed" : "heuristic";
     m["snell.interrupted"] = r.interrupted ? "true" : "false";
     // A clamp is always reported (method.md §8.6): its value and how many contributions it changed.
@@ -103,6 +104,7 @@ std::string stats_json(const RenderSettings& s, const RenderResult& r, const std
     kv("pieces_traced", std::to_string(v.pieces_traced));
     kv("piece_nodes", std::to_string(v.piece_nodes));
     kv("piece_crossings", std::to_string(v.piece_crossings));
+    kv("pieces_shared", std::to_string(v.pieces_shared));
     kv("piece_ends", "{\"segment\": " + std::to_string(v.piece_ends[0]) + ", \"edge\": " + std::to_string(v.piece_ends[1]) +
                          ", \"vanished\": " + std::to_string(v.piece_ends[2]) + ", \"budget\": " + std::to_string(v.piece_ends[3]) + "}");
     kv("quadrature_relative_error", num(r.stats.piece_integral > 0 ? r.stats.piece_error / r.stats.piece_integral : 0));

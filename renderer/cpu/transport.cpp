@@ -236,85 +236,113 @@ struct DistancePdf {
 
 double luminance(const dvec3& v) { return (v.x + v.y + v.z) / 3.0; }
 
-/// integrate (docs/volume_estimator.md): every root found at the anchor V(s) is followed along the segment to the
-/// ends of its piece; the piece's ∫ Tr·σ_s·(its contribution) dt, divided by the probability that an anchor lands
-/// on the piece, replaces the point value over the pdf. Unbiased, and a fold's |t − t_f|^(−1/2) is integrated
-/// instead of sampled (the round-1 estimator's log-infinite variance).
-dvec3 integrate_walter(const TransportContext& c, uint32_t medium, const dvec3& origin, const dvec3& d, double s,
-                       const DistancePdf& pdf, uint32_t n, Rng& rng, Scratch& scratch, RenderStats& stats) {
+/// integrate (docs/volume_estimator.md): `anchors` stratified anchors per segment share one light point per
+/// light; every root found at an anchor is followed along the segment to the ends of its piece, unless it lies on
+/// a piece already followed, and each distinct piece X adds its ∫ Tr·σ_s·c dt over P(some anchor lands on X)
+/// (Horvitz–Thompson): unbiased, a piece longer than a stratum is found with probability 1 (no noise from which
+/// pieces cover the anchor), and a fold's |t − t_f|^(−1/2) is integrated instead of sampled.
+dvec3 integrate_segment(const TransportContext& c, uint32_t medium, const dvec3& origin, const dvec3& d,
+                        const DistancePdf& pdf, Rng& rng, Scratch& scratch, RenderStats& stats) {
     const Medium& m = c.scene->media[medium];
     const solver::BoundaryMesh& mesh = c.meshes[medium];
     const dvec3 sigma_t = m.sigma_t();
+    const uint32_t n = std::max(1u, c.settings.anchors);
     solver::ReceiverLine line;
     line.origin = origin, line.dir = d;
     line.t_lo = c.ray_eps, line.t_hi = std::max(c.ray_eps, pdf.s_out - c.ray_eps);  // receivers ε_len inside (§10)
+    double anchor[64];
+    for (uint32_t k = 0; k < n && k < 64; ++k)
+        anchor[k] = std::clamp(pdf.sample((k + rng.next_double()) / n), line.t_lo, line.t_hi);
     Receiver r;
     r.towards_camera = -d;
     r.g = m.g;
     dvec3 sum(0.0);
     for (const Light& light : c.scene->lights) {
         LightPoint lp = sample_light(light, mesh.bound_center, mesh.bound_radius, rng);
-        ++stats.receivers;
-        r.position = line.at(s);
-        solver::find_connections(mesh, r.position, lp.y, c.settings.solver, scratch.connections, stats.solver);
-        stats.connections += scratch.connections.size();
-        const std::vector<solver::Connection> anchors = scratch.connections;  // tracing reuses the scratch
-        for (const solver::Connection& k : anchors) {
-            dvec3 piece(0.0), coarse(0.0);
-            double t_min = s, t_max = s;
-            for (int direction : {-1, 1}) {
-                solver::HalfPiece& half = scratch.half;
-                solver::trace_half_piece(mesh, line, lp.y, s, k, direction, c.settings.solver, scratch.trace, half, stats.solver);
-                scratch.t.clear(), scratch.value.clear();
-                for (const solver::PieceNode& node : half.nodes) {
-                    r.position = line.at(node.t);
-                    scratch.t.push_back(node.t);
-                    // The anchor's own value was counted visible once, in the point query's statistics.
-                    scratch.value.push_back(exp3(-sigma_t * node.t) * m.sigma_s * connection_radiance(c, medium, r, lp, node.c, stats));
+        std::vector<solver::TracedPiece>& found = scratch.found;
+        found.clear();
+        for (uint32_t k = 0; k < n && k < 64; ++k) {
+            const double s = anchor[k];
+            ++stats.receivers;
+            r.position = line.at(s);
+            solver::find_connections(mesh, r.position, lp.y, c.settings.solver, scratch.connections, stats.solver);
+            stats.connections += scratch.connections.size();
+            const std::vector<solver::Connection> roots = scratch.connections;  // tracing reuses the scratch
+            for (const solver::Connection& root : roots) {
+                const int sign = solver::branch_sign(mesh, root, r.position, lp.y);
+                bool known = false;
+                for (const solver::TracedPiece& x : found) known = known || solver::on_piece(mesh, x, s, root, sign);
+                if (known) {
+                    ++stats.solver.pieces_shared;
+                    continue;
                 }
-                piece += solver::integrate_half_piece(scratch.t, scratch.value, half.t_end, half.end);
-                coarse += solver::integrate_half_piece(scratch.t, scratch.value, half.t_end, half.end, 2);
-                (direction < 0 ? t_min : t_max) = half.t_end;
-            }
-            const double mass = pdf.cdf(t_max) - pdf.cdf(t_min);  // P(an anchor lands on this piece) · n
-            stats.piece_integral += luminance(piece);
-            stats.piece_error += std::abs(luminance(piece) - luminance(coarse));
-            if (mass > 0) {
-                // Richardson: the trapezoids' O(h²) error is about (fine − coarse)/3. Near folds the integrand is
-                // convex and the plain trapezoids overestimate (+1.8% image mean on the bumpy sphere at 32², 64 spp;
-                // +0.4%, within noise, with the correction); clamped at 0 where a visibility jump makes it overshoot.
-                sum += glm::max(piece + (piece - coarse) / 3.0, dvec3(0.0)) / (mass * n);
-            } else {
-                // A piece narrower than rounding: the point estimate, which is what the piece integral tends to.
-                r.position = line.at(s);
-                sum += exp3(-sigma_t * s) * m.sigma_s * connection_radiance(c, medium, r, lp, k, stats) / (pdf.pdf(s) * n);
+                solver::TracedPiece x;
+                x.sign = sign;
+                dvec3 piece(0.0), error(0.0);
+                for (int direction : {-1, 1}) {
+                    solver::HalfPiece& half = scratch.half;
+                    solver::trace_half_piece(mesh, line, lp.y, s, root, direction, c.settings.solver, scratch.trace, half, stats.solver);
+                    scratch.t.clear(), scratch.value.clear();
+                    for (const solver::PieceNode& node : half.nodes) {
+                        r.position = line.at(node.t);
+                        scratch.t.push_back(node.t);
+                        scratch.value.push_back(exp3(-sigma_t * node.t) * m.sigma_s * connection_radiance(c, medium, r, lp, node.c, stats));
+                    }
+                    dvec3 e(0.0);
+                    piece += solver::integrate_half_piece_corrected(scratch.t, scratch.value, half.t_end, half.end, &e);
+                    error += e;
+                    if (direction < 0) {
+                        x.t_min = half.t_end;
+                        x.nodes.assign(half.nodes.rbegin(), half.nodes.rend());
+                    } else {
+                        x.t_max = half.t_end;
+                        x.nodes.insert(x.nodes.end(), half.nodes.begin() + 1, half.nodes.end());
+                    }
+                }
+                // P(at least one anchor lands on [t_min, t_max]): anchor j is uniform on its stratum of the CDF.
+                const double u0 = pdf.cdf(x.t_min), u1 = pdf.cdf(x.t_max);
+                double miss = 1.0;
+                for (uint32_t j = 0; j < n; ++j) {
+                    double lo = std::max(u0, double(j) / n), hi = std::min(u1, double(j + 1) / n);
+                    miss *= 1.0 - std::clamp((hi - lo) * n, 0.0, 1.0);
+                }
+                const double p_found = 1.0 - miss;
+                stats.piece_integral += luminance(piece);
+                stats.piece_error += luminance(error);
+                if (p_found > 1e-12) {
+                    // Richardson-corrected (without it the convex fold integrand biased the bumpy sphere's mean
+                    // by +1.8% at 32², 64 spp; +0.4%, within noise, with it).
+                    sum += piece / p_found;
+                } else {
+                    // A piece narrower than rounding: the point estimate, which is what the piece integral tends to.
+                    r.position = line.at(s);
+                    sum += exp3(-sigma_t * s) * m.sigma_s * connection_radiance(c, medium, r, lp, root, stats) / (pdf.pdf(s) * n);
+                }
+                found.push_back(std::move(x));
             }
         }
     }
     return sum;
 }
 
-/// ∫₀^s_out Tr(0,s)·σ_s·L_ss(V(s), −d) ds with `volume_samples` stratified anchors distributed by DistancePdf:
-/// for walter's `integrate` estimator each anchor's roots are integrated over their pieces; otherwise (walter's
-/// `sample`, naive, pathtrace) the anchor's value is divided by its pdf.
+/// ∫₀^s_out Tr(0,s)·σ_s·L_ss(V(s), −d) ds: walter's `integrate` follows the pieces of `anchors` anchors
+/// (integrate_segment); otherwise (walter's `sample`, naive, pathtrace) `volume_samples` stratified samples
+/// distributed by DistancePdf, each anchor's value divided by its pdf.
 dvec3 medium_segment(const TransportContext& c, uint32_t medium, const dvec3& origin, const dvec3& d, double s_out, Rng& rng,
                      Scratch& scratch, RenderStats& stats) {
     const Medium& m = c.scene->media[medium];
     if (m.sigma_s.x <= 0 && m.sigma_s.y <= 0 && m.sigma_s.z <= 0) return dvec3(0.0);
     const dvec3 sigma_t = m.sigma_t();
     const DistancePdf pdf(s_out, (sigma_t.x + sigma_t.y + sigma_t.z) / 3.0);
+    if (c.settings.method == Method::walter && c.settings.volume_estimator == VolumeEstimator::integrate)
+        return integrate_segment(c, medium, origin, d, pdf, rng, scratch, stats);
     const uint32_t n = std::max(1u, c.settings.volume_samples);
-    const bool integrate = c.settings.method == Method::walter && c.settings.volume_estimator == VolumeEstimator::integrate;
     dvec3 sum(0.0);
     for (uint32_t k = 0; k < n; ++k) {
         double xi = (k + rng.next_double()) / n;
         double s = pdf.sample(xi);
         const double p = pdf.pdf(s);
         s = std::clamp(s, c.ray_eps, std::max(c.ray_eps, s_out - c.ray_eps));  // receivers at least ε_len inside (§10)
-        if (integrate) {
-            sum += integrate_walter(c, medium, origin, d, s, pdf, n, rng, scratch, stats);
-            continue;
-        }
         Receiver r;
         r.position = origin + s * d;
         r.towards_camera = -d;
@@ -357,53 +385,59 @@ dvec3 direct_outside(const TransportContext& c, const dvec3& x, const dvec3& n, 
 
 // --- the eye chain --------------------------------------------------------------------------------------------
 
-dvec3 trace_eye_sample(const TransportContext& c, Rng& rng, double fx, double fy, double aspect, Scratch& scratch,
-                       RenderStats& stats) {
-    const Scene& s = *c.scene;
-    ++stats.eye_samples;
-    dvec3 pos = s.camera.position;
-    dvec3 dir = s.camera.ray_direction(fx, fy, aspect);
-    dvec3 throughput(1.0), radiance(0.0);
+namespace {
+
+/// Where an eye path stands: its ray, what it has gathered so far, the medium it is in and its specular depth.
+struct PathState {
+    dvec3 pos{0.0}, dir{0.0}, throughput{1.0};
     uint32_t inside = k_no_medium;
-    double tnear = s.camera.znear;
-    for (uint32_t depth = 0; depth <= c.settings.max_specular_depth; ++depth) {
-        Hit h = c.embree->intersect(pos, dir, tnear, 1e30);
-        tnear = c.ray_eps;
-        if (inside != k_no_medium) {
+    double tnear = 0.0;
+    uint32_t depth = 0;
+};
+
+/// The eye chain from `st` on: medium segments, receivers, and at each boundary a Fresnel choice — or, while
+/// depth < split_depth, both branches weighted by F and 1 − F (no noise from that choice, at the cost of a path).
+dvec3 trace_chain(const TransportContext& c, Rng& rng, PathState st, Scratch& scratch, RenderStats& stats) {
+    const Scene& s = *c.scene;
+    dvec3 radiance(0.0);
+    for (; st.depth <= c.settings.max_specular_depth; ++st.depth) {
+        Hit h = c.embree->intersect(st.pos, st.dir, st.tnear, 1e30);
+        st.tnear = c.ray_eps;
+        if (st.inside != k_no_medium) {
             if (!h.hit) {  // a closed boundary always bounds the segment: a leak through a crack
                 ++stats.path_leaks;
                 break;
             }
-            radiance += throughput * medium_segment(c, inside, pos, dir, h.t, rng, scratch, stats);
-            throughput *= exp3(-s.media[inside].sigma_t() * h.t);
+            radiance += st.throughput * medium_segment(c, st.inside, st.pos, st.dir, h.t, rng, scratch, stats);
+            st.throughput *= exp3(-s.media[st.inside].sigma_t() * h.t);
         }
         if (!h.hit) break;
-        dvec3 x = pos + h.t * dir;
+        dvec3 x = st.pos + h.t * st.dir;
         const dvec3& ng = c.geometric_normal[h.triangle];
         if (!s.is_boundary(h.triangle)) {
             // Opaque Lambertian: a surface receiver inside a medium, ordinary direct light outside. Then the path ends.
-            dvec3 n_face = glm::dot(dir, ng) < 0 ? ng : -ng;
+            dvec3 n_face = glm::dot(st.dir, ng) < 0 ? ng : -ng;
             dvec3 n = interpolated_normal(s, h.triangle, h.u, h.v, n_face);
             if (glm::dot(n, n_face) < 0) n = -n;
             dvec3 albedo(s.materials[s.triangle_material[h.triangle]].albedo);
             dvec3 at = x + c.ray_eps * n_face;
-            if (inside != k_no_medium) {
+            if (st.inside != k_no_medium) {
                 Receiver r;
                 r.position = at;
                 r.surface = true;
                 r.normal = n;
                 r.albedo = albedo;
-                radiance += throughput * receive(c, inside, r, rng, scratch, stats);
+                radiance += st.throughput * receive(c, st.inside, r, rng, scratch, stats);
             } else {
-                radiance += throughput * direct_outside(c, at, n, albedo, rng);
+                radiance += st.throughput * direct_outside(c, at, n, albedo, rng);
             }
             break;
         }
-        if (depth == c.settings.max_specular_depth) break;
+        if (st.depth == c.settings.max_specular_depth) break;
         // Boundary: reflect or refract with probability equal to the Fresnel weight (the path weight stays 1).
         uint32_t medium = s.triangle_medium[h.triangle];
-        bool entering = glm::dot(dir, ng) < 0;
-        if ((entering && inside != k_no_medium) || (!entering && inside != medium)) {
+        bool entering = glm::dot(st.dir, ng) < 0;
+        if ((entering && st.inside != k_no_medium) || (!entering && st.inside != medium)) {
             ++stats.path_leaks;
             break;
         }
@@ -411,32 +445,67 @@ dvec3 trace_eye_sample(const TransportContext& c, Rng& rng, double fx, double fy
         double n_i = entering ? 1.0 : eta, n_t = entering ? eta : 1.0;
         dvec3 ns = interpolated_normal(s, h.triangle, h.u, h.v, ng);
         dvec3 n_face = entering ? ns : -ns;  // facing the incoming ray
-        double cos_i = -glm::dot(dir, n_face);
+        double cos_i = -glm::dot(st.dir, n_face);
         if (!(cos_i > 0)) {
             ++stats.shading_kills;
             break;
         }
         double cos_t = 0;
         double F = fresnel_dielectric(cos_i, n_i, n_t, cos_t);
-        bool reflect = rng.next_double() < F;
-        dvec3 next = reflect ? reflect_direction(dir, n_face) : refract_direction(dir, n_face, n_i, n_t, cos_t);
-        // With shading normals the new direction must still be on the geometrically right side.
-        double side = glm::dot(next, ng);
-        bool stays_outside_side = entering ? side > 0 : side < 0;
-        if (reflect != stays_outside_side) {
+        // The path after the boundary for one branch; false when a shading normal sends it the wrong way.
+        auto branch = [&](bool reflect, PathState& next) {
+            dvec3 d = reflect ? reflect_direction(st.dir, n_face) : refract_direction(st.dir, n_face, n_i, n_t, cos_t);
+            // With shading normals the new direction must still be on the geometrically right side.
+            double side = glm::dot(d, ng);
+            bool stays_outside_side = entering ? side > 0 : side < 0;
+            if (reflect != stays_outside_side) return false;
+            next = st;
+            if (!reflect) {
+                // Radiance over n² is invariant: light crossing from the n_t side to the n_i side scales by (n_i/n_t)².
+                next.throughput *= (n_i / n_t) * (n_i / n_t);
+                next.inside = entering ? medium : k_no_medium;
+            }
+            next.dir = d;
+            next.pos = x + (side > 0 ? c.ray_eps : -c.ray_eps) * ng;
+            next.tnear = 0.0;
+            next.depth = st.depth + 1;
+            return true;
+        };
+        if (st.depth < c.settings.split_depth && F > 0 && F < 1) {
+            for (bool reflect : {true, false}) {
+                PathState next;
+                if (!branch(reflect, next)) {
+                    ++stats.shading_kills;
+                    continue;
+                }
+                next.throughput *= reflect ? F : 1.0 - F;
+                radiance += trace_chain(c, rng, next, scratch, stats);
+            }
+            break;
+        }
+        const bool reflect = rng.next_double() < F;
+        PathState next;
+        if (!branch(reflect, next)) {
             ++stats.shading_kills;
             break;
         }
-        if (!reflect) {
-            // Radiance over n² is invariant: light crossing from the n_t side to the n_i side scales by (n_i/n_t)².
-            throughput *= (n_i / n_t) * (n_i / n_t);
-            inside = entering ? medium : k_no_medium;
-        }
-        dir = next;
-        pos = x + (side > 0 ? c.ray_eps : -c.ray_eps) * ng;
-        tnear = 0.0;
+        st = next;
+        --st.depth;  // the loop's increment
     }
     return radiance;
+}
+
+} // namespace
+
+dvec3 trace_eye_sample(const TransportContext& c, Rng& rng, double fx, double fy, double aspect, Scratch& scratch,
+                       RenderStats& stats) {
+    const Scene& s = *c.scene;
+    ++stats.eye_samples;
+    PathState st;
+    st.pos = s.camera.position;
+    st.dir = s.camera.ray_direction(fx, fy, aspect);
+    st.tnear = s.camera.znear;
+    return trace_chain(c, rng, st, scratch, stats);
 }
 
 } // namespace snell::cpu

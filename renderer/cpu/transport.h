@@ -35,6 +35,7 @@ struct Scratch {
     solver::TraceOptions trace;
     std::vector<double> t;
     std::vector<glm::dvec3> value;
+    std::vector<solver::TracedPiece> found;
 };
 
 /// Radiance arriving at the camera through film point (fx, fy) of an image of aspect `aspect`.

@@ -150,6 +150,8 @@ struct GpuRenderer::Impl {
         settings = rs;
         if (rs.solver.oracle == solver::Oracle::guaranteed)
             throw Error("the guaranteed (Krawczyk) oracle runs on the CPU only: use --backend cpu or --oracle heuristic");
+        if (rs.split_depth > 0)
+            throw Error("--split-depth runs on the CPU only so far: use --backend cpu or --split-depth 0");
         if (rs.method == Method::walter && rs.volume_estimator == VolumeEstimator::integrate)
             throw Error("--volume-estimator integrate runs on the CPU only so far (its Vulkan twin is not written: "
                         "docs/volume_estimator.md): use --backend cpu or --volume-estimator sample");

@@ -39,8 +39,11 @@ struct RenderSettings {
     uint32_t seed = 0;                ///< the RNG key: same seed, same image on any run and thread count
     Method method = Method::walter;
     uint32_t volume_samples = 1;      ///< distance samples per medium segment per eye sample (stratified)
+    uint32_t anchors = 4;             ///< integrate: stratified anchors per medium segment (pieces shared among them)
     VolumeEstimator volume_estimator = VolumeEstimator::sample;  ///< walter only; naive/pathtrace always sample
     uint32_t max_specular_depth = 8;  ///< reflect/refract events on the eye chain before the path ends
+    uint32_t split_depth = 0;         ///< CPU: the first this many boundary events follow both branches (Fresnel
+                                      ///< weighted) instead of choosing one; 0 = round 1's choice everywhere
     double time_limit = 0.0;          ///< seconds; 0 = none. Stops after the pass that crosses it.
     uint32_t threads = 0;             ///< CPU worker threads; 0 = all hardware threads
     solver::SolverOptions solver;     ///< oracle, culling ablations, effective-distance clamp

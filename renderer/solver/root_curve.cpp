@@ -36,7 +36,7 @@ TriangleQuery make_query(const BoundaryMesh& mesh, const SolverTriangle& t, cons
 }
 
 Probe probe(const BoundaryMesh& mesh, const SolverTriangle& t, const glm::dvec3& v, const glm::dvec3& l,
-            const glm::dvec2& predicted, SolverStats& stats) {
+            const glm::dvec2& predicted, SolverStats& stats, const glm::dvec3* near = nullptr) {
     Probe pr;
     const TriangleQuery q = make_query(mesh, t, v, l);
     if (std::abs(mesh.eta - 1.0) < tol::index_matched) {
@@ -44,7 +44,7 @@ Probe probe(const BoundaryMesh& mesh, const SolverTriangle& t, const glm::dvec3&
         pr.uv = barycentrics(t, pr.p);
     } else if (t.flat) {
         uint32_t iterations = 0;
-        bool ok = solve_flat_plane(t, q, pr.p, iterations);
+        bool ok = solve_flat_plane(t, q, pr.p, iterations, near);
         stats.newton_1d_iterations += iterations;
         if (!ok) return pr;
         pr.uv = barycentrics(t, pr.p);
@@ -61,17 +61,18 @@ Probe probe(const BoundaryMesh& mesh, const SolverTriangle& t, const glm::dvec3&
     return pr;
 }
 
-/// Fraction s ∈ [0, 1] of the step from `in` (inside) to `out` (outside) where the first barycentric crosses 0.
-double edge_crossing(const glm::dvec2& in, const glm::dvec2& out) {
+/// Which barycentric (0: 1 − u − v, 1: u, 2: v) crosses 0 first on the straight step from `in` (inside) to `out`.
+int crossed_barycentric(const glm::dvec2& in, const glm::dvec2& out) {
     const double w_in[3] = {1.0 - in.x - in.y, in.x, in.y};
     const double w_out[3] = {1.0 - out.x - out.y, out.x, out.y};
-    double s = 1.0;
+    int edge = 0;
+    double s = 2.0;
     for (int i = 0; i < 3; ++i) {
         if (!(w_out[i] < 0)) continue;
-        double a = std::max(w_in[i], 0.0);
-        s = std::min(s, a / (a - w_out[i]));
+        double a = std::max(w_in[i], 0.0), si = a / (a - w_out[i]);
+        if (si < s) s = si, edge = i;
     }
-    return std::clamp(s, 0.0, 1.0);
+    return edge;
 }
 
 /// Triangles the point location may walk across in one step (a step may cross several small triangles).
@@ -110,7 +111,7 @@ void trace_half_piece(const BoundaryMesh& mesh, const ReceiverLine& line, const 
     int sign0 = 0;
     if (shading) sign0 = det_sign(mesh.triangles[tri_index], make_query(mesh, mesh.triangles[tri_index], line.at(t0), l), start.uv);
 
-    double t = t0, t_prev = t0, h = to.first_step * len;
+    double t = t0, t_prev = t0, h = (shading ? to.first_step : to.first_step_flat) * len;
     glm::dvec2 uv = start.uv;
     glm::dvec3 p = start.p, p_prev = start.p;
     double D = start.D;
@@ -132,7 +133,7 @@ void trace_half_piece(const BoundaryMesh& mesh, const ReceiverLine& line, const 
         uint32_t cand = tri_index;
         glm::dvec2 uv_pred = uv;
         if (shading) cand = locate(mesh, tri_index, p_pred, uv_pred);
-        Probe pr = probe(mesh, mesh.triangles[cand], line.at(t_try), l, uv_pred, stats);
+        Probe pr = probe(mesh, mesh.triangles[cand], line.at(t_try), l, uv_pred, stats, &p_pred);
         // Gauss–Newton may land just outside the predicted triangle: relocate once from where it landed.
         if (shading && pr.converged && !pr.inside) {
             glm::dvec2 uv2;
@@ -154,20 +155,48 @@ void trace_half_piece(const BoundaryMesh& mesh, const ReceiverLine& line, const 
                 ++stats.piece_nodes;
                 if (cand != tri_index) ++stats.piece_crossings;
                 // Step control on the irradiance (1/D) and, for flat triangles, on the distance to the edges.
-                double change = std::abs(c.D / D - 1.0);
+                double change = std::abs(c.D / D - 1.0) / (shading ? to.target_change : to.target_change_flat);
                 if (!shading) change = std::max(change, glm::length(pr.uv - uv) / to.target_move);
                 t_prev = t, p_prev = p;
                 t = t_try, p = pr.p, uv = pr.uv, D = c.D, tri_index = cand;
                 have_prev = true;
-                h = std::min(to.max_step * len, step * std::clamp(to.target_change / std::max(change, 1e-12), 0.5, 2.0));
+                h = std::min((shading ? to.max_step : to.max_step_flat) * len, step * std::clamp(1.0 / std::max(change, 1e-12), 0.5, 2.0));
                 continue;
             }
         } else if (same && !shading) {
-            // A flat triangle's root left it across an edge between t and t_try: the barycentric is smooth in t over
-            // a step of at most ~2·target_move, so its linear zero is the crossing to O(step²). (With shading normals
-            // the root goes on in the neighbour, found above; where there is none the bracketing below ends it.)
+            // A flat triangle's root left it across an edge between t and t_try. The barycentric that crossed is
+            // smooth in t: regula falsi (Illinois) on it finds the crossing to 1e-6 of the segment in a few plane
+            // solves, and a last node there closes the trapezoids. (With shading normals the root goes on in the
+            // neighbour, found above; where there is none the bracketing below ends it.)
+            const int edge = crossed_barycentric(uv, pr.uv);
+            auto w_of = [edge](const glm::dvec2& b) { return edge == 0 ? 1.0 - b.x - b.y : edge == 1 ? b.x : b.y; };
+            double ta = t, tb = t_try, wa = std::max(w_of(uv), 0.0), wb = w_of(pr.uv);
+            glm::dvec3 pe = pr.p;
+            glm::dvec2 uve = pr.uv;
+            int kept = 0;
+            for (int it = 0; it < 8 && std::abs(tb - ta) > 1e-6 * len; ++it) {
+                double tm = tb - wb * (tb - ta) / (wb - wa);
+                Probe pm = probe(mesh, mesh.triangles[tri_index], line.at(tm), l, uv, stats, &p);
+                if (!pm.converged) break;
+                double wm = w_of(pm.uv);
+                pe = pm.p, uve = pm.uv;
+                if (wm >= 0) {
+                    ta = tm, wa = wm;
+                    if (kept == -1) wb *= 0.5;  // Illinois: halve the end that stayed
+                    kept = -1;
+                } else {
+                    tb = tm, wb = wm;
+                    if (kept == 1) wa *= 0.5;
+                    kept = 1;
+                }
+            }
             out.end = PieceEnd::edge;
-            out.t_end = t + direction * step * edge_crossing(uv, pr.uv);
+            out.t_end = 0.5 * (ta + tb);
+            Connection c;
+            if (build_connection(mesh, tri_index, Root{pe, uve, true}, line.at(out.t_end), l, o, c, stats)) {
+                out.nodes.push_back({out.t_end, c});
+                ++stats.piece_nodes;
+            }
             break;
         }
         // No root of this piece at t_try: halve towards the last node until the bracket is fine enough.
@@ -179,6 +208,26 @@ void trace_half_piece(const BoundaryMesh& mesh, const ReceiverLine& line, const 
         }
     }
     ++stats.piece_ends[uint32_t(out.end)];
+}
+
+int branch_sign(const BoundaryMesh& mesh, const Connection& root, const glm::dvec3& v, const glm::dvec3& l) {
+    const SolverTriangle& t = mesh.triangles[root.triangle];
+    if (t.flat || std::abs(mesh.eta - 1.0) < tol::index_matched) return 0;
+    return det_sign(t, make_query(mesh, t, v, l), root.uv);
+}
+
+bool on_piece(const BoundaryMesh& mesh, const TracedPiece& x, double t, const Connection& root, int sign) {
+    if (t < x.t_min || t > x.t_max || x.nodes.empty()) return false;
+    size_t i = 0;
+    while (i + 1 < x.nodes.size() && x.nodes[i + 1].t < t) ++i;
+    const PieceNode& a = x.nodes[i];
+    const PieceNode& b = x.nodes[std::min(i + 1, x.nodes.size() - 1)];
+    if (root.flat) return a.c.triangle == root.triangle || b.c.triangle == root.triangle;
+    if (sign != x.sign) return false;
+    const double f = b.t > a.t ? std::clamp((t - a.t) / (b.t - a.t), 0.0, 1.0) : 0.0;
+    const glm::dvec3 p = a.c.p + f * (b.c.p - a.c.p);
+    const double tol = std::max(glm::length(b.c.p - a.c.p), 0.25 * mesh.triangles[root.triangle].radius);
+    return glm::length(root.p - p) <= tol;
 }
 
 glm::dvec3 integrate_half_piece(const std::vector<double>& t, const std::vector<glm::dvec3>& value, double t_end,
@@ -211,6 +260,14 @@ glm::dvec3 integrate_half_piece(const std::vector<double>& t, const std::vector<
     g0 = glm::clamp(g0, glm::dvec3(0.0), 2.0 * g[m]);  // a fold's g is nearly constant near u = 0
     sum += 0.5 * u[m] * (g[m] + g0);
     return sum;
+}
+
+glm::dvec3 integrate_half_piece_corrected(const std::vector<double>& t, const std::vector<glm::dvec3>& value,
+                                          double t_end, PieceEnd end, glm::dvec3* error) {
+    const glm::dvec3 fine = integrate_half_piece(t, value, t_end, end, 1);
+    const glm::dvec3 coarse = integrate_half_piece(t, value, t_end, end, 2);
+    if (error) *error = glm::abs(fine - coarse);
+    return glm::max(fine + (fine - coarse) / 3.0, glm::dvec3(0.0));
 }
 
 } // namespace snell::solver

@@ -35,10 +35,13 @@ struct ReceiverLine {
 
 /// Step control for following a root. Every length is a fraction of the line's length t_hi − t_lo.
 struct TraceOptions {
-    double target_change = 0.1;     ///< relative change of the irradiance (1/D) per step the step size aims at
-    double target_move = 0.25;      ///< flat triangles: barycentric distance per step (edge crossings stay linear)
+    double target_change = 0.1;     ///< shading normals: relative change of the irradiance (1/D) per step aimed at
+    double target_change_flat = 0.15;  ///< flat triangles: the same (their contribution is smooth up to the edges)
+    double target_move = 0.5;       ///< flat triangles: barycentric distance per step (edge crossings stay linear)
     double first_step = 1.0 / 64;   ///< the first step from the anchor (grows ×2 per step while the root is slow)
+    double first_step_flat = 1.0 / 8;
     double max_step = 0.25;         ///< the largest step (the contribution's exp(−σ_t t) and phase vary along t)
+    double max_step_flat = 0.5;
     double vanish_resolution = 1e-5;  ///< a vanishing root's end is bracketed to this (error ∝ √ of it at a fold)
     int max_nodes = 1024;           ///< per half piece
 };
@@ -56,6 +59,22 @@ struct HalfPiece {
     PieceEnd end = PieceEnd::segment;
 };
 
+/// A whole piece: its ends, its branch (branch_sign) and its nodes in ascending t (both halves joined).
+struct TracedPiece {
+    double t_min = 0, t_max = 0;
+    int sign = 0;
+    std::vector<PieceNode> nodes;
+};
+
+/// The branch of a root: the sign of det(BᵀJ) at it for shading-normal triangles (the two roots born at a fold
+/// have opposite signs), 0 for flat and index-matched ones.
+int branch_sign(const BoundaryMesh& mesh, const Connection& root, const glm::dvec3& v, const glm::dvec3& l);
+
+/// True when `root` of the receiver at t (branch `sign`) lies on piece x: a flat piece keeps one triangle, whose
+/// plane has one root per receiver; a shading-normal piece must pass within a node spacing (at least a quarter of
+/// the triangle's size) of the root on the same branch.
+bool on_piece(const BoundaryMesh& mesh, const TracedPiece& x, double t, const Connection& root, int sign);
+
 /// Follows the root of `start` (found for receiver line.at(t0) and light point l) in direction ±1 until its piece
 /// ends. Counts nodes, ends and solver work in `stats`.
 void trace_half_piece(const BoundaryMesh& mesh, const ReceiverLine& line, const glm::dvec3& l, double t0,
@@ -69,5 +88,12 @@ void trace_half_piece(const BoundaryMesh& mesh, const ReceiverLine& line, const 
 /// (with the first and last kept): the difference of the two is the error estimate the renderer reports.
 glm::dvec3 integrate_half_piece(const std::vector<double>& t, const std::vector<glm::dvec3>& value, double t_end,
                                 PieceEnd end, int stride = 1);
+
+/// The renderer's rule: integrate_half_piece with Richardson's correction I + (I − I₂)/3 (I₂: every other node),
+/// which removes the trapezoids' O(h²) error — one-signed near folds, where the integrand is convex — clamped at 0
+/// where a jump (visibility) makes it overshoot. `error` (optional) receives |I − I₂|, an upper estimate of the
+/// uncorrected rule's error (the corrected one's is smaller).
+glm::dvec3 integrate_half_piece_corrected(const std::vector<double>& t, const std::vector<glm::dvec3>& value,
+                                          double t_end, PieceEnd end, glm::dvec3* error = nullptr);
 
 } // namespace snell::solver

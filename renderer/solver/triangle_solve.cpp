@@ -101,7 +101,7 @@ void residual_jacobian(const SolverTriangle& t, const TriangleQuery& q, const Re
     du = out[0], dv = out[1];
 }
 
-bool solve_flat_plane(const SolverTriangle& t, const TriangleQuery& q, glm::dvec3& p, uint32_t& iterations) {
+bool solve_flat_plane(const SolverTriangle& t, const TriangleQuery& q, glm::dvec3& p, uint32_t& iterations, const glm::dvec3* seed) {
     iterations = 0;
     double h_v = -glm::dot(q.v - t.p0, t.ng);
     double h_l = glm::dot(q.l - t.p0, t.ng);
@@ -127,6 +127,8 @@ bool solve_flat_plane(const SolverTriangle& t, const TriangleQuery& q, glm::dvec
     };
     // f(0) < 0 < f(d) and f' > 0: one root in (0, d); Newton from the straight-line seed, kept in the bracket.
     double lo = 0, hi = d, x = d * h_v / (h_v + h_l);
+    // A nearby root (the previous receiver's, when a root is followed along an eye ray) is a closer start.
+    if (seed) x = std::clamp(glm::dot(*seed - v_foot, dir), 0.0, d);
     const double scale = std::max({d, h_v, h_l});
     for (int k = 0; k < tol::newton_1d_iterations; ++k) {
         double fx = f(x);

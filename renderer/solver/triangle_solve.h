@@ -50,8 +50,10 @@ bool inside_owned(const SolverTriangle& t, const glm::dvec2& uv, double beta);
 
 /// §3: the unique root of a flat triangle's plane (may be outside the triangle). Returns false when the light is
 /// on or below the plane or the receiver above it; a receiver on the plane is pushed under it (effective_receiver).
-/// `iterations` counts Newton steps.
-bool solve_flat_plane(const SolverTriangle& t, const TriangleQuery& q, glm::dvec3& p, uint32_t& iterations);
+/// `iterations` counts Newton steps. `seed` (optional): a point near the root to start from instead of the
+/// straight-line crossing (Newton stays bracketed, so a poor seed costs iterations, never the root).
+bool solve_flat_plane(const SolverTriangle& t, const TriangleQuery& q, glm::dvec3& p, uint32_t& iterations,
+                      const glm::dvec3* seed = nullptr);
 
 /// §4.4 damped Gauss–Newton from `uv` with the step clamp scaled to `scale` (sub-triangle size in barycentric
 /// units). Returns true on convergence to |F| < residual_tolerance (τ_F in all but near-degenerate cases), after

@@ -2,6 +2,8 @@
 # walter's volume estimators side by side on the CPU at equal spp: time, relative noise from two seeds
 # (RMS(a − b)/√2 over the image mean, no trust in variance outputs), image means, and the efficiency gain of
 # integrate over sample, (noise_s/noise_i)² · (time_s/time_i). Usage: volume_estimators.sh [SIZE] [SPP] [SCENES...]
+# `sample` runs as round 1 did (no other option); INTEGRATE_ARGS (default "--anchors 4 --split-depth 1") are
+# passed to the integrate runs.
 # Needs python3 with numpy (not a dependency of snell: `pip install numpy` for this script only).
 set -euo pipefail
 root="$(cd "$(dirname "$0")/../.." && pwd)"
@@ -14,8 +16,10 @@ printf "| scene | sample s | sample noise | integrate s | integrate noise | mean
 for sc in "${scenes[@]}"; do
     for est in sample integrate; do
         for seed in 1 2; do
+            extra=()
+            [[ $est == integrate ]] && read -r -a extra <<< "${INTEGRATE_ARGS---anchors 4 --split-depth 1}"
             "$snell" render "$root/assets/$sc.glb" --backend cpu --spp "$spp" --size "${size}x${size}" --seed "$seed" \
-                --volume-estimator "$est" --out "$out/${est}_$seed.pfm" --stats "$out/${est}_$seed.json" --quiet
+                --volume-estimator "$est" "${extra[@]}" --out "$out/${est}_$seed.pfm" --stats "$out/${est}_$seed.json" --quiet
         done
     done
     python3 - "$out" "$sc" <<'PY'

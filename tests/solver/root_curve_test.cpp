@@ -39,7 +39,9 @@ double piece_integral(const solver::BoundaryMesh& mesh, const ReceiverLine& line
         solver::trace_half_piece(mesh, line, l, t0, start, direction, {}, {}, half, stats);
         std::vector<double> t, f;
         for (const solver::PieceNode& n : half.nodes) t.push_back(n.t), f.push_back(weight(n.c));
-        sum += integrate(t, f, half.t_end, half.end).x;
+        std::vector<glm::dvec3> v;
+        for (double x : f) v.emplace_back(x);
+        sum += solver::integrate_half_piece_corrected(t, v, half.t_end, half.end).x;  // the renderer's rule
         (direction < 0 ? t_min : t_max) = half.t_end;
         if (vanished && half.end == PieceEnd::vanished) ++*vanished;
     }
