@@ -13,6 +13,7 @@ std::vector<OptionSpec> render_option_specs() {
         {"--spp", "N", "eye samples per pixel (default 16)"},
         {"--size", "WxH", "image size (default 512 wide, height from the camera's aspect ratio)"},
         {"--seed", "S", "random seed; the same seed gives the same image on any run and thread count (default 0)"},
+        {"--sampler", "NAME", "independent (default) | sobol (CPU only: padded Owen-scrambled Sobol pairs, progressive)"},
         {"--light", "X,Y,Z", "move the first light to this world position (it must stay outside every medium)"},
         {"--time-limit", "SEC", "stop after the pass that crosses SEC seconds; the image keeps its true spp"},
         {"--oracle", "NAME", "subdivision oracle for shading normals: heuristic (default) | guaranteed (Krawczyk, CPU only)"},
@@ -43,6 +44,7 @@ RenderSettings parse_render_settings(const Command& cmd, Scene& scene) {
         s.height = std::max(1, int(std::lround(512.0 / (scene.camera.aspect > 0 ? scene.camera.aspect : 1.0))));
     }
     s.seed = uint32_t(cmd.get_int("--seed", 0, 0, 0xffffffffLL));
+    s.sampler = cmd.get_choice("--sampler", "independent", {"independent", "sobol"}) == "sobol" ? Sampler::sobol : Sampler::independent;
     s.time_limit = cmd.get_double("--time-limit", 0.0, 0.0, 1e9);
     s.solver.oracle = cmd.get_choice("--oracle", "heuristic", {"heuristic", "guaranteed"}) == "guaranteed" ? solver::Oracle::guaranteed
                                                                                                        : solver::Oracle::heuristic;

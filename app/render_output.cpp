@@ -43,6 +43,8 @@ std::map<std::string, std::string> render_metadata(const RenderSettings& s, cons
     m["snell.size"] = std::to_string(s.width) + "x" + std::to_string(s.height);
     m["snell.volume_samples"] = std::to_string(s.volume_samples);
     m["snell.volume_estimator"] = volume_estimator_name(s.volume_estimator);
+    m["snell.sampler"] = s.sampler == Sampler::sobol ? "sobol" : "independent";
+    m["snell.split_depth"] = std::to_string(s.split_depth);
     if (s.volume_estimator == VolumeEstimator::integrate) m["snell.anchors"] = std::to_string(s.anchors);
     m["snell.oracle"] = s.solver.oracle == solver::Oracle::guaranteed ? "guaranteed" : "heuristic";
     m["snell.interrupted"] = r.interrupted ? "true" : "false";

@@ -44,7 +44,7 @@ CpuRenderer::~CpuRenderer() = default;
 glm::dvec3 CpuRenderer::sample(int x, int y, uint32_t s, RenderStats& stats) const {
     const TransportContext& c = m_impl->ctx;
     const RenderSettings& rs = c.settings;
-    Rng rng(uint32_t(y) * uint32_t(rs.width) + uint32_t(x), s, rs.seed);
+    Rng rng(uint32_t(y) * uint32_t(rs.width) + uint32_t(x), s, rs.seed, rs.sampler);
     double fx = (x + rng.next_double()) / rs.width, fy = (y + rng.next_double()) / rs.height;
     Scratch scratch;
     return trace_eye_sample(c, rng, fx, fy, double(rs.width) / rs.height, scratch, stats);
@@ -76,7 +76,7 @@ RenderResult CpuRenderer::render(const ProgressFn& progress, const std::atomic<b
                 int tx = t % tiles_x, ty = t / tiles_x;
                 for (int y = ty * tile; y < std::min(h, (ty + 1) * tile); ++y)
                     for (int x = tx * tile; x < std::min(w, (tx + 1) * tile); ++x) {
-                        Rng rng(uint32_t(y) * uint32_t(w) + uint32_t(x), pass, rs.seed);
+                        Rng rng(uint32_t(y) * uint32_t(w) + uint32_t(x), pass, rs.seed, rs.sampler);
                         double fx = (x + rng.next_double()) / w, fy = (y + rng.next_double()) / h;
                         glm::dvec3 v = trace_eye_sample(c, rng, fx, fy, double(w) / h, scratch, st);
                         if (!all_finite(v)) v = glm::dvec3(0.0);  // never poison a pixel; counted as a leak

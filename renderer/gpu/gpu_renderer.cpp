@@ -150,6 +150,8 @@ struct GpuRenderer::Impl {
         settings = rs;
         if (rs.solver.oracle == solver::Oracle::guaranteed)
             throw Error("the guaranteed (Krawczyk) oracle runs on the CPU only: use --backend cpu or --oracle heuristic");
+        if (rs.sampler != Sampler::independent)
+            throw Error("--sampler sobol runs on the CPU only so far: use --backend cpu or --sampler independent");
         if (rs.split_depth > 0)
             throw Error("--split-depth runs on the CPU only so far: use --backend cpu or --split-depth 0");
         if (rs.method == Method::walter && rs.volume_estimator == VolumeEstimator::integrate)

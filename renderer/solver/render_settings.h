@@ -3,6 +3,7 @@
 #pragma once
 
 #include "core/image.h"
+#include "core/rng.h"
 #include "solver/solver_types.h"
 
 #include <atomic>
@@ -37,6 +38,7 @@ struct RenderSettings {
     int height = 512;
     uint32_t spp = 16;                ///< eye samples per pixel
     uint32_t seed = 0;                ///< the RNG key: same seed, same image on any run and thread count
+    Sampler sampler = Sampler::independent;  ///< CPU: sobol draws the eye sample's dimensions from Sobol pairs
     Method method = Method::walter;
     uint32_t volume_samples = 1;      ///< distance samples per medium segment per eye sample (stratified)
     uint32_t anchors = 4;             ///< integrate: stratified anchors per medium segment (pieces shared among them)
