@@ -4,6 +4,9 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 jobs=$(nproc)
+# Every test that needs Vulkan fails, not skips, when it cannot get a device or build its pipelines: CI runs on
+# lavapipe (./setup.sh installs it), so a missing device there is a broken machine or a broken renderer.
+export SNELL_REQUIRE_VULKAN=1
 
 echo "== release build and full suite"
 cmake --preset release

@@ -1,7 +1,9 @@
-// The viewer under Xvfb (testing.md layer 6, issue 5): it opens, presents frames, reacts to scripted camera and
-// light moves, resizes and minimises without crashing, reports no validation-layer message, keeps its memory
-// bounded while the light moves, and its screenshot matches a headless render of the same view statistically.
-// Skipped when xvfb-run or a Vulkan device is missing.
+// The viewer under Xvfb (testing.md layer 6, issue 5): it opens, presents frames, reacts to scripted camera
+// and light moves, resizes and minimises without crashing, reports no validation-layer message, keeps its
+// memory bounded while the light moves, and its screenshot matches a headless render of the same view
+// statistically. Gated on a display (xvfb-run, installed by setup.sh). A machine with no Vulkan at all skips,
+// saying why, unless SNELL_REQUIRE_VULKAN=1 (CI), where every viewer test then fails; a Vulkan that is
+// present but fails never skips.
 #include "core/image.h"
 #include "tests/support/gltf_writer.h"
 
@@ -24,19 +26,38 @@ const std::string k_assets = std::string(SNELL_SOURCE_DIR) + "/assets/";
 
 bool have_xvfb() { return std::system("command -v xvfb-run > /dev/null 2>&1") == 0; }
 
-bool have_vulkan() {
-    static int cached = -1;
-    if (cached < 0) {
-        std::string cmd = k_snell + " render " + k_assets + "flat_slab.glb --spp 1 --size 4x4 --out /tmp/snell-vk-probe-" +
-                          std::to_string(::getpid()) + ".exr --quiet > /dev/null 2>&1";
-        cached = std::system(cmd.c_str()) == 0;
-    }
-    return cached == 1;
+bool vulkan_required() {
+    const char* env = std::getenv("SNELL_REQUIRE_VULKAN");
+    return env && std::string(env) == "1";
 }
 
-#define REQUIRE_VIEWER()                                                          \
-    if (!have_xvfb()) GTEST_SKIP() << "xvfb-run is not installed (./setup.sh)";  \
-    if (!have_vulkan()) GTEST_SKIP() << "no Vulkan device"
+/// Why this machine has no Vulkan at all, or "" when it has one (or when SNELL_REQUIRE_VULKAN=1 makes it
+/// moot). This binary links no Vulkan, so the executable says: a tiny render whose only accepted excuses are
+/// the two errors of renderer/gpu/vk_context.cpp for a missing driver or device. A render that fails for any
+/// other reason (a pipeline, a validation layer) is no excuse: the viewer tests then run and fail.
+std::string vulkan_absence() {
+    static const std::string cached = [] {
+        if (vulkan_required()) return std::string();
+        std::string dir = test::make_temp_dir("viewer-vk-probe");
+        std::string cmd = k_snell + " render " + k_assets + "flat_slab.glb --spp 1 --size 4x4 --out " + dir +
+                          "/probe.exr --quiet > /dev/null 2> " + dir + "/err";
+        if (std::system(cmd.c_str()) == 0) return std::string();
+        std::ifstream f(dir + "/err");
+        std::string err((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+        const char* excuses[] = {"cannot create a Vulkan 1.2 instance",
+                                 "no Vulkan 1.2 device with a compute queue"};
+        for (const char* excuse : excuses)
+            if (err.find(excuse) != std::string::npos) return err.substr(0, err.find('\n'));
+        return std::string();
+    }();
+    return cached;
+}
+
+#define REQUIRE_VIEWER()                                                                \
+    if (!have_xvfb()) GTEST_SKIP() << "xvfb-run is not installed (./setup.sh)";        \
+    if (!vulkan_absence().empty())                                                      \
+        GTEST_SKIP() << "no Vulkan on this machine (" << vulkan_absence() << "); "     \
+                     << "set SNELL_REQUIRE_VULKAN=1 to fail instead"
 
 /// Runs `snell view ARGS` under a fresh Xvfb server; returns the exit code, stderr in `err`.
 int view(const std::string& args, std::string& err, const std::string& env = "") {

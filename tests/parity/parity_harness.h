@@ -1,6 +1,8 @@
-// Shared machinery of the parity tests (tests/parity): a lavapipe (or any Vulkan) context that is skipped when no
-// device exists, the parity_solver.comp pipeline with its buffers, case packing, and conversions between the GPU
-// layouts and the C++ solver's records that keep every f32 bit (both twins see identical inputs).
+// Shared machinery of the parity tests (tests/parity): a lavapipe (or any Vulkan) context whose absence skips
+// a test only on a machine with no Vulkan at all (never under SNELL_REQUIRE_VULKAN=1:
+// tests/support/vulkan_gate.h), the parity_solver.comp pipeline with its buffers, case packing, and
+// conversions between the GPU layouts and the C++ solver's records that keep every f32 bit (both twins see
+// identical inputs).
 #pragma once
 
 #include "gpu/solver_data.h"
@@ -8,6 +10,7 @@
 #include "gpu/vk_resources.h"
 #include "shared/layouts.h"
 #include "solver/boundary_mesh.h"
+#include "tests/support/vulkan_gate.h"
 
 #include <cstdint>
 #include <glm/glm.hpp>
@@ -20,11 +23,13 @@ namespace snell::test {
 /// The shared Vulkan context of the parity binary, or nullptr with `why` set when Vulkan is unavailable.
 gpu::Context* parity_context(std::string* why = nullptr);
 
-/// GTEST_SKIP()s the calling test when there is no Vulkan device.
-#define SNELL_PARITY_REQUIRE_VULKAN()                                                         \
-    do {                                                                                     \
-        std::string why_;                                                                    \
-        if (!snell::test::parity_context(&why_)) GTEST_SKIP() << "no Vulkan device: " << why_; \
+/// Ends the calling test when the context could not be made: a skip where this machine has no Vulkan at all
+/// and SNELL_REQUIRE_VULKAN is not 1, a failure otherwise (a missing validation layer, a device that does not
+/// open).
+#define SNELL_PARITY_REQUIRE_VULKAN()                                                 \
+    do {                                                                             \
+        std::string why_;                                                            \
+        if (!snell::test::parity_context(&why_)) SNELL_VULKAN_UNAVAILABLE(why_);     \
     } while (0)
 
 /// The modes of shaders/parity_solver.comp.
@@ -77,8 +82,9 @@ private:
     gpu::Buffer m_dummy, m_nodes, m_triangles, m_media, m_counters;
 };
 
-/// The runners of the parity binary, created on first use (nullptr without Vulkan): 64 invocations per workgroup,
-/// and one (`serial`), whose lavapipe loop limit applies to the invocation alone.
+/// The runners of the parity binary, created on first use (nullptr without Vulkan; a pipeline that does not
+/// build throws, which fails the test): 64 invocations per workgroup, and one (`serial`), whose lavapipe loop
+/// limit applies to the invocation alone.
 ParityRunner* parity_runner();
 ParityRunner* parity_runner_serial();
 

@@ -1,12 +1,15 @@
-// The Vulkan renderer against the CPU reference (testing.md layers 5c, 5d, 7): every committed scene agrees per
-// pixel (Šidák-corrected z-test) and in the image mean, with no NaN/Inf; no invocation reaches lavapipe's loop
-// budget; the accumulation API restarts cleanly; stored baselines per backend class. Skipped without Vulkan.
+// The Vulkan renderer against the CPU reference (testing.md layers 5c, 5d, 7): every committed scene agrees
+// per pixel (Šidák-corrected z-test) and in the image mean, with no NaN/Inf; no invocation reaches lavapipe's
+// loop budget; the accumulation API restarts cleanly; stored baselines per backend class. Skipped only on a
+// machine with no Vulkan at all, and failed there too under SNELL_REQUIRE_VULKAN=1
+// (tests/support/vulkan_gate.h).
 #include "core/error.h"
 #include "core/image_compare.h"
 #include "cpu/cpu_renderer.h"
 #include "gpu/gpu_renderer.h"
 #include "scene/gltf_loader.h"
 #include "tests/support/render_compare.h"
+#include "tests/support/vulkan_gate.h"
 
 #include <cstdio>
 #include <filesystem>
@@ -18,19 +21,19 @@ namespace {
 
 const std::string k_assets = std::string(SNELL_SOURCE_DIR) + "/assets/";
 
-/// A renderer, or a skip when this machine has no Vulkan device.
-std::unique_ptr<gpu::GpuRenderer> make_gpu(const Scene& scene, const RenderSettings& s) {
+/// A renderer, or nullptr with `why` set when no renderer could be made (REQUIRE_GPU then skips or fails).
+std::unique_ptr<gpu::GpuRenderer> make_gpu(const Scene& scene, const RenderSettings& s, std::string& why) {
     try {
         return std::make_unique<gpu::GpuRenderer>(scene, s);
     } catch (const Error& e) {
-        std::string m = e.what();
-        if (m.find("Vulkan") != std::string::npos || m.find("vulkan") != std::string::npos) return nullptr;
-        throw;
+        why = e.what();
+        return nullptr;
     }
 }
 
-#define REQUIRE_GPU(ptr) \
-    if (!(ptr)) GTEST_SKIP() << "no Vulkan device on this machine"
+/// Ends the test unless `ptr` holds a renderer: a skip only where this machine has no Vulkan at all.
+#define REQUIRE_GPU(ptr, why) \
+    if (!(ptr)) SNELL_VULKAN_UNAVAILABLE(why)
 
 struct Case {
     const char* scene;
@@ -46,8 +49,9 @@ void gpu_matches_cpu(const Case& c) {
     s.spp = c.spp;
     s.volume_samples = c.volume_samples;
     s.seed = 21;
-    auto gpu = make_gpu(scene, s);
-    REQUIRE_GPU(gpu);
+    std::string why;
+    auto gpu = make_gpu(scene, s, why);
+    REQUIRE_GPU(gpu, why);
     RenderResult g = gpu->render();
     gpu::GpuCounters counters = gpu->read_counters();
     s.seed = 22;
@@ -101,8 +105,9 @@ TEST(GpuRenderer, AccumulationRestartsAndIsDeterministic) {
     Scene scene = load_scene(k_assets + "cuboctahedron.glb");
     RenderSettings s;
     s.width = 20, s.height = 16, s.spp = 3, s.seed = 5;
-    auto gpu = make_gpu(scene, s);
-    REQUIRE_GPU(gpu);
+    std::string why;
+    auto gpu = make_gpu(scene, s, why);
+    REQUIRE_GPU(gpu, why);
     gpu->add_samples(3);
     Image first = gpu->read_mean();
     EXPECT_EQ(gpu->samples(), 3u);
@@ -126,8 +131,9 @@ TEST(GpuRenderer, MethodSwitchAndLightMoveRestart) {
     Scene scene = load_scene(k_assets + "glass_tile.glb");
     RenderSettings s;
     s.width = 16, s.height = 16, s.spp = 2;
-    auto gpu = make_gpu(scene, s);
-    REQUIRE_GPU(gpu);
+    std::string why;
+    auto gpu = make_gpu(scene, s, why);
+    REQUIRE_GPU(gpu, why);
     gpu->add_samples(2);
     Image walter = gpu->read_mean();
     gpu->set_method(Method::naive);
