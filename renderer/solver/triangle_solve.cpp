@@ -130,20 +130,40 @@ bool solve_flat_plane(const SolverTriangle& t, const TriangleQuery& q, glm::dvec
     // A nearby root (the previous receiver's, when a root is followed along an eye ray) is a closer start.
     if (seed) x = std::clamp(glm::dot(*seed - v_foot, dir), 0.0, d);
     const double scale = std::max({d, h_v, h_l});
-    for (int k = 0; k < tol::newton_1d_iterations; ++k) {
+    // Rounding level of x: a step or a bracket of 1e-15·scale (4.5 ulps) is as far as f64 resolves the root;
+    // where f' is steep (η < 1 with L grazing: f' ~ 1/h_L) that, not |f| < τ_1D, is where convergence ends.
+    const double resolution = 1e-15 * scale;
+    bool converged = false;
+    for (int k = 0; k < tol::newton_1d_iterations && !converged; ++k) {
         double fx = f(x);
         ++iterations;
-        if (std::abs(fx) < tol::newton_1d) break;
+        if (std::abs(fx) < tol::newton_1d) {
+            converged = true;
+            break;
+        }
         if (fx > 0) hi = x;
         else lo = x;
         double xn = x - fx / fp(x);
         if (!(xn > lo && xn < hi)) xn = 0.5 * (lo + hi);
-        if (std::abs(xn - x) <= 1e-15 * scale) {
-            x = xn;
-            break;
-        }
+        converged = std::abs(xn - x) <= resolution;
         x = xn;
     }
+    // K_1D steps can end short of the root where the seed lies where f is flat, far from a root where f is
+    // steep (L 1e-3 above the plane and up to 100 away, the parity test's grazing set: 13 of 400 there):
+    // Newton leaves the bracket and each fallback only halves it, 12 or more times before Newton takes over.
+    // Bisection of the bracket then always converges: it reaches the rounding level of x within 50 halvings
+    // (d <= scale, and 2^-50 of it is 1e-15·scale), a few more for the rounding of the midpoint; 4·K_1D
+    // leaves room for them.
+    for (int k = 0; k < 4 * tol::newton_1d_iterations && !converged; ++k) {
+        x = 0.5 * (lo + hi);
+        double fx = f(x);
+        ++iterations;
+        converged = std::abs(fx) < tol::newton_1d || hi - lo <= resolution;
+        if (fx > 0) hi = x;
+        else lo = x;
+    }
+    // Never an unconverged root (NaN inputs end here too).
+    if (!converged) return false;
     p = v_foot + x * dir;
     return true;
 }

@@ -50,8 +50,10 @@ bool inside_owned(const SolverTriangle& t, const glm::dvec2& uv, double beta);
 
 /// §3: the unique root of a flat triangle's plane (may be outside the triangle). Returns false when the light is
 /// on or below the plane or the receiver above it; a receiver on the plane is pushed under it (effective_receiver).
-/// `iterations` counts Newton steps. `seed` (optional): a point near the root to start from instead of the
-/// straight-line crossing (Newton stays bracketed, so a poor seed costs iterations, never the root).
+/// `iterations` counts Newton steps, then the bisections that finish a root K_1D Newton steps left short of
+/// convergence: a returned root always has |f| < τ_1D or is resolved to rounding level (never unconverged).
+/// `seed` (optional): a point near the root to start from instead of the straight-line crossing (Newton stays
+/// bracketed, so a poor seed costs iterations, never the root).
 bool solve_flat_plane(const SolverTriangle& t, const TriangleQuery& q, glm::dvec3& p, uint32_t& iterations,
                       const glm::dvec3* seed = nullptr);
 

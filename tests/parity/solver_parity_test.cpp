@@ -263,7 +263,7 @@ TEST(SolverParity, FlatPlaneSolveMatches) {
     std::vector<Config> configs = flat_configs(400, gpu);
     ParityCases cases = triangle_cases(configs);
     test::ParityResults res = runner_with(gpu).run(ParityMode::flat, cases, 8);
-    int ok_mismatch = 0, solved = 0, cpu_unconverged = 0;
+    int ok_mismatch = 0, solved = 0;
     double worst = 0;
     uint32_t max_iter = 0;
     std::string worst_kind;
@@ -295,21 +295,14 @@ TEST(SolverParity, FlatPlaneSolveMatches) {
         double a = x * x + h_v * h_v, b = (d - x) * (d - x) + h_l * h_l;
         double fp = c.q.eta * h_v * h_v / (a * std::sqrt(a)) + h_l * h_l / (b * std::sqrt(b));
         double allowed = 1e-6 / fp + 1e-6 * (glm::length(p) + d);
-        // The f64 twin bisects when Newton leaves the bracket and may end at K_1D unconverged where the straight-line
-        // seed is far from the root (grazing exit: 13 of its 400 here); such references are no truth to compare with.
-        double f_cpu = c.q.eta * x / std::sqrt(a) - (d - x) / std::sqrt(b);
-        if (d >= c.q.eps_len && !(std::abs(f_cpu) < 1e-9)) {  // (below ε_len: normal incidence, P = V's foot)
-            ++cpu_unconverged;
-            continue;
-        }
+        // Every case is compared: the f64 twin never returns an unconverged root (solve_flat_plane bisects past
+        // K_1D; tests/solver/flat_solver_test.cpp covers the grazing exits that used to end there short of it).
         double err = glm::length(d3(g) - p) / allowed;
         if (err > worst) worst = err, worst_kind = c.kind;
     }
-    std::printf("  %zu configurations, %d solved; accept mismatches %d; f64 references unconverged %d; worst |Δp| %.2f of "
-                "its bound (%s); max iterations %u\n",
-                configs.size(), solved, ok_mismatch, cpu_unconverged, worst, worst_kind.c_str(), max_iter);
-    // Only the grazing-exit set (L 1e-3 above the plane, up to 100 away) leaves the f64 reference unconverged.
-    EXPECT_LE(cpu_unconverged, 400 / 10);
+    std::printf("  %zu configurations, %d solved; accept mismatches %d; worst |Δp| %.2f of its bound (%s); max "
+                "iterations %u\n",
+                configs.size(), solved, ok_mismatch, worst, worst_kind.c_str(), max_iter);
     EXPECT_EQ(ok_mismatch, 0);
     EXPECT_LT(worst, 2.0);
     EXPECT_LE(max_iter, 16u);  // K_1D
