@@ -67,7 +67,7 @@ int run_render(int argc, char** argv, int first) {
     const bool quiet = cmd.has("--quiet");
 
     Scene scene = load_scene(scene_path);
-    RenderSettings settings = parse_render_settings(cmd, scene);
+    RenderSettings settings = parse_render_settings(cmd, scene, backend == "cpu");
     if (!quiet)
         for (const std::string& w : scene.warnings) std::fprintf(stderr, "snell render: warning: %s\n", w.c_str());
     if (cmd.has("--device") && backend != "vulkan") throw UsageError("--device applies to --backend vulkan only");

@@ -54,7 +54,7 @@ int run_view(int argc, char** argv, int first) {
     v.frame_budget = cmd.get_double("--frame-budget", 83.0, 5.0, 10000.0) / 1000.0;
     v.context.device = cmd.get("--device");
     Scene scene = load_scene(v.scene_path);
-    v.settings = parse_render_settings(cmd, scene);
+    v.settings = parse_render_settings(cmd, scene, false);
     if (cmd.has("--size")) {
         auto [w, h] = parse_size("--size", cmd.get("--size"), 8192);
         v.settings.width = w, v.settings.height = h;

@@ -13,14 +13,14 @@ std::vector<OptionSpec> render_option_specs() {
         {"--spp", "N", "eye samples per pixel (default 16)"},
         {"--size", "WxH", "image size (default 512 wide, height from the camera's aspect ratio)"},
         {"--seed", "S", "random seed; the same seed gives the same image on any run and thread count (default 0)"},
-        {"--sampler", "NAME", "independent (default) | sobol (CPU only: padded Owen-scrambled Sobol pairs, progressive)"},
+        {"--sampler", "NAME", "sobol (default: padded Owen-scrambled Sobol pairs, progressive; CPU and Vulkan) | independent (round 1)"},
         {"--light", "X,Y,Z", "move the first light to this world position (it must stay outside every medium)"},
         {"--time-limit", "SEC", "stop after the pass that crosses SEC seconds; the image keeps its true spp"},
         {"--oracle", "NAME", "subdivision oracle for shading normals: heuristic (default) | guaranteed (Krawczyk, CPU only)"},
-        {"--volume-estimator", "NAME", "walter inside media: sample (default: the point value at each distance sample) | integrate (CPU only: follow each root found there along the eye ray and integrate its piece; docs/volume_estimator.md)"},
+        {"--volume-estimator", "NAME", "walter inside media: integrate (CPU default: follow each root found at the anchors along the eye ray and integrate its piece; docs/volume_estimator.md) | sample (Vulkan default, round 1: the point value at each distance sample)"},
         {"--anchors", "K", "integrate: stratified anchors per medium segment whose roots' pieces are followed (default 4, at most 64)"},
         {"--volume-samples", "K", "distance samples per medium segment per eye sample (default 1)"},
-        {"--split-depth", "N", "CPU: follow both the reflected and the transmitted branch (Fresnel weighted) at the first N boundary events instead of choosing one (default 0)"},
+        {"--split-depth", "N", "CPU: follow both the reflected and the transmitted branch (Fresnel weighted) at the first N boundary events instead of choosing one (CPU default 1; Vulkan: 0 only)"},
         {"--max-depth", "N", "specular events on the eye chain (default 8)"},
         {"--d-eff-min", "D", "clamp effective distances below D (scene units; default 0 = off; clamps are reported)"},
         {"--no-tree", "", "ablation: test every boundary triangle instead of traversing the position-normal tree"},
@@ -32,7 +32,7 @@ std::vector<OptionSpec> render_option_specs() {
     };
 }
 
-RenderSettings parse_render_settings(const Command& cmd, Scene& scene) {
+RenderSettings parse_render_settings(const Command& cmd, Scene& scene, bool cpu) {
     RenderSettings s;
     s.method = parse_method(cmd.get_choice("--method", "walter", {"walter", "naive", "pathtrace"}));
     s.spp = uint32_t(cmd.get_int("--spp", 16, 1, 1 << 24));
@@ -44,15 +44,17 @@ RenderSettings parse_render_settings(const Command& cmd, Scene& scene) {
         s.height = std::max(1, int(std::lround(512.0 / (scene.camera.aspect > 0 ? scene.camera.aspect : 1.0))));
     }
     s.seed = uint32_t(cmd.get_int("--seed", 0, 0, 0xffffffffLL));
-    s.sampler = cmd.get_choice("--sampler", "independent", {"independent", "sobol"}) == "sobol" ? Sampler::sobol : Sampler::independent;
+    // The defaults are the converging ones of docs/volume_estimator.md; the Vulkan backend keeps round 1's volume
+    // estimator and Fresnel choice until their twins exist (it refuses the CPU-only settings with a one-line error).
+    s.sampler = cmd.get_choice("--sampler", "sobol", {"sobol", "independent"}) == "sobol" ? Sampler::sobol : Sampler::independent;
     s.time_limit = cmd.get_double("--time-limit", 0.0, 0.0, 1e9);
     s.solver.oracle = cmd.get_choice("--oracle", "heuristic", {"heuristic", "guaranteed"}) == "guaranteed" ? solver::Oracle::guaranteed
                                                                                                        : solver::Oracle::heuristic;
     s.volume_samples = uint32_t(cmd.get_int("--volume-samples", 1, 1, 4096));
     s.anchors = uint32_t(cmd.get_int("--anchors", 4, 1, 64));
-    s.volume_estimator = parse_volume_estimator(cmd.get_choice("--volume-estimator", "sample", {"sample", "integrate"}));
+    s.volume_estimator = parse_volume_estimator(cmd.get_choice("--volume-estimator", cpu ? "integrate" : "sample", {"sample", "integrate"}));
     s.max_specular_depth = uint32_t(cmd.get_int("--max-depth", 8, 0, 64));
-    s.split_depth = uint32_t(cmd.get_int("--split-depth", 0, 0, 8));
+    s.split_depth = uint32_t(cmd.get_int("--split-depth", cpu ? 1 : 0, 0, 8));
     s.solver.d_eff_min = cmd.get_double("--d-eff-min", 0.0, 0.0, 1e30);
     s.solver.use_tree = !cmd.has("--no-tree");
     s.solver.cull_sidedness = !cmd.has("--no-cull-sidedness");

@@ -1,6 +1,5 @@
 // Counter-based random numbers keyed on (pixel, sample, dimension, seed): the same image for a given seed on any
-// thread count, run or device. GLSL twin of the independent sampler: shaders/lib/rng.glsl (bound by a parity
-// test); the Sobol sampler is CPU-only so far.
+// thread count, run or device. GLSL twin: shaders/lib/rng.glsl (bound by parity tests).
 #pragma once
 
 #include <cstdint>
@@ -59,16 +58,19 @@ inline uint32_t sobol_dimension(uint32_t index, int dimension) {
     return x;
 }
 
-/// Owen's nested uniform scramble of a 32-bit fraction: bit b is flipped by a hash of the bits above it (and of b),
-/// so every elementary interval is permuted at random and a net stays a net; the output is uniform for any input.
+/// A nested scramble of a 32-bit fraction in the manner of Owen, hash-based after Laine & Karras (2011) and
+/// Burley (2020): in bit-reversed order, multiplications by even constants and by odd ones and an added seed each
+/// change a bit only through the bits below it, i.e. the fraction's bit b only through the bits above b. So every
+/// elementary interval is permuted as a block, a net stays a net, and the output is uniform over seeds. Loop-free,
+/// with the GLSL twin in shaders/lib/rng.glsl (bit-exact: integer arithmetic only).
 inline uint32_t owen_scramble(uint32_t x, uint32_t seed) {
-    uint32_t out = x;
-    for (uint32_t b = 0; b < 32u; ++b) {
-        const uint32_t above = b == 31u ? 0u : x >> (b + 1u);       // the b-th bit from the bottom: its prefix
-        const uint32_t h = hash_u32(above ^ hash_u32(seed ^ (b * 0x9e3779b9u)));
-        out ^= (h & 1u) << b;
-    }
-    return out;
+    x = reverse_bits(x);
+    x ^= x * 0x3d20adeau;
+    x += seed;
+    x *= (seed >> 16u) | 1u;
+    x ^= x * 0x05526c56u;
+    x ^= x * 0x53a22864u;
+    return reverse_bits(x);
 }
 
 /// How a stream draws its numbers.

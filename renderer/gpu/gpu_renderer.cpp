@@ -69,6 +69,7 @@ struct GpuRenderer::Impl {
         // the scene analysis. A feature the scene lacks is compiled out of the pipeline.
         std::vector<SpecConstant> spec = solver_spec_constants(build_solver_data(*scene, meshes));
         spec.push_back({SNELL_SPEC_METHOD, uint32_t(settings.method)});
+        spec.push_back({SNELL_SPEC_SAMPLER, uint32_t(settings.sampler)});
         spec.push_back({SNELL_SPEC_INNER_VISIBILITY, a.needs_inner_visibility ? 1u : 0u});
         spec.push_back({SNELL_SPEC_SPHERE_LIGHTS, sphere ? 1u : 0u});
         spec.push_back({SNELL_SPEC_OPAQUE_OUTSIDE, a.opaque_outside ? 1u : 0u});
@@ -150,8 +151,6 @@ struct GpuRenderer::Impl {
         settings = rs;
         if (rs.solver.oracle == solver::Oracle::guaranteed)
             throw Error("the guaranteed (Krawczyk) oracle runs on the CPU only: use --backend cpu or --oracle heuristic");
-        if (rs.sampler != Sampler::independent)
-            throw Error("--sampler sobol runs on the CPU only so far: use --backend cpu or --sampler independent");
         if (rs.split_depth > 0)
             throw Error("--split-depth runs on the CPU only so far: use --backend cpu or --split-depth 0");
         if (rs.method == Method::walter && rs.volume_estimator == VolumeEstimator::integrate)

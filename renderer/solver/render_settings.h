@@ -38,7 +38,7 @@ struct RenderSettings {
     int height = 512;
     uint32_t spp = 16;                ///< eye samples per pixel
     uint32_t seed = 0;                ///< the RNG key: same seed, same image on any run and thread count
-    Sampler sampler = Sampler::independent;  ///< CPU: sobol draws the eye sample's dimensions from Sobol pairs
+    Sampler sampler = Sampler::independent;  ///< sobol draws the eye sample's dimensions from Sobol pairs (the CLI's default)
     Method method = Method::walter;
     uint32_t volume_samples = 1;      ///< distance samples per medium segment per eye sample (stratified)
     uint32_t anchors = 4;             ///< integrate: stratified anchors per medium segment (pieces shared among them)

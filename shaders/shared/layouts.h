@@ -146,6 +146,7 @@ SNELL_CONST(uint, SNELL_SPEC_SPHERE_LIGHTS, 4u)
 SNELL_CONST(uint, SNELL_SPEC_OPAQUE_OUTSIDE, 5u)
 SNELL_CONST(uint, SNELL_SPEC_OPAQUE_INSIDE, 6u)
 SNELL_CONST(uint, SNELL_SPEC_INDEX_MATCHED, 7u)
+SNELL_CONST(uint, SNELL_SPEC_SAMPLER, 8u)           ///< 0 independent, 1 sobol (core/rng.h Sampler)
 
 /// Per-invocation loop budget: lavapipe silently ends every loop of an invocation after 65,535 iterations in
 /// total (docs/platform.md). The shaders stop themselves well before, count it, and a test fails if they must.

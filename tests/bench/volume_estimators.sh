@@ -2,8 +2,9 @@
 # Round 1's estimator against a candidate setting, side by side on the CPU at equal spp: time, relative noise from
 # two seeds (RMS(a − b)/√2 over the image mean, no trust in variance outputs), the image means, and the efficiency
 # gain (noise_round1/noise_candidate)² · (time_round1/time_candidate): how many times longer round 1 needs for the
-# candidate's error. Round 1 is `--volume-estimator sample` with no other option; the candidate's options come from
-# CANDIDATE_ARGS (default: "--volume-estimator integrate --anchors 4 --split-depth 1 --sampler sobol").
+# candidate's error. Round 1 is `--volume-estimator sample --sampler independent --split-depth 0` (the baseline
+# build's estimator, commit 1e3a373); the candidate's options come from CANDIDATE_ARGS (default: none, i.e. the
+# CPU defaults: integrate, 4 anchors, split depth 1, sobol).
 # Usage: volume_estimators.sh [SIZE] [SPP] [SCENES...]. Needs python3 with numpy (`pip install numpy`; for this
 # script's arithmetic only, not a dependency of snell).
 set -euo pipefail
@@ -12,15 +13,16 @@ snell="$root/build/release/app/snell"
 size="${1:-48}"; spp="${2:-16}"; shift 2 || true
 scenes=("$@")
 [[ ${#scenes[@]} -gt 0 ]] || scenes=(cuboctahedron teapot amber glass_tile glass_mosaic pool bumpy_sphere sphere_1280)
-read -r -a candidate <<< "${CANDIDATE_ARGS:---volume-estimator integrate --anchors 4 --split-depth 1 --sampler sobol}"
+read -r -a candidate <<< "${CANDIDATE_ARGS:-}"
 out="$(mktemp -d)"
-echo "candidate: ${candidate[*]}"
+echo "candidate: the CPU defaults ${candidate[*]:+plus ${candidate[*]}}"
 echo
 printf "| scene | round-1 s | round-1 noise | candidate s | candidate noise | mean ratio c/r | efficiency gain | quadrature err |\n|---|---|---|---|---|---|---|---|\n"
 for sc in "${scenes[@]}"; do
     for run in round1 candidate; do
-        extra=(--volume-estimator sample)
+        extra=(--volume-estimator sample --sampler independent --split-depth 0)
         [[ $run == candidate ]] && extra=("${candidate[@]}")
+        [[ $run == candidate && ${#candidate[@]} -eq 0 ]] && extra=(--quiet)
         for seed in 1 2; do
             "$snell" render "$root/assets/$sc.glb" --backend cpu --spp "$spp" --size "${size}x${size}" --seed "$seed" \
                 "${extra[@]}" --out "$out/${run}_$seed.pfm" --stats "$out/${run}_$seed.json" --quiet

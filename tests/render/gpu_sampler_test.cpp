@@ -1,0 +1,106 @@
+// The Vulkan renderer's Sobol sampler (shaders/lib/rng.glsl, twin of core/rng.h): it converges to the CPU's image
+// (mean z-test with a power floor) and it is quieter than the independent sampler at equal spp (two-seed noise).
+#include "core/error.h"
+#include "cpu/cpu_renderer.h"
+#include "gpu/gpu_renderer.h"
+#include "scene/gltf_loader.h"
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <gtest/gtest.h>
+
+namespace snell {
+
+namespace {
+
+/// A renderer; without a Vulkan device a skip, or a failure when SNELL_REQUIRE_VULKAN=1 (CI sets it).
+std::unique_ptr<gpu::GpuRenderer> make_gpu(const Scene& scene, const RenderSettings& s, std::string& why) {
+    try {
+        return std::make_unique<gpu::GpuRenderer>(scene, s);
+    } catch (const Error& e) {
+        why = e.what();
+        return nullptr;
+    }
+}
+
+bool vulkan_required() {
+    const char* v = std::getenv("SNELL_REQUIRE_VULKAN");
+    return v && std::strcmp(v, "1") == 0;
+}
+
+#define GPU_OR_SKIP(ptr, why)                                                                     \
+    if (!(ptr)) {                                                                                 \
+        if (vulkan_required()) FAIL() << "SNELL_REQUIRE_VULKAN=1 and no Vulkan renderer: " << why; \
+        GTEST_SKIP() << "no Vulkan renderer: " << why;                                            \
+    }
+
+RenderSettings settings(int size, uint32_t spp, uint32_t seed, Sampler sampler) {
+    RenderSettings s;
+    s.width = s.height = size;
+    s.spp = spp;
+    s.seed = seed;
+    s.sampler = sampler;
+    return s;
+}
+
+/// z of the difference of two images' means (all channels), from their variance images.
+double mean_z(const RenderResult& a, const RenderResult& b, double scale_b = 1.0) {
+    double ma = 0, mb = 0, v = 0;
+    for (size_t i = 0; i < a.mean.rgb.size(); ++i) {
+        ma += a.mean.rgb[i], mb += scale_b * b.mean.rgb[i];
+        v += a.variance.rgb[i] + scale_b * scale_b * b.variance.rgb[i];
+    }
+    return (ma - mb) / std::sqrt(v);
+}
+
+/// Relative two-seed noise RMS(a − b)/√2 over the mean.
+double two_seed_noise(const Image& a, const Image& b) {
+    double d2 = 0, m = 0;
+    for (size_t i = 0; i < a.rgb.size(); ++i) {
+        double d = double(a.rgb[i]) - double(b.rgb[i]);
+        d2 += d * d, m += 0.5 * (double(a.rgb[i]) + double(b.rgb[i]));
+    }
+    return std::sqrt(d2 / double(a.rgb.size()) / 2) / (m / double(a.rgb.size()));
+}
+
+} // namespace
+
+TEST(GpuSampler, SobolConvergesToTheCpuImage) {
+    Scene scene = load_scene(std::string(SNELL_SOURCE_DIR) + "/assets/cuboctahedron.glb");
+    std::string why;
+    auto gpu = make_gpu(scene, settings(32, 256, 5, Sampler::sobol), why);
+    GPU_OR_SKIP(gpu, why);
+    RenderResult g = gpu->render();
+    RenderResult c = cpu::CpuRenderer(scene, settings(32, 256, 6, Sampler::sobol)).render();
+    const double z = mean_z(g, c), z_biased = mean_z(g, c, 1.01);
+    std::printf("gpu sobol vs cpu sobol: mean z %.2f, with a 1%% bias %.2f\n", z, z_biased);
+    // 4σ (a false failure is a 6e-5 event); the power floor: a 1% bias must fail the same test. (A Sobol image's
+    // variance image over-states its error, which only makes this test more lenient, never a false failure.)
+    EXPECT_LT(std::abs(z), 4.0);
+    EXPECT_GT(std::abs(z_biased), 4.0) << "the test has no power at this sample count";
+    EXPECT_EQ(gpu->read_counters().truncated, 0u);
+}
+
+TEST(GpuSampler, SobolIsQuieterThanIndependentAtEqualSpp) {
+    // Measured on the teapot at 64², 16 spp: 22% two-seed noise with independent samples, 10% with Sobol. A broken
+    // scramble (pairs correlated, or the sampler not reaching the shader) gives back the independent noise; 0.8×
+    // leaves room for the noise of the noise estimate itself (about 2% relative on 12 288 pixel-channels).
+    Scene scene = load_scene(std::string(SNELL_SOURCE_DIR) + "/assets/teapot.glb");
+    double noise[2] = {0, 0};
+    for (int k = 0; k < 2; ++k) {
+        const Sampler sampler = k == 0 ? Sampler::independent : Sampler::sobol;
+        std::string why;
+        auto a = make_gpu(scene, settings(64, 16, 1, sampler), why);
+        GPU_OR_SKIP(a, why);
+        Image ia = a->render().mean;
+        auto b = make_gpu(scene, settings(64, 16, 2, sampler), why);
+        GPU_OR_SKIP(b, why);
+        noise[k] = two_seed_noise(ia, b->render().mean);
+    }
+    std::printf("gpu two-seed noise: independent %.4f, sobol %.4f\n", noise[0], noise[1]);
+    EXPECT_LT(noise[1], 0.8 * noise[0]);
+}
+
+} // namespace snell
