@@ -10,18 +10,26 @@ namespace snell::app {
 
 int run_diff(int argc, char** argv, int first) {
     Command cmd("diff", "A B [options]",
-                "Compares image A against reference B (.exr, .pfm or .png). With variance images (--var-a, --var-b:\n"
-                "the variance of each pixel's estimate, as `snell render --variance` writes) each pixel-channel gets a\n"
-                "z-test, z = (a - b)/sqrt(var_a + var_b), at a Sidak-corrected family-wise level --alpha; the images\n"
-                "match when at least --min-pass of the pixel-channels pass. Without variances a pixel-channel passes when\n"
-                "|a - b| <= --abs-tol + --rel-tol*|b| and the images match when at most --max-fail of them fail.\n"
-                "Prints the means, mean and max error (with the worst pixel), relative RMSE (RMSE / mean |B|), the\n"
-                "failing fraction and the verdict. Exit 0: match, 1: different, 2: bad input.",
+                "Compares image A against reference B (.exr, .pfm or .png).\n"
+                "With variance images (--var-a, --var-b: the variance of each pixel's estimate, as `snell\n"
+                "render --variance` writes) three z-tests run, z = (a - b)/sqrt(var_a + var_b), each at a\n"
+                "Sidak-corrected family-wise level --alpha:\n"
+                "  per pixel-channel: at least --min-pass of the pixel-channels must pass;\n"
+                "  image mean: each channel's mean difference against its variance sum(var_a + var_b)/n^2\n"
+                "    (a bias spread over the whole image, far below any one pixel's limit);\n"
+                "  block means: of --block x --block pixels, at least --min-pass of the block-channels\n"
+                "    must pass (a bias on one region).\n"
+                "Without variances a pixel-channel passes when |a - b| <= --abs-tol + --rel-tol*|b| and\n"
+                "the images match when at most --max-fail of them fail.\n"
+                "Prints the means, mean and max error (with the worst pixel), relative RMSE (RMSE / mean\n"
+                "|B|), each test's outcome and the verdict: DIFFERENT when any test fails. Exit 0: match,\n"
+                "1: different, 2: bad input.",
                 {
                     {"--var-a", "FILE", "variance image of A"},
                     {"--var-b", "FILE", "variance image of B"},
-                    {"--alpha", "P", "z-test family-wise false-failure rate (default 0.01)"},
-                    {"--min-pass", "F", "z-test: fraction of pixel-channels that must pass (default 0.9975)"},
+                    {"--alpha", "P", "z-tests: family-wise false-failure rate of each (default 0.01)"},
+                    {"--min-pass", "F", "z-tests: pixel/block-channels that must pass (default 0.9975)"},
+                    {"--block", "N", "block z-test: block side in pixels (default 8; 0: off)"},
                     {"--abs-tol", "X", "tolerance test: absolute part (default 0.001)"},
                     {"--rel-tol", "X", "tolerance test: relative part (default 0.05)"},
                     {"--max-fail", "F", "tolerance test: allowed failing fraction (default 0.01)"},
@@ -33,6 +41,7 @@ int run_diff(int argc, char** argv, int first) {
     CompareOptions o;
     o.alpha = cmd.get_double("--alpha", 0.01, 1e-12, 0.5);
     o.min_pass_fraction = cmd.get_double("--min-pass", 0.9975, 0.0, 1.0);
+    o.block = int(cmd.get_int("--block", 8, 0, 1 << 20));
     o.abs_tol = cmd.get_double("--abs-tol", 1e-3, 0.0, 1e30);
     o.rel_tol = cmd.get_double("--rel-tol", 0.05, 0.0, 1e30);
     o.max_fail_fraction = cmd.get_double("--max-fail", 0.01, 0.0, 1.0);

@@ -22,6 +22,75 @@ double sidak_z_threshold(double alpha, size_t tests) {
     return 0.5 * (lo + hi);
 }
 
+namespace {
+
+/// The variance of pixel-channel i of A − B from the variance images (an absent one counts as exact).
+double difference_variance(const CompareOptions& o, size_t i) {
+    return (o.var_a ? double(o.var_a->rgb[i]) : 0.0) + (o.var_b ? double(o.var_b->rgb[i]) : 0.0);
+}
+
+/// Whether a difference d with variance var passes at |z| <= limit. Zero variance means both estimates are
+/// exact: they must then agree to float rounding (1e-6 relative).
+bool z_passes(double d, double var, double limit, double a, double b) {
+    if (!(var >= 0) || !std::isfinite(var)) return false;
+    if (var == 0) return std::abs(d) <= 1e-6 * std::max(std::abs(a), std::abs(b)) + 1e-30;
+    return std::abs(d) / std::sqrt(var) <= limit;
+}
+
+/// The image-mean test: per channel, Σ(a − b)/n against its variance Σ(var_a + var_b)/n², the image mean of n
+/// independent pixels. In double throughout: 0.5% of a mean is far above float rounding, but a float sum over
+/// 10⁵ pixels would not be.
+void image_mean_test(const Image& a, const Image& b, const CompareOptions& o, CompareResult& r) {
+    glm::dvec3 sum_a(0.0), sum_b(0.0), sum_var(0.0);
+    for (size_t i = 0; i < a.rgb.size(); ++i) {
+        sum_a[int(i % 3)] += a.rgb[i];
+        sum_b[int(i % 3)] += b.rgb[i];
+        sum_var[int(i % 3)] += difference_variance(o, i);
+    }
+    const double n = double(a.pixel_count());
+    r.mean_z_threshold = sidak_z_threshold(o.alpha, 3);
+    r.mean_pass = true;
+    for (int k = 0; k < 3; ++k) {
+        double d = (sum_a[k] - sum_b[k]) / n, var = sum_var[k] / (n * n);
+        r.mean_z[k] = var > 0 ? d / std::sqrt(var) : (d == 0 ? 0.0 : INFINITY);
+        r.mean_pass = r.mean_pass && z_passes(d, var, r.mean_z_threshold, sum_a[k] / n, sum_b[k] / n);
+    }
+}
+
+/// The block z-test: the means of block×block pixels, whose variance is Σvar/block⁴, every block-channel
+/// against the Šidák limit over all of them; passes when at least min_pass_fraction of them pass.
+void block_test(const Image& a, const Image& b, const CompareOptions& o, CompareResult& r) {
+    const int s = o.block, bw = a.width / s, bh = a.height / s;
+    r.block = s;
+    r.blocks_tested = size_t(bw) * size_t(bh) * 3;
+    if (r.blocks_tested == 0) return;  // smaller than one block: nothing to test
+    r.block_z_threshold = sidak_z_threshold(o.alpha, r.blocks_tested);
+    const double n = double(s) * double(s);
+    for (int by = 0; by < bh; ++by)
+        for (int bx = 0; bx < bw; ++bx)
+            for (int k = 0; k < 3; ++k) {
+                double sum_a = 0, sum_b = 0, sum_var = 0;
+                for (int y = by * s; y < (by + 1) * s; ++y)
+                    for (int x = bx * s; x < (bx + 1) * s; ++x) {
+                        size_t i = 3 * (size_t(y) * size_t(a.width) + size_t(x)) + size_t(k);
+                        sum_a += a.rgb[i], sum_b += b.rgb[i], sum_var += difference_variance(o, i);
+                    }
+                double d = (sum_a - sum_b) / n, var = sum_var / (n * n);
+                bool pass = z_passes(d, var, r.block_z_threshold, sum_a / n, sum_b / n);
+                r.blocks_failing += !pass;
+                double z = var > 0 ? std::abs(d) / std::sqrt(var) : (pass ? 0.0 : INFINITY);
+                if (std::isnan(z)) z = INFINITY;  // a non-finite block is the worst
+                if (z > r.worst_block_z) {
+                    r.worst_block_z = z;
+                    r.worst_block_x = bx, r.worst_block_y = by, r.worst_block_channel = k;
+                }
+            }
+    r.block_fail_fraction = double(r.blocks_failing) / double(r.blocks_tested);
+    r.block_pass = (1.0 - r.block_fail_fraction) >= o.min_pass_fraction;
+}
+
+} // namespace
+
 size_t count_nonfinite(const Image& image) {
     size_t n = 0;
     for (float v : image.rgb)
@@ -59,15 +128,8 @@ CompareResult compare_images(const Image& a, const Image& b, const CompareOption
             r.worst_x = int((i / 3) % size_t(a.width));
             r.worst_y = int((i / 3) / size_t(a.width));
         }
-        bool pass;
-        if (z) {
-            double var = (o.var_a ? double(o.var_a->rgb[i]) : 0.0) + (o.var_b ? double(o.var_b->rgb[i]) : 0.0);
-            if (!(var >= 0) || !std::isfinite(var)) pass = false;
-            else if (var == 0) pass = d <= 1e-6 * std::max(std::abs(va), std::abs(vb)) + 1e-30;  // both exact
-            else pass = d / std::sqrt(var) <= r.z_threshold;
-        } else {
-            pass = d <= o.abs_tol + o.rel_tol * std::abs(vb);
-        }
+        bool pass = z ? z_passes(d, difference_variance(o, i), r.z_threshold, va, vb)
+                      : d <= o.abs_tol + o.rel_tol * std::abs(vb);
         if (!pass) ++r.failing;
     }
     r.mean_abs_error = n ? sum_abs / double(n) : 0.0;
@@ -75,7 +137,11 @@ CompareResult compare_images(const Image& a, const Image& b, const CompareOption
     r.rel_rmse = mean_ref > 0 ? std::sqrt(sum_sq / double(n)) / mean_ref : (sum_sq > 0 ? INFINITY : 0.0);
     r.fail_fraction = n ? double(r.failing) / double(n) : 0.0;
     bool finite = r.nonfinite_a == 0 && r.nonfinite_b == 0;
-    r.match = finite && (z ? (1.0 - r.fail_fraction) >= o.min_pass_fraction : r.fail_fraction <= o.max_fail_fraction);
+    r.pixel_pass = z ? (1.0 - r.fail_fraction) >= o.min_pass_fraction
+                     : r.fail_fraction <= o.max_fail_fraction;
+    if (z) image_mean_test(a, b, o, r);
+    if (z && o.block > 0) block_test(a, b, o, r);
+    r.match = finite && r.pixel_pass && r.mean_pass && r.block_pass;
     return r;
 }
 
@@ -94,11 +160,34 @@ std::string CompareResult::report() const {
     s << buf;
     std::snprintf(buf, sizeof buf, "relative RMSE: %.6g\n", rel_rmse);
     s << buf;
-    if (used_z_test) std::snprintf(buf, sizeof buf, "z-test: |z| limit %.3f (Sidak), failing %zu of %zu pixel-channels (%.4f%%)\n",
-                                   z_threshold, failing, tested, 100.0 * fail_fraction);
-    else std::snprintf(buf, sizeof buf, "tolerance test: failing %zu of %zu pixel-channels (%.4f%%)\n", failing, tested,
-                       100.0 * fail_fraction);
+    const char* outcome[2] = {"FAIL", "pass"};
+    if (used_z_test)
+        std::snprintf(buf, sizeof buf,
+                      "z-test: |z| limit %.3f (Sidak), failing %zu of %zu pixel-channels (%.4f%%): %s\n",
+                      z_threshold, failing, tested, 100.0 * fail_fraction, outcome[pixel_pass]);
+    else
+        std::snprintf(buf, sizeof buf, "tolerance test: failing %zu of %zu pixel-channels (%.4f%%): %s\n",
+                      failing, tested, 100.0 * fail_fraction, outcome[pixel_pass]);
     s << buf;
+    if (used_z_test) {
+        std::snprintf(buf, sizeof buf,
+                      "image-mean test: z %.3f %.3f %.3f, |z| limit %.3f (Sidak, 3 channels): %s\n",
+                      mean_z.x, mean_z.y, mean_z.z, mean_z_threshold, outcome[mean_pass]);
+        s << buf;
+    }
+    if (used_z_test && block > 0) {
+        if (blocks_tested == 0)
+            std::snprintf(buf, sizeof buf, "block z-test (%dx%d): the image is smaller than one block\n",
+                          block, block);
+        else
+            std::snprintf(buf, sizeof buf,
+                          "block z-test (%dx%d): |z| limit %.3f (Sidak), failing %zu of %zu block-channels "
+                          "(%.4f%%), worst |z| %.3f at block (%d, %d) channel %c: %s\n",
+                          block, block, block_z_threshold, blocks_failing, blocks_tested,
+                          100.0 * block_fail_fraction, worst_block_z, worst_block_x, worst_block_y,
+                          "RGB"[worst_block_channel], outcome[block_pass]);
+        s << buf;
+    }
     if (nonfinite_a || nonfinite_b) s << "non-finite values: A " << nonfinite_a << ", B " << nonfinite_b << "\n";
     s << "verdict: " << (match ? "MATCH" : "DIFFERENT") << "\n";
     return s.str();

@@ -5,7 +5,9 @@
 #include "tests/support/gltf_writer.h"
 
 #include <algorithm>
+#include <cmath>
 #include <csignal>
+#include <cstdio>
 #include <fcntl.h>
 #include <cstdlib>
 #include <filesystem>
@@ -189,6 +191,46 @@ TEST(Cli, DiffExitCodes) {
     Image small(4, 4, 1.0f);
     write_image(dir + "/s.exr", small);
     EXPECT_EQ(snell("diff " + dir + "/a.exr " + dir + "/s.exr").code, 2);
+}
+
+TEST(Cli, DiffCatchesAHalfPercentMeanBiasThatNoPixelShows) {
+    // Two CPU renders of the same scene with different seeds, with their --variance images, and the second
+    // one again with a 0.5% bias (scaled by 1.005, its variance by 1.005²: a renderer 0.5% off everywhere).
+    // The unbiased pair must MATCH; the biased pair must be DIFFERENT through the image-mean test, since the
+    // bias is far below every pixel's Šidák limit.
+    std::string dir = test::make_temp_dir("cli-diff-bias");
+    for (int seed : {1, 2}) {
+        std::string n = dir + "/r" + std::to_string(seed);
+        CliRun r = snell("render " + k_assets + "flat_slab.glb --backend cpu --spp 256 --size 32x32 --seed " +
+                         std::to_string(seed) + " --out " + n + ".exr --variance " + n + "_var.exr --quiet");
+        ASSERT_EQ(r.code, 0) << r.err;
+    }
+    Image b = read_image(dir + "/r2.exr"), vb = read_image(dir + "/r2_var.exr");
+    Image va = read_image(dir + "/r1_var.exr");
+    // The construction holds only if 0.5% of the mean is at least 5 standard errors of the mean difference
+    // (measured: 6.1 at 256 spp; 64 spp gave 2.9).
+    glm::dvec3 mean = b.mean(), var_sum(0.0);
+    for (size_t i = 0; i < vb.rgb.size(); ++i) var_sum[int(i % 3)] += double(va.rgb[i]) + double(vb.rgb[i]);
+    const double n = double(b.pixel_count());
+    for (int k = 0; k < 3; ++k)
+        ASSERT_GE(0.005 * mean[k], 5 * std::sqrt(var_sum[k]) / n) << "channel " << k << ": too noisy for 5σ";
+    for (float& v : b.rgb) v *= 1.005f;
+    for (float& v : vb.rgb) v *= 1.005f * 1.005f;
+    write_image(dir + "/biased.exr", b);
+    write_image(dir + "/biased_var.exr", vb);
+    const std::string vars = " --var-a " + dir + "/r1_var.exr --var-b ";
+    CliRun same = snell("diff " + dir + "/r1.exr " + dir + "/r2.exr" + vars + dir + "/r2_var.exr");
+    EXPECT_EQ(same.code, 0) << same.out << same.err;
+    EXPECT_NE(same.out.find("verdict: MATCH"), std::string::npos) << same.out;
+    CliRun biased = snell("diff " + dir + "/r1.exr " + dir + "/biased.exr" + vars + dir + "/biased_var.exr");
+    EXPECT_EQ(biased.code, 1) << biased.out << biased.err;
+    EXPECT_NE(biased.out.find("verdict: DIFFERENT"), std::string::npos) << biased.out;
+    // Each test reports its outcome: the per-pixel one passes, the image mean fails.
+    EXPECT_NE(biased.out.find("pixel-channels (0.0000%): pass"), std::string::npos) << biased.out;
+    EXPECT_NE(biased.out.find("image-mean test"), std::string::npos) << biased.out;
+    EXPECT_NE(biased.out.find("(Sidak, 3 channels): FAIL"), std::string::npos) << biased.out;
+    EXPECT_NE(biased.out.find("block z-test (8x8)"), std::string::npos) << biased.out;
+    std::printf("%s", biased.out.c_str());
 }
 
 } // namespace snell

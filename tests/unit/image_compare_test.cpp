@@ -1,8 +1,10 @@
-// Image comparison: the z-test accepts images that differ by noise and rejects a real bias; tolerance mode.
+// Image comparison: the z-tests (per pixel, image mean, 8×8 blocks) accept images that differ by noise and
+// reject a real bias, a global one below every pixel's limit and a local one included; tolerance mode.
 #include "core/image_compare.h"
 #include "core/rng.h"
 
 #include <cmath>
+#include <cstdio>
 #include <gtest/gtest.h>
 
 namespace snell {
@@ -47,6 +49,76 @@ TEST(ImageCompare, BiasOfSixSigmaIsDetected) {
     CompareOptions o;
     o.var_a = &va, o.var_b = &vb;
     EXPECT_FALSE(compare_images(a, b, o).match);
+}
+
+TEST(ImageCompare, HalfAPercentMeanShiftAtFiveSigmaIsDifferent) {
+    // Two renders of the same scene whose means differ by 0.5%: per-pixel σ 0.04 on a mean of 1, so over
+    // 64×64 pixels the image-mean difference has σ = 0.04·√2/64 = 8.8e-4 and 0.005 is 5.7σ, while each pixel
+    // differs by 0.09 of its own σ and each 8×8 block by 0.7 of its σ: no pixel and no block test can see it.
+    Image a, va, b, vb;
+    noisy(64, 64, 1.0f, 0.04f, 11, a, va);
+    noisy(64, 64, 1.005f, 0.04f, 12, b, vb);
+    CompareOptions o;
+    o.var_a = &va, o.var_b = &vb;
+    CompareResult r = compare_images(a, b, o);
+    // The realised z is the nominal 5.7 plus unit noise; 4 checks the construction, not the test.
+    for (int k = 0; k < 3; ++k) EXPECT_GE(std::abs(r.mean_z[k]), 4.0) << r.report();
+    std::printf("%s", r.report().c_str());
+    EXPECT_TRUE(r.pixel_pass) << r.report();  // what the per-pixel test alone said: MATCH
+    EXPECT_TRUE(r.block_pass) << r.report();
+    EXPECT_FALSE(r.mean_pass) << r.report();
+    EXPECT_FALSE(r.match) << r.report();
+    EXPECT_NE(r.report().find("image-mean test"), std::string::npos);
+    EXPECT_NE(r.report().find("verdict: DIFFERENT"), std::string::npos);
+}
+
+TEST(ImageCompare, LocalBiasIsCaughtByTheBlockTest) {
+    // Four of the 64 blocks are off by 8 block σ (= 1 pixel σ·√2), two up and two down so that the image mean
+    // does not move: only the block test can see it (the per-pixel limit at 12 288 tests is 4.9σ).
+    Image a, va, b, vb;
+    noisy(64, 64, 1.0f, 0.04f, 21, a, va);
+    noisy(64, 64, 1.0f, 0.04f, 22, b, vb);
+    const float shift = 0.04f * std::sqrt(2.0f);
+    const int blocks[4][3] = {{1, 1, +1}, {6, 2, +1}, {3, 5, -1}, {5, 6, -1}};
+    for (const auto& k : blocks)
+        for (int y = 8 * k[1]; y < 8 * k[1] + 8; ++y)
+            for (int x = 8 * k[0]; x < 8 * k[0] + 8; ++x)
+                b.set(x, y, b.at(x, y) + glm::vec3(float(k[2]) * shift));
+    CompareOptions o;
+    o.var_a = &va, o.var_b = &vb;
+    CompareResult r = compare_images(a, b, o);
+    EXPECT_TRUE(r.pixel_pass) << r.report();
+    EXPECT_TRUE(r.mean_pass) << r.report();
+    EXPECT_FALSE(r.block_pass) << r.report();
+    // 4 blocks × 3 channels, each ~8σ against the 4.0σ limit (Šidák over 192 block-channels).
+    EXPECT_GE(r.blocks_failing, 6u) << r.report();
+    EXPECT_FALSE(r.match);
+    EXPECT_NE(r.report().find("block z-test (8x8)"), std::string::npos);
+    // With the block test off, the same pair matches: the test is what catches it.
+    o.block = 0;
+    EXPECT_TRUE(compare_images(a, b, o).match);
+}
+
+TEST(ImageCompare, IdenticalStatisticsMatch) {
+    // 200 pairs of images drawn from the same distribution: each of the three tests falsely fails with
+    // probability at most α = 0.01 (the per-pixel one, with its 0.25% allowance, almost never), so about 2%
+    // of the pairs may be called DIFFERENT; 10 of 200 (5%) bounds that (binomial(200, 0.02) exceeds 10 with
+    // probability 0.5%). The seeds are fixed: the count is reproducible.
+    int different = 0, mean_failures = 0, block_failures = 0, pixel_failures = 0;
+    for (uint32_t pair = 0; pair < 200; ++pair) {
+        Image a, va, b, vb;
+        noisy(32, 32, 0.5f, 0.1f, 1000 + 2 * pair, a, va);
+        noisy(32, 32, 0.5f, 0.1f, 1001 + 2 * pair, b, vb);
+        CompareOptions o;
+        o.var_a = &va, o.var_b = &vb;
+        CompareResult r = compare_images(a, b, o);
+        different += !r.match, mean_failures += !r.mean_pass, block_failures += !r.block_pass;
+        pixel_failures += !r.pixel_pass;
+        ASSERT_EQ(r.blocks_tested, 4u * 4u * 3u);
+    }
+    std::printf("  200 pairs: %d DIFFERENT (pixel %d, mean %d, block %d)\n", different, pixel_failures,
+                mean_failures, block_failures);
+    EXPECT_LE(different, 10);
 }
 
 TEST(ImageCompare, ToleranceModeAndMetrics) {
