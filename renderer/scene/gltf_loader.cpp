@@ -68,11 +68,51 @@ void check_uri(const Context& ctx, const std::string& element, const std::string
     }
 }
 
-/// Checks every buffers[i].uri and images[i].uri before tinygltf touches the file system.
-void prescan_uris(const Context& ctx, const char* json, size_t size) {
+/// The extensions snell reads (scene-format.md). tinygltf 2.7 drops an extension whose value is not a JSON
+/// object, and every extension of an `extensions` member that is not one, without a word: the loader then
+/// took a SNELL_medium of 3 for "no medium" (σ_s = 0), a KHR_materials_ior of "1.7" for the default 1.5.
+const char* const k_known_extensions[] = {
+    "KHR_materials_transmission", "KHR_materials_volume", "KHR_materials_ior", "KHR_materials_volume_scatter",
+    "KHR_lights_punctual",        "SNELL_medium",         "SNELL_light_sphere"};
+
+/// Refuses, naming the element by its JSON path, an `extensions` member that is not an object, or one holding
+/// a known extension whose value is not an object, anywhere in the document (materials, nodes, the root,
+/// lights inside the root's KHR_lights_punctual). `extras` are the application's own and are not looked into;
+/// unknown extensions are ignored as a whole, their type included. An explicit stack: the JSON may nest
+/// deeply.
+void check_extension_types(const Context& ctx, const nlohmann::json& doc) {
+    std::vector<std::pair<const nlohmann::json*, std::string>> stack = {{&doc, ""}};
+    while (!stack.empty()) {
+        auto [value, where] = stack.back();
+        stack.pop_back();
+        auto path = [&](const std::string& key) { return where.empty() ? key : where + "." + key; };
+        if (value->is_array()) {
+            for (size_t i = 0; i < value->size(); ++i)
+                stack.emplace_back(&(*value)[i], where + "[" + std::to_string(i) + "]");
+            continue;
+        }
+        if (!value->is_object()) continue;
+        if (auto ext = value->find("extensions"); ext != value->end()) {
+            auto not_an_object = [&](const std::string& element, const nlohmann::json& v) {
+                ctx.error(element, std::string("is not an object (a ") + v.type_name() + ")");
+            };
+            if (!ext->is_object()) not_an_object(path("extensions"), *ext);
+            for (const char* name : k_known_extensions)
+                if (auto it = ext->find(name); it != ext->end() && !it->is_object())
+                    not_an_object(path("extensions") + "." + name, *it);
+        }
+        for (auto it = value->begin(); it != value->end(); ++it)
+            if (it.key() != "extras") stack.emplace_back(&it.value(), path(it.key()));
+    }
+}
+
+/// Checks the document before tinygltf parses it: extension value types (check_extension_types), nodes with
+/// both a matrix and TRS, and every buffers[i].uri and images[i].uri before tinygltf touches the file system.
+void prescan(const Context& ctx, const char* json, size_t size) {
     nlohmann::json doc = nlohmann::json::parse(json, json + size, nullptr, /*allow_exceptions=*/false);
     if (doc.is_discarded()) ctx.error("", "invalid JSON");
     if (!doc.is_object()) ctx.error("", "the top-level JSON value is not an object");
+    check_extension_types(ctx, doc);
     // tinygltf 2.7 silently drops translation/rotation/scale when a node also has a matrix.
     if (auto nodes = doc.find("nodes"); nodes != doc.end() && nodes->is_array())
         for (size_t i = 0; i < nodes->size(); ++i) {
@@ -259,7 +299,7 @@ Scene parse(const uint8_t* data, size_t size, const std::string& name, bool bina
     std::vector<uint8_t> glb;
     if (binary) glb = sanitize_glb(ctx, data, size, json);
     else json.assign(reinterpret_cast<const char*>(data), size);
-    prescan_uris(ctx, json.data(), json.size());
+    prescan(ctx, json.data(), json.size());
 
     Sandbox box;
     box.max_bytes = limits.max_file_bytes;

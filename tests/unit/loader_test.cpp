@@ -4,7 +4,10 @@
 #include "scene/scene_analysis.h"
 #include "tests/support/gltf_writer.h"
 
+#include <fstream>
+#include <functional>
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 namespace snell {
 
@@ -215,6 +218,97 @@ TEST(Loader, SceneWithoutCameraIsFramed) {
     Scene s = load(sc);
     EXPECT_FALSE(s.camera_from_file);
     EXPECT_GT(s.camera.position.z, 1.0);
+}
+
+namespace {
+
+/// The glass box with a sphere light (so every extension snell reads is present), edited as JSON by `edit`,
+/// written to a fresh folder; returns the path.
+std::string edited_glass_box(const std::function<void(nlohmann::json&)>& edit) {
+    TestScene sc = test::glass_box_scene();
+    for (test::TestLight& l : sc.lights) l.radius = 0.01;
+    nlohmann::json doc = nlohmann::json::parse(test::to_gltf_json(sc));
+    edit(doc);
+    std::string path = test::make_temp_dir("loader-ext") + "/scene.gltf";
+    std::ofstream(path) << doc.dump();
+    return path;
+}
+
+/// Expects the edited scene to be refused with one line naming the file, `element` and "not an object".
+void expect_not_an_object(const std::function<void(nlohmann::json&)>& edit, const std::string& element) {
+    std::string path = edited_glass_box(edit);
+    try {
+        load_scene(path);
+        ADD_FAILURE() << element << ": accepted";
+    } catch (const Error& e) {
+        std::string m = e.what();
+        EXPECT_EQ(m.find('\n'), std::string::npos) << m;
+        EXPECT_EQ(m.rfind(path, 0), 0u) << "message does not start with the file: " << m;
+        EXPECT_NE(m.find(element + ": "), std::string::npos) << "does not name " << element << ": " << m;
+        EXPECT_NE(m.find("not an object"), std::string::npos) << m;
+    }
+}
+
+/// The index of the first node carrying a KHR_lights_punctual link.
+size_t light_node(const nlohmann::json& doc) {
+    for (size_t i = 0; i < doc["nodes"].size(); ++i) {
+        const nlohmann::json& n = doc["nodes"][i];
+        if (n.contains("extensions") && n["extensions"].contains("KHR_lights_punctual")) return i;
+    }
+    throw Error("the glass box has no light node");
+}
+
+} // namespace
+
+TEST(Loader, EditedGlassBoxLoadsWithEveryExtension) {
+    // The control of the tests below: unedited, the scene loads with its medium and its sphere light.
+    Scene s = load_scene(edited_glass_box([](nlohmann::json&) {}));
+    ASSERT_EQ(s.media.size(), 1u);
+    EXPECT_GT(s.media[0].sigma_s.x, 0.0);
+    ASSERT_EQ(s.lights.size(), 1u);
+    EXPECT_DOUBLE_EQ(s.lights[0].radius, 0.01);
+}
+
+TEST(Loader, KnownExtensionThatIsNotAnObjectIsAnError) {
+    // tinygltf 2.7 drops an extension whose value is not an object, so the medium, the index or the light
+    // silently became "absent" (σ_s = 0, η = 1.5, no light). Every known extension, in every place it goes,
+    // with every non-object JSON type.
+    const nlohmann::json bad_values[] = {3, "SNELL_medium", nlohmann::json::array({1, 2}), true, nullptr};
+    const size_t n = light_node(nlohmann::json::parse(test::to_gltf_json(test::glass_box_scene())));
+    for (const nlohmann::json& bad : bad_values) {
+        SCOPED_TRACE(bad.dump());
+        for (const char* ext :
+             {"SNELL_medium", "KHR_materials_volume", "KHR_materials_ior", "KHR_materials_transmission"})
+            expect_not_an_object([&](nlohmann::json& d) { d["materials"][0]["extensions"][ext] = bad; },
+                                 std::string("materials[0].extensions.") + ext);
+        expect_not_an_object(
+            [&](nlohmann::json& d) { d["nodes"][n]["extensions"]["KHR_lights_punctual"] = bad; },
+            "nodes[" + std::to_string(n) + "].extensions.KHR_lights_punctual");
+        expect_not_an_object([&](nlohmann::json& d) { d["extensions"]["KHR_lights_punctual"] = bad; },
+                             "extensions.KHR_lights_punctual");
+        expect_not_an_object(
+            [&](nlohmann::json& d) {
+                d["extensions"]["KHR_lights_punctual"]["lights"][0]["extensions"]["SNELL_light_sphere"] = bad;
+            },
+            "extensions.KHR_lights_punctual.lights[0].extensions.SNELL_light_sphere");
+    }
+}
+
+TEST(Loader, ExtensionsThatAreNotAnObjectAreAnError) {
+    // An `extensions` member that is not an object hides every extension in it the same way.
+    expect_not_an_object([](nlohmann::json& d) { d["materials"][0]["extensions"] = nlohmann::json::array(); },
+                         "materials[0].extensions");
+    expect_not_an_object([](nlohmann::json& d) { d["extensions"] = 1; }, "extensions");
+}
+
+TEST(Loader, UnknownExtensionsAndExtrasAreNotChecked) {
+    // snell reads neither, so their content is not its to judge: the scene loads as before.
+    Scene s = load_scene(edited_glass_box([](nlohmann::json& d) {
+        d["materials"][0]["extensions"]["VENDOR_something"] = 7;
+        d["materials"][0]["extras"] = {{"extensions", 5}, {"SNELL_medium", 1}};
+    }));
+    ASSERT_EQ(s.media.size(), 1u);
+    EXPECT_GT(s.media[0].sigma_s.x, 0.0);
 }
 
 } // namespace snell
