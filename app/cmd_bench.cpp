@@ -41,6 +41,7 @@ int run_bench(int argc, char** argv, int first) {
                     {"--ablation-spp", "N", "samples per pixel of each ablation render (default 8)"},
                     {"--no-ablations", "", "skip the component ablations"},
                     {"--volume-samples", "K", "distance samples per medium segment (default 1)"},
+                    {"--configs", "LIST", "walter's settings side by side: round1 (sample, independent; the baseline build's) and converging (the defaults now: Sobol, on the CPU integrate with 4 anchors and split depth 1); default both"},
                     {"--device", "NAME|INDEX", "Vulkan device"},
                 },
                 {}, 0, 0);
@@ -73,6 +74,12 @@ int run_bench(int argc, char** argv, int first) {
             if (m != "walter" && m != "naive" && m != "pathtrace") throw UsageError("--methods: unknown method '" + m + "'");
             o.methods.push_back(parse_method(m));
         }
+    }
+    if (cmd.has("--configs")) {
+        o.configs = split_list(cmd.get("--configs"));
+        for (const auto& c : o.configs)
+            if (c != "round1" && c != "converging") throw UsageError("--configs: unknown configuration '" + c + "'");
+        if (o.configs.empty()) throw UsageError("--configs lists no configuration");
     }
     if (cmd.has("--size")) {
         auto [w, h] = parse_size("--size", cmd.get("--size"), 4096);

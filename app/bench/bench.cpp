@@ -68,7 +68,22 @@ struct Curve {
     std::string label;  ///< "vulkan walter", or an ablation name
     std::vector<Point> points;
     std::string note;   ///< e.g. why it is missing
+    std::string config = "round1";  ///< walter's settings: round1 or converging (apply_config)
 };
+
+/// walter's settings for a bench curve: "round1" is the baseline build's estimator (sample, independent samples,
+/// a Fresnel choice at every event); "converging" is what each backend's command line defaults to now (Sobol
+/// samples; on the CPU also integrate with 4 anchors and both Fresnel branches at the first event).
+void apply_config(RenderSettings& s, const std::string& backend, const std::string& config) {
+    s.volume_estimator = VolumeEstimator::sample, s.sampler = Sampler::independent, s.split_depth = 0;
+    if (config != "converging") return;
+    s.sampler = Sampler::sobol;
+    if (backend == "cpu") s.volume_estimator = VolumeEstimator::integrate, s.anchors = 4, s.split_depth = 1;
+}
+
+std::string method_label(const Curve& c) {
+    return std::string(method_name(c.method)) + (c.config == "round1" ? "" : " (" + c.config + ")");
+}
 
 std::vector<uint32_t> sweep(uint32_t max_spp) {
     std::vector<uint32_t> s;
@@ -115,8 +130,11 @@ int run_benchmark(const BenchOptions& o) {
         RenderSettings ref_settings;
         ref_settings.width = o.width, ref_settings.height = o.height;
         ref_settings.spp = o.reference_spp, ref_settings.seed = 1000003, ref_settings.volume_samples = o.volume_samples;
+        // The reference converges fastest with the converging CPU settings (its noise is the floor under every
+        // curve); the curves then reset what they compare (apply_config below).
+        apply_config(ref_settings, "cpu", "converging");
         std::string key = hex(fnv1a(slurp(path) + "|" + std::to_string(o.width) + "x" + std::to_string(o.height) + "|" +
-                                    std::to_string(o.reference_spp) + "|" + std::to_string(o.volume_samples) + "|v1"));
+                                    std::to_string(o.reference_spp) + "|" + std::to_string(o.volume_samples) + "|v2-converging"));
         fs::path cache = fs::path(o.out) / "cache" / (stem + "-" + key + ".exr");
         fs::path cache_var = fs::path(o.out) / "cache" / (stem + "-" + key + "-variance.exr");
         Image reference, reference_var;
@@ -153,10 +171,13 @@ int run_benchmark(const BenchOptions& o) {
         // --- sweeps ------------------------------------------------------------------------------------------
         std::vector<Curve> curves;
         for (const std::string& backend : o.backends)
-            for (Method m : o.methods) {
-                Curve c{backend, m, backend + " " + method_name(m), {}, ""};
+            for (Method m : o.methods)
+            for (const std::string& config : m == Method::walter ? o.configs : std::vector<std::string>{"round1"}) {
+                std::string label = backend + " " + method_name(m) + (config == "round1" ? "" : " (" + config + ")");
+                Curve c{backend, m, label, {}, "", config};
                 if (m == Method::pathtrace && !sphere) continue;  // pathtrace needs a sphere light
                 RenderSettings s = ref_settings;
+                apply_config(s, backend, config);
                 s.spp = o.max_spp;
                 s.seed = 7;
                 s.method = m;
@@ -168,7 +189,6 @@ int run_benchmark(const BenchOptions& o) {
                         gpu::ContextOptions co;
                         co.device = o.device;
                         gpu::GpuRenderer g(scene, s, co);
-                        c.label = "vulkan " + std::string(method_name(m));
                         r = g.render();
                         if (c.note.empty()) c.note = g.device_name();
                     } else {
@@ -197,7 +217,7 @@ int run_benchmark(const BenchOptions& o) {
                     p.rel_rmse = cr.rel_rmse;
                     p.dssim = 1.0 - mean_ssim(mean, reference);
                     c.points.push_back(p);
-                    csv << stem << "," << backend << "," << method_name(m) << ",sweep," << p.spp << "," << fmt(p.seconds, k_precise) << ","
+                    csv << stem << "," << backend << "," << method_name(m) << "," << (config == "round1" ? "sweep" : "sweep-" + config) << "," << p.spp << "," << fmt(p.seconds, k_precise) << ","
                         << fmt(p.samples_per_second, k_precise) << "," << fmt(p.rel_rmse, k_precise) << "," << fmt(p.dssim, k_precise) << "\n";
                 }
                 std::fprintf(stderr, "  %s: %zu points, last %.3g s rel RMSE %.3g\n", c.label.c_str(), c.points.size(),
@@ -224,6 +244,7 @@ int run_benchmark(const BenchOptions& o) {
         if (o.ablations && any_cpu && !scene.boundaries.empty()) {
             for (const Variant& v : variants) {
                 RenderSettings s = ref_settings;
+                apply_config(s, "cpu", "round1");  // the paper's component study is of the point-query solver
                 s.spp = o.ablation_spp;
                 s.seed = 11;
                 v.apply(s.solver);
@@ -258,7 +279,7 @@ int run_benchmark(const BenchOptions& o) {
         md << "Reference: " << reference.metadata["snell.spp"] << " spp, its own noise " << fmt(100 * ref_noise)
            << "% relative RMSE (the floor under every curve below).\n\n";
         if (have_plot) md << "![" << stem << "](" << (have_png ? stem + ".png" : stem + ".svg") << ")\n\n";
-        md << "| backend | method | samples/s | time to 5% | time to 1% | ratio to walter (time to 5%) | final rel. RMSE | "
+        md << "| backend | method | samples/s | time to 5% | time to 1% | ratio to round-1 walter (time to 5%) | final rel. RMSE | "
               "final rel. RMSE, reference noise removed | final 1-SSIM | device |\n";
         md << "|---|---|---|---|---|---|---|---|---|---|\n";
         // The measured error is the curve's own and the reference's noise together (independent, so their squares
@@ -277,14 +298,14 @@ int run_benchmark(const BenchOptions& o) {
         };
         std::map<std::string, double> walter_t5;
         for (const Curve& c : curves)
-            if (c.method == Method::walter && !c.points.empty()) {
+            if (c.method == Method::walter && c.config == "round1" && !c.points.empty()) {
                 CurveReach reach;
                 double t = t_of(c, 0.05, reach);
                 if (reach == CurveReach::measured || reach == CurveReach::extrapolated) walter_t5[c.backend] = t;
             }
         for (const Curve& c : curves) {
             if (c.points.empty()) {
-                md << "| " << c.backend << " | " << method_name(c.method) << " | – | – | – | – | – | – | – | " << c.note << " |\n";
+                md << "| " << c.backend << " | " << method_label(c) << " | – | – | – | – | – | – | – | " << c.note << " |\n";
                 continue;
             }
             CurveReach r5, r1;
@@ -293,7 +314,7 @@ int run_benchmark(const BenchOptions& o) {
             std::string ratio = "–";
             if (walter_t5.count(c.backend) && walter_t5[c.backend] > 0)
                 ratio = r5 == CurveReach::stalls ? std::string("never (biased)") : fmt(t5 / walter_t5[c.backend], k_fixed);
-            md << "| " << c.backend << " | " << method_name(c.method) << " | " << fmt(last.samples_per_second) << " | "
+            md << "| " << c.backend << " | " << method_label(c) << " | " << fmt(last.samples_per_second) << " | "
                << t_text(t5, r5) << " | " << t_text(t1, r1) << " | " << ratio << " | " << fmt(last.rel_rmse) << " | "
                << fmt(own_error(last.rel_rmse)) << " | " << fmt(last.dssim) << " | " << c.note << " |\n";
         }

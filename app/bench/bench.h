@@ -17,6 +17,7 @@ struct BenchOptions {
     bool quick = false;
     std::vector<std::string> backends = {"vulkan", "cpu"};
     std::vector<Method> methods = {Method::walter, Method::naive, Method::pathtrace};
+    std::vector<std::string> configs = {"round1", "converging"};  ///< walter's settings, side by side (bench.cpp)
     int width = 128, height = 128;
     uint32_t reference_spp = 1024;
     uint32_t max_spp = 256;
