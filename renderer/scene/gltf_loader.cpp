@@ -11,6 +11,8 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
 #include <tiny_gltf.h>
 
 #include <stb_image.h>
@@ -81,28 +83,46 @@ const char* const k_known_extensions[] = {
 /// unknown extensions are ignored as a whole, their type included. An explicit stack: the JSON may nest
 /// deeply.
 void check_extension_types(const Context& ctx, const nlohmann::json& doc) {
-    std::vector<std::pair<const nlohmann::json*, std::string>> stack = {{&doc, ""}};
-    while (!stack.empty()) {
-        auto [value, where] = stack.back();
-        stack.pop_back();
-        auto path = [&](const std::string& key) { return where.empty() ? key : where + "." + key; };
-        if (value->is_array()) {
-            for (size_t i = 0; i < value->size(); ++i)
-                stack.emplace_back(&(*value)[i], where + "[" + std::to_string(i) + "]");
+    // Every container visited, with its parent and its step from it (".key" or "[i]"): the path is spelled
+    // out only for an error, so a deep nest costs linear time and memory, not a path string per level.
+    struct Visit {
+        const nlohmann::json* value;
+        size_t parent;
+        std::string step;
+    };
+    constexpr size_t k_none = ~size_t(0);
+    std::vector<Visit> visits = {{&doc, k_none, ""}};
+    std::vector<size_t> pending = {0};
+    auto path = [&](size_t v, std::string tail) {
+        for (; v != k_none; v = visits[v].parent) tail = visits[v].step + tail;
+        return tail[0] == '.' ? tail.substr(1) : tail;
+    };
+    auto visit = [&](const nlohmann::json& child, size_t parent, std::string step) {
+        if (!child.is_object() && !child.is_array()) return;  // a scalar holds no extensions
+        visits.push_back({&child, parent, std::move(step)});
+        pending.push_back(visits.size() - 1);
+    };
+    while (!pending.empty()) {
+        const size_t v = pending.back();
+        pending.pop_back();
+        const nlohmann::json& value = *visits[v].value;
+        if (value.is_array()) {
+            for (size_t i = 0; i < value.size(); ++i) visit(value[i], v, "[" + std::to_string(i) + "]");
             continue;
         }
-        if (!value->is_object()) continue;
-        if (auto ext = value->find("extensions"); ext != value->end()) {
-            auto not_an_object = [&](const std::string& element, const nlohmann::json& v) {
-                ctx.error(element, std::string("is not an object (a ") + v.type_name() + ")");
+        if (auto ext = value.find("extensions"); ext != value.end()) {
+            auto not_an_object = [&](const std::string& tail, const nlohmann::json& bad) {
+                std::string type = bad.type_name();
+                if (type != "null") type = (type == "array" ? "an " : "a ") + type;
+                ctx.error(path(v, tail), "is not an object (it is " + type + ")");
             };
-            if (!ext->is_object()) not_an_object(path("extensions"), *ext);
+            if (!ext->is_object()) not_an_object(".extensions", *ext);
             for (const char* name : k_known_extensions)
                 if (auto it = ext->find(name); it != ext->end() && !it->is_object())
-                    not_an_object(path("extensions") + "." + name, *it);
+                    not_an_object(std::string(".extensions.") + name, *it);
         }
-        for (auto it = value->begin(); it != value->end(); ++it)
-            if (it.key() != "extras") stack.emplace_back(&it.value(), path(it.key()));
+        for (auto it = value.begin(); it != value.end(); ++it)
+            if (it.key() != "extras") visit(it.value(), v, "." + it.key());
     }
 }
 

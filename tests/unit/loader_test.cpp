@@ -301,6 +301,17 @@ TEST(Loader, ExtensionsThatAreNotAnObjectAreAnError) {
     expect_not_an_object([](nlohmann::json& d) { d["extensions"] = 1; }, "extensions");
 }
 
+TEST(Loader, DeeplyNestedJsonIsWalkedWithoutRecursion) {
+    // The extension check visits every object and array: 100 000 nested arrays under an unknown key must
+    // cost neither the stack (an explicit one) nor a path string per level (spelled out only for errors).
+    std::string json = test::to_gltf_json(test::glass_box_scene());
+    const size_t depth = 100000;
+    json.insert(1, "\"deep\":" + std::string(depth, '[') + std::string(depth, ']') + ",");
+    const auto* bytes = reinterpret_cast<const uint8_t*>(json.data());
+    Scene s = load_scene_from_memory(bytes, json.size(), "deep.gltf", false);
+    EXPECT_EQ(s.media.size(), 1u);
+}
+
 TEST(Loader, UnknownExtensionsAndExtrasAreNotChecked) {
     // snell reads neither, so their content is not its to judge: the scene loads as before.
     Scene s = load_scene(edited_glass_box([](nlohmann::json& d) {
