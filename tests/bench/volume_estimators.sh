@@ -5,17 +5,19 @@
 # candidate's error. Round 1 is `--volume-estimator sample --sampler independent --split-depth 0` (the baseline
 # build's estimator, commit 1e3a373); the candidate's options come from CANDIDATE_ARGS (default: none, i.e. the
 # CPU defaults: integrate, 4 anchors, split depth 1, sobol).
-# Usage: volume_estimators.sh [SIZE] [SPP] [SCENES...]. Needs python3 with numpy (`pip install numpy`; for this
+# BACKEND=vulkan compares on the Vulkan backend (its defaults: Sobol only). Usage: volume_estimators.sh [SIZE] [SPP]
+# [SCENES...]. Needs python3 with numpy (`pip install numpy`; for this
 # script's arithmetic only, not a dependency of snell).
 set -euo pipefail
 root="$(cd "$(dirname "$0")/../.." && pwd)"
 snell="$root/build/release/app/snell"
+backend="${BACKEND:-cpu}"
 size="${1:-48}"; spp="${2:-16}"; shift 2 || true
 scenes=("$@")
 [[ ${#scenes[@]} -gt 0 ]] || scenes=(cuboctahedron teapot amber glass_tile glass_mosaic pool bumpy_sphere sphere_1280)
 read -r -a candidate <<< "${CANDIDATE_ARGS:-}"
 out="$(mktemp -d)"
-echo "candidate: the CPU defaults ${candidate[*]:+plus ${candidate[*]}}"
+echo "backend $backend; candidate: its defaults ${candidate[*]:+plus ${candidate[*]}}"
 echo
 printf "| scene | round-1 s | round-1 noise | candidate s | candidate noise | mean ratio c/r | efficiency gain | quadrature err |\n|---|---|---|---|---|---|---|---|\n"
 for sc in "${scenes[@]}"; do
@@ -24,7 +26,7 @@ for sc in "${scenes[@]}"; do
         [[ $run == candidate ]] && extra=("${candidate[@]}")
         [[ $run == candidate && ${#candidate[@]} -eq 0 ]] && extra=(--quiet)
         for seed in 1 2; do
-            "$snell" render "$root/assets/$sc.glb" --backend cpu --spp "$spp" --size "${size}x${size}" --seed "$seed" \
+            "$snell" render "$root/assets/$sc.glb" --backend "$backend" --spp "$spp" --size "${size}x${size}" --seed "$seed" \
                 "${extra[@]}" --out "$out/${run}_$seed.pfm" --stats "$out/${run}_$seed.json" --quiet
         done
     done
