@@ -61,6 +61,7 @@ snell_add_test(snell_solver_tests LABEL solver TIMEOUT 1200
         solver/effective_distance_test.cpp
         solver/mesh_query_test.cpp
         solver/root_curve_test.cpp
+        solver/recall_truth_test.cpp
     LIBS snell::solver)
 
 snell_add_test(snell_render_tests LABEL render TIMEOUT 1500

@@ -35,44 +35,33 @@ void constructed_path(double eta, double theta_l, double d_v, double d_l, glm::d
     l = p + d_l * glm::dvec3(std::sin(theta_l), 0, std::cos(theta_l));
 }
 
-/// Recall of one shading configuration against the exhaustive truth (grid 12, as in shading_solver_test), for the
-/// heuristic oracle (the default) and the guaranteed one (the CPU validation mode).
+/// Recall of the heuristic oracle (the default, tallies[0]) and the guaranteed one (the CPU validation mode,
+/// tallies[1]) against the exhaustive truth, roots paired one-to-one (test::tally_recall).
 struct Recall {
-    int truth = 0, found[2] = {0, 0}, spurious = 0, nan = 0;
+    test::RecallTally oracle[2];
 };
 void tally(const solver::SolverTriangle& t, const solver::TriangleQuery& q, Recall& r) {
-    std::vector<glm::dvec3> truth = test::exhaustive_roots(t, q, 12, 1e-7);
-    r.truth += int(truth.size());
-    for (int k = 0; k < 2; ++k) {
-        SolverOptions o;
-        o.oracle = k == 0 ? solver::Oracle::heuristic : solver::Oracle::guaranteed;
-        std::vector<solver::Root> roots;
-        SolverStats stats;
-        solver::solve_triangle(t, q, o, roots, stats);
-        // 1e-6: both sides converge to |residual| ≤ 1e-9 on unit-size triangles, i.e. positions to ~1e-9.
-        for (const auto& p : truth)
-            for (const auto& s : roots) r.found[k] += glm::length(p - s.p) < 1e-6;
-        for (const auto& s : roots) {
-            r.nan += !all_finite(s.p);
-            bool matched = false;
-            for (const auto& p : truth) matched |= glm::length(p - s.p) < 1e-6;
-            r.spurious += !matched;
-        }
-    }
+    test::tally_recall(t, q, {solver::Oracle::heuristic, solver::Oracle::guaranteed}, r.oracle);
 }
 
-/// Recall assertions shared by the η rows: both oracles must find every root. (3000 draws at η = 0.75 once held a
-/// two-root triangle that the solid-angle test alone accepted whole; the heuristic's det(BᵀJ) sign check now
-/// splits it, see triangle_solve.cpp.)
-void expect_recall(const Recall& r, const char* name, int min_truth) {
-    std::printf("%s: %d true roots, heuristic found %d, guaranteed found %d, spurious %d, nan %d\n", name, r.truth,
-                r.found[0], r.found[1], r.spurious, r.nan);
-    EXPECT_GT(r.truth, min_truth);  // the generator's yield, so that the recall means something
-    EXPECT_EQ(r.found[1], r.truth);
-    EXPECT_EQ(r.found[0], r.truth);
-    EXPECT_LE(r.found[0], r.truth);  // a root found twice would count twice
-    EXPECT_EQ(r.spurious, 0);
-    EXPECT_EQ(r.nan, 0);
+/// Recall assertions shared by the η rows: both oracles must find every root, each exactly once. (3000 draws at
+/// η = 0.75 once held a two-root triangle that the solid-angle test alone accepted whole; the heuristic's
+/// det(BᵀJ) sign check now splits it, see triangle_solve.cpp.) `min_multi`: configurations with two roots or
+/// more that the set must hold, so that the fold cases are exercised and not only single roots.
+void expect_recall(const Recall& r, const char* name, int min_truth, int min_multi) {
+    const test::RecallTally &h = r.oracle[0], &g = r.oracle[1];
+    std::printf("%s: %d true roots (%d configurations with several), heuristic found %d (spurious %d, duplicates "
+                "%d), guaranteed found %d (spurious %d, duplicates %d), nan %d\n",
+                name, h.truth_roots, h.multi, h.found, h.spurious, h.duplicates, g.found, g.spurious, g.duplicates,
+                h.nan + g.nan);
+    EXPECT_GT(h.truth_roots, min_truth);  // the generator's yield, so that the recall means something
+    EXPECT_GE(h.multi, min_multi);
+    for (const test::RecallTally* t : {&h, &g}) {
+        EXPECT_EQ(t->found, t->truth_roots);
+        EXPECT_EQ(t->missed, 0);
+        EXPECT_EQ(t->spurious, 0);
+        EXPECT_EQ(t->nan, 0);
+    }
 }
 
 } // namespace
@@ -179,7 +168,7 @@ TEST(HardCases, EtaBelowOneBubble) {
     // The generator's yield at η < 1 (L must lie within 48.6° of N_s): measured 175 flat roots of 3000 and
     // about 7% shading roots.
     EXPECT_GT(inside, 120);
-    expect_recall(r, "bubble η = 0.75, shading", 100);
+    expect_recall(r, "bubble η = 0.75, shading", 100, 1);  // measured: 1 configuration with two roots
     // A bubble mesh: the η < 1 culls (σ, κ, swapped critical angles) keep every connection brute force finds.
     solver::BoundaryMesh bubble = solver::build_boundary_mesh(test::geodesic_sphere_scene(6, eta, true), 0);
     int total = 0;
@@ -313,7 +302,9 @@ TEST(HardCases, LargeEtaDiamond) {
         }
         mesh_roots += int(tree.size());
     }
-    expect_recall(r, "diamond η = 2.42, shading", 100);
+    // No two-root configuration in these 1000 draws (measured): at η = 2.42 the fold cases are the constructed
+    // pairs of recall_truth_test.cpp.
+    expect_recall(r, "diamond η = 2.42, shading", 100, 0);
     std::printf("diamond η = 2.42: bumpy sphere, %d connections, all kept by the culls\n", mesh_roots);
     EXPECT_GT(mesh_roots, 4);
 }

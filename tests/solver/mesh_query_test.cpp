@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdio>
 #include <gtest/gtest.h>
+#include <string>
 #include <vector>
 
 namespace snell {
@@ -36,15 +37,17 @@ glm::dvec3 on_sphere(Rng& rng) {
     return {r * std::cos(phi), r * std::sin(phi), z};
 }
 
-/// Two connection sets are the same when they pair up one to one within `tol`.
+std::vector<glm::dvec3> positions(const std::vector<Connection>& cs) {
+    std::vector<glm::dvec3> p;
+    for (const Connection& c : cs) p.push_back(c.p);
+    return p;
+}
+
+/// Two connection sets are the same when they pair up one to one within `tol` (a maximum matching: a connection
+/// returned twice cannot stand in for one that is missing, whatever the sizes).
 bool same_set(const std::vector<Connection>& a, const std::vector<Connection>& b, double tol) {
-    if (a.size() != b.size()) return false;
-    for (const Connection& x : a) {
-        int matches = 0;
-        for (const Connection& y : b) matches += glm::length(x.p - y.p) <= tol;
-        if (matches != 1) return false;
-    }
-    return true;
+    test::RootMatch m = test::match_roots(positions(a), positions(b), tol);
+    return m.missed == 0 && m.unmatched == 0;
 }
 
 /// The refraction roots on the exact unit sphere (radial normal): V, L and O span a plane holding every root, and
@@ -121,7 +124,7 @@ TEST(MeshQuery, AnalyticSphereLimit) {
     for (const solver::SolverTriangle& t : mesh.triangles) sagitta = std::max(sagitta, 1 - glm::length(t.center));
     const double pos_tol = 10 * sagitta;
     Rng rng(32, 0, 5);
-    int configs = 0, excluded = 0, roots = 0, d_compared = 0;
+    int configs = 0, excluded = 0, roots = 0, d_compared = 0, multi = 0;
     double worst_pos = 0, worst_d = 0;
     for (int i = 0; i < 200; ++i) {
         glm::dvec3 v = in_ball(rng, 0.9), l = (1.2 + 8.8 * rng.next_double()) * on_sphere(rng);
@@ -145,10 +148,16 @@ TEST(MeshQuery, AnalyticSphereLimit) {
         std::vector<Connection> cs = connect(mesh, v, l, SolverOptions{});
         ASSERT_EQ(cs.size(), truth.size()) << "V (" << v.x << ", " << v.y << ", " << v.z << ") L (" << l.x << ", " << l.y
                                            << ", " << l.z << ")";
-        for (const SphereRoot& r : truth) {
-            const Connection* best = nullptr;
-            for (const Connection& c : cs)
-                if (!best || glm::length(c.p - r.p) < glm::length(best->p - r.p)) best = &c;
+        // Pair one-to-one (a root found twice must not stand in for a missed one). The kept roots are ≥ 0.1 rad
+        // apart, far beyond pos_tol, so the pairing is unambiguous.
+        std::vector<glm::dvec3> truth_p;
+        for (const SphereRoot& r : truth) truth_p.push_back(r.p);
+        test::RootMatch match = test::match_roots(truth_p, positions(cs), pos_tol);
+        ASSERT_EQ(match.missed, 0) << "an analytic root has no connection of its own within " << pos_tol;
+        multi += truth.size() > 1;
+        for (size_t k = 0; k < cs.size(); ++k) {
+            const SphereRoot& r = truth[size_t(match.partner[k])];
+            const Connection* best = &cs[k];
             double err = glm::length(best->p - r.p);
             worst_pos = std::max(worst_pos, err);
             EXPECT_LT(err, pos_tol);
@@ -167,10 +176,11 @@ TEST(MeshQuery, AnalyticSphereLimit) {
             ++roots;
         }
     }
-    std::printf("analytic sphere: %d configurations (%d excluded), %d roots, sagitta %.2e, worst position error "
-                "%.2e (tolerance %.2e), worst D error %.2f%% over %d roots\n",
-                configs, excluded, roots, sagitta, worst_pos, pos_tol, 100 * worst_d, d_compared);
+    std::printf("analytic sphere: %d configurations (%d excluded, %d with several roots), %d roots, sagitta %.2e, "
+                "worst position error %.2e (tolerance %.2e), worst D error %.2f%% over %d roots\n",
+                configs, excluded, multi, roots, sagitta, worst_pos, pos_tol, 100 * worst_d, d_compared);
     EXPECT_GT(configs, 180);  // exclusions must stay a small minority
+    EXPECT_GE(multi, 5);      // receivers with several analytic roots must be exercised (measured 7)
     EXPECT_GT(roots, 120);    // about one in five receivers is in the sphere's refraction shadow
     EXPECT_GT(d_compared, roots / 2);
 }
@@ -202,7 +212,7 @@ TEST(MeshQuery, CullingIsConservative) {
         SolverOptions base;
         base.oracle = k.oracle;
         const SolverOptions brute = test::no_culling(k.oracle);
-        int holders = 0, ancestors = 0;
+        int holders = 0, ancestors = 0, multi = 0;
         const double tol = 1e-9 * mesh.scale;  // the same triangle solves in every variant: positions agree to rounding
         for (int i = 0; i < k.receivers; ++i) {
             glm::dvec3 v = in_ball(rng, 0.85 * k.radius);
@@ -210,6 +220,7 @@ TEST(MeshQuery, CullingIsConservative) {
             glm::dvec3 side = glm::normalize(v + 0.7 * k.radius * on_sphere(rng));
             glm::dvec3 l = i == 0 ? k_w09_light : (1.5 + 8.5 * rng.next_double()) * k.radius * side;
             std::vector<Connection> truth = connect(mesh, v, l, brute);
+            multi += truth.size() > 1;
             const solver::CullFrame f = solver::make_cull_frame(v, l, mesh.eta);
             for (const Connection& c : truth) {
                 // The spindle's premise at the root itself: angle VPL ≥ π − δ_max (§6.4).
@@ -240,9 +251,13 @@ TEST(MeshQuery, CullingIsConservative) {
             for (int j = 0; j < 5; ++j)
                 EXPECT_TRUE(same_set(connect(mesh, v, l, variants[j]), truth, tol)) << k.name << ": ablation " << j;
         }
-        std::printf("%s: %d root triangles and %d ancestor nodes checked against every cull test\n", k.name, holders,
-                    ancestors);
+        std::printf("%s: %d root triangles and %d ancestor nodes checked against every cull test, %d receivers with "
+                    "several roots\n", k.name, holders, ancestors, multi);
         EXPECT_GE(holders, k.receivers / 2);  // the check must have something to check
+        // Receivers with several roots (measured 11 of 30 on the faceted sphere, none of the bumpy sphere's 4).
+        if (std::string(k.name) == "faceted sphere") {
+            EXPECT_GE(multi, 8) << k.name;
+        }
     }
 }
 
@@ -317,7 +332,7 @@ TEST(MeshQuery, GuaranteedAndHeuristicAgreeOnMeshes) {
     Rng rng(50, 1, 9);
     SolverOptions heuristic, guaranteed;
     guaranteed.oracle = solver::Oracle::guaranteed;
-    int roots = 0, uncertified = 0;
+    int roots = 0, uncertified = 0, multi = 0;
     for (int i = 0; i < 50; ++i) {
         glm::dvec3 v = in_ball(rng, 8.5);
         glm::dvec3 l = i % 2 ? k_w09_light : (20 + 100 * rng.next_double()) * on_sphere(rng);
@@ -325,9 +340,11 @@ TEST(MeshQuery, GuaranteedAndHeuristicAgreeOnMeshes) {
         // Both polish their roots to rounding; 1e-9·S is the dedupe scale of §1.6.
         EXPECT_TRUE(same_set(h, g, 1e-9 * mesh.scale)) << "receiver " << i << ": " << h.size() << " vs " << g.size();
         roots += int(g.size());
+        multi += g.size() > 1;
         for (const Connection& c : g) uncertified += !c.certified;
     }
-    std::printf("bumpy sphere, 50 receivers: %d connections, %d uncertified by the guaranteed oracle\n", roots, uncertified);
+    std::printf("bumpy sphere, 50 receivers: %d connections (%d receivers with several), %d uncertified by the "
+                "guaranteed oracle\n", roots, multi, uncertified);
     EXPECT_GT(roots, 25);
 }
 

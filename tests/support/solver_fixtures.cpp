@@ -7,10 +7,14 @@
 #include "solver/solver_types.h"
 
 #include <array>
+#include <cstdio>
+#include <cstdlib>
+#include <functional>
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <map>
+#include <vector>
 
 namespace snell::test {
 
@@ -283,6 +287,84 @@ std::vector<glm::dvec3> exhaustive_roots(const solver::SolverTriangle& t, const 
         }
     refine(glm::dvec2(1.0 / 3.0));
     return roots;
+}
+
+RootMatch match_roots(const std::vector<glm::dvec3>& truth, const std::vector<glm::dvec3>& found, double tol) {
+    RootMatch m;
+    m.partner.assign(found.size(), -1);
+    std::vector<int> owner(truth.size(), -1);  // the found root paired with each true root
+    // Kuhn's augmenting paths: the sets are a handful of roots, so the O(V·E) search costs nothing.
+    std::function<bool(size_t, std::vector<char>&)> augment = [&](size_t f, std::vector<char>& seen) {
+        for (size_t k = 0; k < truth.size(); ++k) {
+            if (seen[k] || !(glm::length(found[f] - truth[k]) <= tol)) continue;
+            seen[k] = 1;
+            if (owner[k] < 0 || augment(size_t(owner[k]), seen)) {
+                owner[k] = int(f), m.partner[f] = int(k);
+                return true;
+            }
+        }
+        return false;
+    };
+    for (size_t f = 0; f < found.size(); ++f) {
+        std::vector<char> seen(truth.size(), 0);
+        m.matched += augment(f, seen);
+    }
+    m.missed = int(truth.size()) - m.matched;
+    m.unmatched = int(found.size()) - m.matched;
+    for (size_t f = 0; f < found.size(); ++f) {
+        if (m.partner[f] >= 0) continue;
+        bool near = false;
+        for (const glm::dvec3& p : truth) near |= glm::length(found[f] - p) <= tol;
+        m.duplicates += near;
+    }
+    return m;
+}
+
+void tally_recall(const solver::SolverTriangle& t, const solver::TriangleQuery& q,
+                  const std::vector<solver::Oracle>& oracles, RecallTally* tallies) {
+    // 1e-6: both sides converge to |residual| ≤ 1e-9 on unit-size triangles, i.e. positions to ~1e-9, and true
+    // roots closer than 1e-6 to each other are beyond what either side resolves (exhaustive_roots dedupes at 1e-7).
+    const double tol = 1e-6;
+    std::vector<glm::dvec3> truth = exhaustive_roots(t, q, 12, 1e-7);
+    std::vector<std::vector<glm::dvec3>> found(oracles.size());
+    bool unknown = false;
+    for (size_t k = 0; k < oracles.size(); ++k) {
+        solver::SolverOptions o;
+        o.oracle = oracles[k];
+        std::vector<solver::Root> roots;
+        solver::SolverStats stats;
+        solver::solve_triangle(t, q, o, roots, stats);
+        for (const solver::Root& r : roots) found[k].push_back(r.p);
+        RootMatch m = match_roots(truth, found[k], tol);
+        unknown |= m.unmatched > m.duplicates;
+    }
+    if (unknown) {
+        // A solver root unknown to grid 12: a root grid 64 confirms is true (the coarse grid missed it).
+        for (const glm::dvec3& p : exhaustive_roots(t, q, 64, 1e-7)) {
+            bool known = false;
+            for (const glm::dvec3& r : truth) known |= glm::length(r - p) <= tol;
+            if (!known) truth.push_back(p);
+        }
+    }
+    for (size_t k = 0; k < oracles.size(); ++k) {
+        RecallTally& tally = tallies[k];
+        RootMatch m = match_roots(truth, found[k], tol);
+        ++tally.configs;
+        tally.truth_roots += int(truth.size());
+        tally.multi += truth.size() > 1;
+        tally.found += m.matched;
+        tally.missed += m.missed;
+        tally.spurious += m.unmatched;
+        tally.duplicates += m.duplicates;
+        for (const glm::dvec3& p : found[k]) tally.nan += !all_finite(p);
+        if (m.missed > 0 && std::getenv("SNELL_SOLVER_VERBOSE")) {
+            std::printf("missed %d of %zu roots (found %zu), oracle %d, eta %g V (%g %g %g) L (%g %g %g)\n", m.missed,
+                        truth.size(), found[k].size(), int(oracles[k]), q.eta, q.v.x, q.v.y, q.v.z, q.l.x, q.l.y, q.l.z);
+            std::printf("  normals (%g %g %g) (%g %g %g) (%g %g %g) p0 (%g %g) p1 (%g %g) p2 (%g %g)\n", t.n0.x, t.n0.y,
+                        t.n0.z, t.n1.x, t.n1.y, t.n1.z, t.n2.x, t.n2.y, t.n2.z, t.p0.x, t.p0.y, t.p1.x, t.p1.y, t.p2.x,
+                        t.p2.y);
+        }
+    }
 }
 
 } // namespace snell::test

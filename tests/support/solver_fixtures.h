@@ -36,6 +36,36 @@ solver::SolverTriangle make_triangle(const glm::dvec3& p0, const glm::dvec3& p1,
 std::vector<glm::dvec3> exhaustive_roots(const solver::SolverTriangle& t, const solver::TriangleQuery& q, int grid,
                                          double dedupe);
 
+/// One-to-one pairing of found roots with true roots within `tol`: a maximum bipartite matching, so that a root
+/// found twice (or two found roots near one true root) can never stand in for a true root that was missed.
+struct RootMatch {
+    int matched = 0;             ///< pairs (each true root and each found root in at most one)
+    int missed = 0;              ///< true roots with no partner
+    int unmatched = 0;           ///< found roots with no partner: spurious, or duplicates of a matched root
+    int duplicates = 0;          ///< of `unmatched`, those within `tol` of some true root (a root found twice)
+    std::vector<int> partner;    ///< for each found root, the index of its true root, or −1
+};
+RootMatch match_roots(const std::vector<glm::dvec3>& truth, const std::vector<glm::dvec3>& found, double tol);
+
+/// Recall counters of the solver against the exhaustive truth, summed over configurations.
+struct RecallTally {
+    int configs = 0;      ///< configurations compared
+    int truth_roots = 0;  ///< true roots (grid 12, plus solver roots that grid 64 confirms)
+    int found = 0;        ///< true roots paired one-to-one with a solver root
+    int missed = 0;       ///< true roots without a partner
+    int spurious = 0;     ///< solver roots without a partner (not a root, or a root returned twice)
+    int duplicates = 0;   ///< of `spurious`, the roots returned twice
+    int nan = 0;          ///< solver roots with a non-finite position
+    int multi = 0;        ///< configurations whose truth holds two roots or more (the fold cases)
+};
+
+/// Solves one shading triangle with each of `oracles` (tallies[k] for oracles[k]) and pairs the roots one-to-one
+/// with exhaustive_roots(grid 12) within 1e-6. A solver root that the grid lacks is looked for at grid 64 and,
+/// if found there, joins the truth for every oracle (the grid's miss, not the solver's). Misses are printed when
+/// SNELL_SOLVER_VERBOSE is set.
+void tally_recall(const solver::SolverTriangle& t, const solver::TriangleQuery& q,
+                  const std::vector<solver::Oracle>& oracles, RecallTally* tallies);
+
 solver::TriangleQuery make_query(const glm::dvec3& v, const glm::dvec3& l, double eta, double scale = 1.0);
 
 /// A query-ready boundary made of hand-built triangles (kept as given: their ownership bits decide shared edges)
