@@ -70,6 +70,7 @@ snell_add_test(snell_render_tests LABEL render TIMEOUT 1500
         render/reference_comparison_test.cpp
         render/determinism_test.cpp
         render/volume_estimator_test.cpp
+        render/variance_calibration_test.cpp
     LIBS snell::cpu)
 
 snell_add_test(snell_app_tests LABEL app TIMEOUT 600

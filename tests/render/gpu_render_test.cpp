@@ -11,6 +11,7 @@
 #include "tests/support/render_compare.h"
 #include "tests/support/vulkan_gate.h"
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <gtest/gtest.h>
@@ -99,6 +100,33 @@ INSTANTIATE_TEST_SUITE_P(
 TEST(GpuRenderer, VolumeStrataSplitAcrossDispatchesMatchOneChunk) {
     // Ten strata run as chunks of four: the same estimator as the CPU's ten stratified samples.
     gpu_matches_cpu({"cuboctahedron", 24, 16, 10});
+}
+
+TEST(GpuRenderer, VarianceCalibrationZScoresOfTwoSeedsHaveUnitSpread) {
+    // The Vulkan twin of VarianceCalibration.CpuZScoresOfTwoSeedsHaveUnitSpread (variance_calibration_test.cpp):
+    // the `--variance` image is what every GPU z-test divides by, so it must be calibrated on its own.
+    Scene scene = load_scene(k_assets + "flat_slab.glb");
+    RenderSettings s;  // the struct's defaults (the round-1 estimator) except size, samples and seed
+    s.width = s.height = 32;
+    s.spp = 64;
+    s.seed = 101;
+    std::string why;
+    auto gpu = make_gpu(scene, s, why);
+    REQUIRE_GPU(gpu, why);
+    RenderResult a = gpu->render();
+    s.seed = 102;
+    auto second = make_gpu(scene, s, why);
+    REQUIRE_GPU(second, why);
+    RenderResult b = second->render();
+    test::ZSpread z = test::z_spread(a.mean, a.variance, b.mean, b.variance);
+    std::printf("vulkan flat slab: %zu pixel-channels, z mean %.3f sd %.3f\n", z.count, z.mean, z.sd);
+    // The same bounds and argument as the CPU test: 0.85–1.15 catches a variance off by 30%; ~1000 independent
+    // z know the sd to ±2.5%; 64 samples per pixel inflate it by ~1% through the variance estimate's own noise.
+    EXPECT_GT(z.count, 1500u);
+    EXPECT_GT(z.sd, 0.85);
+    EXPECT_LT(z.sd, 1.15);
+    EXPECT_LT(std::abs(z.mean), 4.0 / std::sqrt(1000.0));  // 4 standard errors of ~1000 independent z
+    EXPECT_EQ(gpu->context().validation_message_count(), 0u);
 }
 
 TEST(GpuRenderer, AccumulationRestartsAndIsDeterministic) {

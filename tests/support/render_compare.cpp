@@ -3,6 +3,7 @@
 
 #include "core/image_compare.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -44,6 +45,28 @@ std::string StatCompare::report() const {
       << mean_b.x << ", " << mean_b.y << ", " << mean_b.z << ") sigma (" << mean_sigma.x << ", " << mean_sigma.y << ", "
       << mean_sigma.z << ")";
     return s.str();
+}
+
+ZSpread z_spread(const Image& a, const Image& var_a, const Image& b, const Image& var_b) {
+    ZSpread r;
+    double sum = 0, sum2 = 0;
+    for (size_t i = 0; i < a.rgb.size(); ++i) {
+        double v = double(var_a.rgb[i]) + double(var_b.rgb[i]);
+        if (!(v > 0)) continue;
+        double z = (double(a.rgb[i]) - double(b.rgb[i])) / std::sqrt(v);
+        sum += z, sum2 += z * z, ++r.count;
+    }
+    if (r.count > 1) {
+        r.mean = sum / double(r.count);
+        r.sd = std::sqrt(std::max(0.0, (sum2 - sum * r.mean) / double(r.count - 1)));
+    }
+    return r;
+}
+
+Image scaled(const Image& img, double factor) {
+    Image out = img;
+    for (float& v : out.rgb) v = float(double(v) * factor);
+    return out;
 }
 
 std::string write_failure_images(const std::string& tag, const Image& a, const Image& b) {

@@ -24,6 +24,19 @@ struct StatCompare {
 StatCompare compare_statistically(const Image& a, const Image& var_a, const Image& b, const Image& var_b, int block,
                                   double alpha = 0.01);
 
+/// The spread of the z-scores (a − b)/√(var_a + var_b) over the pixel-channels whose variance sum is positive
+/// (pixels that saw nothing on both sides are left out): for two independent renders of the same scene with
+/// calibrated variance images, mean ≈ 0 and sd ≈ 1.
+struct ZSpread {
+    size_t count = 0;  ///< pixel-channels used
+    double mean = 0, sd = 0;
+};
+ZSpread z_spread(const Image& a, const Image& var_a, const Image& b, const Image& var_b);
+
+/// `img` with every value multiplied by `factor`: a render with a known bias of (factor − 1), for the negative
+/// controls that show a comparison fails when the render is wrong. Scale a variance image by factor².
+Image scaled(const Image& img, double factor);
+
 /// Writes a, b and |a − b| as EXR into the test output folder (SNELL_TEST_OUTPUT or the system temp dir), named
 /// after `tag`; returns the folder.
 std::string write_failure_images(const std::string& tag, const Image& a, const Image& b);
