@@ -1,13 +1,17 @@
-// Image file formats: EXR through tinyexr, PFM by hand, PNG through stb_image_write; all writes atomic.
+// Image file formats: EXR through tinyexr, PFM by hand, PNG through stb_image; all writes atomic, all reads
+// bounded by ImageReadLimits before anything is allocated for a header's claim.
 #include "core/image.h"
 
 #include "core/error.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <limits>
 #include <memory>
 #include <sstream>
 #include <unistd.h>
@@ -195,107 +199,232 @@ void write_png(const std::string& tmp, const std::string& path, const Image& ima
     }
 }
 
-Image read_exr(const std::string& path) {
+/// `message` on one line: tinyexr's messages end in newlines and may hold several, stb_image's quote a chunk's
+/// raw type bytes; the command line promises one line naming the file.
+std::string one_line(std::string message) {
+    for (char& ch : message)
+        if ((unsigned char)ch < 0x20 || ch == 0x7f) ch = ' ';
+    while (!message.empty() && message.back() == ' ') message.pop_back();
+    return message;
+}
+
+/// Refuses a header's dimensions outside `limits` (before anything is allocated for them).
+void check_dimensions(const std::string& name, const char* format, long long w, long long h,
+                      const ImageReadLimits& limits) {
+    const bool ok = w >= 1 && h >= 1 && w <= limits.max_side && h <= limits.max_side &&
+                    size_t(w) * size_t(h) <= limits.max_pixels;
+    if (!ok)
+        throw Error(name + ": " + format + " header claims " + std::to_string(w) + "x" + std::to_string(h) +
+                    " pixels (read: 1 to " + std::to_string(limits.max_side) + " per side, at most " +
+                    std::to_string(limits.max_pixels) + " pixels)");
+}
+
+/// Frees a parsed EXR header (or image) on every path out of read_exr.
+struct ExrHeaderOwner {
+    EXRHeader* header;
+    ~ExrHeaderOwner() { FreeEXRHeader(header); }
+};
+struct ExrImageOwner {
+    EXRImage* image;
+    ~ExrImageOwner() { FreeEXRImage(image); }
+};
+
+Image read_exr(const unsigned char* data, size_t size, const std::string& name, const ImageReadLimits& limits) {
     EXRVersion version;
-    if (ParseEXRVersionFromFile(&version, path.c_str()) != TINYEXR_SUCCESS)
-        throw Error(path + ": not a readable OpenEXR file");
-    if (version.multipart || version.non_image) throw Error(path + ": multipart/deep EXR is not supported");
+    if (ParseEXRVersionFromMemory(&version, data, size) != TINYEXR_SUCCESS)
+        throw Error(name + ": not a readable OpenEXR file");
+    if (version.multipart || version.non_image) throw Error(name + ": multipart/deep EXR is not supported");
+    const char* k_layout = ": EXR needs float R, G, B (or Y) channels in scanline format";
+    if (version.tiled) throw Error(name + k_layout);
     EXRHeader header;
     InitEXRHeader(&header);
     const char* err = nullptr;
-    if (ParseEXRHeaderFromFile(&header, &version, path.c_str(), &err) != TINYEXR_SUCCESS) {
+    // tinyexr fills the header's arrays even when parsing fails: it is freed on every path.
+    ExrHeaderOwner header_owner{&header};
+    if (ParseEXRHeaderFromMemory(&header, &version, data, size, &err) != TINYEXR_SUCCESS) {
         std::string msg = err ? err : "bad header";
         if (err) FreeEXRErrorMessage(err);
-        throw Error(path + ": " + msg);
+        throw Error(name + ": " + one_line(msg));
     }
+    if (header.tiled) throw Error(name + k_layout);
+    // The data window's size in 64 bits: a corrupt header's min/max overflow tinyexr's int arithmetic.
+    const EXRBox2i& dw = header.data_window;
+    const long long w = (long long)dw.max_x - dw.min_x + 1, h = (long long)dw.max_y - dw.min_y + 1;
+    check_dimensions(name, "EXR", w, h, limits);
+    // tinyexr allocates a plane per channel: bound the channels too (RGBA's 4 planes per pixel of the limit).
+    const size_t pixels = size_t(w) * size_t(h);
+    if (header.num_channels < 1 || size_t(header.num_channels) * pixels > 4 * limits.max_pixels)
+        throw Error(name + ": EXR header claims " + std::to_string(header.num_channels) + " channels of " +
+                    std::to_string(w) + "x" + std::to_string(h) + " pixels (more than 4 planes at the pixel limit)");
+    size_t bytes_per_pixel = 0;
+    for (int c = 0; c < header.num_channels; ++c) {
+        bytes_per_pixel += header.pixel_types[c] == TINYEXR_PIXELTYPE_HALF ? 2 : 4;
+        if (header.channels[c].x_sampling != 1 || header.channels[c].y_sampling != 1)
+            throw Error(name + ": subsampled EXR channels are not supported");
+    }
+    // tinyexr allocates every plane before it decodes a chunk, so a header's claim is checked against what the
+    // file can hold first. Uncompressed, the pixels are stored as they are. Compressed, none of tinyexr's
+    // codecs expands more than 2048:1: RLE 64:1 (2 bytes per run of 128), ZIP/ZIPS 1032:1 (deflate's 258-byte
+    // match per 2 bits), PXR24 1376:1 (deflate over 3 of every 4 bytes), PIZ about 455:1 (a 9-bit Huffman
+    // run code per 256 values). A file too short for its pixels is truncated.
+    const size_t k_max_expansion = 2048;
+    const size_t expansion = header.compression_type == TINYEXR_COMPRESSIONTYPE_NONE ? 1 : k_max_expansion;
+    if (size * expansion < pixels * bytes_per_pixel)
+        throw Error(name + ": truncated EXR data (" + std::to_string(size) + " bytes cannot hold " +
+                    std::to_string(w) + "x" + std::to_string(h) + " pixels of " + std::to_string(bytes_per_pixel) +
+                    " bytes)");
     for (int c = 0; c < header.num_channels; ++c)
         if (header.pixel_types[c] == TINYEXR_PIXELTYPE_HALF) header.requested_pixel_types[c] = TINYEXR_PIXELTYPE_FLOAT;
     EXRImage exr;
     InitEXRImage(&exr);
-    if (LoadEXRImageFromFile(&exr, &header, path.c_str(), &err) != TINYEXR_SUCCESS) {
+    // tinyexr 1.0.1 frees a failed decode's planes by exr.num_channels, which it sets only on success (and it
+    // leaves exr.images dangling): set the count first, and never free the image again after a failure.
+    exr.num_channels = header.num_channels;
+    if (LoadEXRImageFromMemory(&exr, &header, data, size, &err) != TINYEXR_SUCCESS) {
         std::string msg = err ? err : "bad image data";
         if (err) FreeEXRErrorMessage(err);
-        FreeEXRHeader(&header);
-        throw Error(path + ": " + msg);
+        throw Error(name + ": " + one_line(msg));
     }
-    Image image(exr.width, exr.height);
+    ExrImageOwner image_owner{&exr};
     int idx[3] = {-1, -1, -1};
     int y_channel = -1;
     for (int c = 0; c < header.num_channels; ++c) {
-        std::string name = header.channels[c].name;
-        if (name == "R") idx[0] = c;
-        if (name == "G") idx[1] = c;
-        if (name == "B") idx[2] = c;
-        if (name == "Y") y_channel = c;
+        std::string channel = header.channels[c].name;
+        if (channel == "R") idx[0] = c;
+        if (channel == "G") idx[1] = c;
+        if (channel == "B") idx[2] = c;
+        if (channel == "Y") y_channel = c;
     }
-    bool ok = exr.images != nullptr && ((idx[0] >= 0 && idx[1] >= 0 && idx[2] >= 0) || y_channel >= 0);
+    // R, G and B when all three exist, else Y (a file with R and Y but no B is read as grey, never indexed at -1).
+    const bool rgb = idx[0] >= 0 && idx[1] >= 0 && idx[2] >= 0;
+    if (!rgb) idx[0] = idx[1] = idx[2] = y_channel;
+    bool ok = exr.images != nullptr && exr.width == w && exr.height == h && idx[0] >= 0;
     for (int c = 0; ok && c < header.num_channels; ++c)
         if (header.requested_pixel_types[c] != TINYEXR_PIXELTYPE_FLOAT &&
             (c == idx[0] || c == idx[1] || c == idx[2] || c == y_channel))
             ok = false;
-    if (ok) {
-        for (size_t i = 0; i < image.pixel_count(); ++i)
-            for (int k = 0; k < 3; ++k) {
-                int ch = idx[0] >= 0 ? idx[k] : y_channel;
-                image.rgb[3 * i + size_t(k)] = reinterpret_cast<const float*>(exr.images[ch])[i];
-            }
-        for (int a = 0; a < header.num_custom_attributes; ++a) {
-            const EXRAttribute& at = header.custom_attributes[a];
-            if (std::string(at.type) == "string" && at.value)
-                image.metadata[at.name] = std::string(reinterpret_cast<const char*>(at.value), size_t(at.size));
-        }
-    }
-    FreeEXRImage(&exr);
-    FreeEXRHeader(&header);
-    if (!ok) throw Error(path + ": EXR needs float R, G, B (or Y) channels in scanline format");
-    return image;
-}
-
-Image read_pfm(const std::string& path) {
-    std::ifstream f(path, std::ios::binary);
-    if (!f) throw Error(path + ": cannot open");
-    std::string magic;
-    long w = 0, h = 0;
-    double scale = 0;
-    f >> magic >> w >> h >> scale;
-    f.get();
-    if (!f || (magic != "PF" && magic != "Pf") || w <= 0 || h <= 0 || w > 65536 || h > 65536 || scale == 0)
-        throw Error(path + ": not a valid PFM header");
-    const int channels = magic == "PF" ? 3 : 1;
-    std::vector<float> data(size_t(w) * size_t(h) * size_t(channels));
-    f.read(reinterpret_cast<char*>(data.data()), std::streamsize(data.size() * sizeof(float)));
-    if (f.gcount() != std::streamsize(data.size() * sizeof(float))) throw Error(path + ": truncated PFM data");
-    if (scale > 0) {  // big endian
-        for (float& v : data) {
-            uint32_t u;
-            std::memcpy(&u, &v, 4);
-            u = __builtin_bswap32(u);
-            std::memcpy(&v, &u, 4);
-        }
-    }
+    if (!ok) throw Error(name + k_layout);
     Image image{int(w), int(h)};
-    for (long y = 0; y < h; ++y)
-        for (long x = 0; x < w; ++x)
-            for (int k = 0; k < 3; ++k) {
-                size_t src = (size_t(h - 1 - y) * size_t(w) + size_t(x)) * size_t(channels) + size_t(channels == 3 ? k : 0);
-                image.rgb[3 * (size_t(y) * size_t(w) + size_t(x)) + size_t(k)] = data[src];
+    for (size_t i = 0; i < image.pixel_count(); ++i)
+        for (int k = 0; k < 3; ++k) image.rgb[3 * i + size_t(k)] = reinterpret_cast<const float*>(exr.images[idx[k]])[i];
+    for (int a = 0; a < header.num_custom_attributes; ++a) {
+        const EXRAttribute& at = header.custom_attributes[a];
+        if (std::string(at.type) == "string" && at.value && at.size >= 0)
+            image.metadata[at.name] = std::string(reinterpret_cast<const char*>(at.value), size_t(at.size));
+    }
+    return image;
+}
+
+/// Reads one whitespace-delimited PFM header token at `pos`; false when none, or when it is longer than any
+/// sane header field (32 characters: the longest float a writer prints is 24).
+bool pfm_token(const unsigned char* data, size_t size, size_t& pos, std::string& token) {
+    while (pos < size && std::isspace(data[pos])) ++pos;
+    token.clear();
+    while (pos < size && !std::isspace(data[pos]) && token.size() <= 32) token += char(data[pos++]);
+    return !token.empty() && token.size() <= 32;
+}
+
+Image read_pfm(const unsigned char* data, size_t size, const std::string& name, const ImageReadLimits& limits) {
+    std::string magic, tw, th, ts;
+    size_t pos = 0;
+    bool ok = pfm_token(data, size, pos, magic) && (magic == "PF" || magic == "Pf") && pfm_token(data, size, pos, tw) &&
+              pfm_token(data, size, pos, th) && pfm_token(data, size, pos, ts) && pos < size;
+    char* end = nullptr;
+    const long long w = ok ? std::strtoll(tw.c_str(), &end, 10) : 0;
+    ok = ok && *end == '\0';
+    const long long h = ok ? std::strtoll(th.c_str(), &end, 10) : 0;
+    ok = ok && *end == '\0';
+    const double scale = ok ? std::strtod(ts.c_str(), &end) : 0.0;
+    ok = ok && *end == '\0' && std::isfinite(scale) && scale != 0;
+    if (!ok) throw Error(name + ": not a valid PFM header");
+    ++pos;  // the single whitespace byte between the header and the pixels
+    check_dimensions(name, "PFM", w, h, limits);
+    const size_t channels = magic == "PF" ? 3 : 1;
+    const size_t need = size_t(w) * size_t(h) * channels * sizeof(float);
+    if (size - pos < need)
+        throw Error(name + ": truncated PFM data (" + std::to_string(need) + " bytes of pixels, the file has " +
+                    std::to_string(size - pos) + ")");
+    Image image{int(w), int(h)};
+    for (long long y = 0; y < h; ++y)
+        for (long long x = 0; x < w; ++x)
+            for (size_t k = 0; k < 3; ++k) {
+                // PFM rows go from the bottom row up; a positive scale means big-endian floats.
+                size_t src = (size_t(h - 1 - y) * size_t(w) + size_t(x)) * channels + (channels == 3 ? k : 0);
+                uint32_t u;
+                std::memcpy(&u, data + pos + 4 * src, 4);
+                if (scale > 0) u = __builtin_bswap32(u);
+                std::memcpy(&image.rgb[3 * (size_t(y) * size_t(w) + size_t(x)) + k], &u, 4);
             }
     return image;
 }
 
-Image read_png(const std::string& path) {
-    int w = 0, h = 0, n = 0;
-    std::ifstream f(path, std::ios::binary);
-    if (!f) throw Error(path + ": cannot open");
-    std::string bytes((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
-    if (bytes.size() > (size_t(1) << 30)) throw Error(path + ": file too large");
-    std::unique_ptr<unsigned char, void (*)(void*)> px(
-        stbi_load_from_memory(reinterpret_cast<const unsigned char*>(bytes.data()), int(bytes.size()), &w, &h, &n, 3),
-        stbi_image_free);
-    if (!px) throw Error(path + ": not a readable PNG (" + std::string(stbi_failure_reason()) + ")");
+/// Walks the PNG's chunk framing up to IEND: a file cut short of its complete IEND chunk is truncated even when
+/// its pixels happen to be whole (stb_image stops at IEND without reading its CRC). An IDAT of length 0 before
+/// any pixel data is refused too: stb_image copies it from a null buffer (undefined behaviour UBSan reports).
+void check_png_chunks(const unsigned char* data, size_t size, const std::string& name) {
+    auto be32 = [&](size_t at) {
+        return (uint32_t(data[at]) << 24) | (uint32_t(data[at + 1]) << 16) | (uint32_t(data[at + 2]) << 8) | data[at + 3];
+    };
+    bool seen_data = false;
+    for (size_t pos = 8; size - pos >= 12;) {  // each chunk: length, type, data, CRC
+        const size_t length = be32(pos);
+        if (length > size - pos - 12) break;
+        if (std::memcmp(data + pos + 4, "IEND", 4) == 0) return;
+        if (std::memcmp(data + pos + 4, "IDAT", 4) == 0) {
+            if (length == 0 && !seen_data) throw Error(name + ": corrupt PNG (an empty IDAT chunk before any pixels)");
+            seen_data = true;
+        }
+        pos += 12 + length;
+    }
+    throw Error(name + ": truncated PNG (no complete IEND chunk)");
+}
+
+Image read_png(const unsigned char* data, size_t size, const std::string& name, const ImageReadLimits& limits) {
+    static const unsigned char k_signature[8] = {137, 80, 78, 71, 13, 10, 26, 10};
+    if (size < 8 || std::memcmp(data, k_signature, 8) != 0) throw Error(name + ": not a PNG file (bad signature)");
+    // stb_image takes an int length.
+    if (size > size_t(std::numeric_limits<int>::max())) throw Error(name + ": file too large for a PNG");
+    // The first chunk is IHDR (length 13): its big-endian width and height are checked here, before stb_image
+    // (whose own refusals all read "unknown image type") allocates anything.
+    if (size < 33 || std::memcmp(data + 8, "\0\0\0\x0dIHDR", 8) != 0)
+        throw Error(name + ": not a readable PNG (no IHDR chunk first)");
+    auto be32 = [&](size_t at) {
+        return (uint32_t(data[at]) << 24) | (uint32_t(data[at + 1]) << 16) | (uint32_t(data[at + 2]) << 8) | data[at + 3];
+    };
+    const long long w = be32(16), h = be32(20);
+    check_dimensions(name, "PNG", w, h, limits);
+    // Deflate expands at most 1032:1 (a 258-byte match per 2 bits), and each row holds at least a filter byte
+    // and one bit per pixel: a file too short for that is truncated, refused before stb_image allocates.
+    const size_t raw_min = size_t(h) * (1 + (size_t(w) + 7) / 8);
+    if (raw_min / 1032 > size)
+        throw Error(name + ": truncated PNG (" + std::to_string(size) + " bytes cannot hold " + std::to_string(w) +
+                    "x" + std::to_string(h) + " pixels)");
+    check_png_chunks(data, size, name);
+    int n = 0;
+    int w2 = 0, h2 = 0;
+    std::unique_ptr<unsigned char, void (*)(void*)> px(stbi_load_from_memory(data, int(size), &w2, &h2, &n, 3),
+                                                       stbi_image_free);
+    if (!px) throw Error(name + ": not a readable PNG (" + one_line(stbi_failure_reason()) + ")");
+    if (w2 != w || h2 != h) throw Error(name + ": PNG size changed between its header and its pixels");
     Image image(w, h);
     for (size_t i = 0; i < 3 * image.pixel_count(); ++i) image.rgb[i] = float(px.get()[i]) / 255.0f;
     return image;
+}
+
+/// The whole file, refused when larger than `max_bytes` (checked from its size before reading).
+std::string read_file_bounded(const std::string& path, size_t max_bytes) {
+    std::ifstream f(path, std::ios::binary | std::ios::ate);
+    if (!f) throw Error(path + ": cannot open");
+    const std::streamoff size = f.tellg();
+    if (size < 0) throw Error(path + ": cannot read");
+    if (size_t(size) > max_bytes)
+        throw Error(path + ": file too large (" + std::to_string(size) + " bytes, at most " +
+                    std::to_string(max_bytes) + " are read)");
+    std::string bytes(size_t(size), '\0');
+    f.seekg(0);
+    f.read(bytes.data(), size);
+    if (!f || f.gcount() != size) throw Error(path + ": cannot read");
+    return bytes;
 }
 
 } // namespace
@@ -337,13 +466,26 @@ void write_image(const std::string& path, const Image& image, ToneMapper mapper,
     commit_temp(tmp, path);
 }
 
-Image read_image(const std::string& path) {
-    switch (image_format_from_path(path)) {
-    case ImageFormat::exr: return read_exr(path);
-    case ImageFormat::pfm: return read_pfm(path);
-    case ImageFormat::png: return read_png(path);
+Image read_image_from_memory(const unsigned char* data, size_t size, ImageFormat format, const std::string& name,
+                             const ImageReadLimits& limits) {
+    try {
+        switch (format) {
+        case ImageFormat::exr: return read_exr(data, size, name, limits);
+        case ImageFormat::pfm: return read_pfm(data, size, name, limits);
+        case ImageFormat::png: return read_png(data, size, name, limits);
+        }
+    } catch (const std::bad_alloc&) {
+        // Within the limits but beyond this machine's memory: still bad input for this run, named.
+        throw Error(name + ": not enough memory to decode the image");
     }
-    throw Error(path + ": unsupported image format");
+    throw Error(name + ": unsupported image format");
+}
+
+Image read_image(const std::string& path, const ImageReadLimits& limits) {
+    ImageFormat format = image_format_from_path(path);
+    std::string bytes = read_file_bounded(path, limits.max_file_bytes);
+    return read_image_from_memory(reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size(), format, path,
+                                  limits);
 }
 
 } // namespace snell

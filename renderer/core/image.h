@@ -4,6 +4,7 @@
 #pragma once
 
 #include <glm/glm.hpp>
+#include <cstddef>
 #include <map>
 #include <string>
 #include <vector>
@@ -57,9 +58,28 @@ ImageFormat image_format_from_path(const std::string& path);
 void write_image(const std::string& path, const Image& image, ToneMapper mapper = ToneMapper::pbr_neutral,
                  float exposure_stops = 0.0f);
 
+/// Bounds on the files read_image accepts, checked against the header before any pixel memory is allocated,
+/// so a corrupt or hostile header (a 10-byte file that claims 10⁶ × 10⁶ pixels) costs nothing.
+struct ImageReadLimits {
+    /// Widest and tallest image: 16384 is the largest `snell render --size` writes, so every image snell
+    /// writes can be read back.
+    int max_side = 16384;
+    /// Most pixels: a full 16384² image (3 GiB as float RGB, the largest a render can produce).
+    size_t max_pixels = size_t(16384) * size_t(16384);
+    /// Largest file read into memory: a 16384² uncompressed float RGBA EXR (4 GiB) plus room for its header
+    /// and offset table; anything larger cannot be an image within the limits above.
+    size_t max_file_bytes = (size_t(4) << 30) + (size_t(64) << 20);
+};
+
 /// Reads an EXR (RGB or RGBA or Y; string attributes into metadata), PFM (colour or greyscale) or PNG
-/// (8-bit values divided by 255, not linearised). Throws snell::Error naming the file.
-Image read_image(const std::string& path);
+/// (8-bit values divided by 255, not linearised). Throws snell::Error, one line naming the file, for an
+/// unreadable, empty, truncated, corrupt or over-limit file; never crashes or allocates for a header's claim
+/// beyond `limits`.
+Image read_image(const std::string& path, const ImageReadLimits& limits = {});
+
+/// The same readers over bytes in memory (the fuzz targets' entry); `name` stands for the file in errors.
+Image read_image_from_memory(const unsigned char* data, size_t size, ImageFormat format, const std::string& name,
+                             const ImageReadLimits& limits = {});
 
 /// Writes 8-bit RGB pixels (3 bytes each, top row first) as a PNG, atomically (the viewer's screenshots).
 void write_png8(const std::string& path, int width, int height, const std::vector<unsigned char>& rgb);

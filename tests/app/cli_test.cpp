@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <csignal>
+#include <cstdint>
 #include <cstdio>
 #include <fcntl.h>
 #include <cstdlib>
@@ -16,6 +17,7 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <thread>
+#include <vector>
 #include <unistd.h>
 
 namespace snell {
@@ -191,6 +193,69 @@ TEST(Cli, DiffExitCodes) {
     Image small(4, 4, 1.0f);
     write_image(dir + "/s.exr", small);
     EXPECT_EQ(snell("diff " + dir + "/a.exr " + dir + "/s.exr").code, 2);
+}
+
+namespace {
+
+void put_u32(std::string& bytes, size_t at, uint32_t v, bool big_endian) {
+    for (int i = 0; i < 4; ++i) bytes[at + size_t(i)] = char(big_endian ? (v >> (24 - 8 * i)) & 0xff : (v >> (8 * i)) & 0xff);
+}
+
+/// `good` with its header's width and height set to 1000000 (absurd: 12 TB as float RGB).
+std::string with_absurd_size(const std::string& good, const std::string& ext) {
+    std::string bad = good;
+    if (ext == ".png") {
+        put_u32(bad, 16, 1000000, true), put_u32(bad, 20, 1000000, true);  // IHDR after signature, length, type
+    } else if (ext == ".exr") {
+        const std::string window = std::string("dataWindow") + '\0' + "box2i" + '\0';
+        const size_t box = good.find(window) + window.size() + 4;
+        put_u32(bad, box + 8, 999999, false), put_u32(bad, box + 12, 999999, false);  // max_x, max_y
+    } else {
+        bad = "PF\n1000000 1000000\n-1.0\n" + good.substr(good.size() - 64);
+    }
+    return bad;
+}
+
+} // namespace
+
+TEST(Cli, DiffRefusesMalformedImagesWithOneLineAndExitTwo) {
+    // Truncated, empty, absurd-dimension and corrupt files of each format, as either image or as a variance
+    // image: exit 2, nothing on stdout, one line on stderr naming the file; in bounded time (`timeout`) and,
+    // outside the sanitizers (which reserve terabytes of address space), bounded memory (`ulimit -v`).
+    std::string dir = test::make_temp_dir("cli-diff-bad");
+#if defined(__SANITIZE_ADDRESS__)
+    const std::string bound = "timeout 60 ";
+#else
+    const std::string bound = "ulimit -v 4000000 && timeout 60 ";  // 4 GB: the three 8x8 images need a few MB
+#endif
+    for (const std::string ext : {".exr", ".pfm", ".png"}) {
+        const std::string good_path = dir + "/good" + ext;
+        write_image(good_path, Image(8, 8, 0.5f));
+        const std::string good = slurp(good_path);
+        std::string corrupt = good;  // every byte after the first 8 overwritten: magic intact, the rest garbage
+        for (size_t i = 8; i < corrupt.size(); ++i) corrupt[i] = char(0xa5 ^ (i * 7));
+        const std::vector<std::pair<std::string, std::string>> variants = {
+            {"empty", ""}, {"truncated", good.substr(0, good.size() / 2)}, {"huge", with_absurd_size(good, ext)},
+            {"corrupt", corrupt}, {"header-only", good.substr(0, 40)}};
+        for (const auto& [kind, bytes] : variants) {
+            const std::string bad = dir + "/" + kind + ext;
+            std::ofstream(bad, std::ios::binary) << bytes;
+            for (const std::string& args : {good_path + " " + bad, bad + " " + good_path,
+                                            good_path + " " + good_path + " --var-a " + good_path + " --var-b " + bad}) {
+                CliRun r = snell("diff " + args + " < /dev/null");
+                // Run again under the bounds: a shell-level failure (timeout 124, memory) shows as another code.
+                int bounded = std::system(("bash -c '" + bound + k_snell + " diff " + args + " > /dev/null 2>&1'").c_str());
+                EXPECT_EQ(r.code, 2) << kind << ext << ": " << r.err;
+                EXPECT_TRUE(WIFEXITED(bounded) && WEXITSTATUS(bounded) == 2) << kind << ext << " under " << bound;
+                EXPECT_EQ(r.out, "") << kind << ext;
+                EXPECT_EQ(lines(r.err), 1) << kind << ext << ": " << r.err;
+                EXPECT_NE(r.err.find(bad), std::string::npos) << kind << ext << ": " << r.err;
+                if (kind == "huge") {
+                    EXPECT_NE(r.err.find("claims 1000000x1000000"), std::string::npos) << r.err;
+                }
+            }
+        }
+    }
 }
 
 TEST(Cli, DiffCatchesAHalfPercentMeanBiasThatNoPixelShows) {
