@@ -39,6 +39,13 @@ bool is_number(const std::string& s) {
 std::vector<ScriptCommand> parse_script(const std::string& path) {
     std::ifstream f(path);
     if (!f) throw Error(path + ": cannot open the viewer script");
+    std::ostringstream text;
+    text << f.rdbuf();
+    return parse_script_text(text.str(), path);
+}
+
+std::vector<ScriptCommand> parse_script_text(const std::string& text, const std::string& path) {
+    std::istringstream f(text);
     std::vector<ScriptCommand> out;
     std::string line;
     int n = 0;

@@ -24,6 +24,9 @@ struct ScriptCommand {
 /// Parses and validates a script file; throws snell::Error naming the file and line for anything unknown.
 std::vector<ScriptCommand> parse_script(const std::string& path);
 
+/// The same parser over a script's text (the fuzz target's entry); `name` stands for the file in errors.
+std::vector<ScriptCommand> parse_script_text(const std::string& text, const std::string& name);
+
 /// Numeric argument i of a command (validated by parse_script).
 double script_number(const ScriptCommand& c, size_t i);
 
