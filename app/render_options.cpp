@@ -20,7 +20,7 @@ std::vector<OptionSpec> render_option_specs() {
         {"--volume-estimator", "NAME", "walter inside media: integrate (CPU default: follow each root found at the anchors along the eye ray and integrate its piece; docs/volume_estimator.md) | sample (Vulkan default, round 1: the point value at each distance sample)"},
         {"--anchors", "K", "integrate: stratified anchors per medium segment whose roots' pieces are followed (default 4, at most 64)"},
         {"--volume-samples", "K", "distance samples per medium segment per eye sample (default 1)"},
-        {"--split-depth", "N", "CPU: follow both the reflected and the transmitted branch (Fresnel weighted) at the first N boundary events instead of choosing one (CPU default 1; Vulkan: 0 only)"},
+        {"--split-depth", "N", "follow both the reflected and the transmitted branch (Fresnel weighted) at the first N boundary events instead of choosing one (default 1; Vulkan: at most 3)"},
         {"--max-depth", "N", "specular events on the eye chain (default 8)"},
         {"--d-eff-min", "D", "clamp effective distances below D (scene units; default 0 = off; clamps are reported)"},
         {"--no-tree", "", "ablation: test every boundary triangle instead of traversing the position-normal tree"},
@@ -45,7 +45,7 @@ RenderSettings parse_render_settings(const Command& cmd, Scene& scene, bool cpu)
     }
     s.seed = uint32_t(cmd.get_int("--seed", 0, 0, 0xffffffffLL));
     // The defaults are the converging ones of docs/volume_estimator.md; the Vulkan backend keeps round 1's volume
-    // estimator and Fresnel choice until their twins exist (it refuses the CPU-only settings with a one-line error).
+    // estimator until its integrating twin exists (it refuses `integrate` with a one-line error).
     s.sampler = cmd.get_choice("--sampler", "sobol", {"sobol", "independent"}) == "sobol" ? Sampler::sobol : Sampler::independent;
     s.time_limit = cmd.get_double("--time-limit", 0.0, 0.0, 1e9);
     s.solver.oracle = cmd.get_choice("--oracle", "heuristic", {"heuristic", "guaranteed"}) == "guaranteed" ? solver::Oracle::guaranteed
@@ -54,7 +54,7 @@ RenderSettings parse_render_settings(const Command& cmd, Scene& scene, bool cpu)
     s.anchors = uint32_t(cmd.get_int("--anchors", 4, 1, 64));
     s.volume_estimator = parse_volume_estimator(cmd.get_choice("--volume-estimator", cpu ? "integrate" : "sample", {"sample", "integrate"}));
     s.max_specular_depth = uint32_t(cmd.get_int("--max-depth", 8, 0, 64));
-    s.split_depth = uint32_t(cmd.get_int("--split-depth", cpu ? 1 : 0, 0, 8));
+    s.split_depth = uint32_t(cmd.get_int("--split-depth", 1, 0, 8));
     s.solver.d_eff_min = cmd.get_double("--d-eff-min", 0.0, 0.0, 1e30);
     s.solver.use_tree = !cmd.has("--no-tree");
     s.solver.cull_sidedness = !cmd.has("--no-cull-sidedness");

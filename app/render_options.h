@@ -14,9 +14,9 @@ std::vector<OptionSpec> render_option_specs();
 
 /// Builds settings from parsed options; `scene` provides the default size (its camera's aspect) and is edited by
 /// --light. Throws UsageError on impossible values and snell::Error on an invalid light position.
-/// The settings the command line asks for. Both backends default to Sobol samples; `cpu`: the backend is the CPU
-/// reference, whose defaults are also the integrating estimator (4 anchors) and both Fresnel branches at the first
-/// event; the Vulkan backend keeps round 1's `sample` and Fresnel choice (their twins are not written).
+/// The settings the command line asks for. Both backends default to Sobol samples and both Fresnel branches at the
+/// first boundary event; `cpu`: the backend is the CPU reference, whose default is also the integrating estimator
+/// (4 anchors); the Vulkan backend keeps round 1's `sample` (its integrating twin is not written).
 RenderSettings parse_render_settings(const Command& cmd, Scene& scene, bool cpu);
 
 } // namespace snell::app

@@ -9,6 +9,7 @@ layout(local_size_x = 64) in;
 
 layout(constant_id = SNELL_SPEC_METHOD) const uint k_method = 0u;
 layout(constant_id = SNELL_SPEC_SAMPLER) const uint k_sampler = 0u;
+layout(constant_id = SNELL_SPEC_SPLIT_DEPTH) const uint k_split_depth = 0u;
 layout(constant_id = SNELL_SPEC_INNER_VISIBILITY) const bool k_inner_visibility = true;
 layout(constant_id = SNELL_SPEC_SPHERE_LIGHTS) const bool k_sphere_lights = true;
 layout(constant_id = SNELL_SPEC_OPAQUE_OUTSIDE) const bool k_opaque_outside = true;

@@ -73,12 +73,12 @@ struct Curve {
 
 /// walter's settings for a bench curve: "round1" is the baseline build's estimator (sample, independent samples,
 /// a Fresnel choice at every event); "converging" is what each backend's command line defaults to now (Sobol
-/// samples; on the CPU also integrate with 4 anchors and both Fresnel branches at the first event).
+/// samples, both Fresnel branches at the first event; on the CPU also integrate with 4 anchors).
 void apply_config(RenderSettings& s, const std::string& backend, const std::string& config) {
     s.volume_estimator = VolumeEstimator::sample, s.sampler = Sampler::independent, s.split_depth = 0;
     if (config != "converging") return;
-    s.sampler = Sampler::sobol;
-    if (backend == "cpu") s.volume_estimator = VolumeEstimator::integrate, s.anchors = 4, s.split_depth = 1;
+    s.sampler = Sampler::sobol, s.split_depth = 1;
+    if (backend == "cpu") s.volume_estimator = VolumeEstimator::integrate, s.anchors = 4;
 }
 
 std::string method_label(const Curve& c) {

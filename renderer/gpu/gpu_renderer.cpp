@@ -70,6 +70,7 @@ struct GpuRenderer::Impl {
         std::vector<SpecConstant> spec = solver_spec_constants(build_solver_data(*scene, meshes));
         spec.push_back({SNELL_SPEC_METHOD, uint32_t(settings.method)});
         spec.push_back({SNELL_SPEC_SAMPLER, uint32_t(settings.sampler)});
+        spec.push_back({SNELL_SPEC_SPLIT_DEPTH, settings.split_depth});
         spec.push_back({SNELL_SPEC_INNER_VISIBILITY, a.needs_inner_visibility ? 1u : 0u});
         spec.push_back({SNELL_SPEC_SPHERE_LIGHTS, sphere ? 1u : 0u});
         spec.push_back({SNELL_SPEC_OPAQUE_OUTSIDE, a.opaque_outside ? 1u : 0u});
@@ -151,8 +152,9 @@ struct GpuRenderer::Impl {
         settings = rs;
         if (rs.solver.oracle == solver::Oracle::guaranteed)
             throw Error("the guaranteed (Krawczyk) oracle runs on the CPU only: use --backend cpu or --oracle heuristic");
-        if (rs.split_depth > 0)
-            throw Error("--split-depth runs on the CPU only so far: use --backend cpu or --split-depth 0");
+        if (rs.split_depth > SNELL_MAX_SPLIT_DEPTH)
+            throw Error("--split-depth above " + std::to_string(SNELL_MAX_SPLIT_DEPTH) +
+                        " runs on the CPU only (the Vulkan eye chain keeps that many pending branches)");
         if (rs.method == Method::walter && rs.volume_estimator == VolumeEstimator::integrate)
             throw Error("--volume-estimator integrate runs on the CPU only so far (its Vulkan twin is not written: "
                         "docs/volume_estimator.md): use --backend cpu or --volume-estimator sample");

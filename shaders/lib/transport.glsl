@@ -276,91 +276,139 @@ vec3 direct_outside(vec3 x, vec3 n, vec3 albedo, inout Rng rng) {
 
 uint g_leaks = 0u;
 
+/// Where an eye path stands (the split's pending branches are kept as these).
+struct PathState {
+    vec3 pos;
+    vec3 dir;
+    vec3 throughput;
+    uint inside;
+    uint depth;
+    float t_near;
+};
+
+/// Pending branches at most (k_split_depth ≤ SNELL_MAX_SPLIT_DEPTH: one per split event on the way down).
+#define SNELL_PENDING_BRANCHES 3
+
+/// One eye sample of transport.md, twin of trace_chain in renderer/cpu/transport.cpp: while depth < k_split_depth a
+/// boundary event follows both branches (reflection weighted by F, transmission by 1 − F; the reflected one waits
+/// on a small stack), deeper events choose one with probability F.
 vec3 trace_eye_sample(uint pixel, uint sample_index) {
     uint width = frame.size.x, height = frame.size.y;
     uint px = pixel % width, py = pixel / width;
     Rng rng = rng_make(pixel, sample_index, frame.params.x);
     float fx = (float(px) + rng_next(rng)) / float(width), fy = (float(py) + rng_next(rng)) / float(height);
     float t_half = frame.camera_forward.w, aspect = frame.camera_right.w;
-    vec3 dir = normalize(frame.camera_forward.xyz + (2.0 * fx - 1.0) * t_half * aspect * frame.camera_right.xyz +
-                         (1.0 - 2.0 * fy) * t_half * frame.camera_up.xyz);
-    vec3 pos = frame.camera_position.xyz;
-    vec3 throughput = vec3(1.0), radiance = vec3(0.0);
-    uint inside = SNELL_NO_MEDIUM;
+    PathState st;
+    st.dir = normalize(frame.camera_forward.xyz + (2.0 * fx - 1.0) * t_half * aspect * frame.camera_right.xyz +
+                       (1.0 - 2.0 * fy) * t_half * frame.camera_up.xyz);
+    st.pos = frame.camera_position.xyz;
+    st.throughput = vec3(1.0);
+    st.inside = SNELL_NO_MEDIUM;
+    st.depth = 0u;
+    st.t_near = frame.camera_position.w;
+    vec3 radiance = vec3(0.0);
     float eps = frame.camera_up.w;
-    float t_near = frame.camera_position.w;
     bool first_chunk = dispatch.strata.x == 0u;
     uint max_depth = frame.params.y;
     uint segment = 0u;
-    for (uint depth = 0u; depth <= max_depth; ++depth) {
+    PathState pending[SNELL_PENDING_BRANCHES];
+    uint n_pending = 0u;
+    for (;;) {
         if (!loop_budget_left()) break;
         g_loop++;
-        Hit h = bvh_trace(pos, dir, t_near, 1e30, false);
-        t_near = eps;
-        if (inside != SNELL_NO_MEDIUM) {
-            if (!h.hit) {
+        for (; st.depth <= max_depth; ++st.depth) {
+            if (!loop_budget_left()) break;
+            g_loop++;
+            Hit h = bvh_trace(st.pos, st.dir, st.t_near, 1e30, false);
+            st.t_near = eps;
+            if (st.inside != SNELL_NO_MEDIUM) {
+                if (!h.hit) {
+                    g_leaks++;
+                    break;
+                }
+                radiance += st.throughput * medium_segment(st.inside, st.pos, st.dir, h.t, pixel, sample_index, segment++);
+                GpuMedium m = media[st.inside];
+                st.throughput *= exp3(-(m.sigma_s_g.xyz + m.sigma_a_eta.xyz) * h.t);
+            }
+            if (!h.hit) break;
+            vec3 x = st.pos + h.t * st.dir;
+            vec3 ng = geometric_normal(h.tri);
+            GpuTriangle tr = scene_tris[h.tri];
+            if (tr.info.z != 1u) {
+                // Opaque Lambertian: counted once per eye sample (in the first chunk of strata).
+                if (!first_chunk) break;
+                vec3 n_face = dot(st.dir, ng) < 0.0 ? ng : -ng;
+                vec3 n = interpolated_normal(h.tri, h.u, h.v, n_face);
+                if (dot(n, n_face) < 0.0) n = -n;
+                vec3 albedo = materials[tr.info.x].albedo_kind.xyz;
+                vec3 at = x + eps * n_face;
+                if (st.inside != SNELL_NO_MEDIUM) {
+                    if (k_opaque_inside) {
+                        Receiver r;
+                        r.position = at;
+                        r.surface = true;
+                        r.towards_camera = vec3(0.0);
+                        r.normal = n;
+                        r.albedo = albedo;
+                        r.g = 0.0;
+                        radiance += st.throughput * receive(st.inside, r, rng);
+                    }
+                } else if (k_opaque_outside) {
+                    radiance += st.throughput * direct_outside(at, n, albedo, rng);
+                }
+                break;
+            }
+            if (st.depth == max_depth) break;
+            uint medium = tr.info.y;
+            bool entering = dot(st.dir, ng) < 0.0;
+            if ((entering && st.inside != SNELL_NO_MEDIUM) || (!entering && st.inside != medium)) {
                 g_leaks++;
                 break;
             }
-            radiance += throughput * medium_segment(inside, pos, dir, h.t, pixel, sample_index, segment++);
-            GpuMedium m = media[inside];
-            throughput *= exp3(-(m.sigma_s_g.xyz + m.sigma_a_eta.xyz) * h.t);
-        }
-        if (!h.hit) break;
-        vec3 x = pos + h.t * dir;
-        vec3 ng = geometric_normal(h.tri);
-        GpuTriangle tr = scene_tris[h.tri];
-        if (tr.info.z != 1u) {
-            // Opaque Lambertian: counted once per eye sample (in the first chunk of strata).
-            if (!first_chunk) break;
-            vec3 n_face = dot(dir, ng) < 0.0 ? ng : -ng;
-            vec3 n = interpolated_normal(h.tri, h.u, h.v, n_face);
-            if (dot(n, n_face) < 0.0) n = -n;
-            vec3 albedo = materials[tr.info.x].albedo_kind.xyz;
-            vec3 at = x + eps * n_face;
-            if (inside != SNELL_NO_MEDIUM) {
-                if (k_opaque_inside) {
-                    Receiver r;
-                    r.position = at;
-                    r.surface = true;
-                    r.towards_camera = vec3(0.0);
-                    r.normal = n;
-                    r.albedo = albedo;
-                    r.g = 0.0;
-                    radiance += throughput * receive(inside, r, rng);
+            float eta = media[medium].sigma_a_eta.w;
+            float n_i = entering ? 1.0 : eta, n_t = entering ? eta : 1.0;
+            vec3 ns = interpolated_normal(h.tri, h.u, h.v, ng);
+            vec3 n_face = entering ? ns : -ns;
+            float cos_i = -dot(st.dir, n_face);
+            if (!(cos_i > 0.0)) break;
+            float cos_t = 0.0;
+            float F = fresnel_dielectric(cos_i, n_i, n_t, cos_t);
+            vec3 reflected = reflect_direction(st.dir, n_face);
+            vec3 refracted = refract_direction(st.dir, n_face, n_i, n_t, cos_t);
+            // With shading normals a branch must still leave on the geometrically right side.
+            float side_r = dot(reflected, ng), side_t = dot(refracted, ng);
+            bool reflect_ok = entering ? side_r > 0.0 : side_r < 0.0;
+            bool refract_ok = F < 1.0 && (entering ? side_t < 0.0 : side_t > 0.0);
+            bool split = st.depth < k_split_depth && F > 0.0 && F < 1.0 && n_pending < uint(SNELL_PENDING_BRANCHES);
+            bool do_reflect;
+            if (split) {
+                if (reflect_ok) {
+                    PathState r = st;
+                    r.throughput *= F;
+                    r.dir = reflected;
+                    r.pos = x + (side_r > 0.0 ? eps : -eps) * ng;
+                    r.t_near = 0.0;
+                    r.depth = st.depth + 1u;
+                    pending[n_pending++] = r;
                 }
-            } else if (k_opaque_outside) {
-                radiance += throughput * direct_outside(at, n, albedo, rng);
+                if (!refract_ok) break;
+                st.throughput *= 1.0 - F;
+                do_reflect = false;
+            } else {
+                do_reflect = rng_next(rng) < F;
+                if (do_reflect ? !reflect_ok : !refract_ok) break;
             }
-            break;
+            if (!do_reflect) {
+                st.throughput *= (n_i / n_t) * (n_i / n_t);
+                st.inside = entering ? medium : SNELL_NO_MEDIUM;
+            }
+            float side = do_reflect ? side_r : side_t;
+            st.dir = do_reflect ? reflected : refracted;
+            st.pos = x + (side > 0.0 ? eps : -eps) * ng;
+            st.t_near = 0.0;
         }
-        if (depth == max_depth) break;
-        uint medium = tr.info.y;
-        bool entering = dot(dir, ng) < 0.0;
-        if ((entering && inside != SNELL_NO_MEDIUM) || (!entering && inside != medium)) {
-            g_leaks++;
-            break;
-        }
-        float eta = media[medium].sigma_a_eta.w;
-        float n_i = entering ? 1.0 : eta, n_t = entering ? eta : 1.0;
-        vec3 ns = interpolated_normal(h.tri, h.u, h.v, ng);
-        vec3 n_face = entering ? ns : -ns;
-        float cos_i = -dot(dir, n_face);
-        if (!(cos_i > 0.0)) break;
-        float cos_t = 0.0;
-        float F = fresnel_dielectric(cos_i, n_i, n_t, cos_t);
-        bool do_reflect = rng_next(rng) < F;
-        vec3 next = do_reflect ? reflect_direction(dir, n_face) : refract_direction(dir, n_face, n_i, n_t, cos_t);
-        float side = dot(next, ng);
-        bool stays = entering ? side > 0.0 : side < 0.0;
-        if (do_reflect != stays) break;
-        if (!do_reflect) {
-            throughput *= (n_i / n_t) * (n_i / n_t);
-            inside = entering ? medium : SNELL_NO_MEDIUM;
-        }
-        dir = next;
-        pos = x + (side > 0.0 ? eps : -eps) * ng;
-        t_near = 0.0;
+        if (n_pending == 0u) break;
+        st = pending[--n_pending];
     }
     return radiance;
 }

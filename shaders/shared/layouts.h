@@ -147,6 +147,8 @@ SNELL_CONST(uint, SNELL_SPEC_OPAQUE_OUTSIDE, 5u)
 SNELL_CONST(uint, SNELL_SPEC_OPAQUE_INSIDE, 6u)
 SNELL_CONST(uint, SNELL_SPEC_INDEX_MATCHED, 7u)
 SNELL_CONST(uint, SNELL_SPEC_SAMPLER, 8u)           ///< 0 independent, 1 sobol (core/rng.h Sampler)
+SNELL_CONST(uint, SNELL_SPEC_SPLIT_DEPTH, 9u)       ///< boundary events that follow both Fresnel branches
+SNELL_CONST(uint, SNELL_MAX_SPLIT_DEPTH, 3u)        ///< the Vulkan eye chain's pending-branch stack holds 3
 
 /// Per-invocation loop budget: lavapipe silently ends every loop of an invocation after 65,535 iterations in
 /// total (docs/platform.md). The shaders stop themselves well before, count it, and a test fails if they must.
