@@ -197,6 +197,19 @@ TEST(Cli, DiffExitCodes) {
 
 namespace {
 
+// SNELL_SANITIZE builds every target, this test and snell alike, with ASan (GCC's macro, clang's feature).
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool k_under_asan = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr bool k_under_asan = true;
+#else
+constexpr bool k_under_asan = false;
+#endif
+#else
+constexpr bool k_under_asan = false;
+#endif
+
 void put_u32(std::string& bytes, size_t at, uint32_t v, bool big_endian) {
     for (int i = 0; i < 4; ++i) bytes[at + size_t(i)] = char(big_endian ? (v >> (24 - 8 * i)) & 0xff : (v >> (8 * i)) & 0xff);
 }
@@ -223,11 +236,7 @@ TEST(Cli, DiffRefusesMalformedImagesWithOneLineAndExitTwo) {
     // image: exit 2, nothing on stdout, one line on stderr naming the file; in bounded time (`timeout`) and,
     // outside the sanitizers (which reserve terabytes of address space), bounded memory (`ulimit -v`).
     std::string dir = test::make_temp_dir("cli-diff-bad");
-#if defined(__SANITIZE_ADDRESS__)
-    const std::string bound = "timeout 60 ";
-#else
-    const std::string bound = "ulimit -v 4000000 && timeout 60 ";  // 4 GB: the three 8x8 images need a few MB
-#endif
+    const std::string bound = k_under_asan ? "timeout 60 " : "ulimit -v 4000000 && timeout 60 ";  // 4 GB
     for (const std::string ext : {".exr", ".pfm", ".png"}) {
         const std::string good_path = dir + "/good" + ext;
         write_image(good_path, Image(8, 8, 0.5f));
