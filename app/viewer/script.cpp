@@ -64,8 +64,12 @@ std::vector<ScriptCommand> parse_script_text(const std::string& text, const std:
             fail(path, where, "'" + c.name + "' takes " + std::to_string(it->second.numbers + it->second.words) + " arguments");
         for (size_t i = 0; i < it->second.numbers; ++i)
             if (!is_number(c.args[i])) fail(path, where, "'" + c.args[i] + "' is not a number");
-        if (((c.name == "frames" || c.name == "spp") && std::atof(c.args[0].c_str()) < 0) ||
-            (c.name == "resize" && (std::atof(c.args[0].c_str()) < 1 || std::atof(c.args[1].c_str()) < 1)))
+        // The viewer converts these to 32-bit integers: frames and spp up to 2^24 (the render command's own spp
+        // limit), window sizes up to 16384 (the largest image snell writes); beyond that the conversion would
+        // overflow (found by fuzz_viewer_script's review: `frames 1e12`).
+        auto arg = [&](size_t i) { return std::atof(c.args[i].c_str()); };
+        if (((c.name == "frames" || c.name == "spp") && (arg(0) < 0 || arg(0) > double(1 << 24))) ||
+            (c.name == "resize" && (arg(0) < 1 || arg(1) < 1 || arg(0) > 16384 || arg(1) > 16384)))
             fail(path, where, "value out of range");
         out.push_back(c);
     }
