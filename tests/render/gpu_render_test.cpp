@@ -41,6 +41,7 @@ struct Case {
     int size;
     uint32_t spp;
     uint32_t volume_samples;
+    bool mean_power = false;  ///< σ of the image-mean difference small enough for a 1% negative control
 };
 
 void gpu_matches_cpu(const Case& c) {
@@ -77,6 +78,19 @@ void gpu_matches_cpu(const Case& c) {
         double tol = std::max(0.01 * std::abs(z.mean_b[k]), 4 * z.mean_sigma[k]);
         EXPECT_NEAR(z.mean_a[k], z.mean_b[k], tol) << c.scene << " channel " << k;
     }
+    // The negative control where this sample count gives the mean test the power (issue 12 item 5): the image
+    // mean with its standard error σ ≤ 0.125% alone (no 1% floor) — a GPU image scaled by 1.01 must then fail the
+    // 4σ test that the unscaled one passes. Measured σ: 0.15–0.25% on the glass tile, glass mosaic and Pool at these
+    // sizes (a helper's survey), so only scenes whose σ is below the bound are held to it; the rest keep the 1%
+    // floor above, with their σ printed.
+    double lum_a = (z.mean_a.x + z.mean_a.y + z.mean_a.z) / 3, lum_b = (z.mean_b.x + z.mean_b.y + z.mean_b.z) / 3;
+    double sigma = glm::length(z.mean_sigma) / std::sqrt(3.0) / std::sqrt(3.0);  // of the channel average
+    std::printf("  %s: mean ratio %.4f, relative σ of the difference %.3f%%\n", c.scene, lum_a / lum_b, 100 * sigma / lum_b);
+    if (c.mean_power) {
+        EXPECT_LE(sigma, 0.00125 * lum_b) << c.scene << ": the mean test lost its power (more samples needed)";
+        EXPECT_LT(std::abs(lum_a - lum_b), 4 * sigma) << c.scene << ": GPU and CPU image means differ";
+        EXPECT_GT(std::abs(1.01 * lum_a - lum_b), 4 * sigma) << c.scene << ": a 1% bias passes the mean test";
+    }
     if (z.pass_fraction < 0.9975) test::write_failure_images(std::string("gpu_vs_cpu_") + c.scene, g.mean, cpu.mean);
 }
 
@@ -89,8 +103,9 @@ TEST_P(GpuVsCpu, AgreesStatistically) { gpu_matches_cpu(GetParam()); }
 INSTANTIATE_TEST_SUITE_P(
     EveryCommittedScene, GpuVsCpu,
     ::testing::Values(Case{"cuboctahedron", 32, 32, 1}, Case{"cuboctahedron_sphere_light", 32, 32, 1}, Case{"teapot", 32, 32, 1},
-                      Case{"teapot_sphere_light", 32, 32, 1}, Case{"amber", 32, 32, 1}, Case{"glass_tile", 32, 32, 1},
-                      Case{"glass_tile_sphere_light", 32, 32, 1}, Case{"glass_mosaic", 32, 16, 1}, Case{"pool", 32, 16, 1},
+                      Case{"teapot_sphere_light", 32, 32, 1}, Case{"amber", 32, 32, 1}, Case{"glass_tile", 32, 32, 1, true},
+                      Case{"glass_tile_sphere_light", 32, 32, 1, true}, Case{"glass_mosaic", 32, 32, 1, true},
+                      Case{"pool", 32, 32, 1, true},
                       Case{"pool_sphere_light", 32, 16, 1}, Case{"bumpy_sphere", 32, 16, 1}, Case{"bumpy_sphere_sphere_light", 32, 16, 1},
                       Case{"index_matched_box", 32, 32, 1}, Case{"index_matched_box_sphere_light", 32, 32, 1},
                       Case{"flat_slab", 32, 32, 1}, Case{"flat_slab_sphere_light", 32, 32, 1}, Case{"sphere_80", 32, 32, 1},
