@@ -137,6 +137,10 @@ void run_rng() {
     uvec4 v = in_u(0u);
     out_u(0u, pcg4d(v));
     out_u(1u, uvec4(floatBitsToUint(u32_to_unit_float(v.x)), 0u, 0u, 0u));
+    // Slot 1: (pixel, sample, seed, dimension) of a Sobol stream; out 2: its 32 bits at that dimension.
+    uvec4 k = in_u(1u);
+    Rng r = Rng(k.x, k.y, k.z, k.w, 1u);
+    out_u(2u, uvec4(rng_next_u32(r), 0u, 0u, 0u));
 }
 
 void run_connect() {

@@ -609,4 +609,29 @@ TEST(SolverParity, Pcg4dAndUnitFloatAreBitExact) {
     EXPECT_EQ(mismatches, 0);
 }
 
+TEST(SolverParity, SobolStreamIsBitExact) {
+    // The Sobol sampler's GLSL twin (shaders/lib/rng.glsl) against core/rng.h: the same 32 bits for random
+    // (pixel, sample, seed) and every dimension up to past k_sobol_dimensions (where both fall back to pcg4d),
+    // plus the corner keys. Integer arithmetic only: no tolerance.
+    SNELL_PARITY_REQUIRE_VULKAN();
+    Rng rng(909, 0, 0);
+    ParityCases cases;
+    std::vector<glm::uvec4> keys = {glm::uvec4(0u), glm::uvec4(0xffffffffu, 0xffffffffu, 0xffffffffu, 63u),
+                                    glm::uvec4(1u, 0x80000000u, 7u, 64u)};
+    for (int i = 0; i < 20000; ++i)
+        keys.push_back(glm::uvec4(rng.next_u32() % 4096u, rng.next_u32() % 65536u, rng.next_u32(), rng.next_u32() % 70u));
+    for (const glm::uvec4& k : keys) {
+        size_t c = cases.add();
+        cases.u(c, 1, k);
+    }
+    test::ParityResults res = runner_with({gpu::to_gpu_triangle(test::plane_triangle(false))}).run(ParityMode::rng, cases, 8);
+    int mismatches = 0;
+    for (size_t i = 0; i < keys.size(); ++i) {
+        Rng cpu(keys[i].x, keys[i].y, keys[i].z, Sampler::sobol);
+        cpu.dimension = keys[i].w;
+        mismatches += res.u(i, 2).x != cpu.next_u32();
+    }
+    EXPECT_EQ(mismatches, 0);
+}
+
 } // namespace snell

@@ -9,6 +9,7 @@
 #include "gpu/gpu_renderer.h"
 #include "scene/gltf_loader.h"
 #include "tests/support/render_compare.h"
+#include "tests/support/gpu_renderer_gate.h"
 #include "tests/support/vulkan_gate.h"
 
 #include <cmath>
@@ -22,19 +23,7 @@ namespace {
 
 const std::string k_assets = std::string(SNELL_SOURCE_DIR) + "/assets/";
 
-/// A renderer, or nullptr with `why` set when no renderer could be made (REQUIRE_GPU then skips or fails).
-std::unique_ptr<gpu::GpuRenderer> make_gpu(const Scene& scene, const RenderSettings& s, std::string& why) {
-    try {
-        return std::make_unique<gpu::GpuRenderer>(scene, s);
-    } catch (const Error& e) {
-        why = e.what();
-        return nullptr;
-    }
-}
-
-/// Ends the test unless `ptr` holds a renderer: a skip only where this machine has no Vulkan at all.
-#define REQUIRE_GPU(ptr, why) \
-    if (!(ptr)) SNELL_VULKAN_UNAVAILABLE(why)
+using test::make_gpu;
 
 struct Case {
     const char* scene;

@@ -5,37 +5,17 @@
 #include "cpu/cpu_renderer.h"
 #include "gpu/gpu_renderer.h"
 #include "scene/gltf_loader.h"
+#include "tests/support/gpu_renderer_gate.h"
 
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
-#include <cstring>
 #include <gtest/gtest.h>
 
 namespace snell {
 
 namespace {
 
-/// A renderer; without a Vulkan device a skip, or a failure when SNELL_REQUIRE_VULKAN=1 (CI sets it).
-std::unique_ptr<gpu::GpuRenderer> make_gpu(const Scene& scene, const RenderSettings& s, std::string& why) {
-    try {
-        return std::make_unique<gpu::GpuRenderer>(scene, s);
-    } catch (const Error& e) {
-        why = e.what();
-        return nullptr;
-    }
-}
-
-bool vulkan_required() {
-    const char* v = std::getenv("SNELL_REQUIRE_VULKAN");
-    return v && std::strcmp(v, "1") == 0;
-}
-
-#define GPU_OR_SKIP(ptr, why)                                                                     \
-    if (!(ptr)) {                                                                                 \
-        if (vulkan_required()) FAIL() << "SNELL_REQUIRE_VULKAN=1 and no Vulkan renderer: " << why; \
-        GTEST_SKIP() << "no Vulkan renderer: " << why;                                            \
-    }
+using test::make_gpu;
 
 RenderSettings settings(int size, uint32_t spp, uint32_t seed, Sampler sampler, uint32_t split_depth = 0) {
     RenderSettings s;
@@ -73,7 +53,7 @@ TEST(GpuSampler, SobolConvergesToTheCpuImage) {
     Scene scene = load_scene(std::string(SNELL_SOURCE_DIR) + "/assets/cuboctahedron.glb");
     std::string why;
     auto gpu = make_gpu(scene, settings(32, 256, 5, Sampler::sobol), why);
-    GPU_OR_SKIP(gpu, why);
+    REQUIRE_GPU(gpu, why);
     RenderResult g = gpu->render();
     RenderResult c = cpu::CpuRenderer(scene, settings(32, 256, 6, Sampler::sobol)).render();
     const double z = mean_z(g, c), z_biased = mean_z(g, c, 1.01);
@@ -95,10 +75,10 @@ TEST(GpuSampler, SobolIsQuieterThanIndependentAtEqualSpp) {
         const Sampler sampler = k == 0 ? Sampler::independent : Sampler::sobol;
         std::string why;
         auto a = make_gpu(scene, settings(64, 16, 1, sampler), why);
-        GPU_OR_SKIP(a, why);
+        REQUIRE_GPU(a, why);
         Image ia = a->render().mean;
         auto b = make_gpu(scene, settings(64, 16, 2, sampler), why);
-        GPU_OR_SKIP(b, why);
+        REQUIRE_GPU(b, why);
         noise[k] = two_seed_noise(ia, b->render().mean);
     }
     std::printf("gpu two-seed noise: independent %.4f, sobol %.4f\n", noise[0], noise[1]);
@@ -113,7 +93,7 @@ TEST(GpuSplit, BothBranchesConvergeToTheCpuImageAndAreQuieter) {
     Scene scene = load_scene(std::string(SNELL_SOURCE_DIR) + "/assets/teapot.glb");
     std::string why;
     auto gpu = make_gpu(scene, settings(32, 128, 5, Sampler::sobol, 1), why);
-    GPU_OR_SKIP(gpu, why);
+    REQUIRE_GPU(gpu, why);
     RenderResult g = gpu->render();
     RenderResult c = cpu::CpuRenderer(scene, settings(32, 128, 6, Sampler::sobol, 1)).render();
     const double z = mean_z(g, c), z_biased = mean_z(g, c, 1.01);
@@ -123,10 +103,10 @@ TEST(GpuSplit, BothBranchesConvergeToTheCpuImageAndAreQuieter) {
     double noise[2] = {0, 0};
     for (uint32_t split = 0; split < 2; ++split) {
         auto a = make_gpu(scene, settings(48, 16, 1, Sampler::sobol, split), why);
-        GPU_OR_SKIP(a, why);
+        REQUIRE_GPU(a, why);
         Image ia = a->render().mean;
         auto b = make_gpu(scene, settings(48, 16, 2, Sampler::sobol, split), why);
-        GPU_OR_SKIP(b, why);
+        REQUIRE_GPU(b, why);
         noise[split] = two_seed_noise(ia, b->render().mean);
     }
     std::printf("gpu two-seed noise: Fresnel choice %.4f, both branches %.4f\n", noise[0], noise[1]);
@@ -134,6 +114,7 @@ TEST(GpuSplit, BothBranchesConvergeToTheCpuImageAndAreQuieter) {
 }
 
 TEST(GpuSplit, DeeperThanItsStackIsRefused) {
+    if (!test::vulkan_absence().empty()) SNELL_VULKAN_UNAVAILABLE(test::vulkan_absence());  // the device comes first
     Scene scene = load_scene(std::string(SNELL_SOURCE_DIR) + "/assets/cuboctahedron.glb");
     RenderSettings s = settings(8, 1, 0, Sampler::sobol, 4);
     try {
