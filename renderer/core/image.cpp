@@ -229,6 +229,34 @@ struct ExrImageOwner {
     ~ExrImageOwner() { FreeEXRImage(image); }
 };
 
+/// The value of the EXR header's "type" attribute as tinyexr reads it (up to its first NUL, the last non-empty one;
+/// what was found before the attribute list turns malformed, which tinyexr then refuses itself). Debian's tinyexr 1.0.1 asserts —
+/// aborts the process — on a "type" other than the four it knows, or one that contradicts the tiled flag
+/// (ConvertHeader; found by fuzz_image_exr): the caller refuses anything but a scanline image before tinyexr sees it.
+std::string exr_part_type(const unsigned char* data, size_t size) {
+    std::string found;
+    size_t at = 8;  // magic and version
+    while (at < size && data[at] != 0) {
+        auto cstr = [&](std::string& out) {
+            size_t len = strnlen(reinterpret_cast<const char*>(data + at), size - at);
+            if (len == size - at) return false;
+            out.assign(reinterpret_cast<const char*>(data + at), len);
+            at += len + 1;
+            return true;
+        };
+        std::string attr, type;
+        if (!cstr(attr) || !cstr(type) || size - at < 4) return found;
+        uint32_t len = uint32_t(data[at]) | uint32_t(data[at + 1]) << 8 | uint32_t(data[at + 2]) << 16 | uint32_t(data[at + 3]) << 24;
+        at += 4;
+        if (len > size - at) return found;
+        // Like tinyexr: every "type" attribute is read, an empty one is ignored, the last one wins.
+        if (attr == "type" && len > 0 && data[at] != 0)
+            found.assign(reinterpret_cast<const char*>(data + at), strnlen(reinterpret_cast<const char*>(data + at), len));
+        at += len;
+    }
+    return found;
+}
+
 Image read_exr(const unsigned char* data, size_t size, const std::string& name, const ImageReadLimits& limits) {
     EXRVersion version;
     if (ParseEXRVersionFromMemory(&version, data, size) != TINYEXR_SUCCESS)
@@ -236,6 +264,8 @@ Image read_exr(const unsigned char* data, size_t size, const std::string& name, 
     if (version.multipart || version.non_image) throw Error(name + ": multipart/deep EXR is not supported");
     const char* k_layout = ": EXR needs float R, G, B (or Y) channels in scanline format";
     if (version.tiled) throw Error(name + k_layout);
+    if (std::string type = exr_part_type(data, size); !type.empty() && type != "scanlineimage")
+        throw Error(name + ": EXR part type '" + one_line(type) + "' is not a scanline image");
     EXRHeader header;
     InitEXRHeader(&header);
     const char* err = nullptr;
