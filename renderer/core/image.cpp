@@ -229,12 +229,13 @@ struct ExrImageOwner {
     ~ExrImageOwner() { FreeEXRImage(image); }
 };
 
-/// The value of the EXR header's "type" attribute as tinyexr reads it (up to its first NUL, the last non-empty one;
-/// what was found before the attribute list turns malformed, which tinyexr then refuses itself). Debian's tinyexr 1.0.1 asserts —
-/// aborts the process — on a "type" other than the four it knows, or one that contradicts the tiled flag
-/// (ConvertHeader; found by fuzz_image_exr): the caller refuses anything but a scanline image before tinyexr sees it.
-std::string exr_part_type(const unsigned char* data, size_t size) {
-    std::string found;
+/// The first "type" attribute value of the EXR header (up to its first NUL, as tinyexr reads it) that is not
+/// "scanlineimage", or "" when there is none. Debian's tinyexr 1.0.1 asserts — aborts the process — on a "type"
+/// other than the four it knows or one that contradicts the tiled flag (ConvertHeader, which it calls even after
+/// the header failed to parse, with whatever it had read; fuzz_image_exr found three such inputs). So every
+/// attribute the walk can reach counts, not just the last: refusing a file tinyexr would have refused anyway costs
+/// nothing, and a file it parses has exactly this attribute list.
+std::string exr_bad_part_type(const unsigned char* data, size_t size) {
     size_t at = 8;  // magic and version
     while (at < size && data[at] != 0) {
         auto cstr = [&](std::string& out) {
@@ -245,16 +246,17 @@ std::string exr_part_type(const unsigned char* data, size_t size) {
             return true;
         };
         std::string attr, type;
-        if (!cstr(attr) || !cstr(type) || size - at < 4) return found;
+        if (!cstr(attr) || !cstr(type) || size - at < 4) return "";
         uint32_t len = uint32_t(data[at]) | uint32_t(data[at + 1]) << 8 | uint32_t(data[at + 2]) << 16 | uint32_t(data[at + 3]) << 24;
         at += 4;
-        if (len > size - at) return found;
-        // Like tinyexr: every "type" attribute is read, an empty one is ignored, the last one wins.
-        if (attr == "type" && len > 0 && data[at] != 0)
-            found.assign(reinterpret_cast<const char*>(data + at), strnlen(reinterpret_cast<const char*>(data + at), len));
+        if (len > size - at) return "";
+        if (attr == "type" && len > 0 && data[at] != 0) {  // tinyexr skips an empty value
+            std::string value(reinterpret_cast<const char*>(data + at), strnlen(reinterpret_cast<const char*>(data + at), len));
+            if (value != "scanlineimage") return value;
+        }
         at += len;
     }
-    return found;
+    return "";
 }
 
 Image read_exr(const unsigned char* data, size_t size, const std::string& name, const ImageReadLimits& limits) {
@@ -264,7 +266,7 @@ Image read_exr(const unsigned char* data, size_t size, const std::string& name, 
     if (version.multipart || version.non_image) throw Error(name + ": multipart/deep EXR is not supported");
     const char* k_layout = ": EXR needs float R, G, B (or Y) channels in scanline format";
     if (version.tiled) throw Error(name + k_layout);
-    if (std::string type = exr_part_type(data, size); !type.empty() && type != "scanlineimage")
+    if (std::string type = exr_bad_part_type(data, size); !type.empty())
         throw Error(name + ": EXR part type '" + one_line(type) + "' is not a scanline image");
     EXRHeader header;
     InitEXRHeader(&header);

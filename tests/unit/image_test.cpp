@@ -223,10 +223,12 @@ TEST(ImageIo, MalformedExrIsRefusedOnOneLine) {
     put_u32(big, box + 8, 16383, false), put_u32(big, box + 12, 16383, false);
     expect_refused(put(dir, "big.exr", big), "truncated EXR data");
     // A "type" attribute tinyexr does not know (or a tiled type in a scanline file) made Debian's tinyexr assert and
-    // abort the process (fuzz_image_exr found it, twice: the second input hid the bad value behind an empty "type",
-    // which tinyexr skips): refused on one line before tinyexr parses the header. The fuzzer's inputs are kept as
+    // abort the process (fuzz_image_exr found three: a bad value, one behind an empty "type" that tinyexr skips, and
+    // one followed by a good "type" after an attribute tinyexr fails on — it converts what it read even then):
+    // refused on one line before tinyexr parses the header. The fuzzer's inputs are kept as
     // regressions, and the same refusal is checked on a well-formed file.
-    for (const char* f : {"regression-type-attribute-tinyexr-assert.exr", "regression-second-type-attribute-tinyexr-assert.exr"})
+    for (const char* f : {"regression-type-attribute-tinyexr-assert.exr", "regression-second-type-attribute-tinyexr-assert.exr",
+                          "regression-type-before-failed-attribute-tinyexr-assert.exr"})
         expect_refused(std::string(SNELL_SOURCE_DIR) + "/tests/fuzz/corpus/exr/" + f, "is not a scanline image");
     const std::string name_attr = std::string("type") + '\0' + "string" + '\0';
     std::string tiled = good;
