@@ -34,6 +34,7 @@ void main() {
     PROBE_F(solver_tris, p0) PROBE_F(solver_tris, p1) PROBE_F(solver_tris, p2) PROBE_F(solver_tris, n0)
     PROBE_F(solver_tris, n1) PROBE_F(solver_tris, n2) PROBE_F(solver_tris, ng) PROBE_F(solver_tris, center_radius)
     PROBE_F(solver_tris, cone) PROBE_U(solver_tris, info) PROBE_F(solver_tris, cone_cs)
+    PROBE_U(solver_tris, neighbor)
     PROBE_F(media, sigma_s_g) PROBE_F(media, sigma_a_eta) PROBE_F(media, bound) PROBE_U(media, range)
     PROBE_F(media, scale)
     PROBE_F(materials, albedo_kind)

@@ -10,6 +10,7 @@ layout(local_size_x = 64) in;
 layout(constant_id = SNELL_SPEC_METHOD) const uint k_method = 0u;
 layout(constant_id = SNELL_SPEC_SAMPLER) const uint k_sampler = 0u;
 layout(constant_id = SNELL_SPEC_SPLIT_DEPTH) const uint k_split_depth = 0u;
+layout(constant_id = SNELL_SPEC_VOLUME_ESTIMATOR) const uint k_volume_estimator = 0u;
 layout(constant_id = SNELL_SPEC_INNER_VISIBILITY) const bool k_inner_visibility = true;
 layout(constant_id = SNELL_SPEC_SPHERE_LIGHTS) const bool k_sphere_lights = true;
 layout(constant_id = SNELL_SPEC_OPAQUE_OUTSIDE) const bool k_opaque_outside = true;
@@ -80,4 +81,7 @@ void main() {
     if (g_receivers > 0u) atomicAdd(counters[SNELL_COUNTER_RECEIVERS], g_receivers);
     if (g_visible > 0u) atomicAdd(counters[SNELL_COUNTER_VISIBLE], g_visible);
     if (g_leaks > 0u) atomicAdd(counters[SNELL_COUNTER_LEAKS], g_leaks);
+    if (g_pieces > 0u) atomicAdd(counters[SNELL_COUNTER_PIECES], g_pieces);
+    if (g_piece_node_count > 0u) atomicAdd(counters[SNELL_COUNTER_PIECE_NODES], g_piece_node_count);
+    if (g_pieces_cut > 0u) atomicAdd(counters[SNELL_COUNTER_PIECE_CUT], g_pieces_cut);
 }

@@ -40,7 +40,7 @@ SNELL_STD430_MEMBER(GpuPnNode, center_cos, 2);
 SNELL_STD430_MEMBER(GpuPnNode, axis_sin, 3);
 SNELL_STD430_MEMBER(GpuPnNode, link, 4);
 
-SNELL_STD430_SIZE(GpuSolverTriangle, 11);
+SNELL_STD430_SIZE(GpuSolverTriangle, 12);
 SNELL_STD430_MEMBER(GpuSolverTriangle, p0, 0);
 SNELL_STD430_MEMBER(GpuSolverTriangle, p1, 1);
 SNELL_STD430_MEMBER(GpuSolverTriangle, p2, 2);
@@ -52,6 +52,7 @@ SNELL_STD430_MEMBER(GpuSolverTriangle, center_radius, 7);
 SNELL_STD430_MEMBER(GpuSolverTriangle, cone, 8);
 SNELL_STD430_MEMBER(GpuSolverTriangle, info, 9);
 SNELL_STD430_MEMBER(GpuSolverTriangle, cone_cs, 10);
+SNELL_STD430_MEMBER(GpuSolverTriangle, neighbor, 11);
 
 SNELL_STD430_SIZE(GpuMedium, 5);
 SNELL_STD430_MEMBER(GpuMedium, sigma_s_g, 0);

@@ -53,13 +53,20 @@ struct GpuRenderer::Impl {
         f.camera_up = glm::vec4(glm::vec3(c.up), float(eps));
         f.size = glm::uvec4(uint32_t(settings.width), uint32_t(settings.height), uint32_t(scene->lights.size()),
                             uint32_t(scene->media.size()));
-        f.params = glm::uvec4(settings.seed, settings.max_specular_depth, std::max(1u, settings.volume_samples),
+        f.params = glm::uvec4(settings.seed, settings.max_specular_depth, strata_per_sample(),
                               uint32_t(scene->triangles.size()));
         f.solver = glm::vec4(float(1e-5 * data.scale), float(settings.solver.d_eff_min), float(settings.solver.heuristic_kappa),
                              float(settings.solver.heuristic_depth));
         f.scales = glm::vec4(float(data.scale), 0, 0, 0);
         frame.upload(&f, sizeof f);
     }
+
+    /// walter's `integrate` inside media (anchors and their pieces) rather than point samples.
+    bool integrating() const {
+        return settings.method == Method::walter && settings.volume_estimator == VolumeEstimator::integrate;
+    }
+    /// K of GpuFrame::params.z: the anchors per segment (integrate) or the distance samples (otherwise).
+    uint32_t strata_per_sample() const { return std::max(1u, integrating() ? settings.anchors : settings.volume_samples); }
 
     void build_pipeline() {
         const SceneAnalysis& a = data.analysis;
@@ -71,6 +78,7 @@ struct GpuRenderer::Impl {
         spec.push_back({SNELL_SPEC_METHOD, uint32_t(settings.method)});
         spec.push_back({SNELL_SPEC_SAMPLER, uint32_t(settings.sampler)});
         spec.push_back({SNELL_SPEC_SPLIT_DEPTH, settings.split_depth});
+        spec.push_back({SNELL_SPEC_VOLUME_ESTIMATOR, integrating() ? 1u : 0u});
         spec.push_back({SNELL_SPEC_INNER_VISIBILITY, a.needs_inner_visibility ? 1u : 0u});
         spec.push_back({SNELL_SPEC_SPHERE_LIGHTS, sphere ? 1u : 0u});
         spec.push_back({SNELL_SPEC_OPAQUE_OUTSIDE, a.opaque_outside ? 1u : 0u});
@@ -106,9 +114,10 @@ struct GpuRenderer::Impl {
     /// seconds; true when the pass completed.
     bool step(double target) {
         const uint32_t n = pixel_count();
-        const uint32_t K = std::max(1u, settings.volume_samples);
-        // A few strata per dispatch keep every invocation far below lavapipe's loop budget (docs/platform.md).
-        const uint32_t chunk = std::min(K, 4u);
+        const uint32_t K = strata_per_sample();
+        // A few strata per dispatch keep every invocation far below lavapipe's loop budget (docs/platform.md); one
+        // anchor per dispatch with integrate, whose anchors each follow their roots' pieces.
+        const uint32_t chunk = std::min(K, integrating() ? 1u : 4u);
         // Size this step so that all its strata together take about `target`, from the cost per pixel the last
         // step measured, growing at most 2x per step: the cost per pixel differs by 100x between empty rows and the
         // medium (the row stride of the pass order spreads each step over the image, the cap guards what is left).
@@ -155,9 +164,8 @@ struct GpuRenderer::Impl {
         if (rs.split_depth > SNELL_MAX_SPLIT_DEPTH)
             throw Error("--split-depth above " + std::to_string(SNELL_MAX_SPLIT_DEPTH) +
                         " runs on the CPU only (the Vulkan eye chain keeps that many pending branches)");
-        if (rs.method == Method::walter && rs.volume_estimator == VolumeEstimator::integrate)
-            throw Error("--volume-estimator integrate runs on the CPU only so far (its Vulkan twin is not written: "
-                        "docs/volume_estimator.md): use --backend cpu or --volume-estimator sample");
+        if (rs.method == Method::walter && rs.volume_estimator == VolumeEstimator::integrate && rs.anchors > 64)
+            throw Error("--anchors above 64 is not supported (got " + std::to_string(rs.anchors) + ")");
         if (rs.method == Method::pathtrace) {
             bool sphere = false;
             for (const Light& l : s.lights) sphere |= l.radius > 0;
@@ -281,6 +289,9 @@ GpuCounters GpuRenderer::read_counters() {
     c.visible = raw[SNELL_COUNTER_VISIBLE];
     c.leaks = raw[SNELL_COUNTER_LEAKS];
     c.stack_overflows = raw[SNELL_COUNTER_STACK_OVERFLOW];
+    c.pieces = raw[SNELL_COUNTER_PIECES];
+    c.piece_nodes = raw[SNELL_COUNTER_PIECE_NODES];
+    c.pieces_cut = raw[SNELL_COUNTER_PIECE_CUT];
     return c;
 }
 
@@ -320,6 +331,9 @@ RenderResult GpuRenderer::render(const ProgressFn& progress, const std::atomic<b
     r.stats.connections_visible = c.visible;
     r.stats.path_leaks = c.leaks;
     r.stats.solver.stack_overflows = c.stack_overflows;
+    r.stats.solver.pieces_traced = c.pieces;
+    r.stats.solver.piece_nodes = c.piece_nodes;
+    r.stats.solver.piece_ends[3] = c.pieces_cut;  // PieceEnd::budget
     r.gpu_max_loop = c.max_loop;
     r.gpu_budget_hits = c.budget_hits;
     r.gpu_truncated = c.truncated;

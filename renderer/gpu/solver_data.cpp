@@ -44,6 +44,7 @@ GpuSolverTriangle to_gpu_triangle(const solver::SolverTriangle& t) {
     uint32_t flags = (t.flat ? SNELL_TRI_FLAT : 0u) | (t.sliver ? SNELL_TRI_SLIVER : 0u);
     g.info = glm::uvec4(flags, t.owns_edge, t.owns_vertex, t.scene_triangle);
     g.cone_cs = glm::vec4(float(t.cone.cos_angle), float(t.cone.sin_angle), 0.0f, 0.0f);
+    g.neighbor = glm::uvec4(SNELL_NO_TRIANGLE);  // made global by build_solver_data
     return g;
 }
 
@@ -78,6 +79,8 @@ void build_solver_data(const Scene& scene, const SceneAnalysis& analysis, const 
         bool any_shading = false, any_flat = false;
         for (const solver::SolverTriangle& t : mesh.triangles) {
             triangles.push_back(to_gpu_triangle(t));
+            for (int e = 0; e < 3; ++e)
+                if (t.neighbor[e] != UINT32_MAX) triangles.back().neighbor[e] = t.neighbor[e] + triangle_offset;
             any_shading |= !t.flat;
             any_flat |= t.flat;
         }

@@ -9,5 +9,6 @@ add_library(snell_solver STATIC
     root_curve.cpp
     render_settings.cpp
 )
-target_link_libraries(snell_solver PUBLIC snell::scene snell::core PRIVATE snell::warnings)
+# shader_layouts: the host/device constants the CPU solver shares with its GLSL twin (root following's steps).
+target_link_libraries(snell_solver PUBLIC snell::scene snell::core snell::shader_layouts PRIVATE snell::warnings)
 add_library(snell::solver ALIAS snell_solver)

@@ -176,6 +176,9 @@ void trace_half_piece(const BoundaryMesh& mesh, const ReceiverLine& line, const 
             int kept = 0;
             for (int it = 0; it < 8 && std::abs(tb - ta) > 1e-6 * len; ++it) {
                 double tm = tb - wb * (tb - ta) / (wb - wa);
+                // Inside the bracket, or its middle: where the root left by the ownership band of an edge, not by a
+                // barycentric turning negative, wb ≥ 0 and the secant points outside (the Vulkan twin found it).
+                if (!(tm > std::min(ta, tb) && tm < std::max(ta, tb))) tm = 0.5 * (ta + tb);
                 Probe pm = probe(mesh, mesh.triangles[tri_index], line.at(tm), l, uv, stats, &p);
                 if (!pm.converged) break;
                 double wm = w_of(pm.uv);

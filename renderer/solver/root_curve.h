@@ -11,6 +11,7 @@
 
 #include "solver/boundary_mesh.h"
 #include "solver/solver_types.h"
+#include "shared/layouts.h"
 
 #include <cstdint>
 #include <glm/glm.hpp>
@@ -35,15 +36,16 @@ struct ReceiverLine {
 
 /// Step control for following a root. Every length is a fraction of the line's length t_hi − t_lo.
 struct TraceOptions {
-    double target_change = 0.1;     ///< shading normals: relative change of the irradiance (1/D) per step aimed at
-    double target_change_flat = 0.15;  ///< flat triangles: the same (their contribution is smooth up to the edges)
-    double target_move = 0.5;       ///< flat triangles: barycentric distance per step (edge crossings stay linear)
-    double first_step = 1.0 / 64;   ///< the first step from the anchor (grows ×2 per step while the root is slow)
-    double first_step_flat = 1.0 / 8;
-    double max_step = 0.25;         ///< the largest step (the contribution's exp(−σ_t t) and phase vary along t)
-    double max_step_flat = 0.5;
-    double vanish_resolution = 1e-5;  ///< a vanishing root's end is bracketed to this (error ∝ √ of it at a fold)
-    int max_nodes = 1024;           ///< per half piece
+    // The defaults are the host/device constants of shaders/shared/layouts.h (f32 there, so both back ends step alike).
+    double target_change = gpu_layout::SNELL_TRACE_TARGET_CHANGE;          ///< shading normals: relative change of 1/D per step
+    double target_change_flat = gpu_layout::SNELL_TRACE_TARGET_CHANGE_FLAT;  ///< flat triangles: the same (smooth up to the edges)
+    double target_move = gpu_layout::SNELL_TRACE_TARGET_MOVE;              ///< flat triangles: barycentric distance per step
+    double first_step = gpu_layout::SNELL_TRACE_FIRST_STEP;                ///< the first step from the anchor (×2 per slow step)
+    double first_step_flat = gpu_layout::SNELL_TRACE_FIRST_STEP_FLAT;
+    double max_step = gpu_layout::SNELL_TRACE_MAX_STEP;                    ///< the largest step (exp(−σ_t t) and phase vary)
+    double max_step_flat = gpu_layout::SNELL_TRACE_MAX_STEP_FLAT;
+    double vanish_resolution = gpu_layout::SNELL_TRACE_VANISH_RESOLUTION;  ///< a vanishing end is bracketed to this (error ∝ √)
+    int max_nodes = 1024;                                      ///< per half piece
 };
 
 /// One point of a half piece: the receiver parameter and the completed connection there.

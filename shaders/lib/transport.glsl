@@ -1,6 +1,7 @@
 // One eye sample of transport.md on the GPU: GLSL twin of renderer/cpu/transport.cpp, in float32. Reads like the
 // CPU file: light points, receivers (walter / naive / pathtrace by specialization constant), medium segments with
-// stratified distance samples (a chunk of strata per dispatch), opaque surfaces, and the eye chain.
+// stratified distance samples or walter's `integrate` over pieces of roots (a chunk of strata or anchors per
+// dispatch), opaque surfaces, and the eye chain.
 // The including shader provides the buffers, g_loop, loop_budget_left(), the k_* specialization constants and
 // find_connections() (lib/solver/connect.glsl).
 #ifndef SNELL_TRANSPORT_GLSL
@@ -86,10 +87,28 @@ vec3 exp3(vec3 v) { return exp(v); }
 uint g_receivers = 0u;
 uint g_visible = 0u;
 
-vec3 receive_walter(uint medium, Receiver r, inout Rng rng) {
+/// What one connection carries to receiver r: its response times the irradiance through the boundary, when the
+/// legs V→P (non-convex boundaries, occluders) and P→light are clear (0 otherwise).
+vec3 connection_radiance(uint medium, Receiver r, LightPoint lp, Connection c) {
     GpuMedium m = media[medium];
     float eta = m.sigma_a_eta.w;
     vec3 sigma_t = m.sigma_s_g.xyz + m.sigma_a_eta.xyz;
+    vec3 f = receiver_response(r, c.w_v);
+    if (f.x == 0.0 && f.y == 0.0 && f.z == 0.0) return vec3(0.0);
+    if (k_inner_visibility && (m.range.w & SNELL_MEDIUM_INNER_VISIBILITY) != 0u &&
+        !segment_clear(r.position, c.p, frame.camera_up.w))
+        return vec3(0.0);
+    if (!segment_clear(c.p + frame.camera_up.w * c.n_g, lp.y, frame.camera_up.w)) return vec3(0.0);
+    g_visible++;
+    vec3 irradiance = c.transmittance * eta * eta * intensity_towards(lp, c.p) / c.D;
+    return f * irradiance * exp3(-sigma_t * c.d_v);
+}
+
+/// Loop sites of connection_radiance: two segment_clear, each a bvh_trace of two loops.
+const uint k_loop_sites_connection_radiance = 4u;
+
+vec3 receive_walter(uint medium, Receiver r, inout Rng rng) {
+    GpuMedium m = media[medium];
     vec3 sum = vec3(0.0);
     for (uint li = 0u; li < frame.size.z; ++li) {
         // One pass of every loop inside find_connections is charged by lavapipe even when untaken (solver_types.glsl).
@@ -99,16 +118,7 @@ vec3 receive_walter(uint medium, Receiver r, inout Rng rng) {
         uint n = find_connections(medium, r.position, lp.y, frame.solver.y);
         for (uint k = 0u; k < n; ++k) {
             g_loop++;
-            Connection c = g_connections[k];
-            vec3 f = receiver_response(r, c.w_v);
-            if (f.x == 0.0 && f.y == 0.0 && f.z == 0.0) continue;
-            if (k_inner_visibility && (m.range.w & SNELL_MEDIUM_INNER_VISIBILITY) != 0u &&
-                !segment_clear(r.position, c.p, frame.camera_up.w))
-                continue;
-            if (!segment_clear(c.p + frame.camera_up.w * c.n_g, lp.y, frame.camera_up.w)) continue;
-            g_visible++;
-            vec3 irradiance = c.transmittance * eta * eta * intensity_towards(lp, c.p) / c.D;
-            sum += f * irradiance * exp3(-sigma_t * c.d_v);
+            sum += connection_radiance(medium, r, lp, g_connections[k]);
         }
     }
     return sum;
@@ -198,10 +208,133 @@ vec3 receive(uint medium, Receiver r, inout Rng rng) {
 
 // --- medium segments --------------------------------------------------------------------------------------------
 
+/// The medium segment that `integrate` is following roots along (piece_node_value's context).
+uint g_piece_medium = 0u;
+vec3 g_piece_origin = vec3(0.0), g_piece_dir = vec3(0.0, 0.0, 1.0);
+LightPoint g_piece_light;
+
+/// The integrand of a piece at its node (t, c): Tr(0, t)·σ_s·(what c carries to the volume receiver at t).
+vec3 piece_node_value(float t, Connection c) {
+    GpuMedium m = media[g_piece_medium];
+    Receiver r;
+    r.position = g_piece_origin + t * g_piece_dir;
+    r.surface = false;
+    r.towards_camera = -g_piece_dir;
+    r.normal = vec3(0.0);
+    r.albedo = vec3(0.0);
+    r.g = m.sigma_s_g.w;
+    vec3 sigma_t = m.sigma_s_g.xyz + m.sigma_a_eta.xyz;
+    return exp3(-sigma_t * t) * m.sigma_s_g.xyz * connection_radiance(g_piece_medium, r, g_piece_light, c);
+}
+const uint k_loop_sites_piece_node_value = k_loop_sites_connection_radiance;
+
+#include "lib/solver/root_curve.glsl"
+
+/// The distance pdf of a segment's anchors and samples (the CPU's DistancePdf): proportional to the transmittance
+/// of the mean σ_t, uniform when the segment is optically thin.
+struct DistancePdf {
+    float s_out, sbar, norm;
+    bool uniform_s;
+};
+
+DistancePdf make_distance_pdf(float s_out, float sbar) {
+    bool u = sbar * s_out < 1e-4;
+    return DistancePdf(s_out, sbar, u ? 0.0 : 1.0 - exp(-sbar * s_out), u);
+}
+float distance_sample(DistancePdf d, float xi) { return d.uniform_s ? xi * d.s_out : -log(1.0 - xi * d.norm) / d.sbar; }
+float distance_pdf(DistancePdf d, float s) { return d.uniform_s ? 1.0 / d.s_out : d.sbar * exp(-d.sbar * s) / d.norm; }
+float distance_cdf(DistancePdf d, float s) {
+    s = clamp(s, 0.0, d.s_out);
+    return d.uniform_s ? s / d.s_out : (1.0 - exp(-d.sbar * s)) / d.norm;
+}
+
+/// The distance of stratum (anchor) k of K of segment `segment`: its own RNG stream keyed on the segment and the
+/// stratum, so chunks of one eye sample split the work without changing it.
+float stratum_distance(DistancePdf pdf, uint segment, uint k, uint K, uint pixel, uint sample_index, out Rng rng) {
+    uint key = pcg4d(uvec4(segment, k, frame.params.x, 0x5e11u)).x;
+    rng = rng_make(pixel, sample_index, key);
+    float xi = (float(k) + rng_next(rng)) / float(K);
+    float eps = frame.camera_up.w;
+    return clamp(distance_sample(pdf, xi), eps, max(eps, pdf.s_out - eps));
+}
+
+/// Loop sites of one root's work in integrate_segment: two traces (each its loop and the body's sites), four
+/// quadratures, and the probability loop.
+const uint k_loop_sites_integrate_root = 2u * (1u + k_loop_sites_trace_body) +
+                                         4u * k_loop_sites_integrate_half_piece + 1u + k_loop_sites_piece_node_value;
+
+/// integrate on the GPU (docs/volume_estimator.md), anchors [first, first + count) of K: twin of the CPU's
+/// integrate_segment with one rule changed so that anchors need not meet in one invocation. Every root found at
+/// anchor k is followed to the ends of its piece X, and X adds ∫ Tr·σ_s·c dt / P(some anchor lands on X) only
+/// from the first anchor that lands on X (the lowest k: anchors are ordered in t); anchor k knows it is first when
+/// X's lower end lies above anchor k − 1, so its downward trace stops at anchor k − 1. Each distinct piece is
+/// thus credited once, as on the CPU (which skips roots on pieces it already followed): the same Horvitz–Thompson
+/// estimator, unbiased. All anchors of a segment share one light point per light (its own RNG stream).
+vec3 integrate_segment(uint medium, vec3 origin, vec3 d, float s_out, uint pixel, uint sample_index, uint segment) {
+    GpuMedium m = media[medium];
+    vec3 sigma_s = m.sigma_s_g.xyz;
+    if (sigma_s.x <= 0.0 && sigma_s.y <= 0.0 && sigma_s.z <= 0.0) return vec3(0.0);
+    vec3 sigma_t = sigma_s + m.sigma_a_eta.xyz;
+    DistancePdf pdf = make_distance_pdf(s_out, (sigma_t.x + sigma_t.y + sigma_t.z) / 3.0);
+    uint K = max(1u, frame.params.z);
+    float eps = frame.camera_up.w;
+    TraceLine line;
+    line.origin = origin, line.dir = d;
+    line.t_lo = eps, line.t_hi = max(eps, s_out - eps);  // receivers ε_len inside (§10)
+    line.l = vec3(0.0);
+    line.eta = m.sigma_a_eta.w;
+    line.eps_len = m.scale.y;
+    line.index_matched = k_index_matched && (m.range.w & SNELL_MEDIUM_INDEX_MATCHED) != 0u;
+    line.d_eff_min = frame.solver.y;
+    g_piece_medium = medium, g_piece_origin = origin, g_piece_dir = d;
+    vec3 sum = vec3(0.0);
+    uint first = dispatch.strata.x, last = min(K, dispatch.strata.x + dispatch.strata.y);
+    for (uint k = first; k < last; ++k) {
+        if (!loop_budget_left()) break;
+        g_loop++;
+        Rng unused;
+        float s = stratum_distance(pdf, segment, k, K, pixel, sample_index, unused);
+        float s_prev = k > 0u ? stratum_distance(pdf, segment, k - 1u, K, pixel, sample_index, unused) : -1e30;
+        for (uint li = 0u; li < frame.size.z; ++li) {
+            g_loop += 1u + k_loop_sites_find_connections + 1u + k_loop_sites_integrate_root;
+            Rng lrng = rng_make(pixel, sample_index, pcg4d(uvec4(segment, li, frame.params.x, 0x1197u)).x);
+            LightPoint lp = sample_light(lights[li], m.bound, lrng);
+            line.l = lp.y;
+            g_piece_light = lp;
+            g_receivers++;
+            uint n = find_connections(medium, line_at(line, s), lp.y, frame.solver.y);
+            for (uint r = 0u; r < n; ++r) {
+                if (!solver_loop_tick(k_loop_sites_integrate_root)) break;
+                Connection c = g_connections[r];
+                vec3 value0 = piece_node_value(s, c);
+                HalfPiece lo = trace_half_piece(line, s, c, value0, -1, s_prev);
+                if (lo.passed_stop || lo.t_end <= s_prev) continue;  // an earlier anchor's piece
+                vec3 piece = integrate_half_piece_corrected(lo.t_end, lo.end);
+                HalfPiece hi = trace_half_piece(line, s, c, value0, 1, -1e30);
+                piece += integrate_half_piece_corrected(hi.t_end, hi.end);
+                // P(at least one anchor lands on [t_min, t_max]): anchor j is uniform on its stratum of the CDF.
+                float u0 = distance_cdf(pdf, lo.t_end), u1 = distance_cdf(pdf, hi.t_end), miss = 1.0;
+                for (uint j = 0u; j < K; ++j) {
+                    if (!solver_loop_tick(0u)) break;
+                    float a = max(u0, float(j) / float(K)), b = min(u1, float(j + 1u) / float(K));
+                    miss *= 1.0 - clamp((b - a) * float(K), 0.0, 1.0);
+                }
+                float p_found = 1.0 - miss;
+                // A piece narrower than f32 resolves: its point estimate, which the piece integral tends to.
+                if (p_found > 1e-6) sum += piece / p_found;
+                else sum += value0 / (distance_pdf(pdf, s) * float(K));
+            }
+        }
+    }
+    return sum;
+}
+
 /// Strata [first, first + count) of K of the segment's single-scattering integral (transmittance-proportional
 /// distance samples of the mean σ_t, uniform when optically thin), each with its own RNG stream keyed on the
 /// segment and stratum so chunks of one eye sample split the work without changing it.
 vec3 medium_segment(uint medium, vec3 origin, vec3 d, float s_out, uint pixel, uint sample_index, uint segment) {
+    if (k_method == 0u && k_volume_estimator == 1u)
+        return integrate_segment(medium, origin, d, s_out, pixel, sample_index, segment);
     GpuMedium m = media[medium];
     vec3 sigma_s = m.sigma_s_g.xyz;
     if (sigma_s.x <= 0.0 && sigma_s.y <= 0.0 && sigma_s.z <= 0.0) return vec3(0.0);

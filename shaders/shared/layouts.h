@@ -40,7 +40,7 @@ struct GpuPnNode {
     uvec4 link;       ///< inner: x = left, y = right, z = 0; leaf: x = first solver triangle, y = count, z = 1
 };
 
-/// A boundary triangle prepared for the solver (method.md §7.1). 176 bytes.
+/// A boundary triangle prepared for the solver (method.md §7.1). 192 bytes.
 struct GpuSolverTriangle {
     vec4 p0;              ///< xyz: vertices (exactly the scene's f32 positions)
     vec4 p1;
@@ -53,6 +53,9 @@ struct GpuSolverTriangle {
     vec4 cone;            ///< xyz: normal-cone axis, w: half-angle
     uvec4 info;           ///< x: flags (1 flat, 2 sliver), y: edge ownership bits, z: vertex ownership bits, w: scene triangle
     vec4 cone_cs;         ///< x: cos of the cone half-angle, y: its sin (trig-free culling, f64 on the host), zw: unused
+    uvec4 neighbor;       ///< xyz: the solver triangle (global index) across edge i, opposite vertex i, when it is the
+                          ///< only one there and has shading normals too (root following crosses into it), else
+                          ///< SNELL_NO_TRIANGLE; w: unused
 };
 
 /// A medium and where its boundary's data lives. 80 bytes.
@@ -98,6 +101,7 @@ struct GpuDispatch {
 };
 
 SNELL_CONST(uint, SNELL_NO_MEDIUM, 0xffffffffu)
+SNELL_CONST(uint, SNELL_NO_TRIANGLE, 0xffffffffu)
 SNELL_CONST(uint, SNELL_TRI_FLAT, 1u)
 SNELL_CONST(uint, SNELL_TRI_SLIVER, 2u)
 SNELL_CONST(uint, SNELL_MEDIUM_INNER_VISIBILITY, 1u)
@@ -119,6 +123,9 @@ SNELL_CONST(uint, SNELL_COUNTER_LEAKS, 9u)
 SNELL_CONST(uint, SNELL_COUNTER_VISIBLE, 10u)
 SNELL_CONST(uint, SNELL_COUNTER_BUDGET_HITS, 11u)    ///< invocations that stopped because their loop budget ran out
 SNELL_CONST(uint, SNELL_COUNTER_TRUNCATED, 12u)      ///< invocations whose end probe loop did not finish: lavapipe cut them
+SNELL_CONST(uint, SNELL_COUNTER_PIECES, 13u)        ///< integrate: half pieces traced
+SNELL_CONST(uint, SNELL_COUNTER_PIECE_NODES, 14u)   ///< integrate: nodes accepted on them
+SNELL_CONST(uint, SNELL_COUNTER_PIECE_CUT, 15u)     ///< integrate: half pieces cut by the node cap or the loop budget
 SNELL_CONST(uint, SNELL_COUNTER_COUNT, 16u)
 
 /// Binding numbers of the render pipeline (set 0).
@@ -149,6 +156,21 @@ SNELL_CONST(uint, SNELL_SPEC_INDEX_MATCHED, 7u)
 SNELL_CONST(uint, SNELL_SPEC_SAMPLER, 8u)           ///< 0 independent, 1 sobol (core/rng.h Sampler)
 SNELL_CONST(uint, SNELL_SPEC_SPLIT_DEPTH, 9u)       ///< boundary events that follow both Fresnel branches
 SNELL_CONST(uint, SNELL_MAX_SPLIT_DEPTH, 3u)        ///< the Vulkan eye chain's pending-branch stack holds 3
+SNELL_CONST(uint, SNELL_SPEC_VOLUME_ESTIMATOR, 10u) ///< walter inside media: 0 sample (round 1), 1 integrate
+
+/// Root following along an eye segment (renderer/solver/root_curve.h TraceOptions, shaders/lib/solver/
+/// root_curve.glsl): the step control both back ends use. Lengths are fractions of the segment's length.
+SNELL_CONST(float, SNELL_TRACE_TARGET_CHANGE, 0.1f)        ///< shading normals: relative change of 1/D per step
+SNELL_CONST(float, SNELL_TRACE_TARGET_CHANGE_FLAT, 0.15f)  ///< flat triangles: the same
+SNELL_CONST(float, SNELL_TRACE_TARGET_MOVE, 0.5f)          ///< flat triangles: barycentric distance per step
+SNELL_CONST(float, SNELL_TRACE_FIRST_STEP, 0.015625f)      ///< shading: first step from the anchor (1/64)
+SNELL_CONST(float, SNELL_TRACE_FIRST_STEP_FLAT, 0.125f)    ///< flat: the same (1/8)
+SNELL_CONST(float, SNELL_TRACE_MAX_STEP, 0.25f)            ///< shading: largest step (exp(−σ_t t) and phase vary)
+SNELL_CONST(float, SNELL_TRACE_MAX_STEP_FLAT, 0.5f)
+SNELL_CONST(float, SNELL_TRACE_VANISH_RESOLUTION, 1e-5f)   ///< a vanishing root's end is bracketed to this
+/// Nodes one half piece may hold on the GPU (they are kept for the end-matched quadrature; the CPU keeps 1 024).
+/// A half piece cut here is counted in SNELL_COUNTER_PIECE_CUT: the bumpy sphere's average is 44 (docs/benchmarks.md).
+SNELL_CONST(uint, SNELL_TRACE_MAX_NODES_GPU, 128u)
 
 /// Per-invocation loop budget: lavapipe silently ends every loop of an invocation after 65,535 iterations in
 /// total (docs/platform.md). The shaders stop themselves well before, count it, and a test fails if they must.

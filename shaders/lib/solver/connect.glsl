@@ -117,6 +117,41 @@ void flush_solver_counters(uint roots) {
     g_solver_stack_overflows = g_solver_root_overflows = g_solver_clamped = 0u;
 }
 
+/// The connection of root `r` of triangle `t` for receiver `v` and light point `l`: directions, Fresnel
+/// transmittance and effective distance (twin of solver::build_connection). False where a leg is shorter than ε_len,
+/// the light leg grazes or D is not finite. D below η²·d_eff_min² is clamped to it and counted (§8.6; 0 = off).
+bool build_connection(SolverTriangle t, Root r, vec3 v, vec3 l, float eta, float eps_len, bool index_matched,
+                      float d_eff_min, out Connection c) {
+    c.p = r.p;
+    c.triangle = r.triangle;
+    c.scene_triangle = t.scene_triangle;
+    c.is_flat = t.is_flat;
+    c.n_g = t.ng;
+    c.n_s = t.is_flat ? t.ng : normalize((1.0 - r.uv.x - r.uv.y) * t.n0 + r.uv.x * t.n1 + r.uv.y * t.n2);
+    c.w_v = vec3(0.0), c.w_l = vec3(0.0);
+    c.cos_l = 0.0, c.cos_v = 0.0, c.transmittance = 0.0, c.D = 0.0;
+    // The receiver the root was solved for: V pushed under this triangle's plane when it lies on it (§10).
+    vec3 to_v = effective_receiver(t, v, eps_len) - r.p, to_l = l - r.p;
+    c.d_v = length(to_v), c.d_l = length(to_l);
+    if (!(c.d_v > eps_len) || !(c.d_l > eps_len)) return false;
+    c.w_v = to_v / c.d_v, c.w_l = to_l / c.d_l;
+    c.cos_l = dot(c.w_l, c.n_s);
+    c.cos_v = -dot(c.w_v, c.n_s);
+    if (!(c.cos_l > tol_grazing) || !(c.cos_v > 0.0)) return false;  // grazing: T → 0 and D → ∞ (§8.5)
+    c.transmittance = fresnel_transmittance_connection(c.cos_l, c.cos_v, eta);
+    if (index_matched) c.D = (c.d_v + c.d_l) * (c.d_v + c.d_l);
+    else if (t.is_flat) c.D = effective_distance_flat(c.d_v, c.d_l, c.cos_l, c.cos_v, eta);
+    else if (k_shading) c.D = effective_distance_ray_differential(t, r.p, c.w_v, c.w_l, c.d_v, c.d_l, eta);
+    else c.D = 0.0;
+    if (!(c.D > 0.0) || isinf(c.D) || isnan(c.D)) return false;
+    float floor_d = eta * eta * d_eff_min * d_eff_min;
+    if (d_eff_min > 0.0 && c.D < floor_d) {
+        c.D = floor_d;
+        ++g_solver_clamped;
+    }
+    return true;
+}
+
 /// Finds the connections from receiver `v` (inside medium `medium`) to light point `l` (outside) into
 /// g_connections and returns their number. D below η²·d_eff_min² is clamped to it and counted (§8.6; 0 = off).
 uint find_connections(uint medium, vec3 v, vec3 l, float d_eff_min) {
@@ -169,34 +204,10 @@ uint find_connections(uint medium, vec3 v, vec3 l, float d_eff_min) {
     for (uint i = 0u; i < g_root_count; ++i) {
         if (!solver_loop_tick(0u)) break;
         Root r = g_roots[i];
-        SolverTriangle t = solver_triangle_from_gpu(solver_tris[r.triangle]);
         Connection c;
-        c.p = r.p;
-        c.triangle = r.triangle;
-        c.scene_triangle = t.scene_triangle;
-        c.is_flat = t.is_flat;
-        c.n_g = t.ng;
-        c.n_s = t.is_flat ? t.ng : normalize((1.0 - r.uv.x - r.uv.y) * t.n0 + r.uv.x * t.n1 + r.uv.y * t.n2);
-        // The receiver the root was solved for: V pushed under this triangle's plane when it lies on it (§10).
-        vec3 to_v = effective_receiver(t, v, tq.eps_len) - r.p, to_l = l - r.p;
-        c.d_v = length(to_v), c.d_l = length(to_l);
-        if (!(c.d_v > tq.eps_len) || !(c.d_l > tq.eps_len)) continue;
-        c.w_v = to_v / c.d_v, c.w_l = to_l / c.d_l;
-        c.cos_l = dot(c.w_l, c.n_s);
-        c.cos_v = -dot(c.w_v, c.n_s);
-        if (!(c.cos_l > tol_grazing) || !(c.cos_v > 0.0)) continue;  // grazing: T → 0 and D → ∞ (§8.5)
-        c.transmittance = fresnel_transmittance_connection(c.cos_l, c.cos_v, eta);
-        if (index_matched) c.D = (c.d_v + c.d_l) * (c.d_v + c.d_l);
-        else if (t.is_flat) c.D = effective_distance_flat(c.d_v, c.d_l, c.cos_l, c.cos_v, eta);
-        else if (k_shading) c.D = effective_distance_ray_differential(t, r.p, c.w_v, c.w_l, c.d_v, c.d_l, eta);
-        else c.D = 0.0;
-        if (!(c.D > 0.0) || isinf(c.D) || isnan(c.D)) continue;
-        float floor_d = eta * eta * d_eff_min * d_eff_min;
-        if (d_eff_min > 0.0 && c.D < floor_d) {
-            c.D = floor_d;
-            ++g_solver_clamped;
-        }
-        g_connections[count++] = c;
+        if (build_connection(solver_triangle_from_gpu(solver_tris[r.triangle]), r, v, l, eta, tq.eps_len,
+                             index_matched, d_eff_min, c))
+            g_connections[count++] = c;
     }
     flush_solver_counters(count);
     return count;
