@@ -94,6 +94,8 @@ snell_add_test(snell_gpu_render_tests LABEL render TIMEOUT 1500
     SOURCES
         render/gpu_render_test.cpp
         render/gpu_sampler_test.cpp
+        render/gpu_integrate_test.cpp
+        render/gpu_timeout_test.cpp
     LIBS snell::gpu snell::cpu)
 # The Vulkan tests once more under VK_LAYER_KHRONOS_validation: every test fails on any validation message.
 add_test(NAME gpu_render_tests_under_validation

@@ -65,6 +65,12 @@ struct GpuRenderer::Impl {
     bool integrating() const {
         return settings.method == Method::walter && settings.volume_estimator == VolumeEstimator::integrate;
     }
+    /// Some medium's boundary has shading-normal triangles (whose pieces the 2-D solver follows).
+    bool shading_boundaries() const {
+        for (const GpuMedium& g : data.media)
+            if (g.range.w & SNELL_MEDIUM_HAS_SHADING) return true;
+        return false;
+    }
     /// K of GpuFrame::params.z: the anchors per segment (integrate) or the distance samples (otherwise).
     uint32_t strata_per_sample() const { return std::max(1u, integrating() ? settings.anchors : settings.volume_samples); }
 
@@ -86,6 +92,7 @@ struct GpuRenderer::Impl {
         pipeline = std::make_unique<ComputePipeline>(*ctx, spirv::render.data, spirv::render.size, SNELL_BINDING_COUNT,
                                                      uint32_t(sizeof(GpuDispatch)), spec);
         pipeline->bind({&frame, &bvh, &tris, &normals, &materials, &media, &lights, &pn, &solver_tris, &mean, &m2, &partial, &counters});
+        warm_up();
     }
 
     /// The pass order's row stride (layouts.h, GpuDispatch::strata.w): the integer nearest H/φ that is coprime to H,
@@ -95,6 +102,16 @@ struct GpuRenderer::Impl {
         uint32_t s = std::max(1u, uint32_t(std::lround(double(height) * 0.6180339887498949)));
         while (std::gcd(s, height) != 1) ++s;
         return s % height;
+    }
+
+    /// One dispatch in which every invocation returns at once, waited for without the context's timeout: lavapipe
+    /// compiles a pipeline at its first dispatch (20 s for the integrate pipeline on a loaded 2-core machine, more
+    /// when two processes compile at once), which is not the device hanging.
+    void warm_up() {
+        GpuDispatch d{};
+        d.work = glm::uvec4(0u, 0u, 0u, 0u);  // pixel count 0: main() returns before touching any buffer
+        d.strata = glm::uvec4(0u, 1u, 1u, 1u);
+        ctx->run_commands([&](VkCommandBuffer cb) { pipeline->record(cb, &d, 1); }, UINT64_MAX);
     }
 
     /// One dispatch; returns its wall time in seconds.
@@ -115,9 +132,11 @@ struct GpuRenderer::Impl {
     bool step(double target) {
         const uint32_t n = pixel_count();
         const uint32_t K = strata_per_sample();
-        // A few strata per dispatch keep every invocation far below lavapipe's loop budget (docs/platform.md); one
-        // anchor per dispatch with integrate, whose anchors each follow their roots' pieces.
-        const uint32_t chunk = std::min(K, integrating() ? 1u : 4u);
+        // A few strata per dispatch keep every invocation far below lavapipe's loop budget (docs/platform.md). With
+        // integrate the anchors of a segment share a dispatch on flat boundaries (measured: 21 000 loop iterations at
+        // most for four anchors on the cuboctahedron, 22% faster than one per dispatch), one per dispatch where
+        // shading-normal pieces are long (44 nodes per half piece on the bumpy sphere).
+        const uint32_t chunk = std::min(K, integrating() && shading_boundaries() ? 1u : 4u);
         // Size this step so that all its strata together take about `target`, from the cost per pixel the last
         // step measured, growing at most 2x per step: the cost per pixel differs by 100x between empty rows and the
         // medium (the row stride of the pass order spreads each step over the image, the cap guards what is left).

@@ -244,18 +244,26 @@ VkCommandBuffer Context::begin_commands() {
     return cb;
 }
 
-void Context::submit_and_wait(VkCommandBuffer cb) {
+void Context::submit_and_wait(VkCommandBuffer cb, uint64_t timeout_ns) {
     vk_check(vkEndCommandBuffer(cb), "vkEndCommandBuffer");
     VkSubmitInfo si{VK_STRUCTURE_TYPE_SUBMIT_INFO};
     si.commandBufferCount = 1;
     si.pCommandBuffers = &cb;
     vk_check(vkResetFences(m_device, 1, &m_fence), "vkResetFences");
+    const uint64_t timeout = timeout_ns ? timeout_ns : m_timeout_ns;
     VkResult r = vkQueueSubmit(m_queue, 1, &si, m_fence);
-    if (r == VK_SUCCESS) r = vkWaitForFences(m_device, 1, &m_fence, VK_TRUE, m_timeout_ns);
-    vkFreeCommandBuffers(m_device, m_pool, 1, &cb);
-    if (r == VK_TIMEOUT)
-        throw Error("a GPU dispatch did not finish within " + std::to_string(m_timeout_ns / 1000000000ull) +
+    if (r == VK_SUCCESS) r = vkWaitForFences(m_device, 1, &m_fence, VK_TRUE, timeout);
+    if (r == VK_TIMEOUT) {
+        // The work is still running: freeing its command buffer or unwinding into the destructors of the buffers it
+        // uses would pull them from under the device (lavapipe's worker thread crashed exactly so, when two
+        // processes compiled a large pipeline at once and its first dispatch ran past the timeout). Wait for the
+        // device first: a real GPU's watchdog ends a true hang with VK_ERROR_DEVICE_LOST, lavapipe has none.
+        vkDeviceWaitIdle(m_device);
+        vkFreeCommandBuffers(m_device, m_pool, 1, &cb);
+        throw Error("a GPU dispatch did not finish within " + std::to_string(timeout / 1000000000ull) +
                     " s (the device may be hung; use --backend cpu)");
+    }
+    vkFreeCommandBuffers(m_device, m_pool, 1, &cb);
     vk_check(r, "vkQueueSubmit/vkWaitForFences");
 }
 

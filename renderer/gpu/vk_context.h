@@ -53,15 +53,16 @@ public:
     /// Memory type with all `want` bits (and none of `avoid` when possible); throws if none.
     uint32_t memory_type(uint32_t type_bits, VkMemoryPropertyFlags want, VkMemoryPropertyFlags avoid = 0) const;
 
-    /// One-time command buffer: begin, record with `record`, submit, wait on a fence with the timeout.
+    /// One-time command buffer: begin, record with `record`, submit, wait on a fence with the timeout
+    /// (`timeout_ns`: the context's when 0; UINT64_MAX waits for as long as the work takes).
     template <typename F>
-    void run_commands(F&& record) {
+    void run_commands(F&& record, uint64_t timeout_ns = 0) {
         VkCommandBuffer cb = begin_commands();
         record(cb);
-        submit_and_wait(cb);
+        submit_and_wait(cb, timeout_ns);
     }
     VkCommandBuffer begin_commands();
-    void submit_and_wait(VkCommandBuffer cb);
+    void submit_and_wait(VkCommandBuffer cb, uint64_t timeout_ns = 0);
 
     /// Validation-layer messages (warnings and errors) seen so far.
     size_t validation_message_count() const;

@@ -211,7 +211,7 @@ vec3 receive(uint medium, Receiver r, inout Rng rng) {
 /// The medium segment that `integrate` is following roots along (piece_node_value's context).
 uint g_piece_medium = 0u;
 vec3 g_piece_origin = vec3(0.0), g_piece_dir = vec3(0.0, 0.0, 1.0);
-LightPoint g_piece_light;
+LightPoint g_piece_light = LightPoint(vec3(0.0), vec3(0.0), vec3(0.0), false);
 
 /// The integrand of a piece at its node (t, c): Tr(0, t)·σ_s·(what c carries to the volume receiver at t).
 vec3 piece_node_value(float t, Connection c) {

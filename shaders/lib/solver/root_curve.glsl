@@ -67,7 +67,7 @@ int branch_sign(TraceLine line, Connection c, vec3 v) {
 }
 
 Probe probe(SolverTriangle t, TraceLine line, vec3 v, vec2 predicted) {
-    Probe pr;
+    Probe pr = Probe(false, false, vec2(0.0), vec3(0.0), 0);
     pr.converged = false, pr.inside = false, pr.uv = predicted, pr.p = vec3(0.0), pr.sign = 0;
     TriangleQuery q = trace_query(t, line, v);
     if (k_index_matched && line.index_matched) {
@@ -182,7 +182,7 @@ HalfPiece trace_half_piece(TraceLine line, float t0, Connection start, vec3 valu
     vec3 p_pred = p;
     uint cand = tri, reloc = tri;
     vec2 uv_reloc = uv;
-    Probe pr;
+    Probe pr = Probe(false, false, vec2(0.0), vec3(0.0), 0);
     // The regula-falsi bracket of an edge crossing: [ta, tb] with the crossing barycentric wa ≥ 0 > wb.
     int edge = 0, kept = 0, edge_it = 0;
     float ta = 0.0, tb = 0.0, wa = 0.0, wb = 0.0;

@@ -1,0 +1,140 @@
+// The Vulkan twin of walter's `integrate` (shaders/lib/solver/root_curve.glsl, transport.glsl integrate_segment):
+// it converges to the CPU's integrate image on flat and shading-normal boundaries (mean z-test with a 1% power
+// floor), traces pieces without cutting them or running into lavapipe's loop budget, is quieter than the point
+// samples at equal spp, and has no fireflies where an edge bracket once sent a piece's end far off the segment.
+#include "cpu/cpu_renderer.h"
+#include "gpu/gpu_renderer.h"
+#include "scene/gltf_loader.h"
+#include "tests/support/gpu_renderer_gate.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <gtest/gtest.h>
+
+namespace snell {
+
+namespace {
+
+using test::make_gpu;
+
+RenderSettings settings(int size, uint32_t spp, uint32_t seed, VolumeEstimator e) {
+    RenderSettings s;
+    s.width = s.height = size;
+    s.spp = spp;
+    s.seed = seed;
+    s.sampler = Sampler::sobol;
+    s.split_depth = 1;
+    s.volume_estimator = e;
+    s.anchors = 4;
+    return s;
+}
+
+/// z of the difference of two images' means (all channels), from their variance images.
+double mean_z(const RenderResult& a, const RenderResult& b, double scale_b = 1.0) {
+    double ma = 0, mb = 0, v = 0;
+    for (size_t i = 0; i < a.mean.rgb.size(); ++i) {
+        ma += a.mean.rgb[i], mb += scale_b * b.mean.rgb[i];
+        v += a.variance.rgb[i] + scale_b * scale_b * b.variance.rgb[i];
+    }
+    return (ma - mb) / std::sqrt(v);
+}
+
+double image_mean(const Image& a) {
+    double m = 0;
+    for (float x : a.rgb) m += x;
+    return m / double(a.rgb.size());
+}
+
+/// Relative two-seed noise RMS(a − b)/√2 over the mean.
+double two_seed_noise(const Image& a, const Image& b) {
+    double d2 = 0;
+    for (size_t i = 0; i < a.rgb.size(); ++i) {
+        double d = double(a.rgb[i]) - double(b.rgb[i]);
+        d2 += d * d;
+    }
+    return std::sqrt(d2 / double(a.rgb.size()) / 2) / (0.5 * (image_mean(a) + image_mean(b)));
+}
+
+struct Case {
+    const char* scene;
+    int size;
+    uint32_t spp;
+};
+
+class GpuIntegrate : public ::testing::TestWithParam<Case> {};
+
+} // namespace
+
+TEST_P(GpuIntegrate, ConvergesToTheCpuIntegrate) {
+    const Case& k = GetParam();
+    Scene scene = load_scene(std::string(SNELL_SOURCE_DIR) + "/assets/" + k.scene + ".glb");
+    std::string why;
+    auto gpu = make_gpu(scene, settings(k.size, k.spp, 5, VolumeEstimator::integrate), why);
+    REQUIRE_GPU(gpu, why);
+    RenderResult g = gpu->render();
+    RenderResult c = cpu::CpuRenderer(scene, settings(k.size, k.spp, 6, VolumeEstimator::integrate)).render();
+    const double z = mean_z(g, c), z_biased = mean_z(g, c, 1.01);
+    std::printf("%s: gpu/cpu integrate mean ratio %.5f, z %.2f, with a 1%% bias %.2f; gpu half pieces %llu, nodes "
+                "%llu, cut %llu, max loop %u\n",
+                k.scene, image_mean(g.mean) / image_mean(c.mean), z, z_biased,
+                (unsigned long long)g.stats.solver.pieces_traced, (unsigned long long)g.stats.solver.piece_nodes,
+                (unsigned long long)g.stats.solver.piece_ends[3], g.gpu_max_loop);
+    // 4σ (a false failure is a 6e-5 event); the power floor: a 1% bias must fail the same test.
+    EXPECT_LT(std::abs(z), 4.0);
+    EXPECT_GT(std::abs(z_biased), 4.0) << "the test has no power at this sample count";
+    // The GPU path ran (pieces were traced), none was cut by the node cap or the loop budget, and lavapipe cut no
+    // invocation short.
+    EXPECT_GT(g.stats.solver.pieces_traced, 0u);
+    EXPECT_EQ(g.stats.solver.piece_ends[3], 0u);
+    EXPECT_EQ(g.gpu_budget_hits, 0u);
+    EXPECT_EQ(g.gpu_truncated, 0u);
+}
+
+// Sizes and sample counts give the 1% power floor on each: flat facets with edge ends (cuboctahedron), a flat box
+// over a floor (glass tile), and a shading-normal water surface whose pieces cross triangles (Pool).
+INSTANTIATE_TEST_SUITE_P(Scenes, GpuIntegrate,
+                         ::testing::Values(Case{"cuboctahedron", 32, 128}, Case{"glass_tile", 32, 64},
+                                           Case{"pool", 24, 32}),
+                         [](const ::testing::TestParamInfo<Case>& i) { return std::string(i.param.scene); });
+
+TEST(GpuIntegrateNoise, QuieterThanPointSamplesAtEqualSpp) {
+    // Measured on the cuboctahedron at 48², 8 spp with Sobol and the split: two-seed noise ~4% with integrate
+    // against ~15% with point samples (docs/benchmarks.md §5). 0.5× leaves room for the noise of the noise estimate
+    // and still fails if the pieces were not integrated (then integrate is sample with 4 anchors: about 0.5×·√… no
+    // better than 4 point samples, which is ≥ 0.5× of one).
+    Scene scene = load_scene(std::string(SNELL_SOURCE_DIR) + "/assets/cuboctahedron.glb");
+    double noise[2] = {0, 0};
+    for (int k = 0; k < 2; ++k) {
+        const VolumeEstimator e = k == 0 ? VolumeEstimator::sample : VolumeEstimator::integrate;
+        std::string why;
+        auto a = make_gpu(scene, settings(48, 8, 1, e), why);
+        REQUIRE_GPU(a, why);
+        Image ia = a->render().mean;
+        auto b = make_gpu(scene, settings(48, 8, 2, e), why);
+        REQUIRE_GPU(b, why);
+        noise[k] = two_seed_noise(ia, b->render().mean);
+    }
+    std::printf("gpu two-seed noise: sample %.4f, integrate %.4f\n", noise[0], noise[1]);
+    EXPECT_LT(noise[1], 0.5 * noise[0]);
+}
+
+TEST(GpuIntegrateNoise, NoFireflyWhereAnEdgeBracketMissed) {
+    // The cuboctahedron at 64², 16 spp, seed 1: before the edge bracket's secant was kept inside its bracket, a
+    // root leaving through an unowned edge band ended its piece at t = −4.4 and one pixel read 154 against an image
+    // maximum of 0.07 with point samples. The same pixels' point-sample image bounds every integrate pixel within
+    // a factor 10 (a smooth estimator of the same integrand; the brightest pixels are caustic, measured 1.0–1.1×).
+    Scene scene = load_scene(std::string(SNELL_SOURCE_DIR) + "/assets/cuboctahedron.glb");
+    std::string why;
+    auto a = make_gpu(scene, settings(64, 16, 1, VolumeEstimator::integrate), why);
+    REQUIRE_GPU(a, why);
+    auto b = make_gpu(scene, settings(64, 16, 1, VolumeEstimator::sample), why);
+    REQUIRE_GPU(b, why);
+    const Image ia = a->render().mean, ib = b->render().mean;
+    const float max_a = *std::max_element(ia.rgb.begin(), ia.rgb.end());
+    const float max_b = *std::max_element(ib.rgb.begin(), ib.rgb.end());
+    std::printf("largest pixel-channel: integrate %.4f, sample %.4f\n", max_a, max_b);
+    EXPECT_LT(max_a, 10.0f * max_b);
+}
+
+} // namespace snell
