@@ -1,6 +1,7 @@
 // `snell info SCENE`: the scene summary and the analysis that decides which machinery renderers build.
 #include "app/cli.h"
 #include "app/commands.h"
+#include "app/render_options.h"
 #include "scene/gltf_loader.h"
 #include "scene/scene_analysis.h"
 
@@ -25,9 +26,9 @@ int run_info(int argc, char** argv, int first) {
                 "Loads SCENE with every validation rule and prints its summary: geometry, media, materials,\n"
                 "lights and camera, and the analysis that decides what the renderers will run (1-D Newton for flat\n"
                 "boundaries, 2-D Gauss-Newton for shading normals, inner visibility only with occluders, ...).",
-                {}, {"SCENE"}, 1, 1);
+                {default_light_option()}, {"SCENE"}, 1, 1);
     if (!cmd.parse(argc, argv, first)) return k_exit_ok;
-    const Scene s = load_scene(cmd.positionals()[0]);
+    const Scene s = load_scene(cmd.positionals()[0], LoadLimits{}, parse_load_options(cmd));
     const SceneAnalysis a = analyze_scene(s);
 
     std::printf("scene: %s\n", s.source.c_str());
@@ -57,11 +58,13 @@ int run_info(int argc, char** argv, int first) {
     std::printf("lights: %zu\n", s.lights.size());
     for (const Light& l : s.lights) {
         if (l.radius > 0)
-            std::printf("  '%s' sphere at %s, radius %.6g, intensity %s W/sr (radiance I/(pi r^2))\n", l.name.c_str(),
-                        v3(l.position).c_str(), l.radius, v3(l.intensity).c_str());
+            std::printf("  '%s' %s at %s, radius %.6g, intensity %s W/sr (radiance I/(pi r^2))\n", l.name.c_str(),
+                        light_kind(l).c_str(), v3(l.position).c_str(), l.radius, v3(l.intensity).c_str());
         else
-            std::printf("  '%s' point at %s, intensity %s W/sr\n", l.name.c_str(), v3(l.position).c_str(),
-                        v3(l.intensity).c_str());
+            std::printf("  '%s' %s at %s, intensity %s W/sr\n", l.name.c_str(), light_kind(l).c_str(),
+                        v3(l.position).c_str(), v3(l.intensity).c_str());
+        if (l.is_default)
+            std::printf("      the file has no light: placed relative to the camera (f3d's key light); --no-default-light removes it\n");
     }
     const Camera& c = s.camera;
     std::printf("camera: %s, position %s, forward %s, up %s, yfov %.4g deg, aspect %.4g\n",

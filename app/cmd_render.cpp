@@ -30,6 +30,7 @@ Command render_command() {
         {"--quiet", "", "no progress output"},
     };
     for (const OptionSpec& s : render_option_specs()) o.push_back(s);
+    o.push_back(default_light_option());
     return Command("render", "SCENE [options]",
                    "Renders SCENE headless and writes the image. Single scattering inside refractive media is connected to\n"
                    "the lights by the chosen --method; Ctrl-C stops after the current pass and writes the image with its\n"
@@ -66,7 +67,7 @@ int run_render(int argc, char** argv, int first) {
     float exposure = float(cmd.get_double("--exposure", 0.0, -40.0, 40.0));
     const bool quiet = cmd.has("--quiet");
 
-    Scene scene = load_scene(scene_path);
+    Scene scene = load_scene(scene_path, LoadLimits{}, parse_load_options(cmd));
     RenderSettings settings = parse_render_settings(cmd, scene, backend == "cpu");
     if (!quiet)
         for (const std::string& w : scene.warnings) std::fprintf(stderr, "snell render: warning: %s\n", w.c_str());

@@ -29,6 +29,7 @@ int run_view(int argc, char** argv, int first) {
         if (s.name != "--size" && s.name != "--time-limit" && s.name != "--spp" && s.name != "--threads" && s.name.rfind("--no-", 0) != 0 &&
             s.name != "--oracle")
             o.push_back(s);
+    o.push_back(default_light_option());
     Command cmd("view", "SCENE [options]",
                 "Opens SCENE in a window and refines it progressively on the GPU (or lavapipe). Left-drag orbits around\n"
                 "the focal point, middle or Shift-drag pans, the wheel zooms, Enter resets the view. The light moves:\n"
@@ -53,7 +54,7 @@ int run_view(int argc, char** argv, int first) {
     v.tone_mapper = parse_tone_mapper(cmd.get_choice("--tonemap", "pbr-neutral", {"pbr-neutral", "aces", "linear"}));
     v.frame_budget = cmd.get_double("--frame-budget", 83.0, 5.0, 10000.0) / 1000.0;
     v.context.device = cmd.get("--device");
-    Scene scene = load_scene(v.scene_path);
+    Scene scene = load_scene(v.scene_path, LoadLimits{}, parse_load_options(cmd));
     v.settings = parse_render_settings(cmd, scene, false);
     if (cmd.has("--size")) {
         auto [w, h] = parse_size("--size", cmd.get("--size"), 8192);

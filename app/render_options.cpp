@@ -32,6 +32,16 @@ std::vector<OptionSpec> render_option_specs() {
     };
 }
 
+OptionSpec default_light_option() {
+    return {"--no-default-light", "", "a file with no light stays unlit (default: it gets a key light above and right of the camera, f3d's convention)"};
+}
+
+LoadOptions parse_load_options(const Command& cmd) {
+    LoadOptions options;
+    options.default_light = !cmd.has("--no-default-light");
+    return options;
+}
+
 RenderSettings parse_render_settings(const Command& cmd, Scene& scene, bool cpu) {
     RenderSettings s;
     s.method = parse_method(cmd.get_choice("--method", "walter", {"walter", "naive", "pathtrace"}));

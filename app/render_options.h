@@ -2,6 +2,7 @@
 #pragma once
 
 #include "app/cli.h"
+#include "scene/gltf_loader.h"
 #include "scene/scene.h"
 #include "solver/render_settings.h"
 
@@ -11,6 +12,12 @@ namespace snell::app {
 
 /// Options every rendering command accepts (method, spp, size, seed, light, oracle, ablations ...).
 std::vector<OptionSpec> render_option_specs();
+
+/// `--no-default-light`, for every command that loads a scene (info, render, view).
+OptionSpec default_light_option();
+
+/// The loader options the command line asks for: the default light unless --no-default-light.
+LoadOptions parse_load_options(const Command& cmd);
 
 /// Builds settings from parsed options; `scene` provides the default size (its camera's aspect) and is edited by
 /// --light. Throws UsageError on impossible values and snell::Error on an invalid light position.

@@ -7,6 +7,7 @@ add_library(snell_scene STATIC
     scene_validate.cpp
     scene_analysis.cpp
     scene_edit.cpp
+    default_light.cpp
     bvh.cpp
 )
 target_link_libraries(snell_scene PUBLIC snell::core PRIVATE snell::warnings snell::tinygltf snell::stb snell::embree)

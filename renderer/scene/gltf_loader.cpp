@@ -5,6 +5,7 @@
 // the URIs are also checked up front so the error names the element.
 #include "scene/gltf_loader.h"
 
+#include "scene/default_light.h"
 #include "scene/gltf_internal.h"
 
 #include <cstring>
@@ -306,7 +307,7 @@ bool load_image_capped(tinygltf::Image* image, const int index, std::string* err
 }
 
 Scene parse(const uint8_t* data, size_t size, const std::string& name, bool binary, const std::string& base_dir,
-            const LoadLimits& limits) {
+            const LoadLimits& limits, const LoadOptions& options) {
     Scene scene;
     scene.source = name;
     Context ctx;
@@ -352,12 +353,14 @@ Scene parse(const uint8_t* data, size_t size, const std::string& name, bool bina
 
     gltf_detail::convert_model(ctx, model);
     gltf_detail::validate_scene(ctx);
+    if (options.default_light) add_default_light(scene);
+    if (scene.lights.empty() && !scene.triangles.empty()) ctx.warn("the scene has no light snell renders: renders will be black");
     return scene;
 }
 
 } // namespace
 
-Scene load_scene(const std::string& path, const LoadLimits& limits) {
+Scene load_scene(const std::string& path, const LoadLimits& limits, const LoadOptions& options) {
     std::error_code ec;
     if (!fs::exists(path, ec)) throw Error(path + ": file not found");
     if (!fs::is_regular_file(path, ec)) throw Error(path + ": not a regular file");
@@ -371,12 +374,12 @@ Scene load_scene(const std::string& path, const LoadLimits& limits) {
     bool binary = bytes.size() >= 4 && read_u32(bytes.data()) == k_glb_magic;
     std::string dir = fs::path(path).parent_path().string();
     if (dir.empty()) dir = ".";
-    return parse(bytes.data(), bytes.size(), path, binary, dir, limits);
+    return parse(bytes.data(), bytes.size(), path, binary, dir, limits, options);
 }
 
 Scene load_scene_from_memory(const uint8_t* data, size_t size, const std::string& name, bool binary,
-                             const std::string& base_dir, const LoadLimits& limits) {
-    return parse(data, size, name, binary, base_dir, limits);
+                             const std::string& base_dir, const LoadLimits& limits, const LoadOptions& options) {
+    return parse(data, size, name, binary, base_dir, limits, options);
 }
 
 } // namespace snell

@@ -10,4 +10,8 @@ Bounds3 triangle_bounds(const Scene& scene, uint32_t first, uint32_t count) {
     return b;
 }
 
+std::string light_kind(const Light& light) {
+    return std::string(light.is_default ? "default " : "") + (light.radius > 0 ? "sphere" : "point");
+}
+
 } // namespace snell

@@ -45,7 +45,12 @@ struct Light {
     glm::dvec3 position{0.0};
     glm::dvec3 intensity{1.0};   ///< radiant intensity, W/sr, linear RGB (glTF intensity · color)
     double radius = 0.0;         ///< 0 = point light
+    bool is_default = false;     ///< placed by add_default_light (the file has no light), not read from the file
 };
+
+/// The kind of a light as `snell info` and the viewer overlay name it: "point" or "sphere", with "default "
+/// in front for the light add_default_light placed.
+std::string light_kind(const Light& light);
 
 /// One medium boundary: a contiguous triangle range, closed and outward oriented (checked at load).
 struct Boundary {

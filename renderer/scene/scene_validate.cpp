@@ -133,7 +133,6 @@ void validate_scene(Context& ctx) {
             ctx.error("camera", "lies inside the medium boundary " + s.boundaries[b].name +
                                     " (the camera must be outside every medium)");
     if (s.triangles.empty()) ctx.warn("the scene has no triangles");
-    if (s.lights.empty() && !s.triangles.empty()) ctx.warn("the scene has no point lights: renders will be black");
 }
 
 } // namespace snell::gltf_detail

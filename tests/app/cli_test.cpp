@@ -110,6 +110,45 @@ TEST(Cli, RenderWritesValidOutputsWithMetadata) {
     EXPECT_EQ(read_image(dir + "/a.png").width, 8);
 }
 
+TEST(Cli, AFileWithoutALightGetsTheDefaultLight) {
+    // The files people bring (Blender's and Khronos' test files) mostly have no light: each gets the default key
+    // light, said by `info`, and renders something visible; --no-default-light leaves it unlit and exactly black.
+    const std::string external = std::string(SNELL_SHARED_DIR) + "/assets-external/";
+    const char* unlit[] = {"BlenderIO-AttenuationTest/16_volume.gltf", "BlenderIO-Cube/01_cube.gltf",
+                           "BlenderIO-IORTest/17_ior.gltf", "BlenderIO-Sphere/01_sphere.gltf",
+                           "BlenderIO-Suzanne/02_suzanne.gltf", "BlenderIO-TransmissionTest/15_transmission.gltf",
+                           "tinygltf-models/Cube/Cube.gltf"};
+    std::string dir = test::make_temp_dir("cli-default-light");
+    for (const char* rel : unlit) {
+        SCOPED_TRACE(rel);
+        const std::string path = external + rel;
+        CliRun info = snell("info " + path);
+        ASSERT_EQ(info.code, 0) << info.err;
+        EXPECT_NE(info.out.find("lights: 1\n  'default light' default sphere"), std::string::npos) << info.out;
+        EXPECT_NE(info.out.find("added the default light"), std::string::npos) << info.out;
+        CliRun off = snell("info " + path + " --no-default-light");
+        ASSERT_EQ(off.code, 0) << off.err;
+        EXPECT_NE(off.out.find("lights: 0\n"), std::string::npos) << off.out;
+        EXPECT_EQ(off.out.find("default"), std::string::npos) << off.out;
+        const std::string render = "render " + path + " --backend cpu --spp 1 --size 32x32 --quiet --out ";
+        CliRun lit = snell(render + dir + "/lit.exr");
+        ASSERT_EQ(lit.code, 0) << lit.err;
+        CliRun dark = snell(render + dir + "/dark.exr --no-default-light");
+        ASSERT_EQ(dark.code, 0) << dark.err;
+        // Lit: a visible image (the dimmest of these means is 0.0145, the Suzanne; 1e-3 is 1/15 of it). Unlit: no
+        // light at all, so every pixel is exactly 0 (the negative control: the default light is what lights it).
+        glm::dvec3 m = read_image(dir + "/lit.exr").mean();
+        EXPECT_GT(m.x + m.y + m.z, 1e-3);
+        EXPECT_EQ(read_image(dir + "/dark.exr").mean(), glm::dvec3(0.0));
+    }
+    // A file with a light keeps its own.
+    CliRun teapot = snell("info " + k_assets + "teapot.glb");
+    ASSERT_EQ(teapot.code, 0) << teapot.err;
+    EXPECT_EQ(teapot.out.find("default"), std::string::npos) << teapot.out;
+    for (const char* c : {"info", "render", "view"})
+        EXPECT_NE(snell(std::string(c) + " --help").out.find("--no-default-light"), std::string::npos) << c;
+}
+
 TEST(Cli, BadArgumentsGiveOneLineAndExitTwo) {
     std::string dir = test::make_temp_dir("cli-bad");
     const std::string scene = k_assets + "cuboctahedron.glb --backend cpu --out " + dir + "/x.exr ";
