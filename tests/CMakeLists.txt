@@ -44,6 +44,7 @@ snell_add_test(snell_unit_tests LABEL unit
         unit/error_curve_test.cpp
         unit/viewer_script_test.cpp
         unit/default_light_test.cpp
+        unit/volume_scatter_test.cpp
         ${PROJECT_SOURCE_DIR}/app/bench/error_curve.cpp
         ${PROJECT_SOURCE_DIR}/app/viewer/script.cpp
     LIBS snell::solver snell::scene snell::core)

@@ -8,6 +8,7 @@ add_library(snell_scene STATIC
     scene_analysis.cpp
     scene_edit.cpp
     default_light.cpp
+    volume_scatter.cpp
     bvh.cpp
 )
 target_link_libraries(snell_scene PUBLIC snell::core PRIVATE snell::warnings snell::tinygltf snell::stb snell::embree)

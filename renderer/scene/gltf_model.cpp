@@ -2,6 +2,7 @@
 // checks, primitives, materials and media, lights and the camera. Every rejection names the glTF element.
 #include "core/math.h"
 #include "scene/gltf_internal.h"
+#include "scene/volume_scatter.h"
 
 #include <algorithm>
 #include <cmath>
@@ -339,8 +340,10 @@ ParsedMaterial parse_material(Context& ctx, const tinygltf::Model& m, int index)
     const tinygltf::Value* vol = ext_object(mat.extensions, "KHR_materials_volume");
     const tinygltf::Value* ior_ext = ext_object(mat.extensions, "KHR_materials_ior");
     const tinygltf::Value* med = ext_object(mat.extensions, "SNELL_medium");
+    const tinygltf::Value* scatter = ext_object(mat.extensions, "KHR_materials_volume_scatter");
     for (auto [ptr, name] : {std::pair{tr, "KHR_materials_transmission"}, std::pair{vol, "KHR_materials_volume"},
-                             std::pair{ior_ext, "KHR_materials_ior"}, std::pair{med, "SNELL_medium"}})
+                             std::pair{ior_ext, "KHR_materials_ior"}, std::pair{med, "SNELL_medium"},
+                             std::pair{scatter, "KHR_materials_volume_scatter"}})
         if (ptr && !ptr->IsObject()) ctx.error(who, std::string(name) + " is not an object");
     if (tr) {
         transmission = number_field(ctx, *tr, "transmissionFactor", who + " KHR_materials_transmission").value_or(0.0);
@@ -362,9 +365,29 @@ ParsedMaterial parse_material(Context& ctx, const tinygltf::Model& m, int index)
             ctx.error(who, "attenuationColor must lie in [0, 1]");
         if (attenuation_distance && !(*attenuation_distance > 0)) ctx.error(who, "attenuationDistance must be > 0");
     }
+    // The Khronos draft's scattering (volume_scatter.h). Its multi-scatter albedo was `multiscatterColor` in the draft
+    // of PR #2453 and is `multiscatterColorFactor` at the PR's head: both are read, one at a time.
+    glm::dvec3 multiscatter(0.0);
+    double anisotropy = 0.0;
+    if (scatter) {
+        std::string sw = who + " KHR_materials_volume_scatter";
+        auto old_name = vec3_field(ctx, *scatter, "multiscatterColor", sw);
+        auto new_name = vec3_field(ctx, *scatter, "multiscatterColorFactor", sw);
+        if (old_name && new_name) ctx.error(sw, "has both multiscatterColor and multiscatterColorFactor (one name of the draft's multi-scatter albedo)");
+        multiscatter = old_name ? *old_name : new_name.value_or(glm::dvec3(0.0));
+        if (glm::any(glm::lessThan(multiscatter, glm::dvec3(0.0))) || glm::any(glm::greaterThan(multiscatter, glm::dvec3(1.0))))
+            ctx.error(sw, std::string(old_name ? "multiscatterColor" : "multiscatterColorFactor") + " must lie in [0, 1]");
+        anisotropy = number_field(ctx, *scatter, "scatterAnisotropy", sw).value_or(0.0);
+        if (!(anisotropy > -1.0 && anisotropy < 1.0)) ctx.error(sw, "scatterAnisotropy must lie in (-1, 1)");
+        if (scatter->Has("multiscatterColorTexture"))
+            ctx.warn_once("scatter-texture:" + who, sw + ": multiscatterColorTexture is not read (the factor alone is used)");
+    }
 
     bool boundary = transmission > 0 && thickness > 0;
     if (!boundary) {
+        if (scatter)
+            ctx.warn_once("scatter-opaque:" + who, who + ": KHR_materials_volume_scatter is ignored: the material is not a medium "
+                                                         "boundary (it needs transmission and a volume thickness)");
         if (transmission > 0)
             ctx.warn_once("thin:" + who, who + ": transmission without KHR_materials_volume thickness is rendered as an opaque surface");
         if (mat.pbrMetallicRoughness.baseColorTexture.index >= 0) {
@@ -390,6 +413,24 @@ ParsedMaterial parse_material(Context& ctx, const tinygltf::Model& m, int index)
         if (glm::any(glm::lessThan(medium.sigma_s, glm::dvec3(0.0))) || glm::any(glm::lessThan(medium.sigma_a, glm::dvec3(0.0))))
             ctx.error(mw, "sigmaS and sigmaA must be >= 0");
         if (!(medium.g > -1.0 && medium.g < 1.0)) ctx.error(mw, "g must lie in (-1, 1)");
+        // SNELL_medium states σ_s, σ_a and g exactly, the draft a perceived colour through an approximate
+        // conversion that may still change: the project's own statement wins.
+        if (scatter)
+            ctx.warn_once("scatter-medium:" + who, who + ": has both SNELL_medium and KHR_materials_volume_scatter: "
+                                                         "SNELL_medium is used, KHR_materials_volume_scatter is ignored");
+    } else if (scatter) {
+        // σ_t from KHR_materials_volume's attenuation, which now counts scattering as well (the draft's "Attenuation").
+        glm::dvec3 c = attenuation_color.value_or(glm::dvec3(1.0));
+        glm::dvec3 sigma_t(0.0);
+        if (attenuation_distance) {
+            if (glm::any(glm::lessThanEqual(c, glm::dvec3(0.0))))
+                ctx.error(who, "attenuationColor 0 with a finite attenuationDistance means infinite extinction");
+            sigma_t = -glm::log(c) / *attenuation_distance;
+        }
+        apply_volume_scatter(medium, sigma_t, multiscatter, anisotropy);
+        if (!glm::any(glm::greaterThan(medium.sigma_s, glm::dvec3(0.0))))
+            ctx.warn(who + ": KHR_materials_volume_scatter gives sigma_s = 0 (multiscatterColor 0 or no attenuationDistance): "
+                           "nothing will single-scatter");
     } else {
         // Absorption only, from the ratified volume extension: sigma_a = -ln(c)/d (infinite d: no absorption).
         glm::dvec3 c = attenuation_color.value_or(glm::dvec3(1.0));
@@ -762,7 +803,8 @@ void convert_model(Context& ctx, const tinygltf::Model& m) {
     for (size_t v = 0; v < m.bufferViews.size(); ++v) checked_view(ctx, m, int(v), idx("bufferViews", v));
     for (const std::string& req : m.extensionsRequired) {
         static const std::set<std::string> supported = {"KHR_materials_ior", "KHR_materials_transmission",
-                                                        "KHR_materials_volume", "KHR_lights_punctual"};
+                                                        "KHR_materials_volume", "KHR_materials_volume_scatter",
+                                                        "KHR_lights_punctual"};
         if (!supported.count(req)) ctx.error("extensionsRequired", "requires unsupported extension " + req);
     }
 

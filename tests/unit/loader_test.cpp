@@ -278,7 +278,8 @@ TEST(Loader, KnownExtensionThatIsNotAnObjectIsAnError) {
     for (const nlohmann::json& bad : bad_values) {
         SCOPED_TRACE(bad.dump());
         for (const char* ext :
-             {"SNELL_medium", "KHR_materials_volume", "KHR_materials_ior", "KHR_materials_transmission"})
+             {"SNELL_medium", "KHR_materials_volume", "KHR_materials_ior", "KHR_materials_transmission",
+              "KHR_materials_volume_scatter"})
             expect_not_an_object([&](nlohmann::json& d) { d["materials"][0]["extensions"][ext] = bad; },
                                  std::string("materials[0].extensions.") + ext);
         expect_not_an_object(
