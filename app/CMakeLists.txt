@@ -12,6 +12,7 @@ add_executable(snell
     render_options.cpp
     render_output.cpp
     viewer/camera_control.cpp
+    viewer/display_rows.cpp
     viewer/script.cpp
     viewer/vulkan_window.cpp
     viewer/viewer.cpp

@@ -15,8 +15,8 @@ int run_view(int argc, char** argv, int first) {
     std::vector<OptionSpec> o = {
         {"--size", "WxH", "window size (default 512 wide, height from the camera's aspect); the render follows the window"},
         {"--device", "NAME|INDEX", "Vulkan device (default: a real GPU when present, else lavapipe)"},
-        {"--frames", "N", "stop after N frames (default: run until the window closes)"},
-        {"--script", "FILE", "scripted input: frames, orbit, pan, zoom, light, light-drag, method, compare, screenshot ..."},
+        {"--frames", "N", "stop after N frames, script or not (default: run until the window closes or the script ends)"},
+        {"--script", "FILE", "scripted input: frames, spp, orbit, pan, zoom, light, light-drag, method, compare, screenshot ...; the viewer stops at its end"},
         {"--screenshot", "FILE", "when the viewer stops, write what it shows (.png) or the accumulated mean (.exr)"},
         {"--screenshot-template", "T", "F12 file names without extension (default snell-{scene}-{spp}spp-{n}; also {method})"},
         {"--no-overlay", "", "start with the overlay hidden (H toggles it)"},

@@ -43,10 +43,12 @@ snell_add_test(snell_unit_tests LABEL unit
         unit/pn_tree_test.cpp
         unit/error_curve_test.cpp
         unit/viewer_script_test.cpp
+        unit/viewer_display_test.cpp
         unit/default_light_test.cpp
         unit/volume_scatter_test.cpp
         ${PROJECT_SOURCE_DIR}/app/bench/error_curve.cpp
         ${PROJECT_SOURCE_DIR}/app/viewer/script.cpp
+        ${PROJECT_SOURCE_DIR}/app/viewer/display_rows.cpp
     LIBS snell::solver snell::scene snell::core)
 add_dependencies(snell_unit_tests snell)
 

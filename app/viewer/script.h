@@ -1,5 +1,7 @@
-// Scripted viewer input (for tests and reproducible demos): one command per line, '#' starts a comment.
+// Scripted viewer input (for tests and reproducible demos): one command per line, '#' starts a comment. The viewer
+// stops when the script has run to its end (or at --frames N, whichever comes first).
 //
+//   spp N                wait until every image on screen (walter, naive, or both in a split) has N samples/pixel
 //   frames N             run N frames without input          orbit DX DY        left-drag by DX, DY pixels
 //   pan DX DY            middle-drag                         zoom STEPS         wheel (positive: closer)
 //   reset                Enter (initial view)                light X Y Z        put the light there

@@ -1,9 +1,12 @@
 // The viewer's frame loop: input (mouse, keys, script) edits the camera, the light and the parameters, any edit
 // restarts the accumulation at once, the renderer works for what the frame budget leaves, and the tone-mapped
-// accumulation plus the ImGui overlay are presented.
+// accumulation plus the ImGui overlay are presented. Every image on screen (walter, or walter | naive in a split)
+// is shown only through rows it has rendered (display_rows.h), and a script's waits ("spp N", a screenshot) wait
+// for every image on screen.
 #include "app/viewer/viewer.h"
 
 #include "app/viewer/camera_control.h"
+#include "app/viewer/display_rows.h"
 #include "app/viewer/script.h"
 #include "app/viewer/vulkan_window.h"
 #include "core/error.h"
@@ -232,11 +235,16 @@ int run_viewer(const ViewerOptions& options, Scene scene_in) {
     std::unique_ptr<gpu::GpuRenderer> main_renderer = std::make_unique<gpu::GpuRenderer>(ctx, s.scene, rs);
     std::unique_ptr<gpu::GpuRenderer> naive_renderer;  // created when a comparison is first asked for
 
-    gpu::ComputePipeline present(ctx, spirv::present.data, spirv::present.size, 3, 48);
-    std::unique_ptr<gpu::Buffer> pixels;
+    gpu::ComputePipeline present(ctx, spirv::present.data, spirv::present.size, 5, 48);
+    std::unique_ptr<gpu::Buffer> pixels, rows_a, rows_b;  // rows_*: per screen row, the accumulation row shown
     auto ensure_pixels = [&]() {
         size_t bytes = size_t(vw.extent().width) * vw.extent().height * 4;
         if (!pixels || pixels->size() < bytes) pixels = std::make_unique<gpu::Buffer>(ctx, std::max<size_t>(bytes, 16));
+        size_t row_bytes = size_t(vw.extent().height) * 4;
+        if (!rows_a || rows_a->size() < row_bytes) {
+            rows_a = std::make_unique<gpu::Buffer>(ctx, std::max<size_t>(row_bytes, 16));
+            rows_b = std::make_unique<gpu::Buffer>(ctx, std::max<size_t>(row_bytes, 16));
+        }
     };
 
     // Dear ImGui.
@@ -289,7 +297,8 @@ int run_viewer(const ViewerOptions& options, Scene scene_in) {
     const std::string scene_name = std::filesystem::path(options.scene_path).stem().string();
     size_t script_pos = 0;
     int script_wait = 0;
-    uint32_t script_wait_spp = 0;  // "spp N": the shown accumulation must reach N samples before the script goes on
+    uint32_t script_wait_spp = 0;  // "spp N": every image on screen must reach N samples before the script goes on
+    int script_wait_line = 0;      // the script line of that "spp N"
     int frames = 0;
     double frame_ms = 0, work_ms = 0, samples_per_second = 0;
     double acquire_seconds = 0, work_seconds = 0;  // totals for the exit line: waiting for the swapchain, rendering
@@ -323,20 +332,39 @@ int run_viewer(const ViewerOptions& options, Scene scene_in) {
         std::fprintf(stderr, "snell view: wrote %s\n", path.c_str());
     };
 
+    // The images on screen: walter alone, naive alone (toggle) or both (split). A naive image asked for but not
+    // created yet (it is made later in the frame) counts as one with no samples.
+    auto naive_on_screen = [&]() { return s.compare == Compare::split || (s.compare == Compare::toggle && s.show_naive); };
+    auto main_on_screen = [&]() { return !(s.compare == Compare::toggle && s.show_naive); };
+    auto samples_on_screen = [&]() {
+        uint32_t n = main_on_screen() ? main_renderer->samples() : UINT32_MAX;
+        if (naive_on_screen()) n = std::min(n, naive_renderer ? naive_renderer->samples() : 0u);
+        return n;
+    };
+    auto describe_on_screen = [&]() {
+        std::string d;
+        if (main_on_screen()) d += std::string(method_name(s.method)) + " " + std::to_string(main_renderer->samples()) + " spp";
+        if (naive_on_screen())
+            d += std::string(d.empty() ? "" : ", ") + "naive " + std::to_string(naive_renderer ? naive_renderer->samples() : 0u) + " spp";
+        return d;
+    };
+
     while (!glfwWindowShouldClose(window)) {
         if (vw.minimized()) glfwWaitEventsTimeout(0.05);
         else glfwPollEvents();
 
         // Scripted input: each command applies before the next frame; "frames N" waits N frames, "spp N" waits until
-        // the shown image has N samples per pixel, and a screenshot waits for at least one (on a loaded machine a
-        // frame's budget may cover only part of the image, and an empty accumulation is no picture).
-        const gpu::GpuRenderer& shown_now =
-            (s.compare == Compare::toggle && s.show_naive && naive_renderer) ? *naive_renderer : *main_renderer;
+        // every image on screen has N samples per pixel, and a screenshot waits for at least one in each (on a loaded
+        // machine a frame's budget may cover only part of the image, and an empty accumulation is no picture).
         if (script_wait > 0) --script_wait;
-        else if (script_wait_spp > 0 && shown_now.samples() < script_wait_spp) {
+        else if (script_wait_spp > 0 && samples_on_screen() < script_wait_spp) {
         } else if (script_screenshot.empty()) {
+            if (script_wait_spp > 0)
+                std::fprintf(stderr, "snell view: script line %d: spp %u reached (%s)\n", script_wait_line, script_wait_spp,
+                             describe_on_screen().c_str());
             script_wait_spp = 0;
             while (script_pos < script.size() && script_wait == 0 && script_wait_spp == 0) {
+                script_wait_line = script[script_pos].line;
                 script_wait = apply_script(script[script_pos++], s, window, script_screenshot, script_wait_spp);
                 if (!script_screenshot.empty()) break;
             }
@@ -394,14 +422,25 @@ int run_viewer(const ViewerOptions& options, Scene scene_in) {
         } else {
             main_renderer->work_for(budget);
         }
-        work_ms = std::chrono::duration<double, std::milli>(clock_type::now() - work_start).count();
-        work_seconds += work_ms / 1000.0;
-        if (work_ms > 0) samples_per_second = double(main_renderer->samples() - before) * ext.width * ext.height / (work_ms / 1000.0);
-
         // Tone-map into the pixel buffer, copy to the swapchain image, draw the overlay.
         gpu::GpuRenderer& a = (s.compare == Compare::toggle && s.show_naive && naive_renderer) ? *naive_renderer : *main_renderer;
         gpu::GpuRenderer& bref = (s.compare == Compare::split && naive_renderer) ? *naive_renderer : a;
-        present.bind({&a.mean_buffer(), &bref.mean_buffer(), pixels.get()});
+        // Each image is shown through its finished rows only; one that has none yet (just restarted) works on until
+        // it has its first row, which costs at most one row of samples.
+        auto row_map = [&](gpu::GpuRenderer& r) {
+            std::vector<uint32_t> map = nearest_finished_rows(r.finished_rows(), uint32_t(r.height()));
+            while (map.empty()) {
+                r.work_for(0.0);
+                map = nearest_finished_rows(r.finished_rows(), uint32_t(r.height()));
+            }
+            return map;
+        };
+        rows_a->upload(row_map(a));
+        rows_b->upload(row_map(bref));
+        work_ms = std::chrono::duration<double, std::milli>(clock_type::now() - work_start).count();
+        work_seconds += work_ms / 1000.0;
+        if (work_ms > 0) samples_per_second = double(main_renderer->samples() - before) * ext.width * ext.height / (work_ms / 1000.0);
+        present.bind({&a.mean_buffer(), &bref.mean_buffer(), pixels.get(), rows_a.get(), rows_b.get()});
         struct {
             glm::uvec4 size;
             glm::vec4 params;
@@ -493,8 +532,7 @@ int run_viewer(const ViewerOptions& options, Scene scene_in) {
         frame_ms = std::chrono::duration<double, std::milli>(now - last_frame).count();
         last_frame = now;
 
-        const bool script_shot_ready = !script_screenshot.empty() && !s.scene_dirty && !s.method_dirty &&
-                                       (s.compare == Compare::toggle && s.show_naive && naive_renderer ? *naive_renderer : *main_renderer).samples() > 0;
+        const bool script_shot_ready = !script_screenshot.empty() && !s.scene_dirty && !s.method_dirty && samples_on_screen() > 0;
         if (s.screenshot_requested || script_shot_ready) {
             vkDeviceWaitIdle(ctx.device());
             std::string path = script_screenshot.empty()
@@ -506,9 +544,16 @@ int run_viewer(const ViewerOptions& options, Scene scene_in) {
             s.screenshot_requested = false;
             script_screenshot.clear();
         }
-        if (options.frames >= 0 && frames >= options.frames && script_pos >= script.size() && script_wait == 0 &&
-            script_wait_spp == 0 && script_screenshot.empty())
+        // --frames N stops the viewer after N frames, script or not; a script that has run to its end (waits and
+        // screenshot included) stops it too.
+        const bool script_done = script_pos >= script.size() && script_wait == 0 && script_wait_spp == 0 && script_screenshot.empty();
+        if (options.frames >= 0 && frames >= options.frames) {
+            if (!script_done)
+                std::fprintf(stderr, "snell view: stopped after %d frames (--frames) before the script's end (at its line %d)\n",
+                             frames, script_wait_line);
             break;
+        }
+        if (!script.empty() && script_done) break;
     }
     vkDeviceWaitIdle(ctx.device());
     {

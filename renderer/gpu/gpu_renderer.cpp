@@ -222,6 +222,19 @@ uint32_t GpuRenderer::work_for(double seconds) {
     return done;
 }
 
+std::vector<uint32_t> GpuRenderer::finished_rows() const {
+    const Impl& m = *m_impl;
+    const uint32_t height = uint32_t(m.settings.height), width = uint32_t(m.settings.width);
+    std::vector<uint32_t> rows;
+    // Pass positions [0, pass_first) are done; the first pass resets every pixel it reaches, so before it
+    // completes only the rows it has wholly covered hold this accumulation's samples.
+    const uint32_t count = m.samples > 0 ? height : std::min(height, m.pass_first / width);
+    const uint32_t stride = Impl::row_stride(height);
+    rows.reserve(count);
+    for (uint32_t k = 0; k < count; ++k) rows.push_back(m.samples > 0 ? k : uint32_t((uint64_t(k) * stride) % height));
+    return rows;
+}
+
 void GpuRenderer::resize(int width, int height) {
     Impl& m = *m_impl;
     if (width == m.settings.width && height == m.settings.height) return;

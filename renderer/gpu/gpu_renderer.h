@@ -9,6 +9,7 @@
 
 #include <atomic>
 #include <memory>
+#include <vector>
 
 namespace snell::gpu {
 
@@ -41,6 +42,10 @@ public:
     /// the number of passes completed. Pixels of an unfinished pass already hold one more sample (the mean is
     /// per pixel, so a displayed image is always consistent).
     uint32_t work_for(double seconds);
+    /// The image rows that hold a sample of the current accumulation: every row once a pass has completed, else the
+    /// rows the first pass has finished so far (pass-order row k is image row (k·S) mod H, layouts.h); a row the
+    /// pass has only partly covered is not among them. The viewer shows nothing else (app/viewer/display_rows.h).
+    std::vector<uint32_t> finished_rows() const;
     /// Changes the image size (new accumulation buffers) and restarts.
     void resize(int width, int height);
     /// The per-pixel mean buffer (vec4: rgb mean, w sample count), for the viewer's tone-mapping pass.

@@ -1,7 +1,8 @@
-// The viewer under Xvfb (testing.md layer 6, issue 5): it opens, presents frames, reacts to scripted camera
+// The viewer under Xvfb (testing.md layer 6, issues 5 and 14): it opens, presents frames, reacts to scripted camera
 // and light moves, resizes and minimises without crashing, reports no validation-layer message, keeps its
 // memory bounded while the light moves, and its screenshot matches a headless render of the same view
-// statistically. Gated on a display (xvfb-run, installed by setup.sh). A machine with no Vulkan at all skips,
+// statistically; "spp N" waits for every image on screen, no frame shows a row not yet rendered, --frames stops a
+// scripted run, and a file without a light is lit by the default light. Gated on a display (xvfb-run, installed by setup.sh). A machine with no Vulkan at all skips,
 // saying why, unless SNELL_REQUIRE_VULKAN=1 (CI), where every viewer test then fails; a Vulkan that is
 // present but fails never skips.
 #include "core/image.h"
@@ -13,6 +14,7 @@
 #include <filesystem>
 #include <fstream>
 #include <gtest/gtest.h>
+#include <regex>
 #include <sys/wait.h>
 #include <thread>
 #include <unistd.h>
@@ -76,6 +78,28 @@ std::string write_script(const std::string& dir, const std::string& text) {
     return p;
 }
 
+/// From the viewer's exit line "snell view: F frames in ... , S spp at WxH; ...": F and S (-1 when absent).
+std::pair<int, int> exit_counts(const std::string& err) {
+    std::smatch m;
+    static const std::regex line("snell view: (\\d+) frames in [^\\n]*?, (\\d+) spp at");
+    if (!std::regex_search(err, m, line)) return {-1, -1};
+    return {std::stoi(m[1]), std::stoi(m[2])};
+}
+
+/// The "(...)" of "script line L: spp N reached (...)", or "" when the viewer printed no such line.
+std::string spp_reached(const std::string& err, int line) {
+    std::smatch m;
+    std::regex re("script line " + std::to_string(line) + ": spp \\d+ reached \\(([^)]*)\\)");
+    return std::regex_search(err, m, re) ? std::string(m[1]) : std::string();
+}
+
+/// The sample count "NAME K spp" in a spp_reached description, or -1 when NAME is not on screen.
+int samples_of(const std::string& reached, const std::string& name) {
+    std::smatch m;
+    std::regex re(name + " (\\d+) spp");
+    return std::regex_search(reached, m, re) ? std::stoi(m[1]) : -1;
+}
+
 } // namespace
 
 TEST(Viewer, WithoutADisplayItPointsToRender) {
@@ -97,7 +121,7 @@ TEST(Viewer, ScriptedSessionMovesCameraAndLightAndSavesScreenshots) {
                                            "compare toggle\nframes 2\ncompare off\nmethod naive\nframes 2\nmethod walter\n"
                                            "frames 2\nscreenshot " + dir + "/end.exr\n");
     std::string err;
-    int rc = view(k_assets + "glass_tile.glb --size 160x120 --script " + script + " --frames 1", err, "SNELL_VK_VALIDATION=1");
+    int rc = view(k_assets + "glass_tile.glb --size 160x120 --script " + script, err, "SNELL_VK_VALIDATION=1");
     EXPECT_EQ(rc, 0) << err;
     EXPECT_EQ(err.find("validation:"), std::string::npos) << err;  // any validation-layer message fails the run
     Image split = read_image(dir + "/split.png");
@@ -116,7 +140,7 @@ TEST(Viewer, ResizeAndMinimiseDoNotCrash) {
     std::string script = write_script(dir, "frames 2\nresize 200 150\nframes 2\nminimize\nframes 3\nrestore\nframes 2\n"
                                            "resize 96 96\nframes 2\nscreenshot " + dir + "/small.png\n");
     std::string err;
-    EXPECT_EQ(view(k_assets + "cuboctahedron.glb --size 128x128 --script " + script + " --frames 1", err), 0) << err;
+    EXPECT_EQ(view(k_assets + "cuboctahedron.glb --size 128x128 --script " + script, err), 0) << err;
     Image small = read_image(dir + "/small.png");
     EXPECT_EQ(small.width, 96);
     EXPECT_EQ(small.height, 96);
@@ -129,7 +153,7 @@ TEST(Viewer, ScreenshotMatchesAHeadlessRenderOfTheSameView) {
     // "spp 8" waits for eight samples per pixel however loaded the machine is (frames alone may not get there).
     std::string script = write_script(dir, "light 1.1 0.9 2.2\nframes 2\nspp 8\n");
     std::string err;
-    ASSERT_EQ(view(k_assets + "cuboctahedron.glb --size 64x64 --script " + script + " --frames 1 --screenshot " + dir + "/view.exr", err), 0)
+    ASSERT_EQ(view(k_assets + "cuboctahedron.glb --size 64x64 --script " + script + " --screenshot " + dir + "/view.exr", err), 0)
         << err;
     Image shown = read_image(dir + "/view.exr");
     int n_view = std::stoi(shown.metadata["snell.spp"]);
@@ -160,6 +184,117 @@ TEST(Viewer, ScreenshotMatchesAHeadlessRenderOfTheSameView) {
     for (int k = 0; k < 3; ++k) EXPECT_NEAR(ma[k] / mb[k], 1.0, 0.05);
 }
 
+TEST(Viewer, SppWaitsForEveryImageOnScreen) {
+    REQUIRE_VIEWER();
+    std::string dir = test::make_temp_dir("viewer-spp");
+    // Walter first reaches 2 samples; then the split puts a fresh naive image beside it, and "spp 2" must wait for
+    // that one too (it returned at once: walter already had 2, and the screenshot showed the naive half's unrendered
+    // rows); in toggle mode only the naive image is on screen, and its count is what "spp 3" waits for.
+    std::string script = write_script(dir, "spp 2\ncompare split\nspp 2\nscreenshot " + dir + "/split.png\n"
+                                           "compare toggle\nspp 3\n");
+    std::string err;
+    // --frames 600 (about 40 times what the script needs here) turns a wait that never ends into a failure below.
+    ASSERT_EQ(view(k_assets + "glass_tile.glb --size 96x64 --frames 600 --script " + script, err, "SNELL_VK_VALIDATION=1"), 0) << err;
+    EXPECT_EQ(err.find("validation:"), std::string::npos) << err;
+    const std::string first = spp_reached(err, 1), split = spp_reached(err, 3), toggle = spp_reached(err, 6);
+    ASSERT_FALSE(first.empty() || split.empty()) << err;
+    EXPECT_GE(samples_of(first, "walter"), 2) << first;
+    EXPECT_EQ(samples_of(first, "naive"), -1) << first;
+    EXPECT_GE(samples_of(split, "walter"), 2) << split;
+    EXPECT_GE(samples_of(split, "naive"), 2) << split;  // the bug: "naive 0 spp"
+    ASSERT_FALSE(toggle.empty()) << err;
+    EXPECT_EQ(samples_of(toggle, "walter"), -1) << toggle;
+    EXPECT_GE(samples_of(toggle, "naive"), 3) << toggle;
+    EXPECT_EQ(read_image(dir + "/split.png").width, 96);
+}
+
+TEST(Viewer, NoFrameShowsRowsNotYetRendered) {
+    REQUIRE_VIEWER();
+    std::string dir = test::make_temp_dir("viewer-rows");
+    // A lit wall fills the view, so every row of a rendered image has lit pixels; a row not rendered yet would be
+    // black (a fresh accumulation holds zeros). One frame of the shortest budget (5 ms) covers a few rows of the
+    // first pass: the frame must show those rows, repeated, and no black row.
+    test::TestScene sc;
+    sc.meshes.push_back(test::box_mesh({-50, -50, -3}, {50, 50, -2}));
+    test::TestMaterial wall;
+    wall.name = "wall";
+    wall.albedo = {0.8, 0.8, 0.8};
+    sc.materials.push_back(wall);
+    test::TestNode n;
+    n.name = "wall", n.mesh = 0, n.material = 0;
+    sc.nodes.push_back(n);
+    test::TestNode light;
+    light.name = "light", light.translation = {0.5, 0.3, 4.0}, light.light = 0;
+    sc.nodes.push_back(light);
+    test::TestNode cam;
+    cam.name = "camera", cam.translation = {0, 0, 6}, cam.camera = true;
+    sc.nodes.push_back(cam);
+    sc.lights.push_back({});
+    std::string scene = test::write_gltf(sc, dir);
+    std::string err;
+    ASSERT_EQ(view(scene + " --size 320x240 --frames 1 --frame-budget 5 --screenshot " + dir + "/first.png", err,
+                   "SNELL_VK_VALIDATION=1"),
+              0)
+        << err;
+    EXPECT_EQ(err.find("validation:"), std::string::npos) << err;
+    auto [frames, spp] = exit_counts(err);
+    ASSERT_EQ(frames, 1) << err;
+    // Only a frame in the middle of the first pass can show unrendered rows: on a device fast enough to finish a
+    // 320x240 pass in one 5 ms frame there is nothing to check.
+    if (spp > 0) GTEST_SKIP() << "the first pass finished within one frame on this device";
+    Image shown = read_image(dir + "/first.png");
+    ASSERT_EQ(shown.height, 240);
+    int black_rows = 0;
+    for (int y = 0; y < shown.height; ++y) {
+        bool black = true;
+        for (int x = 0; x < shown.width && black; ++x) black = shown.at(x, y) == glm::vec3(0.0f);
+        black_rows += black;
+    }
+    EXPECT_EQ(black_rows, 0) << "of " << shown.height << " rows, after one frame of the first pass";
+    // The frame is the finished rows repeated: on this smoothly lit wall its mean is that of the whole image (a
+    // headless render of it) to a few percent (measured 0.5%: a shown row is a copy of one at most ~10 rows away),
+    // where a frame of a few rows among black ones would have a twentieth of it.
+    ASSERT_EQ(std::system((k_snell + " render " + scene + " --size 320x240 --spp 1 --quiet --out " + dir + "/full.png").c_str()), 0);
+    const double full = read_image(dir + "/full.png").mean().x;
+    EXPECT_NEAR(shown.mean().x / full, 1.0, 0.05) << "frame mean " << shown.mean().x << ", full image " << full;
+}
+
+TEST(Viewer, FramesStopsAScriptedRun) {
+    REQUIRE_VIEWER();
+    std::string dir = test::make_temp_dir("viewer-frames");
+    // --frames 5 stops the viewer in the middle of a script that would run 400 frames (it used to run the whole
+    // script: 1 625 frames for --frames 100); the screenshot after them is never taken.
+    std::string script = write_script(dir, "frames 400\nscreenshot " + dir + "/never.png\n");
+    std::string err;
+    ASSERT_EQ(view(k_assets + "cuboctahedron.glb --size 64x64 --frame-budget 5 --frames 5 --script " + script, err), 0) << err;
+    EXPECT_EQ(exit_counts(err).first, 5) << err;
+    EXPECT_NE(err.find("stopped after 5 frames (--frames) before the script's end"), std::string::npos) << err;
+    EXPECT_FALSE(std::filesystem::exists(dir + "/never.png"));
+    // The script's end stops the viewer too: "frames 3" and nothing else is about as many frames, far below the
+    // --frames 100 that would stop a viewer that ran on.
+    std::string short_script = write_script(dir, "frames 3\n");
+    ASSERT_EQ(view(k_assets + "cuboctahedron.glb --size 64x64 --frame-budget 5 --frames 100 --script " + short_script, err), 0) << err;
+    int frames = exit_counts(err).first;
+    EXPECT_GE(frames, 3) << err;
+    EXPECT_LE(frames, 5) << err;
+}
+
+TEST(Viewer, AFileWithoutALightIsLitByTheDefaultLight) {
+    REQUIRE_VIEWER();
+    std::string dir = test::make_temp_dir("viewer-default-light");
+    const std::string sphere = std::string(SNELL_SHARED_DIR) + "/assets-external/BlenderIO-Sphere/01_sphere.gltf";
+    std::string err;
+    std::string lit = write_script(dir, "spp 2\nscreenshot " + dir + "/lit.png\n");
+    ASSERT_EQ(view(sphere + " --size 64x64 --script " + lit, err, "SNELL_VK_VALIDATION=1"), 0) << err;
+    EXPECT_EQ(err.find("validation:"), std::string::npos) << err;
+    EXPECT_NE(err.find("added the default light"), std::string::npos) << err;
+    // The sphere fills about a third of the frame; lit, the image mean is well above 8-bit black (0.004).
+    EXPECT_GT(read_image(dir + "/lit.png").mean().x, 0.02);
+    std::string dark = write_script(dir, "spp 2\nscreenshot " + dir + "/dark.png\n");
+    ASSERT_EQ(view(sphere + " --size 64x64 --no-default-light --script " + dark, err), 0) << err;
+    EXPECT_EQ(read_image(dir + "/dark.png").mean(), glm::dvec3(0.0));  // no light at all: exactly black
+}
+
 TEST(Viewer, MemoryStaysBoundedWhileTheLightMoves) {
     REQUIRE_VIEWER();
     std::string dir = test::make_temp_dir("viewer-memory");
@@ -170,7 +305,7 @@ TEST(Viewer, MemoryStaysBoundedWhileTheLightMoves) {
     std::string log = dir + "/rss.txt";
     // Sample the viewer's resident set size once a second while it runs.
     std::string cmd = "xvfb-run -a -s '-screen 0 1024x768x24' sh -c '" + k_snell + " view " + k_assets +
-                      "cuboctahedron.glb --size 128x128 --script " + script + " --frames 1 2> " + dir +
+                      "cuboctahedron.glb --size 128x128 --script " + script + " 2> " + dir +
                       "/err & p=$!; while kill -0 $p 2>/dev/null; do grep VmRSS /proc/$p/status >> " + log +
                       " 2>/dev/null; sleep 1; done; wait $p'";
     int status = std::system(cmd.c_str());
