@@ -13,6 +13,7 @@ add_executable(snell
     render_output.cpp
     viewer/camera_control.cpp
     viewer/display_rows.cpp
+    viewer/overlay_text.cpp
     viewer/script.cpp
     viewer/vulkan_window.cpp
     viewer/viewer.cpp

@@ -7,6 +7,7 @@
 
 #include "app/viewer/camera_control.h"
 #include "app/viewer/display_rows.h"
+#include "app/viewer/overlay_text.h"
 #include "app/viewer/script.h"
 #include "app/viewer/vulkan_window.h"
 #include "core/error.h"
@@ -464,6 +465,7 @@ int run_viewer(const ViewerOptions& options, Scene scene_in) {
             ImGui::Begin("snell", nullptr, ImGuiWindowFlags_AlwaysAutoResize);
             ImGui::Text("%s", scene_name.c_str());
             ImGui::Text("%zu triangles, %zu media, %zu lights", s.scene.triangles.size(), s.scene.media.size(), s.scene.lights.size());
+            for (const std::string& line : light_overlay_lines(s.scene)) ImGui::TextUnformatted(line.c_str());
             ImGui::Text("%s", main_renderer->device_name().c_str());
             ImGui::Separator();
             gpu::GpuCounters counters = a.read_counters();

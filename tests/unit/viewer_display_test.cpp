@@ -1,6 +1,7 @@
 // What the viewer puts on screen, without a window: the row map that shows only rendered rows during a first pass
-// (app/viewer/display_rows.cpp).
+// (app/viewer/display_rows.cpp) and the overlay's line per light (app/viewer/overlay_text.cpp).
 #include "app/viewer/display_rows.h"
+#include "app/viewer/overlay_text.h"
 
 #include <algorithm>
 #include <cstdlib>
@@ -46,6 +47,29 @@ TEST(ViewerDisplay, APartialFirstPassIsShownOnlyThroughItsRows) {
             for (uint32_t r : finished) EXPECT_LE(std::abs(int(map[y]) - int(y)), std::abs(int(r) - int(y)));
         }
     }
+}
+
+TEST(ViewerDisplay, OverlaySaysWhichKindEachLightIs) {
+    Scene s;
+    Light point, sphere, fallback;
+    point.name = "lamp";
+    sphere.name = "bulb";
+    sphere.radius = 0.05;
+    fallback.name = "default light";
+    fallback.radius = 0.1;
+    fallback.is_default = true;
+    s.lights = {point, sphere};
+    std::vector<std::string> lines = app::light_overlay_lines(s);
+    ASSERT_EQ(lines.size(), 2u);
+    EXPECT_NE(lines[0].find("light 0 'lamp': point"), std::string::npos) << lines[0];
+    EXPECT_NE(lines[0].find("moved by Ctrl-drag"), std::string::npos) << lines[0];
+    EXPECT_NE(lines[1].find("light 1 'bulb': sphere, radius 0.05"), std::string::npos) << lines[1];
+    s.lights = {fallback};
+    lines = app::light_overlay_lines(s);
+    ASSERT_EQ(lines.size(), 1u);
+    EXPECT_NE(lines[0].find("default sphere"), std::string::npos) << lines[0];
+    EXPECT_NE(lines[0].find("the file has no light"), std::string::npos) << lines[0];
+    EXPECT_EQ(lines[0].find("Ctrl-drag"), std::string::npos) << lines[0];  // the only light: nothing to tell apart
 }
 
 } // namespace snell

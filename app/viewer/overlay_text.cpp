@@ -1,0 +1,26 @@
+// The overlay's light lines.
+#include "app/viewer/overlay_text.h"
+
+#include <cstdio>
+
+namespace snell::app {
+
+std::vector<std::string> light_overlay_lines(const Scene& scene) {
+    std::vector<std::string> lines;
+    for (size_t i = 0; i < scene.lights.size(); ++i) {
+        const Light& l = scene.lights[i];
+        char buf[256];
+        std::snprintf(buf, sizeof buf, "light %zu '%s': %s", i, l.name.c_str(), light_kind(l).c_str());
+        std::string line = buf;
+        if (l.radius > 0) {
+            std::snprintf(buf, sizeof buf, ", radius %.3g", l.radius);
+            line += buf;
+        }
+        if (l.is_default) line += " (the file has no light; --no-default-light)";
+        if (i == 0 && scene.lights.size() > 1) line += " (moved by Ctrl-drag)";
+        lines.push_back(line);
+    }
+    return lines;
+}
+
+} // namespace snell::app
