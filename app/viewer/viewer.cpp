@@ -399,9 +399,10 @@ int run_viewer(const ViewerOptions& options, Scene scene_in) {
         acquire_seconds += std::chrono::duration<double>(clock_type::now() - acquire_start).count();
         if (!acquired) {
             if (!vw.minimized()) continue;
-            // Minimised: keep refining quietly what is shown, so the picture is better when it comes back (and a
-            // script waiting for samples goes on).
-            ((s.compare == Compare::toggle && s.show_naive && naive_renderer) ? *naive_renderer : *main_renderer).work_for(0.01);
+            // Minimised: keep refining quietly every image that is shown, so the picture is better when it comes back
+            // (and a script waiting for samples of each goes on).
+            if (main_on_screen()) main_renderer->work_for(0.01);
+            if (naive_on_screen() && naive_renderer) naive_renderer->work_for(0.01);
             continue;
         }
         VkExtent2D ext = vw.extent();
@@ -555,7 +556,7 @@ int run_viewer(const ViewerOptions& options, Scene scene_in) {
                              frames, script_wait_line);
             break;
         }
-        if (!script.empty() && script_done) break;
+        if (!options.script.empty() && script_done) break;
     }
     vkDeviceWaitIdle(ctx.device());
     {
