@@ -17,7 +17,7 @@ std::vector<OptionSpec> render_option_specs() {
         {"--light", "X,Y,Z", "move the first light to this world position (it must stay outside every medium)"},
         {"--time-limit", "SEC", "stop after the pass that crosses SEC seconds; the image keeps its true spp"},
         {"--oracle", "NAME", "subdivision oracle for shading normals: heuristic (default) | guaranteed (Krawczyk, CPU only)"},
-        {"--volume-estimator", "NAME", "walter inside media: integrate (CPU default: follow each root found at the anchors along the eye ray and integrate its piece; docs/volume_estimator.md) | sample (Vulkan default, round 1: the point value at each distance sample)"},
+        {"--volume-estimator", "NAME", "walter inside media: integrate (CPU default, on Vulkan too: follow each root found at the anchors along the eye ray and integrate its piece; docs/volume_estimator.md) | sample (Vulkan default, round 1: the point value at each distance sample)"},
         {"--anchors", "K", "integrate: stratified anchors per medium segment whose roots' pieces are followed (default 4, at most 64)"},
         {"--volume-samples", "K", "distance samples per medium segment per eye sample (default 1)"},
         {"--split-depth", "N", "follow both the reflected and the transmitted branch (Fresnel weighted) at the first N boundary events instead of choosing one (default 1; Vulkan: at most 3)"},
