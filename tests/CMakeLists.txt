@@ -82,28 +82,60 @@ snell_add_test(snell_app_tests LABEL app TIMEOUT 600
     LIBS snell::core)
 add_dependencies(snell_app_tests snell)
 
+# Every Vulkan test binary compiles support/validation_check.cpp: after its last test and the destruction of every
+# context it made, any validation-layer message not produced on purpose by a negative control fails the run.
 snell_add_test(snell_parity_tests LABEL parity TIMEOUT 900
     SOURCES
         parity/parity_harness.cpp
         parity/layout_probe_test.cpp
         parity/solver_parity_test.cpp
         parity/connect_parity_test.cpp
+        parity/validation_test.cpp
+        support/validation_check.cpp
     LIBS snell::gpu snell::shaders snell::shader_layouts)
 
 snell_add_test(snell_gpu_render_tests LABEL render TIMEOUT 1500
     SOURCES
         render/gpu_render_test.cpp
         render/gpu_sampler_test.cpp
+        support/validation_check.cpp
     LIBS snell::gpu snell::cpu)
-# The Vulkan tests once more under VK_LAYER_KHRONOS_validation: every test fails on any validation message.
+# The Vulkan tests once more under VK_LAYER_KHRONOS_validation: each binary fails on any validation message, those
+# emitted when its devices and instances are destroyed included (support/validation_check.cpp).
+# Under the asan preset LeakSanitizer reports 128 bytes per compute pipeline realloc'ed from lavapipe's JIT-compiled
+# shader code (frames in an "<unknown module>" at each pipeline's code address, so no suppression file can name
+# it); leak detection is off for these runs, ASan's memory-error checks stay on. Our own Vulkan objects are
+# checked by the validation layer (object tracking at vkDestroyDevice and vkDestroyInstance) and the viewer's
+# bounded-memory test.
+set(validation_asan "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
 add_test(NAME gpu_render_tests_under_validation
     COMMAND snell_gpu_render_tests --gtest_filter=GpuRenderer.*:EveryCommittedScene/GpuVsCpu.AgreesStatistically/cuboctahedron*:EveryCommittedScene/GpuVsCpu.AgreesStatistically/glass_tile
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-# Under the asan preset LeakSanitizer reports 128 bytes per compute pipeline realloc'ed from lavapipe's JIT-compiled
-# shader code (frames in an "<unknown module>" at each pipeline's code address, so no suppression file can name
-# it); leak detection is off for this one test, ASan's memory-error checks stay on. Our own Vulkan objects are
-# checked by the validation layer (object tracking at vkDestroyDevice) and the viewer's bounded-memory test.
-set_tests_properties(gpu_render_tests_under_validation PROPERTIES LABELS robustness TIMEOUT 1200
-    ENVIRONMENT "SNELL_VK_VALIDATION=1;ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
+# Every parity test (one process, ~15 s on lavapipe: the layer costs little on few, large dispatches).
+add_test(NAME parity_tests_under_validation COMMAND snell_parity_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+# Synchronisation validation once (VkValidationFeaturesEXT, which Debian 12's layer 1.3.239 supports): the renderer's
+# accumulation, restart and method-switch paths and one committed scene. The viewer's resize and minimise path runs
+# under it too (app/viewer_test.cpp).
+add_test(NAME gpu_render_tests_under_sync_validation
+    COMMAND snell_gpu_render_tests --gtest_filter=GpuRenderer.*:EveryCommittedScene/GpuVsCpu.AgreesStatistically/glass_tile
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(gpu_render_tests_under_validation parity_tests_under_validation PROPERTIES LABELS robustness
+    TIMEOUT 1200 ENVIRONMENT "SNELL_VK_VALIDATION=1;${validation_asan}")
+set_tests_properties(gpu_render_tests_under_sync_validation PROPERTIES LABELS robustness TIMEOUT 1200
+    ENVIRONMENT "SNELL_VK_VALIDATION=sync;${validation_asan}")
+# Negative controls of the binaries' final check: with SNELL_VK_TEST_LEAK=1 every context leaks one fence, which the
+# layer reports only inside vkDestroyDevice, after every test body has passed; each binary must then fail, naming it.
+foreach(binary snell_gpu_render_tests snell_parity_tests)
+    if(binary STREQUAL snell_gpu_render_tests)
+        set(filter GpuRenderer.AccumulationRestartsAndIsDeterministic)
+    else()
+        set(filter LayoutProbe.*)
+    endif()
+    add_test(NAME ${binary}_fail_on_a_leak_at_device_destruction
+        COMMAND ${CMAKE_COMMAND} "-DCOMMAND=$<TARGET_FILE:${binary}>;--gtest_filter=${filter}"
+                "-DEXPECT=VkFence[^\n]*has not been destroyed" -P ${CMAKE_CURRENT_SOURCE_DIR}/support/expect_failure.cmake)
+    set_tests_properties(${binary}_fail_on_a_leak_at_device_destruction PROPERTIES LABELS robustness TIMEOUT 300
+        ENVIRONMENT "SNELL_VK_VALIDATION=1;SNELL_VK_TEST_LEAK=1;${validation_asan}")
+endforeach()
 
 add_subdirectory(fuzz)

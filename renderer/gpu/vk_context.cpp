@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cstddef>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 
@@ -30,8 +32,32 @@ const char* result_name(VkResult r) {
 
 VKAPI_ATTR VkBool32 VKAPI_CALL debug_callback(VkDebugUtilsMessageSeverityFlagBitsEXT, VkDebugUtilsMessageTypeFlagsEXT,
                                               const VkDebugUtilsMessengerCallbackDataEXT* data, void* user) {
-    static_cast<Context*>(user)->record_message(data && data->pMessage ? data->pMessage : "(no message)");
+    std::string message = data && data->pMessage ? data->pMessage : "(no message)";
+    static_cast<ValidationLog*>(user)->record(message);
+    ValidationLog::process().record(message);
     return VK_FALSE;
+}
+
+/// The messenger of a context: warnings and errors of every type, into `log`. Chained into VkInstanceCreateInfo
+/// too, where it covers vkCreateInstance and vkDestroyInstance (the messenger object does not exist then).
+VkDebugUtilsMessengerCreateInfoEXT messenger_info(ValidationLog* log) {
+    VkDebugUtilsMessengerCreateInfoEXT mi{VK_STRUCTURE_TYPE_DEBUG_UTILS_MESSENGER_CREATE_INFO_EXT};
+    mi.messageSeverity = VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT | VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT;
+    mi.messageType = VK_DEBUG_UTILS_MESSAGE_TYPE_GENERAL_BIT_EXT | VK_DEBUG_UTILS_MESSAGE_TYPE_VALIDATION_BIT_EXT |
+                     VK_DEBUG_UTILS_MESSAGE_TYPE_PERFORMANCE_BIT_EXT;
+    mi.pfnUserCallback = debug_callback;
+    mi.pUserData = log;
+    return mi;
+}
+
+bool layer_extension_available(const char* layer, const char* extension) {
+    uint32_t n = 0;
+    vkEnumerateInstanceExtensionProperties(layer, &n, nullptr);
+    std::vector<VkExtensionProperties> exts(n);
+    vkEnumerateInstanceExtensionProperties(layer, &n, exts.data());
+    for (const auto& e : exts)
+        if (!std::strcmp(e.extensionName, extension)) return true;
+    return false;
 }
 
 bool layer_available(const char* name) {
@@ -59,21 +85,39 @@ std::string lower(std::string s) {
     return s;
 }
 
-VkInstance create_instance(bool validation, const std::vector<const char*>& extra, bool& debug_utils) {
+/// With `log`, the instance runs under VK_LAYER_KHRONOS_validation with a messenger into it from creation to
+/// destruction (and synchronisation validation when `sync`).
+VkInstance create_instance(ValidationLog* log, bool sync, const std::vector<const char*>& extra) {
     VkApplicationInfo app{VK_STRUCTURE_TYPE_APPLICATION_INFO};
     app.pApplicationName = "snell";
     app.apiVersion = VK_API_VERSION_1_2;
     std::vector<const char*> exts = extra;
     std::vector<const char*> layers;
-    debug_utils = false;
-    if (validation) {
-        if (!layer_available("VK_LAYER_KHRONOS_validation"))
+    VkDebugUtilsMessengerCreateInfoEXT messenger{};
+    const VkValidationFeatureEnableEXT sync_enable = VK_VALIDATION_FEATURE_ENABLE_SYNCHRONIZATION_VALIDATION_EXT;
+    VkValidationFeaturesEXT features{VK_STRUCTURE_TYPE_VALIDATION_FEATURES_EXT};
+    const void* next = nullptr;
+    if (log) {
+        const char* layer = "VK_LAYER_KHRONOS_validation";
+        if (!layer_available(layer))
             throw Error("Vulkan validation requested but VK_LAYER_KHRONOS_validation is not installed (vulkan-validationlayers)");
-        layers.push_back("VK_LAYER_KHRONOS_validation");
+        layers.push_back(layer);
         exts.push_back(VK_EXT_DEBUG_UTILS_EXTENSION_NAME);
-        debug_utils = true;
+        messenger = messenger_info(log);
+        next = &messenger;
+        if (sync) {
+            // VK_EXT_validation_features is the layer's own extension (1.3.239 ships it); the struct is only valid
+            // with the extension enabled, so a layer without it is an error, not a silently weaker run.
+            if (!layer_extension_available(layer, VK_EXT_VALIDATION_FEATURES_EXTENSION_NAME))
+                throw Error("synchronisation validation requested but VK_LAYER_KHRONOS_validation lacks VK_EXT_validation_features");
+            exts.push_back(VK_EXT_VALIDATION_FEATURES_EXTENSION_NAME);
+            features.enabledValidationFeatureCount = 1;
+            features.pEnabledValidationFeatures = &sync_enable;
+            messenger.pNext = &features;
+        }
     }
     VkInstanceCreateInfo ci{VK_STRUCTURE_TYPE_INSTANCE_CREATE_INFO};
+    ci.pNext = next;
     ci.pApplicationInfo = &app;
     ci.enabledExtensionCount = uint32_t(exts.size());
     ci.ppEnabledExtensionNames = exts.data();
@@ -117,8 +161,7 @@ void vk_check(VkResult r, const char* what) {
 }
 
 std::vector<DeviceInfo> Context::enumerate_devices() {
-    bool dbg = false;
-    VkInstance inst = create_instance(false, {}, dbg);
+    VkInstance inst = create_instance(nullptr, false, {});
     std::vector<VkPhysicalDevice> handles;
     std::vector<DeviceInfo> devices = list_devices(inst, handles);
     vkDestroyInstance(inst, nullptr);
@@ -126,30 +169,35 @@ std::vector<DeviceInfo> Context::enumerate_devices() {
 }
 
 Context::Context(const ContextOptions& options) : m_timeout_ns(options.timeout_ns) {
+    // A constructor that throws runs no destructor: whatever init made is released here (a device that does not
+    // open must not leak the instance or the messenger).
+    try {
+        init(options);
+    } catch (...) {
+        release();
+        throw;
+    }
+}
+
+void Context::init(const ContextOptions& options) {
     const char* env = std::getenv("SNELL_VK_VALIDATION");
-    m_validation = options.validation || (env && std::string(env) == "1");
-    bool debug_utils = false;
-    m_instance = create_instance(m_validation, options.instance_extensions, debug_utils);
-    if (debug_utils) {
+    const std::string mode = env ? env : "";
+    m_sync_validation = options.sync_validation || mode == "sync";
+    m_validation = options.validation || m_sync_validation || mode == "1";
+    m_instance = create_instance(m_validation ? m_log.get() : nullptr, m_sync_validation, options.instance_extensions);
+    if (m_validation) {
         auto create = reinterpret_cast<PFN_vkCreateDebugUtilsMessengerEXT>(vkGetInstanceProcAddr(m_instance, "vkCreateDebugUtilsMessengerEXT"));
-        VkDebugUtilsMessengerCreateInfoEXT mi{VK_STRUCTURE_TYPE_DEBUG_UTILS_MESSENGER_CREATE_INFO_EXT};
-        mi.messageSeverity = VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT | VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT;
-        mi.messageType = VK_DEBUG_UTILS_MESSAGE_TYPE_GENERAL_BIT_EXT | VK_DEBUG_UTILS_MESSAGE_TYPE_VALIDATION_BIT_EXT |
-                         VK_DEBUG_UTILS_MESSAGE_TYPE_PERFORMANCE_BIT_EXT;
-        mi.pfnUserCallback = debug_callback;
-        mi.pUserData = this;
-        if (create) vk_check(create(m_instance, &mi, nullptr, &m_messenger), "vkCreateDebugUtilsMessengerEXT");
+        if (!create) throw Error("Vulkan validation requested but vkCreateDebugUtilsMessengerEXT is missing");
+        VkDebugUtilsMessengerCreateInfoEXT mi = messenger_info(m_log.get());
+        vk_check(create(m_instance, &mi, nullptr, &m_messenger), "vkCreateDebugUtilsMessengerEXT");
     }
     std::vector<VkPhysicalDevice> handles;
     std::vector<DeviceInfo> devices = list_devices(m_instance, handles);
     std::vector<size_t> usable;
     for (size_t i = 0; i < devices.size(); ++i)
         if (devices[i].has_compute && devices[i].api_version >= VK_API_VERSION_1_2) usable.push_back(i);
-    if (usable.empty()) {
-        vkDestroyInstance(m_instance, nullptr);
-        m_instance = VK_NULL_HANDLE;
+    if (usable.empty())
         throw Error("no Vulkan 1.2 device with a compute queue (install mesa-vulkan-drivers for lavapipe, or use --backend cpu)");
-    }
     size_t pick = usable[0];
     if (!options.device.empty()) {
         bool numeric = std::all_of(options.device.begin(), options.device.end(), [](unsigned char c) { return std::isdigit(c); });
@@ -163,8 +211,6 @@ Context::Context(const ContextOptions& options) : m_timeout_ns(options.timeout_n
         if (!found) {
             std::string list;
             for (size_t i : usable) list += (list.empty() ? "" : ", ") + std::to_string(devices[i].index) + ": " + devices[i].name;
-            vkDestroyInstance(m_instance, nullptr);
-            m_instance = VK_NULL_HANDLE;
             throw Error("--device '" + options.device + "' matches no Vulkan device (available: " + list + ")");
         }
     } else {
@@ -204,20 +250,36 @@ Context::Context(const ContextOptions& options) : m_timeout_ns(options.timeout_n
     vk_check(vkCreateCommandPool(m_device, &pi, nullptr, &m_pool), "vkCreateCommandPool");
     VkFenceCreateInfo fi{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
     vk_check(vkCreateFence(m_device, &fi, nullptr, &m_fence), "vkCreateFence");
+    const char* leak = std::getenv("SNELL_VK_TEST_LEAK");
+    if (leak && std::string(leak) == "1") {
+        // Test hook, the negative control of every leak check (tests/parity/validation_test.cpp, viewer_test.cpp):
+        // a fence this context never destroys, which the validation layer must report at vkDestroyDevice.
+        VkFence leaked = VK_NULL_HANDLE;
+        vk_check(vkCreateFence(m_device, &fi, nullptr, &leaked), "vkCreateFence");
+    }
 }
 
-Context::~Context() {
+Context::~Context() { release(); }
+
+void Context::release() noexcept {
     if (m_device) {
         vkDeviceWaitIdle(m_device);
         if (m_fence) vkDestroyFence(m_device, m_fence, nullptr);
         if (m_pool) vkDestroyCommandPool(m_device, m_pool, nullptr);
+        // The object tracker reports every child of the device still alive here, through the messenger below.
         vkDestroyDevice(m_device, nullptr);
     }
     if (m_messenger) {
         auto destroy = reinterpret_cast<PFN_vkDestroyDebugUtilsMessengerEXT>(vkGetInstanceProcAddr(m_instance, "vkDestroyDebugUtilsMessengerEXT"));
         if (destroy) destroy(m_instance, m_messenger, nullptr);
     }
+    // Instance-level leaks (a surface, a device) are reported here through the messenger chained at creation.
     if (m_instance) vkDestroyInstance(m_instance, nullptr);
+    m_device = VK_NULL_HANDLE, m_messenger = VK_NULL_HANDLE, m_instance = VK_NULL_HANDLE;
+    m_fence = VK_NULL_HANDLE, m_pool = VK_NULL_HANDLE;
+    // No message is lost: what nobody read (those emitted at destruction, or by a caller that only counts) goes to
+    // stderr, where the viewer and CLI tests look for "validation:".
+    for (const std::string& m : m_log->take_unreported()) std::fprintf(stderr, "snell: Vulkan validation: %s\n", m.c_str());
 }
 
 uint32_t Context::memory_type(uint32_t bits, VkMemoryPropertyFlags want, VkMemoryPropertyFlags avoid) const {
@@ -259,19 +321,36 @@ void Context::submit_and_wait(VkCommandBuffer cb) {
     vk_check(r, "vkQueueSubmit/vkWaitForFences");
 }
 
-void Context::record_message(const std::string& message) {
-    std::lock_guard<std::mutex> lock(m_log_mutex);
+void ValidationLog::record(const std::string& message) {
+    std::lock_guard<std::mutex> lock(m_mutex);
     m_messages.push_back(message);
 }
 
-size_t Context::validation_message_count() const {
-    std::lock_guard<std::mutex> lock(m_log_mutex);
+size_t ValidationLog::count() const {
+    std::lock_guard<std::mutex> lock(m_mutex);
     return m_messages.size();
 }
 
-std::vector<std::string> Context::validation_messages() const {
-    std::lock_guard<std::mutex> lock(m_log_mutex);
+std::vector<std::string> ValidationLog::messages() const {
+    std::lock_guard<std::mutex> lock(m_mutex);
+    m_reported = m_messages.size();
     return m_messages;
 }
+
+std::vector<std::string> ValidationLog::take_unreported() {
+    std::lock_guard<std::mutex> lock(m_mutex);
+    std::vector<std::string> out(m_messages.begin() + std::ptrdiff_t(m_reported), m_messages.end());
+    m_reported = m_messages.size();
+    return out;
+}
+
+ValidationLog& ValidationLog::process() {
+    static ValidationLog* log = new ValidationLog;  // never destroyed: contexts in static objects outlive main
+    return *log;
+}
+
+size_t Context::validation_message_count() const { return m_log->count(); }
+
+std::vector<std::string> Context::validation_messages() const { return m_log->messages(); }
 
 } // namespace snell::gpu

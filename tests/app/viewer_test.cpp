@@ -1,5 +1,6 @@
 // The viewer under Xvfb (testing.md layer 6, issue 5): it opens, presents frames, reacts to scripted camera
-// and light moves, resizes and minimises without crashing, reports no validation-layer message, keeps its
+// and light moves, resizes and minimises without crashing, reports no validation-layer message (synchronisation
+// validation on the resize path, leaks at teardown included, with a negative control), keeps its
 // memory bounded while the light moves, and its screenshot matches a headless render of the same view
 // statistically. Gated on a display (xvfb-run, installed by setup.sh). A machine with no Vulkan at all skips,
 // saying why, unless SNELL_REQUIRE_VULKAN=1 (CI), where every viewer test then fails; a Vulkan that is
@@ -110,16 +111,43 @@ TEST(Viewer, ScriptedSessionMovesCameraAndLightAndSavesScreenshots) {
     EXPECT_GT(sum, 0.0);
 }
 
+namespace {
+
+/// A short session through the swapchain's resize, minimise and restore paths.
+std::string resize_script(const std::string& dir) {
+    return write_script(dir, "frames 2\nresize 200 150\nframes 2\nminimize\nframes 3\nrestore\nframes 2\n"
+                             "resize 96 96\nframes 2\nscreenshot " + dir + "/small.png\n");
+}
+
+} // namespace
+
 TEST(Viewer, ResizeAndMinimiseDoNotCrash) {
     REQUIRE_VIEWER();
     std::string dir = test::make_temp_dir("viewer-resize");
-    std::string script = write_script(dir, "frames 2\nresize 200 150\nframes 2\nminimize\nframes 3\nrestore\nframes 2\n"
-                                           "resize 96 96\nframes 2\nscreenshot " + dir + "/small.png\n");
+    std::string script = resize_script(dir);
     std::string err;
-    EXPECT_EQ(view(k_assets + "cuboctahedron.glb --size 128x128 --script " + script + " --frames 1", err), 0) << err;
+    // Under the validation layer with synchronisation validation (swapchain re-creation, image layout transitions
+    // and present are where this path can go wrong): any message, including the leaks reported when the device
+    // and instance are destroyed, reaches stderr (renderer/gpu/vk_context.cpp) and fails the run.
+    EXPECT_EQ(view(k_assets + "cuboctahedron.glb --size 128x128 --script " + script + " --frames 1", err, "SNELL_VK_VALIDATION=sync"), 0)
+        << err;
+    EXPECT_EQ(err.find("validation:"), std::string::npos) << err;
     Image small = read_image(dir + "/small.png");
     EXPECT_EQ(small.width, 96);
     EXPECT_EQ(small.height, 96);
+}
+
+TEST(Viewer, ValidationCheckSeesALeakReportedAtDeviceDestruction) {
+    // The negative control of the check above: SNELL_VK_TEST_LEAK=1 makes the context leak one fence, which the
+    // layer reports only inside vkDestroyDevice, after the viewer's own end-of-session check.
+    REQUIRE_VIEWER();
+    std::string dir = test::make_temp_dir("viewer-leak");
+    std::string script = resize_script(dir);
+    std::string err;
+    view(k_assets + "cuboctahedron.glb --size 64x64 --script " + script + " --frames 1", err,
+         "SNELL_VK_VALIDATION=1 SNELL_VK_TEST_LEAK=1");
+    EXPECT_NE(err.find("validation:"), std::string::npos) << err;
+    EXPECT_NE(err.find("VkFence"), std::string::npos) << err;
 }
 
 TEST(Viewer, ScreenshotMatchesAHeadlessRenderOfTheSameView) {

@@ -3,6 +3,7 @@
 
 #include "core/error.h"
 #include "spirv/parity_solver.h"
+#include "tests/support/validation_check.h"
 
 #include <algorithm>
 #include <cstring>
@@ -33,21 +34,6 @@ glm::uvec4 bits(const glm::vec4& v) {
     return u;
 }
 
-/// With SNELL_VK_VALIDATION=1 the context runs under VK_LAYER_KHRONOS_validation; any message it reported over the
-/// whole binary fails the run (testing.md, robustness layer).
-class ValidationEnvironment : public ::testing::Environment {
-public:
-    void TearDown() override {
-        gpu::Context* ctx = holder().ctx.get();
-        if (!ctx || !ctx->validation_enabled()) return;
-        std::vector<std::string> messages = ctx->validation_messages();
-        for (size_t i = 0; i < messages.size() && i < 5; ++i) ADD_FAILURE() << "Vulkan validation: " << messages[i];
-        EXPECT_EQ(messages.size(), 0u) << "Vulkan validation messages";
-    }
-};
-[[maybe_unused]] ::testing::Environment* const k_validation_environment =
-    ::testing::AddGlobalTestEnvironment(new ValidationEnvironment);
-
 } // namespace
 
 gpu::Context* parity_context(std::string* why) {
@@ -59,6 +45,12 @@ gpu::Context* parity_context(std::string* why) {
         } catch (const Error& e) {
             h.why = e.what();
         }
+        // With SNELL_VK_VALIDATION the context runs under VK_LAYER_KHRONOS_validation: it is destroyed (runners
+        // first) before the binary's final check (validation_check.h), so leaks reported at vkDestroyDevice count.
+        before_validation_check([] {
+            ContextHolder& held = holder();
+            held.serial.reset(), held.runner.reset(), held.ctx.reset();
+        });
     }
     if (why) *why = h.why;
     return h.ctx.get();
