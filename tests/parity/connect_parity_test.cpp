@@ -138,14 +138,20 @@ Agreement compare_scene(const SceneCase& sc, bool serial) {
                     glm::dvec3 p = t.p0 + a * (t.p1 - t.p0) + b * (t.p2 - t.p0);
                     q.v = p - std::exp(uniform(rng, std::log(1e-4), std::log(1e-2))) * mesh.scale * t.ng;
                 } else {
-                    q.v = glm::dvec3(uniform(rng, lo.x, hi.x), uniform(rng, lo.y, hi.y), uniform(rng, lo.z, hi.z));
+                    // Draws sequenced in GCC's order (right to left; C++ leaves a call's argument order
+                    // unspecified and clang goes left to right), so that every build compares the same receivers.
+                    double z = uniform(rng, lo.z, hi.z), y = uniform(rng, lo.y, hi.y), x = uniform(rng, lo.x, hi.x);
+                    q.v = glm::dvec3(x, y, z);
                 }
                 q.v = round_f32(q.v);
                 if (inside_mesh(mesh, q.v)) break;
             }
             // Half with the scene's light, half with a light on a sphere 1.5–3 bounding radii around the object.
             if (i % 2 == 0 && !scene.lights.empty()) q.l = scene.lights[0].position;
-            else q.l = mesh.bound_center + uniform(rng, 1.5, 3.0) * mesh.bound_radius * unit_vector(rng);
+            else {
+                glm::dvec3 dir = unit_vector(rng);  // drawn first, as GCC evaluated the product
+                q.l = mesh.bound_center + uniform(rng, 1.5, 3.0) * mesh.bound_radius * dir;
+            }
             q.l = round_f32(q.l);
             size_t c = cases.add();
             cases.f(c, 0, glm::vec4(glm::vec3(q.v), 0.0f));

@@ -94,20 +94,26 @@ std::vector<Config> flat_configs(int per_kind, std::vector<GpuSolverTriangle>& g
     for (const char* kind : kinds)
         for (int i = 0; i < per_kind; ++i) {
             std::string k = kind;
-            glm::dvec3 p0(uniform(rng, -3, -1), uniform(rng, -3, -1), 0), p1(uniform(rng, 1, 3), uniform(rng, -3, -1), 0),
-                p2(uniform(rng, -1, 1), uniform(rng, 1, 3), 0);
+            // Draws sequenced in GCC's order (right to left; C++ leaves a call's argument order unspecified and clang
+            // goes left to right), so that every build compares the same cases.
+            auto xy = [&](double x_lo, double x_hi, double y_lo, double y_hi, double z) {
+                double y = uniform(rng, y_lo, y_hi), x = uniform(rng, x_lo, x_hi);
+                return glm::dvec3(x, y, z);
+            };
+            glm::dvec3 p0 = xy(-3, -1, -3, -1, 0), p1 = xy(1, 3, -3, -1, 0), p2 = xy(-1, 1, 1, 3, 0);
             // Tilt the plane so that N_g is not an axis (f32 rounding of every coordinate matters).
-            glm::dvec3 axis = glm::normalize(glm::dvec3(uniform(rng, -1, 1), uniform(rng, -1, 1), 3.0));
+            glm::dvec3 axis = glm::normalize(xy(-1, 1, -1, 1, 3.0));
             auto tilt = [&](const glm::dvec3& p) {
                 glm::dvec3 z(0, 0, 1), x = glm::normalize(glm::cross(axis, glm::dvec3(0, 1, 0))), y = glm::cross(axis, x);
                 return glm::dvec3(5, -2, 1) + p.x * x + p.y * y + p.z * axis + 0.0 * z;
             };
             solver::SolverTriangle t = test::make_triangle(tilt(p0), tilt(p1), tilt(p2));
             double eta = k == "bubble" ? 0.75 : k == "diamond" ? 2.42 : 1.5;
-            glm::dvec3 foot = tilt(glm::dvec3(uniform(rng, -1, 1), uniform(rng, -1, 1), 0));
+            glm::dvec3 foot = tilt(xy(-1, 1, -1, 1, 0));
             double h_v = std::exp(uniform(rng, std::log(0.01), std::log(3.0)));
             double h_l = std::exp(uniform(rng, std::log(0.01), std::log(10.0)));
-            glm::dvec3 off = uniform(rng, 0, 10) * glm::normalize(glm::cross(t.ng, glm::dvec3(uniform(rng, -1, 1), 1, 0.3)));
+            glm::dvec3 side = glm::normalize(glm::cross(t.ng, glm::dvec3(uniform(rng, -1, 1), 1, 0.3)));
+            glm::dvec3 off = uniform(rng, 0, 10) * side;
             glm::dvec3 v = foot - h_v * t.ng, l = foot + off + h_l * t.ng;
             if (k == "normal_incidence") l = foot + h_l * t.ng;
             if (k == "v_on_plane") v = foot + uniform(rng, -0.5, 0.5) * k_eps_len * t.ng;
@@ -175,7 +181,8 @@ TEST(SolverParity, CullTestsAgreeAndNeverCullWhatTheReferenceKeeps) {
             double z = uniform(rng, -1, 1), ph = uniform(rng, 0, 2 * k_pi), r = std::sqrt(1 - z * z);
             return glm::dvec3(r * std::cos(ph), r * std::sin(ph), z);
         };
-        glm::dvec3 c = round_f32(glm::dvec3(uniform(rng, -10, 10), uniform(rng, -10, 10), uniform(rng, -10, 10)));
+        double cz = uniform(rng, -10, 10), cy = uniform(rng, -10, 10), cx = uniform(rng, -10, 10);  // GCC's order
+        glm::dvec3 c = round_f32(glm::dvec3(cx, cy, cz));
         // Radii from tiny (θ ~ 1e-5: the f32 cancellation case of half_angle_sin) to larger than the distances.
         double r = round_f32(std::exp(uniform(rng, std::log(1e-4), std::log(8.0))));
         glm::dvec3 v = round_f32(c + std::exp(uniform(rng, std::log(1e-3), std::log(20.0))) * unit());
@@ -316,7 +323,8 @@ TEST(SolverParity, ResidualAndJacobianMatch) {
     ParityCases cases;
     std::vector<glm::dvec2> uvs;
     for (size_t i = 0; i < configs.size(); ++i) {
-        glm::dvec2 uv(round_f32(uniform(rng, -0.3, 1.2)), round_f32(uniform(rng, -0.3, 1.2)));
+        double v = round_f32(uniform(rng, -0.3, 1.2)), u = round_f32(uniform(rng, -0.3, 1.2));  // GCC's order
+        glm::dvec2 uv(u, v);
         uvs.push_back(uv);
         size_t c = cases.add();
         put_query(cases, c, configs[i].q);
@@ -594,7 +602,12 @@ TEST(SolverParity, Pcg4dAndUnitFloatAreBitExact) {
     ParityCases cases;
     std::vector<glm::uvec4> inputs = {glm::uvec4(0u), glm::uvec4(0xffffffffu), glm::uvec4(1u, 2u, 3u, 4u),
                                       glm::uvec4(0x80000000u, 0x7fffffffu, 0xffu, 0xff00u)};
-    for (int i = 0; i < 10000; ++i) inputs.push_back(glm::uvec4(rng.next_u32(), rng.next_u32(), rng.next_u32(), rng.next_u32()));
+    for (int i = 0; i < 10000; ++i) {
+        // Drawn w, z, y, x (GCC's order of the constructor's arguments; C++ leaves it unspecified): every build
+        // compares the same inputs.
+        uint32_t w = rng.next_u32(), z = rng.next_u32(), y = rng.next_u32(), x = rng.next_u32();
+        inputs.push_back(glm::uvec4(x, y, z, w));
+    }
     for (const glm::uvec4& v : inputs) cases.u(cases.add(), 0, v);
     test::ParityResults res = runner_with({gpu::to_gpu_triangle(test::plane_triangle(false))}).run(ParityMode::rng, cases, 8);
     int mismatches = 0;
@@ -618,8 +631,10 @@ TEST(SolverParity, SobolStreamIsBitExact) {
     ParityCases cases;
     std::vector<glm::uvec4> keys = {glm::uvec4(0u), glm::uvec4(0xffffffffu, 0xffffffffu, 0xffffffffu, 63u),
                                     glm::uvec4(1u, 0x80000000u, 7u, 64u)};
-    for (int i = 0; i < 20000; ++i)
-        keys.push_back(glm::uvec4(rng.next_u32() % 4096u, rng.next_u32() % 65536u, rng.next_u32(), rng.next_u32() % 70u));
+    for (int i = 0; i < 20000; ++i) {
+        uint32_t w = rng.next_u32() % 70u, z = rng.next_u32(), y = rng.next_u32() % 65536u, x = rng.next_u32() % 4096u;
+        keys.push_back(glm::uvec4(x, y, z, w));  // drawn in GCC's order, as above
+    }
     for (const glm::uvec4& k : keys) {
         size_t c = cases.add();
         cases.u(c, 1, k);

@@ -52,7 +52,9 @@ FlatConfig random_flat(Rng& rng) {
     c.h_v = uniform(rng, 0.01, 3), c.h_l = uniform(rng, 0.01, 10), c.d = uniform(rng, 0.05, 10);
     double phi = uniform(rng, 0, 2 * k_pi);
     c.t = std::cos(phi) * a + std::sin(phi) * b;
-    glm::dvec3 foot = uniform(rng, -1, 1) * a + uniform(rng, -1, 1) * b;
+    // Draws sequenced in GCC's order (right to left; C++ leaves it unspecified and clang goes left to right).
+    double fb = uniform(rng, -1, 1), fa = uniform(rng, -1, 1);
+    glm::dvec3 foot = fa * a + fb * b;
     c.v = foot - c.h_v * c.n;
     c.l = foot + c.d * c.t + c.h_l * c.n;
     return c;
@@ -83,10 +85,12 @@ TEST(EffectiveDistance, EtaOneGivesSquaredPathLength) {
     Rng rng(1, 0, 8);
     for (int i = 0; i < 2000; ++i) {
         test::ShadingConfig c = test::random_shading_config(rng, 1.0, 0.1, 1.0, 0.05, 3.0);
-        glm::dvec2 uv(uniform(rng, 0.05, 0.6), uniform(rng, 0.05, 0.35));
+        double uv_y = uniform(rng, 0.05, 0.35), uv_x = uniform(rng, 0.05, 0.6);  // GCC's order, as in random_flat
+        glm::dvec2 uv(uv_x, uv_y);
         glm::dvec3 p = c.t.p0 + uv.x * (c.t.p1 - c.t.p0) + uv.y * (c.t.p2 - c.t.p0);
         glm::dvec3 n = glm::normalize((1 - uv.x - uv.y) * c.t.n0 + uv.x * c.t.n1 + uv.y * c.t.n2);
-        glm::dvec3 w_l = glm::normalize(n + glm::dvec3(uniform(rng, -0.5, 0.5), uniform(rng, -0.5, 0.5), 0));
+        double ty = uniform(rng, -0.5, 0.5), tx = uniform(rng, -0.5, 0.5);
+        glm::dvec3 w_l = glm::normalize(n + glm::dvec3(tx, ty, 0));
         double d_v = uniform(rng, 0.05, 3), d_l = uniform(rng, 0.5, 10), cos_l = glm::dot(w_l, n);
         double expected = (d_v + d_l) * (d_v + d_l);
         // Relative 1e-12: a handful of roundings on quantities of order one.

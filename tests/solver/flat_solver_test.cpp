@@ -119,7 +119,8 @@ TEST(FlatSolver, EveryReturnedRootConvergesInTheGrazingDomain) {
         for (int i = 0; i < 4000; ++i) {
             double h_v = log_uniform(0.01, 3.0), h_l = log_uniform(5e-4, 2e-3), d = log_uniform(1e-2, 100.0);
             double phi = 2 * 3.14159265358979 * rng.next_double();
-            glm::dvec3 foot(rng.next_double() - 0.5, rng.next_double() - 0.5, 0);
+            double fy = rng.next_double() - 0.5, fx = rng.next_double() - 0.5;  // GCC's order (see mesh_query_test)
+            glm::dvec3 foot(fx, fy, 0);
             glm::dvec3 dir(std::cos(phi), std::sin(phi), 0);
             glm::dvec3 v = foot - glm::dvec3(0, 0, h_v), l = foot + d * dir + glm::dvec3(0, 0, h_l);
             solver::TriangleQuery q = test::make_query(v, l, eta, 10.0);

@@ -175,8 +175,12 @@ TEST(HardCases, EtaBelowOneBubble) {
     SolverOptions guaranteed;
     guaranteed.oracle = solver::Oracle::guaranteed;
     for (int i = 0; i < 15; ++i) {
-        glm::dvec3 v = 0.8 * glm::dvec3(rng.next_double() - 0.5, rng.next_double() - 0.5, rng.next_double() - 0.5);
-        glm::dvec3 l = glm::dvec3(3 * rng.next_double() - 1.5, 3 * rng.next_double() - 1.5, 2.0 + rng.next_double());
+        // Each coordinate drawn z, y, x: the order GCC gave the constructor's arguments when this set was chosen
+        // (C++ leaves it unspecified; clang went x, y, z and drew other receivers from the same seed).
+        double vz = rng.next_double() - 0.5, vy = rng.next_double() - 0.5, vx = rng.next_double() - 0.5;
+        glm::dvec3 v = 0.8 * glm::dvec3(vx, vy, vz);
+        double lz = 2.0 + rng.next_double(), ly = 3 * rng.next_double() - 1.5, lx = 3 * rng.next_double() - 1.5;
+        glm::dvec3 l(lx, ly, lz);
         std::vector<Connection> tree = connect(bubble, v, l, guaranteed);
         std::vector<Connection> brute = connect(bubble, v, l, no_culling(solver::Oracle::guaranteed));
         ASSERT_EQ(tree.size(), brute.size());
@@ -290,7 +294,8 @@ TEST(HardCases, LargeEtaDiamond) {
     guaranteed.oracle = solver::Oracle::guaranteed;
     int mesh_roots = 0;
     for (int i = 0; i < 8; ++i) {
-        glm::dvec3 v = 14.0 * glm::dvec3(rng.next_double() - 0.5, rng.next_double() - 0.5, rng.next_double() - 0.5);
+        double vz = rng.next_double() - 0.5, vy = rng.next_double() - 0.5, vx = rng.next_double() - 0.5;  // GCC's order
+        glm::dvec3 v = 14.0 * glm::dvec3(vx, vy, vz);
         std::vector<Connection> tree = connect(bumpy, v, {157.0, -2.585, 90.35}, guaranteed);
         std::vector<Connection> brute = connect(bumpy, v, {157.0, -2.585, 90.35}, no_culling(solver::Oracle::guaranteed));
         ASSERT_EQ(tree.size(), brute.size());

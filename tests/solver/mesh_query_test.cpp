@@ -25,9 +25,13 @@ const glm::dvec3 k_w09_light(157.0, -2.585, 90.35);
 
 using test::connect;
 
+// Random draws are sequenced explicitly, never two in one call's arguments or one expression's operands: C++ leaves
+// their order unspecified (GCC evaluates these right to left, clang left to right), so the same seed gave the
+// release (GCC) and sanitizer (clang) builds different sets. The order kept is GCC's, on which the sets were tuned.
 glm::dvec3 in_ball(Rng& rng, double radius) {
     for (;;) {
-        glm::dvec3 p(2 * rng.next_double() - 1, 2 * rng.next_double() - 1, 2 * rng.next_double() - 1);
+        double z = 2 * rng.next_double() - 1, y = 2 * rng.next_double() - 1, x = 2 * rng.next_double() - 1;
+        glm::dvec3 p(x, y, z);
         if (glm::dot(p, p) <= 1) return radius * p;
     }
 }
@@ -127,7 +131,7 @@ TEST(MeshQuery, AnalyticSphereLimit) {
     int configs = 0, excluded = 0, roots = 0, d_compared = 0, multi = 0;
     double worst_pos = 0, worst_d = 0;
     for (int i = 0; i < 200; ++i) {
-        glm::dvec3 v = in_ball(rng, 0.9), l = (1.2 + 8.8 * rng.next_double()) * on_sphere(rng);
+        glm::dvec3 v = in_ball(rng, 0.9), l_dir = on_sphere(rng), l = (1.2 + 8.8 * rng.next_double()) * l_dir;
         if (glm::length(v) < 0.05 || glm::length(glm::cross(glm::normalize(v), glm::normalize(l))) < 0.05) {
             ++excluded;  // O, V, L nearly collinear: the plane of the roots is ill-defined
             continue;
@@ -335,7 +339,11 @@ TEST(MeshQuery, GuaranteedAndHeuristicAgreeOnMeshes) {
     int roots = 0, uncertified = 0, multi = 0;
     for (int i = 0; i < 50; ++i) {
         glm::dvec3 v = in_ball(rng, 8.5);
-        glm::dvec3 l = i % 2 ? k_w09_light : (20 + 100 * rng.next_double()) * on_sphere(rng);
+        glm::dvec3 l = k_w09_light;
+        if (i % 2 == 0) {
+            glm::dvec3 dir = on_sphere(rng);
+            l = (20 + 100 * rng.next_double()) * dir;
+        }
         std::vector<Connection> h = connect(mesh, v, l, heuristic), g = connect(mesh, v, l, guaranteed);
         // Both polish their roots to rounding; 1e-9·S is the dedupe scale of §1.6.
         EXPECT_TRUE(same_set(h, g, 1e-9 * mesh.scale)) << "receiver " << i << ": " << h.size() << " vs " << g.size();

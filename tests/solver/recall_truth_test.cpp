@@ -94,11 +94,17 @@ std::vector<KnownPair> constructed_pairs() {
             auto u = [&](double lo, double hi) { return lo + (hi - lo) * rng.next_double(); };
             const double eta = i % 4 == 3 ? 0.75 : (i % 4 == 2 ? 2.42 : 1.5);
             const double phi = u(0, 2 * k_pi);
-            const glm::dvec2 mid(u(0.25, 0.45), u(0.25, 0.45)), dir(std::cos(phi), std::sin(phi));
-            glm::dvec2 b[3] = {mid - 0.5 * separation * dir, mid + 0.5 * separation * dir,
-                               glm::dvec2(u(0.05, 0.2), u(0.6, 0.75))};
-            glm::dvec3 v(u(-0.3, 0.3), u(-0.3, 0.3), -u(1.0, 3.0));
-            glm::dvec3 l(u(-1.5, 1.5), u(-1.5, 1.5), u(3.0, 8.0));
+            // Each coordinate drawn last to first: GCC's order of a constructor's arguments when this set was
+            // built, written out because C++ leaves it unspecified and clang (the sanitizer builds) goes first to
+            // last, which gave them other pairs from the same seed.
+            const double mid_y = u(0.25, 0.45), mid_x = u(0.25, 0.45);
+            const glm::dvec2 mid(mid_x, mid_y), dir(std::cos(phi), std::sin(phi));
+            const double third_y = u(0.6, 0.75), third_x = u(0.05, 0.2);
+            glm::dvec2 b[3] = {mid - 0.5 * separation * dir, mid + 0.5 * separation * dir, glm::dvec2(third_x, third_y)};
+            const double vz = -u(1.0, 3.0), vy = u(-0.3, 0.3), vx = u(-0.3, 0.3);
+            glm::dvec3 v(vx, vy, vz);
+            const double lz = u(3.0, 8.0), ly = u(-1.5, 1.5), lx = u(-1.5, 1.5);
+            glm::dvec3 l(lx, ly, lz);
             if (eta < 1) l = glm::dvec3(0.3 * l.x, 0.3 * l.y, l.z);  // within the 48.6° cone of an η < 1 root
             KnownPair k;
             if (!constructed_pair(v, l, eta, b, u(0.05, 0.15), k.t)) continue;

@@ -135,8 +135,14 @@ TEST(RootCurve, IntegratingEstimatorMatchesBruteForceThroughFolds) {
     for (int attempt = 0; attempt < 40 && lines_with_folds < 2; ++attempt) {
         ReceiverLine line;
         // Lines through the back half of the sphere (z < 0), where the refracted light converges.
-        glm::dvec3 a(2 * rng.next_double() - 1, 2 * rng.next_double() - 1, -0.3 - 0.5 * rng.next_double());
-        glm::dvec3 b(2 * rng.next_double() - 1, 2 * rng.next_double() - 1, -0.3 - 0.5 * rng.next_double());
+        // Coordinates drawn z, y, x: GCC's order of the constructor's arguments when these lines were chosen (C++
+        // leaves it unspecified, and clang's x, y, z drew other lines from the same seed).
+        glm::dvec3 a, b;
+        for (glm::dvec3* e : {&a, &b}) {
+            e->z = -0.3 - 0.5 * rng.next_double();
+            e->y = 2 * rng.next_double() - 1;
+            e->x = 2 * rng.next_double() - 1;
+        }
         a *= 0.8 / std::max(1.0, glm::length(a)), b *= 0.8 / std::max(1.0, glm::length(b));
         line.origin = a, line.dir = glm::normalize(b - a), line.t_lo = 0, line.t_hi = glm::length(b - a);
         if (line.t_hi < 0.3) continue;

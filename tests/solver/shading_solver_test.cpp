@@ -34,7 +34,8 @@ TEST(ShadingSolver, JacobianMatchesCentralDifferences) {
     Rng rng(11, 0, 0);
     for (int i = 0; i < 2000; ++i) {
         Config c = random_config(rng, 1.5, 0.1, 1.0, 0.05, 3.0);
-        glm::dvec2 uv(0.2 + 0.5 * rng.next_double(), 0.1 + 0.3 * rng.next_double());
+        double v = 0.1 + 0.3 * rng.next_double(), u = 0.2 + 0.5 * rng.next_double();  // GCC's order (see mesh_query_test)
+        glm::dvec2 uv(u, v);
         solver::Residual r = solver::evaluate_residual(c.t, c.q, uv);
         ASSERT_TRUE(r.valid);
         glm::dvec3 ju, jv;

@@ -156,11 +156,18 @@ solver::BoundaryMesh triangle_mesh(const std::vector<solver::SolverTriangle>& tr
 }
 
 ShadingConfig random_shading_config(Rng& rng, double eta, double s_lo, double s_hi, double depth_lo, double depth_hi) {
+    // Every draw is sequenced: C++ leaves the order of a call's arguments and of an expression's operands unspecified
+    // (GCC evaluates these right to left, clang left to right), and the same seed gave the release (GCC) and sanitizer
+    // (clang) builds different configurations. The order kept is GCC's, on which the recall tests were tuned.
     auto u = [&](double a, double b) { return a + (b - a) * rng.next_double(); };
-    glm::dvec3 p0(u(-0.6, -0.3), u(-0.6, -0.3), 0), p1(u(0.3, 0.6), u(-0.5, -0.2), 0), p2(u(-0.2, 0.2), u(0.3, 0.6), 0);
+    auto xy = [&](double x_lo, double x_hi, double y_lo, double y_hi) {
+        double y = u(y_lo, y_hi), x = u(x_lo, x_hi);
+        return glm::dvec3(x, y, 0);
+    };
+    glm::dvec3 p0 = xy(-0.6, -0.3, -0.6, -0.3), p1 = xy(0.3, 0.6, -0.5, -0.2), p2 = xy(-0.2, 0.2, 0.3, 0.6);
     double s = u(s_lo, s_hi);
     glm::dvec3 n[3];
-    for (auto& ni : n) ni = glm::normalize(glm::dvec3(u(-s, s), u(-s, s), 1.0));
+    for (auto& ni : n) ni = glm::normalize(xy(-s, s, -s, s) + glm::dvec3(0, 0, 1));
     ShadingConfig c;
     c.t = make_triangle(p0, p1, p2, &n[0], &n[1], &n[2]);
     // Aim the straight segment V–L near the triangle: a target with barycentrics in [−0.2, 1.2], V below it
@@ -171,8 +178,10 @@ ShadingConfig random_shading_config(Rng& rng, double eta, double s_lo, double s_
         double z = u(cos_min, 1.0), phi = u(0.0, 2.0 * k_pi), r = std::sqrt(1 - z * z);
         return glm::dvec3(r * std::cos(phi), r * std::sin(phi), zsign * z);
     };
-    glm::dvec3 v = target + u(depth_lo, depth_hi) * dir(0.82, -1.0);
-    glm::dvec3 l = target + u(1, 10) * dir(0.26, 1.0);
+    glm::dvec3 w_v = dir(0.82, -1.0);
+    glm::dvec3 v = target + u(depth_lo, depth_hi) * w_v;
+    glm::dvec3 w_l = dir(0.26, 1.0);
+    glm::dvec3 l = target + u(1, 10) * w_l;
     c.q = make_query(v, l, eta, 2.0);
     return c;
 }

@@ -43,7 +43,8 @@ TEST(Optics, RefractionObeysSnellsLaw) {
     Rng rng(1, 2, 3);
     for (int i = 0; i < 1000; ++i) {
         glm::dvec3 n(0, 0, 1);
-        glm::dvec3 d = sample_uniform_sphere(rng.next_double(), rng.next_double());
+        double u2 = rng.next_double(), u1 = rng.next_double();  // GCC's argument order, made explicit for clang
+        glm::dvec3 d = sample_uniform_sphere(u1, u2);
         if (d.z >= -1e-3) d.z = -d.z - 1e-3;
         d = glm::normalize(d);
         double n1 = 1.0, n2 = 1.33, cos_t = 0;

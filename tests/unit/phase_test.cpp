@@ -54,7 +54,10 @@ TEST(Phase, SampledDirectionsFollowTheIncomingDirection) {
     glm::dvec3 w_in = glm::normalize(glm::dvec3(0.3, -0.5, 0.8));
     double mean_cos = 0;
     const int n = 100000;
-    for (int i = 0; i < n; ++i) mean_cos += glm::dot(hg_sample(w_in, 0.6, rng.next_double(), rng.next_double()), w_in);
+    for (int i = 0; i < n; ++i) {
+        double u2 = rng.next_double(), u1 = rng.next_double();  // GCC's argument order, made explicit for clang
+        mean_cos += glm::dot(hg_sample(w_in, 0.6, u1, u2), w_in);
+    }
     // The mean cosine of HG is g; the standard error of the mean is below 0.003 here.
     EXPECT_NEAR(mean_cos / n, 0.6, 0.01);
 }

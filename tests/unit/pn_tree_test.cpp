@@ -36,16 +36,23 @@ bool cone_contains(const solver::NormalCone& outer, const glm::dvec3& n) {
 Scene random_soup(uint32_t n, uint32_t seed) {
     Rng rng(seed, 0, 3);
     auto u = [&] { return 2 * rng.next_double() - 1; };
+    // Coordinates drawn z, y, x: GCC's order of a constructor's arguments, written out because C++ leaves it
+    // unspecified and clang (the sanitizer builds) goes x, y, z, which gave them other soups from the same seed.
+    auto u3 = [&] {
+        double z = u(), y = u(), x = u();
+        return glm::dvec3(x, y, z);
+    };
     std::vector<glm::vec3> pos, nrm;
     std::vector<glm::uvec3> tris;
     for (uint32_t i = 0; i < n; ++i) {
-        glm::dvec3 c(5 * u(), 5 * u(), 5 * u());
-        glm::dvec3 p[3] = {c + 0.3 * glm::dvec3(u(), u(), u()), c + 0.3 * glm::dvec3(u(), u(), u()),
-                           c + 0.3 * glm::dvec3(u(), u(), u())};
+        glm::dvec3 c = 5.0 * u3();
+        glm::dvec3 p[3] = {c + 0.3 * u3(), c + 0.3 * u3(), c + 0.3 * u3()};
         glm::dvec3 ng = glm::normalize(glm::cross(p[1] - p[0], p[2] - p[0]));
         for (int k = 0; k < 3; ++k) {
             pos.emplace_back(p[k]);
-            nrm.emplace_back(glm::normalize(ng + 1.5 * rng.next_double() * glm::dvec3(u(), u(), u())));
+            glm::dvec3 tilt = u3();  // drawn before the scale, as GCC evaluated the product
+            double scale = 1.5 * rng.next_double();
+            nrm.emplace_back(glm::normalize(ng + scale * tilt));
         }
         tris.push_back({3 * i, 3 * i + 1, 3 * i + 2});
     }
