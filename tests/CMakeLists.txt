@@ -30,6 +30,15 @@ function(snell_add_test name)
     gtest_discover_tests(${name} PROPERTIES LABELS ${ARG_LABEL} TIMEOUT ${ARG_TIMEOUT} DISCOVERY_TIMEOUT 60)
 endfunction()
 
+# snell_add_expected_failure(<name> <binary> <gtest filter> <regex> <label> <environment>): a negative control that
+# passes only when the filtered tests fail with output matching the regex (support/expect_failure.cmake).
+function(snell_add_expected_failure name binary filter expect label environment)
+    add_test(NAME ${name}
+        COMMAND ${CMAKE_COMMAND} "-DCOMMAND=$<TARGET_FILE:${binary}>;--gtest_filter=${filter};--gtest_also_run_disabled_tests"
+                "-DEXPECT=${expect}" -P ${CMAKE_CURRENT_SOURCE_DIR}/support/expect_failure.cmake)
+    set_tests_properties(${name} PROPERTIES LABELS ${label} TIMEOUT 300 ENVIRONMENT "${environment}")
+endfunction()
+
 snell_add_test(snell_unit_tests LABEL unit
     SOURCES
         unit/optics_test.cpp
@@ -73,6 +82,8 @@ snell_add_test(snell_render_tests LABEL render TIMEOUT 1500
         render/determinism_test.cpp
         render/volume_estimator_test.cpp
         render/variance_calibration_test.cpp
+        render/small_render_test.cpp
+        render/sanitizer_controls_test.cpp
     LIBS snell::cpu)
 
 snell_add_test(snell_app_tests LABEL app TIMEOUT 600
@@ -125,17 +136,48 @@ set_tests_properties(gpu_render_tests_under_sync_validation PROPERTIES LABELS ro
     ENVIRONMENT "SNELL_VK_VALIDATION=sync;${validation_asan}")
 # Negative controls of the binaries' final check: with SNELL_VK_TEST_LEAK=1 every context leaks one fence, which the
 # layer reports only inside vkDestroyDevice, after every test body has passed; each binary must then fail, naming it.
-foreach(binary snell_gpu_render_tests snell_parity_tests)
-    if(binary STREQUAL snell_gpu_render_tests)
-        set(filter GpuRenderer.AccumulationRestartsAndIsDeterministic)
-    else()
-        set(filter LayoutProbe.*)
-    endif()
-    add_test(NAME ${binary}_fail_on_a_leak_at_device_destruction
-        COMMAND ${CMAKE_COMMAND} "-DCOMMAND=$<TARGET_FILE:${binary}>;--gtest_filter=${filter}"
-                "-DEXPECT=VkFence[^\n]*has not been destroyed" -P ${CMAKE_CURRENT_SOURCE_DIR}/support/expect_failure.cmake)
-    set_tests_properties(${binary}_fail_on_a_leak_at_device_destruction PROPERTIES LABELS robustness TIMEOUT 300
-        ENVIRONMENT "SNELL_VK_VALIDATION=1;SNELL_VK_TEST_LEAK=1;${validation_asan}")
-endforeach()
+snell_add_expected_failure(snell_gpu_render_tests_fail_on_a_leak_at_device_destruction snell_gpu_render_tests
+    GpuRenderer.AccumulationRestartsAndIsDeterministic "VkFence[^\n]*has not been destroyed" robustness
+    "SNELL_VK_VALIDATION=1;SNELL_VK_TEST_LEAK=1;${validation_asan}")
+snell_add_expected_failure(snell_parity_tests_fail_on_a_leak_at_device_destruction snell_parity_tests
+    LayoutProbe.* "VkFence[^\n]*has not been destroyed" robustness "SNELL_VK_VALIDATION=1;SNELL_VK_TEST_LEAK=1;${validation_asan}")
+
+# --- Sanitizers over the layers that matter (issue 12 item 6) ----------------------------------------------------
+# The asan preset (tests/ci.sh) runs the unit and robustness labels in full, which include the parity binary and
+# the GPU renderer tests under validation above, and these reduced runs of the solver and render layers (label
+# sanitize): each binary once, in one process, without its largest random sets and brute-force truths.
+if(SNELL_SANITIZE)
+    # Every solver module (flat Newton, shading Gauss-Newton, Krawczyk, tree and culling with its conservativeness
+    # property, effective distance, root curves, the exhaustive truth) runs here; left out are the six tests that
+    # take 133 s of the layer's 161 s in the release run (random sets of thousands of configurations, the brute-force
+    # root curves, the big-eta hard cases): the same code on more inputs.
+    add_test(NAME solver_tests_reduced
+        COMMAND snell_solver_tests "--gtest_filter=-RootCurve.IntegratingEstimatorMatchesBruteForceThroughFolds:ShadingSolver.HeuristicOracleRecallOnRandomConfigurations:HeldOutRecall.*:HardCases.LargeEtaDiamond:HardCases.EtaBelowOneBubble:ExhaustiveTruth.GuaranteedOracleFindsBothRootsOfConstructedNearFoldPairs")
+    # The CPU renderer on every committed scene at 12x10 pixels with the command line's defaults, its thread
+    # determinism, the variance calibration and the analytic index-matched box (the statistical scene comparisons
+    # need thousands of samples and stay in the release run).
+    add_test(NAME render_tests_reduced
+        COMMAND snell_render_tests "--gtest_filter=EveryCommittedScene/SmallRender.*:Determinism.*:VarianceCalibration.*:AnalyticRadiance.IndexMatchedBoxEqualsQuadratureOfSingleScattering")
+    set_tests_properties(solver_tests_reduced render_tests_reduced PROPERTIES LABELS sanitize TIMEOUT 900)
+    # Negative controls (render/sanitizer_controls_test.cpp): a heap overflow and a signed overflow in a test
+    # binary of these runs must stop it with the sanitizer's report under the preset's options.
+    snell_add_expected_failure(asan_stops_a_heap_overflow snell_render_tests
+        SanitizerControl.DISABLED_HeapBufferOverflowStopsAsan "AddressSanitizer: heap-buffer-overflow" sanitize "")
+    snell_add_expected_failure(ubsan_stops_a_signed_overflow snell_render_tests
+        SanitizerControl.DISABLED_SignedOverflowStopsUbsan "runtime error: signed integer overflow" sanitize "")
+endif()
+# The tsan preset builds only snell_render_tests and runs this (label tsan): the multi-threaded CPU renderer on every
+# committed scene, one thread against three, and cancellation from the progress callback.
+if(SNELL_TSAN)
+    add_test(NAME render_tests_under_tsan
+        COMMAND snell_render_tests "--gtest_filter=EveryCommittedScene/SmallRender.*:Determinism.*")
+    set(tsan_options "TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1:suppressions=${CMAKE_CURRENT_SOURCE_DIR}/sanitizers/tsan.supp")
+    set_tests_properties(render_tests_under_tsan PROPERTIES LABELS tsan TIMEOUT 900 ENVIRONMENT "${tsan_options}")
+    # Negative control: two threads tracing into one RenderStats race in our transport code, with the suppressions
+    # in force; TSan must stop the run naming that code.
+    snell_add_expected_failure(tsan_stops_a_race_in_our_transport_code snell_render_tests
+        SanitizerControl.DISABLED_TwoThreadsSharingOneRenderStatsStopTsan
+        "ThreadSanitizer: data race.*renderer/cpu/transport" tsan "${tsan_options}")
+endif()
 
 add_subdirectory(fuzz)

@@ -41,7 +41,10 @@ if(DICT)
     set(dict_arg -dict=${DICT})
 endif()
 message(STATUS "fuzzing ${FUZZER} for ${SECONDS} s from ${i} seeds and ${n_kept} inputs kept from earlier runs")
-execute_process(COMMAND ${FUZZER} -max_total_time=${SECONDS} -timeout=10 -rss_limit_mb=2048 -max_len=262144
+# -timeout: a hang is an input that takes 30 s. The slowest committed seed, assets/pool.glb, takes 3.5 s of CPU
+# (5.3 s wall on an idle core) in the loader's closed-boundary check under ASan + coverage, and passed the former
+# 10 s limit on a loaded 2-core machine while the other sanitizer tests ran beside it.
+execute_process(COMMAND ${FUZZER} -max_total_time=${SECONDS} -timeout=30 -rss_limit_mb=2048 -max_len=262144
                         -print_final_stats=1 ${dict_arg} -artifact_prefix=${WORK}/ ${WORK}/corpus
                 RESULT_VARIABLE rc)
 if(NOT rc EQUAL 0)
