@@ -16,7 +16,8 @@ packages=(
     libimgui-dev libgtest-dev libbenchmark-dev
     # display and screenshots for the viewer tests
     xvfb xauth imagemagick
-    # sanitizers and libFuzzer (the asan preset builds with clang)
+    # sanitizers and libFuzzer: the asan and tsan presets build with clang; libclang-rt-14-dev holds the ASan, UBSan,
+    # TSan and libFuzzer runtimes
     clang libclang-rt-14-dev
 )
 
