@@ -88,11 +88,13 @@ std::string stats_json(const RenderSettings& s, const RenderResult& r, const std
                                std::to_string(v.triangles_culled[1]) + ", \"spindle\": " + std::to_string(v.triangles_culled[2]) +
                                ", \"critical\": " + std::to_string(v.triangles_culled[3]) + "}");
     kv("triangles_solved", std::to_string(v.triangles_solved));
+    kv("triangles_excluded", std::to_string(v.triangles_excluded));
     kv("newton_1d_iterations", std::to_string(v.newton_1d_iterations));
     kv("gauss_newton_runs", std::to_string(v.gauss_newton_runs));
     kv("gauss_newton_iterations", std::to_string(v.gauss_newton_iterations));
     kv("gauss_newton_failures", std::to_string(v.gauss_newton_failures));
     kv("subdivisions", std::to_string(v.subdivisions));
+    kv("subtriangles_excluded", std::to_string(v.subtriangles_excluded));
     kv("krawczyk_tests", std::to_string(v.krawczyk_tests));
     kv("uncertified_roots", std::to_string(v.uncertified_roots));
     kv("duplicates_merged", std::to_string(v.duplicates_merged));

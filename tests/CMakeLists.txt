@@ -64,6 +64,8 @@ snell_add_test(snell_solver_tests LABEL solver TIMEOUT 1200
         solver/mesh_query_test.cpp
         solver/root_curve_test.cpp
         solver/recall_truth_test.cpp
+        solver/recall_holdout_test.cpp
+        solver/root_exclusion_test.cpp
     LIBS snell::solver)
 
 snell_add_test(snell_render_tests LABEL render TIMEOUT 1500
@@ -107,3 +109,8 @@ set_tests_properties(gpu_render_tests_under_validation PROPERTIES LABELS robustn
     ENVIRONMENT "SNELL_VK_VALIDATION=1;ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
 
 add_subdirectory(fuzz)
+
+# Solver timing and root-set comparison between builds (tests/bench/solver_bench.cpp); not a test.
+add_executable(snell_solver_bench bench/solver_bench.cpp)
+target_link_libraries(snell_solver_bench PRIVATE snell::solver snell::scene snell::core snell::warnings)
+target_include_directories(snell_solver_bench PRIVATE ${PROJECT_SOURCE_DIR}/renderer)

@@ -3,6 +3,7 @@ add_library(snell_solver STATIC
     boundary_mesh.cpp
     cull.cpp
     triangle_solve.cpp
+    root_exclusion.cpp
     krawczyk.cpp
     effective_distance.cpp
     connect.cpp

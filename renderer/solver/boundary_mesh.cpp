@@ -240,11 +240,13 @@ void SolverStats::merge(const SolverStats& o) {
     stack_overflows += o.stack_overflows;
     triangles_tested += o.triangles_tested;
     triangles_solved += o.triangles_solved;
+    triangles_excluded += o.triangles_excluded;
     newton_1d_iterations += o.newton_1d_iterations;
     gauss_newton_runs += o.gauss_newton_runs;
     gauss_newton_iterations += o.gauss_newton_iterations;
     gauss_newton_failures += o.gauss_newton_failures;
     subdivisions += o.subdivisions;
+    subtriangles_excluded += o.subtriangles_excluded;
     krawczyk_tests += o.krawczyk_tests;
     uncertified_roots += o.uncertified_roots;
     roots += o.roots;

@@ -2,6 +2,7 @@
 #include "solver/krawczyk.h"
 
 #include "core/math.h"
+#include "solver/root_exclusion.h"
 
 #include <algorithm>
 #include <cmath>
@@ -142,6 +143,15 @@ void solve_triangle_krawczyk(const SolverTriangle& t, const TriangleQuery& q, in
     while (!stack.empty()) {
         SubTriangle s = stack.back();
         stack.pop_back();
+        // The Taylor-model exclusion (root_exclusion.h) before the interval test: about one Gauss–Newton iteration
+        // against Krawczyk's interval Jacobian, and it proves far more boxes empty than the natural interval extension
+        // g(X) does (Krawczyk tests per receiver on the bumpy sphere 308 → 9, on the Pool 126 → 9; the whole triangle
+        // is tested in solve_triangle). A box it excludes holds no root. Only a depth-cap run seeded in it could have
+        // reached a root elsewhere; the cap below no longer depends on such luck.
+        if (s.depth > 0 && excludes_roots(t, q, s)) {
+            ++stats.subtriangles_excluded;
+            continue;
+        }
         Interval u = span(s.a.x, s.b.x, s.c.x), v = span(s.a.y, s.b.y, s.c.y);
         ++stats.krawczyk_tests;
         KResult k = krawczyk(t, q, fr, u, v);
@@ -181,12 +191,26 @@ void solve_triangle_krawczyk(const SolverTriangle& t, const TriangleQuery& q, in
             for (const SubTriangle& c : children) stack.push_back(c);
             continue;
         }
-        // Depth cap: a plain damped GN, and any accepted root is flagged uncertified.
-        glm::dvec2 uv = clamp_into(s, seed);
-        if (gauss_newton(t, q, uv, std::ldexp(1.0, -s.depth), stats) && accept_root(t, q, uv, stats)) {
+        // Depth cap: plain damped Gauss–Newton, every accepted root flagged uncertified. A box still undecided here is
+        // typically a fold holding two close roots (ExhaustiveTruth's constructed pairs: 0.001 apart, both in one box
+        // of side 1/256). From the clamped straight-line seed alone the second was found only when some neighbouring
+        // cap box's run happened to reach it, and with empty boxes skipped no such run is left. So the box runs from
+        // six seeds, the straight-line seed, its centroid and its quarters' centroids (the caller dedupes).
+        SubTriangle quarter[4];
+        split4(s, quarter);
+        const glm::dvec2 seeds[6] = {clamp_into(s, seed), (s.a + s.b + s.c) / 3.0,
+                                     (quarter[0].a + quarter[0].b + quarter[0].c) / 3.0,
+                                     (quarter[1].a + quarter[1].b + quarter[1].c) / 3.0,
+                                     (quarter[2].a + quarter[2].b + quarter[2].c) / 3.0,
+                                     (quarter[3].a + quarter[3].b + quarter[3].c) / 3.0};
+        bool found = false;
+        for (const glm::dvec2& start : seeds) {
+            glm::dvec2 uv = start;
+            if (!gauss_newton(t, q, uv, std::ldexp(1.0, -s.depth), stats) || !accept_root(t, q, uv, stats)) continue;
             roots.push_back({t.p0 + uv.x * (t.p1 - t.p0) + uv.y * (t.p2 - t.p0), uv, false});
-            ++stats.uncertified_roots;
+            found = true;
         }
+        stats.uncertified_roots += found;  // one per cap box that returned roots, as before
     }
 }
 

@@ -56,11 +56,13 @@ struct SolverStats {
     uint64_t triangles_tested = 0;            ///< triangles reaching the per-triangle tests
     uint64_t triangles_culled[4] = {0, 0, 0, 0}; ///< by plane sidedness, hcone, spindle, critical
     uint64_t triangles_solved = 0;
+    uint64_t triangles_excluded = 0;          ///< of those solved, proven root-free before any oracle (root_exclusion.h)
     uint64_t newton_1d_iterations = 0;
     uint64_t gauss_newton_runs = 0;
     uint64_t gauss_newton_iterations = 0;
     uint64_t gauss_newton_failures = 0;
     uint64_t subdivisions = 0;
+    uint64_t subtriangles_excluded = 0;       ///< children of a split proven root-free before their oracle test
     uint64_t krawczyk_tests = 0;
     uint64_t uncertified_roots = 0;
     uint64_t roots = 0;

@@ -16,45 +16,6 @@ namespace snell {
 
 namespace {
 
-/// The shading normal a root at P needs: N_s ∥ −(η w_v + w_l) for η > 1 and ∥ +(η w_v + w_l) for η < 1
-/// (tangential Snell, η w_v,t + w_l,t = 0, with N_s towards the light).
-glm::dvec3 required_normal(const glm::dvec3& p, const glm::dvec3& v, const glm::dvec3& l, double eta) {
-    glm::dvec3 h = eta * glm::normalize(v - p) + glm::normalize(l - p);
-    return glm::normalize(eta > 1 ? -h : h);
-}
-
-/// A shading triangle with two roots at barycentrics b1 and b2 by construction. The interpolated normal
-/// Ñ(u, v) = (1 − u − v) n0 + u n1 + v n2 is affine, so Ñ(b1) = s1 N(b1), Ñ(b2) = s2 N(b2) and
-/// Ñ(b3) = s3 m3 (m3: the needed normal at b3 tilted, so b3 is no root) fix the vertex normals linearly in s;
-/// Newton on s makes them unit (make_triangle normalises them, which would otherwise move the roots).
-/// Returns false when that Newton fails.
-bool constructed_pair(const glm::dvec3& v, const glm::dvec3& l, double eta, const glm::dvec2 b[3], double tilt,
-                      solver::SolverTriangle& t) {
-    const glm::dvec3 p0(-0.6, -0.5, 0), p1(0.6, -0.5, 0), p2(0, 0.6, 0);  // unit size, as the recall sets
-    auto at = [&](const glm::dvec2& uv) { return p0 + uv.x * (p1 - p0) + uv.y * (p2 - p0); };
-    glm::dvec3 m[3];
-    for (int i = 0; i < 3; ++i) m[i] = required_normal(at(b[i]), v, l, eta);
-    m[2] = glm::normalize(m[2] + glm::dvec3(tilt, -0.5 * tilt, 0));
-    // Rows [1 − u − v, u, v] of the control points: vertex normals = W · (s_i m_i) with W its inverse.
-    glm::dmat3 a(0.0);
-    for (int i = 0; i < 3; ++i) a[0][i] = 1 - b[i].x - b[i].y, a[1][i] = b[i].x, a[2][i] = b[i].y;
-    glm::dmat3 w = glm::inverse(a);  // column-major: w[col][row]; n_k = Σ_i w[i][k] s_i m_i
-    glm::dvec3 s(1.0), n[3];
-    for (int it = 0; it < 50; ++it) {
-        for (int k = 0; k < 3; ++k) n[k] = w[0][k] * s[0] * m[0] + w[1][k] * s[1] * m[1] + w[2][k] * s[2] * m[2];
-        glm::dvec3 f(glm::dot(n[0], n[0]) - 1, glm::dot(n[1], n[1]) - 1, glm::dot(n[2], n[2]) - 1);
-        if (glm::length(f) < 1e-15) break;
-        glm::dmat3 j(0.0);  // j[i][k] = ∂f_k/∂s_i
-        for (int i = 0; i < 3; ++i)
-            for (int k = 0; k < 3; ++k) j[i][k] = 2 * glm::dot(n[k], w[i][k] * m[i]);
-        s -= glm::inverse(j) * f;
-    }
-    for (int k = 0; k < 3; ++k)
-        if (!(std::abs(glm::length(n[k]) - 1) < 1e-12) || n[k].z <= 0.05) return false;
-    t = test::make_triangle(p0, p1, p2, &n[0], &n[1], &n[2]);
-    return true;
-}
-
 /// Sign of det ∂(r·e1, r·e2)/∂(u, v) of the refract()-based residual r = refract(−w_l, N_s) − w_v at P, with
 /// e1, e2 ⊥ w_v: the two roots of a fold pair have opposite signs (the map folds over between them).
 double fold_orientation(const solver::SolverTriangle& t, const solver::TriangleQuery& q, const glm::dvec2& uv,
@@ -101,7 +62,7 @@ std::vector<KnownPair> constructed_pairs() {
             glm::dvec3 l(u(-1.5, 1.5), u(-1.5, 1.5), u(3.0, 8.0));
             if (eta < 1) l = glm::dvec3(0.3 * l.x, 0.3 * l.y, l.z);  // within the 48.6° cone of an η < 1 root
             KnownPair k;
-            if (!constructed_pair(v, l, eta, b, u(0.05, 0.15), k.t)) continue;
+            if (!test::constructed_pair(v, l, eta, b, u(0.05, 0.15), k.t)) continue;
             k.q = test::make_query(v, l, eta, 2.0);
             k.separation = separation;
             bool valid = true;

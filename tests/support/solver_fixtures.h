@@ -103,4 +103,13 @@ bool finite(const solver::Connection& c);
 /// as shading-normal (constant normals) so that the 2-D Gauss–Newton path runs on a problem with a known answer.
 solver::SolverTriangle plane_triangle(bool shading, double half = 100.0);
 
+/// The shading normal a root at P needs: N_s ∥ −(η w_v + w_l) for η > 1 and ∥ +(η w_v + w_l) for η < 1.
+glm::dvec3 required_normal(const glm::dvec3& p, const glm::dvec3& v, const glm::dvec3& l, double eta);
+
+/// A unit-size shading triangle in z = 0 with roots at barycentrics b[0] and b[1] by construction (vertex normals
+/// solved so that the interpolated normal is the needed one there; b[2] gets a needed normal tilted by `tilt`, so it
+/// is no root). False when the construction fails or a vertex normal leaves the facet's side.
+bool constructed_pair(const glm::dvec3& v, const glm::dvec3& l, double eta, const glm::dvec2 b[3], double tilt,
+                      solver::SolverTriangle& t);
+
 } // namespace snell::test

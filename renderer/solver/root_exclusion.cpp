@@ -1,0 +1,126 @@
+// Taylor-model exclusion of roots on a sub-triangle (root_exclusion.h). The argument, step by step:
+//
+//  1. At a root h̃ = η w_V + w_L is parallel to N_s, so K(P) = h̃(P) × Ñ(P) = 0 (Ñ the unnormalised interpolated
+//     normal). A root that accept_root accepts has |H + σN_s| < τ (residual_tolerance), hence
+//     |K| = |h̃||Ñ||H × N_s| = |h̃||Ñ||(H + σN_s) × N_s| < (η + 1)·|Ñ|·τ. K has no normalisation in it, so its
+//     curvature stays small where |h̃| is (water near normal incidence: |h̃| ≈ η − 1 = 0.33), unlike F's.
+//  2. Taylor at the centroid c: K(c + h) = K(c) + J_K h + R with |R| ≤ ½ sup |K''[h, h]| over the segment. Ñ is
+//     affine (Ñ'' = 0), so K'' = h̃'' × Ñ + 2 h̃' × Ñ', and |K''[h, h]| ≤ |h̃''[h, h]|·|Ñ| + 2|h̃'[h]||Ñ'[h]|.
+//  3. For w = (X − P)/|X − P| moved by δ = P' in the plane: |w'| ≤ |δ|/d and |w''| = |δ|² sin γ sqrt(1 + 3cos²γ)/d²
+//     (γ = angle(δ, w)), at most sqrt(4/3)|δ|²/d², and c²(4 − 3c²)|δ|²/d² with c = sin γ ≥ h/d_max once c² ≥ 2/3
+//     (w makes the angle acos(h/d) with the plane). With d ≥ d_min over the set: |h̃'[h]| ≤ (η/d_V + 1/d_L)|Eh|,
+//     |h̃''[h, h]| ≤ (η k_V/d_V² + k_L/d_L²)|Eh|², and |Eh| ≤ ρ_w (the set's world radius about c), |Ñ'[h]| ≤ ρ_n
+//     (the largest |Ñ(corner) − Ñ(c)|, convex in h, so its maximum is at a corner).
+//  4. The linear model's minimum over the sub-triangle (the Gauss–Newton point if it lies inside, else the edges)
+//     less |J_K|·(the band's width in barycentrics), minus the remainder bound, above the tolerance of 1: excluded.
+// Every bound carries slack for rounding (relative 1e-12, far above the ~1e-15 of these few operations).
+#include "solver/root_exclusion.h"
+
+#include "core/math.h"
+#include "solver/solver_types.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace snell::solver {
+
+namespace {
+
+/// Bound of |w''|·d²/|δ|² for w = unit(X − P), P moving in a plane that X lies h above, d ≤ d_max (step 3 above).
+double unit_vector_curvature(double h, double d_max) {
+    const double c2 = std::min(1.0, (h / d_max) * (h / d_max));
+    return 1.000001 * std::sqrt(c2 >= 2.0 / 3.0 ? c2 * (4 - 3 * c2) : 4.0 / 3.0);
+}
+
+} // namespace
+
+bool excludes_roots(const SolverTriangle& t, const TriangleQuery& q, const SubTriangle& s) {
+    const glm::dvec3 e[2] = {t.p1 - t.p0, t.p2 - t.p0};
+    const glm::dvec3 dn[2] = {t.n1 - t.n0, t.n2 - t.n0};
+    const glm::dvec2 cu = (s.a + s.b + s.c) / 3.0;
+    const glm::dvec3 p = t.p0 + cu.x * e[0] + cu.y * e[1];
+    const glm::dvec3 to_v = q.v - p, to_l = q.l - p;
+    const double dv_c = glm::length(to_v), dl_c = glm::length(to_l);
+    const double h_v = -glm::dot(q.v - t.p0, t.ng), h_l = glm::dot(q.l - t.p0, t.ng);
+    if (!(dv_c > 0) || !(dl_c > 0) || !(h_v > 0) || !(h_l > 0)) return false;
+    const glm::dvec3 w_v = to_v / dv_c, w_l = to_l / dl_c;
+    const glm::dvec3 h_tilde = q.eta * w_v + w_l;
+    const glm::dvec3 n_tilde = t.n0 + cu.x * dn[0] + cu.y * dn[1];
+    // K(c) and its Jacobian ∂K/∂s = ∂h̃/∂s × Ñ + h̃ × ∂Ñ/∂s (∂w/∂s = −(I − w wᵀ) e_s / d, as residual_jacobian).
+    const glm::dvec3 k0 = glm::cross(h_tilde, n_tilde);
+    glm::dvec3 jk[2];
+    for (int i = 0; i < 2; ++i) {
+        const glm::dvec3 dwv = -(e[i] - w_v * glm::dot(w_v, e[i])) / dv_c;
+        const glm::dvec3 dwl = -(e[i] - w_l * glm::dot(w_l, e[i])) / dl_c;
+        jk[i] = glm::cross(q.eta * dwv + dwl, n_tilde) + glm::cross(h_tilde, dn[i]);
+    }
+
+    // The edge band inside_owned accepts, w_i ≥ −β/h_i (h_i the altitude onto edge i), in barycentric units; β is
+    // band_width's at the farthest point of the set from V.
+    const glm::dvec2 corners[3] = {s.a, s.b, s.c};
+    double rho_uv = 0, rho_w = 0, rho_n = 0;
+    for (const glm::dvec2& x : corners) {
+        const glm::dvec2 h = x - cu;
+        rho_uv = std::max(rho_uv, glm::length(h));
+        rho_w = std::max(rho_w, glm::length(h.x * e[0] + h.y * e[1]));
+        rho_n = std::max(rho_n, glm::length(h.x * dn[0] + h.y * dn[1]));
+    }
+    const double twice_area = glm::length(glm::cross(e[0], e[1]));
+    const double longest = std::max({glm::length(e[0]), glm::length(e[1]), glm::length(t.p2 - t.p1)});
+    if (!(twice_area > 0)) return false;
+    const double e_op = std::sqrt(glm::dot(e[0], e[0]) + glm::dot(e[1], e[1]));  // ≥ ‖[e1 e2]‖
+    const double n_op = std::sqrt(glm::dot(dn[0], dn[0]) + glm::dot(dn[1], dn[1]));
+    const double beta_reach = dv_c + rho_w + e_op * 2.0;  // |V − P| over the set and a band of at most 2 (checked below)
+    const double beta = 1.01 * std::max(q.eps_len, 10.0 * tol::gauss_newton * beta_reach);
+    const double band_uv = 6.0 * beta * longest / twice_area;  // 2·Σ β/h_i ≥ the band's reach in (u, v)
+    if (!(band_uv < 2.0)) return false;
+    const double r_w = rho_w + e_op * band_uv, r_n = rho_n + n_op * band_uv;
+    const double dv_min = std::max(h_v, dv_c - r_w), dl_min = std::max(h_l, dl_c - r_w);
+    if (!(dv_min > 0) || !(dl_min > 0)) return false;
+    const double d1 = q.eta / dv_min + 1 / dl_min;
+    const double d2 = q.eta * unit_vector_curvature(h_v, dv_c + r_w) / (dv_min * dv_min) +
+                      unit_vector_curvature(h_l, dl_c + r_w) / (dl_min * dl_min);
+    const double n_max = 1 + 3 * band_uv;  // |Ñ| ≤ Σ|w_i| over the band
+    const double remainder = 0.5 * (d2 * r_w * r_w * n_max + 2 * d1 * r_w * r_n);
+    // The accepted residual: τ_F, or residual_tolerance's rounding floor with |P|, 1/d and 1/|h̃| at their bounds.
+    const double h_min = std::max(std::abs(q.eta - 1), glm::length(h_tilde) - d1 * r_w);
+    if (!(h_min > 0)) return false;
+    const double p_mag = std::max({std::abs(p.x), std::abs(p.y), std::abs(p.z)}) + r_w;
+    const double tau = std::max(tol::gauss_newton, 16 * std::numeric_limits<double>::epsilon() * p_mag * d1 / h_min);
+    const double jk_norm = std::sqrt(glm::dot(jk[0], jk[0]) + glm::dot(jk[1], jk[1]));
+    const double need = remainder + (q.eta + 1) * n_max * tau + jk_norm * band_uv +
+                        1e-12 * (1 + glm::length(k0) + jk_norm * rho_uv);
+    if (!(glm::length(k0) > need)) return false;  // |K(c)| bounds the linear model's minimum from above
+
+    // Minimum of |K(c) + J_K (x − c)| over the sub-triangle: where the unconstrained (Gauss–Newton) minimiser may lie
+    // inside, the global minimum |K(c)·n̂| (n̂ ⊥ both columns of J_K), a lower bound; else the smallest over the
+    // three edges (a convex function's minimum over a polygon lies on its boundary when its minimiser is outside).
+    // A near-singular model (a fold) makes no claim.
+    const glm::dvec3 normal = glm::cross(jk[0], jk[1]);
+    const double normal_len = glm::length(normal);
+    if (!(normal_len > 1e-8 * glm::length(jk[0]) * glm::length(jk[1]))) return false;
+    const double a = glm::dot(jk[0], jk[0]), b = glm::dot(jk[0], jk[1]), c = glm::dot(jk[1], jk[1]);
+    const double det = a * c - b * b;
+    const double g1 = glm::dot(jk[0], k0), g2 = glm::dot(jk[1], k0);
+    const glm::dvec2 x = cu - glm::dvec2(c * g1 - b * g2, a * g2 - b * g1) / det;
+    {
+        // x in the sub-triangle's barycentrics, inside up to a margin that covers the rounding of x (cond ≤ 1e8).
+        const glm::dvec2 e1 = s.b - s.a, e2 = s.c - s.a, d = x - s.a;
+        const double sd = e1.x * e2.y - e1.y * e2.x;
+        const double bs = (d.x * e2.y - d.y * e2.x) / sd, bt = (e1.x * d.y - e1.y * d.x) / sd;
+        const double m = 1e-6;
+        if (!(bs < -m || bt < -m || bs + bt > 1 + m)) return std::abs(glm::dot(k0, normal)) / normal_len > need;
+    }
+    auto model = [&](const glm::dvec2& y) { return k0 + (y.x - cu.x) * jk[0] + (y.y - cu.y) * jk[1]; };
+    for (int i = 0; i < 3; ++i) {
+        const glm::dvec2 xa = corners[i], xb = corners[(i + 1) % 3];
+        const glm::dvec3 fa = model(xa), d = (xb.x - xa.x) * jk[0] + (xb.y - xa.y) * jk[1];
+        const double dd = glm::dot(d, d);
+        const double tt = dd > 0 ? std::clamp(-glm::dot(fa, d) / dd, 0.0, 1.0) : 0.0;
+        if (!(glm::length(fa + tt * d) > need)) return false;
+    }
+    return true;
+}
+
+} // namespace snell::solver

@@ -1,0 +1,17 @@
+// A rigorous, cheap test that a (sub)triangle holds no refraction root: a first-order Taylor model of the
+// normalisation-free residual K = h̃ × Ñ with an analytic bound on its remainder. It runs before any Gauss–Newton
+// (and before Krawczyk): a triangle it excludes cannot return a root, so skipping it changes no result.
+#pragma once
+
+#include "solver/triangle_solve.h"
+
+namespace snell::solver {
+
+/// True when no point of the sub-triangle `s` (parent barycentrics of `t`), nor of the half-open edge band around it
+/// that inside_owned may accept (β = band_width at any of its points), can be a root that accept_root accepts
+/// (|H + σN_s| below residual_tolerance): K(P) = h̃(P) × Ñ(P), which is (η + 1)·τ small at such a root, is bounded
+/// away from zero over the whole set. `q` is the query as solve_triangle sees it (V pushed under the plane).
+/// False says nothing (the test is one-sided). Cost: about one Gauss–Newton iteration.
+bool excludes_roots(const SolverTriangle& t, const TriangleQuery& q, const SubTriangle& s);
+
+} // namespace snell::solver
