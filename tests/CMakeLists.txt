@@ -66,6 +66,7 @@ snell_add_test(snell_solver_tests LABEL solver TIMEOUT 1200
         solver/recall_truth_test.cpp
         solver/recall_holdout_test.cpp
         solver/root_exclusion_test.cpp
+        solver/fused_cull_test.cpp
     LIBS snell::solver)
 
 snell_add_test(snell_render_tests LABEL render TIMEOUT 1500

@@ -4,6 +4,7 @@
 
 #include "core/optics.h"
 #include "solver/cull.h"
+#include "solver/fused_cull.h"
 #include "solver/effective_distance.h"
 #include "solver/triangle_solve.h"
 
@@ -23,34 +24,44 @@ struct Query {
     bool index_matched;
     std::vector<Root> roots;
     std::vector<uint32_t> root_triangle;
+    FusedCull fused;
 };
 
-/// Per-triangle culls in the order of §6.6: plane sidedness, H-cone, exact spindle, critical-angle cone.
+/// Per-triangle culls (fused_cull.h): plane sidedness, critical-angle cone, H-cone, exact spindle.
 bool triangle_survives(Query& q, const SolverTriangle& t) {
     ++q.stats.triangles_tested;
     if (t.sliver) return false;
-    if (q.o.cull_sidedness && cull_plane_sidedness(q.frame, t)) return ++q.stats.triangles_culled[0], false;
-    if (q.index_matched) return true;
-    SphereView sv = view_sphere(q.frame, t.center, t.radius);
-    if (q.o.cull_hcone && cull_half_vector_cone(q.frame, sv, t.cone)) return ++q.stats.triangles_culled[1], false;
-    if (q.o.cull_spindle && cull_spindle_exact(q.frame, t.center, t.radius)) return ++q.stats.triangles_culled[2], false;
-    if (q.o.cull_critical && cull_critical_angle(q.frame, sv, t.cone)) return ++q.stats.triangles_culled[3], false;
-    return true;
+    if (q.index_matched) {
+        if (q.o.cull_sidedness && cull_plane_sidedness(q.frame, t)) return ++q.stats.triangles_culled[0], false;
+        return true;
+    }
+    switch (cull_triangle_fused(q.fused, t)) {
+    case Culled::none: return true;
+    case Culled::plane: ++q.stats.triangles_culled[0]; break;
+    case Culled::hcone: ++q.stats.triangles_culled[1]; break;
+    case Culled::spindle: ++q.stats.triangles_culled[2]; break;
+    default: ++q.stats.triangles_culled[3]; break;
+    }
+    return false;
 }
 
-/// Node culls in the order of §6.6: cone sidedness, critical angle, spindle, H-cone.
+/// Node culls (fused_cull.h): the spindle's capsule, cone sidedness, critical angle, the spindle's cone, H-cone.
 bool node_survives(Query& q, const PnNode& n) {
     ++q.stats.nodes_visited;
-    SphereView sv = view_sphere(q.frame, n.center, n.radius);
-    if (q.o.cull_sidedness && cull_cone_sidedness(sv, n.cone)) return ++q.stats.nodes_culled[0], false;
     if (q.index_matched) {
+        SphereView sv = view_sphere(q.frame, n.center, n.radius);
+        if (q.o.cull_sidedness && cull_cone_sidedness(sv, n.cone)) return ++q.stats.nodes_culled[0], false;
         // Zero-width spindle: the straight segment itself.
         return !(q.o.cull_spindle && point_segment_distance(n.center, q.frame.v, q.frame.l) > n.radius * (1 + 1e-12));
     }
-    if (q.o.cull_critical && cull_critical_angle(q.frame, sv, n.cone)) return ++q.stats.nodes_culled[1], false;
-    if (q.o.cull_spindle && cull_spindle_node(q.frame, sv, n.center, n.radius)) return ++q.stats.nodes_culled[2], false;
-    if (q.o.cull_hcone && cull_half_vector_cone(q.frame, sv, n.cone)) return ++q.stats.nodes_culled[3], false;
-    return true;
+    switch (cull_node_fused(q.fused, n.center, n.radius, n.cone)) {
+    case Culled::none: return true;
+    case Culled::sidedness: ++q.stats.nodes_culled[0]; break;
+    case Culled::critical: ++q.stats.nodes_culled[1]; break;
+    case Culled::spindle: ++q.stats.nodes_culled[2]; break;
+    default: ++q.stats.nodes_culled[3]; break;
+    }
+    return false;
 }
 
 void solve(Query& q, uint32_t index) {
@@ -133,7 +144,8 @@ void find_connections(const BoundaryMesh& mesh, const glm::dvec3& v, const glm::
     out.clear();
     ++stats.queries;
     if (mesh.triangles.empty()) return;
-    Query q{mesh, o, stats, make_cull_frame(v, l, mesh.eta), {}, std::abs(mesh.eta - 1.0) < tol::index_matched, {}, {}};
+    Query q{mesh, o, stats, make_cull_frame(v, l, mesh.eta), {}, std::abs(mesh.eta - 1.0) < tol::index_matched, {}, {}, {}};
+    q.fused = make_fused_cull(q.frame, o);
     q.tq.v = v, q.tq.l = l, q.tq.eta = mesh.eta;
     q.tq.sigma = mesh.eta > 1 ? 1.0 : -1.0;
     q.tq.eps_len = tol::length_rel * mesh.scale;

@@ -1,0 +1,90 @@
+// The traversal's fused culling tests (solver/fused_cull.h) decide exactly as their cull.h references, node by node
+// and triangle by triangle, on random spheres, cones, triangles, receivers, lights and indices; and each ablation
+// switch turns off exactly its test.
+#include "core/math.h"
+#include "core/rng.h"
+#include "solver/cull.h"
+#include "solver/fused_cull.h"
+#include "tests/support/solver_fixtures.h"
+
+#include <cmath>
+#include <cstdio>
+#include <gtest/gtest.h>
+
+namespace snell {
+
+namespace {
+
+double uniform(Rng& rng, double a, double b) { return a + (b - a) * rng.next_double(); }
+
+glm::dvec3 unit(Rng& rng) {
+    double z = uniform(rng, -1, 1), ph = uniform(rng, 0, 2 * k_pi), r = std::sqrt(1 - z * z);
+    return {r * std::cos(ph), r * std::sin(ph), z};
+}
+
+/// The reference decision of connect.cpp before the fused tests: any enabled test of cull.h culls.
+bool reference_node(const solver::CullFrame& f, const solver::SolverOptions& o, const glm::dvec3& c, double r,
+                    const solver::NormalCone& cone) {
+    const solver::SphereView s = solver::view_sphere(f, c, r);
+    return (o.cull_sidedness && solver::cull_cone_sidedness(s, cone)) || (o.cull_critical && solver::cull_critical_angle(f, s, cone)) ||
+           (o.cull_spindle && solver::cull_spindle_node(f, s, c, r)) || (o.cull_hcone && solver::cull_half_vector_cone(f, s, cone));
+}
+
+bool reference_triangle(const solver::CullFrame& f, const solver::SolverOptions& o, const solver::SolverTriangle& t) {
+    const solver::SphereView s = solver::view_sphere(f, t.center, t.radius);
+    return (o.cull_sidedness && solver::cull_plane_sidedness(f, t)) || (o.cull_hcone && solver::cull_half_vector_cone(f, s, t.cone)) ||
+           (o.cull_spindle && solver::cull_spindle_exact(f, t.center, t.radius)) ||
+           (o.cull_critical && solver::cull_critical_angle(f, s, t.cone));
+}
+
+} // namespace
+
+TEST(FusedCull, NodesAndTrianglesDecideAsTheReference) {
+    Rng rng(8128, 1, 2);
+    const double etas[] = {1.5, 0.75, 2.42, 1.0001, 1.33, 1.0 / 2.42};
+    int nodes = 0, node_culled = 0, node_mismatch = 0, tris = 0, tri_culled = 0, tri_mismatch = 0;
+    for (int i = 0; i < 200000; ++i) {
+        const double eta = etas[i % 6];
+        const glm::dvec3 c(uniform(rng, -10, 10), uniform(rng, -10, 10), uniform(rng, -10, 10));
+        const double r = std::exp(uniform(rng, std::log(1e-4), std::log(8.0)));
+        const glm::dvec3 v = c + std::exp(uniform(rng, std::log(1e-3), std::log(20.0))) * unit(rng);
+        const glm::dvec3 l = c + std::exp(uniform(rng, std::log(0.1), std::log(200.0))) * unit(rng);
+        solver::NormalCone cone;
+        const double phi = i % 7 == 0 ? k_pi : i % 7 == 1 ? 0.0 : std::exp(uniform(rng, std::log(1e-5), std::log(2.5)));
+        cone.set(unit(rng), phi);
+        solver::SolverOptions o;  // every fourth draw turns one test off
+        if (i % 4 == 3) {
+            const int k = (i / 4) % 4;
+            o.cull_sidedness = k != 0, o.cull_critical = k != 1, o.cull_spindle = k != 2, o.cull_hcone = k != 3;
+        }
+        const solver::CullFrame f = solver::make_cull_frame(v, l, eta);
+        const solver::FusedCull k = solver::make_fused_cull(f, o);
+        const bool ref = reference_node(f, o, c, r, cone);
+        const bool fused = solver::cull_node_fused(k, c, r, cone) != solver::Culled::none;
+        ++nodes, node_culled += ref, node_mismatch += ref != fused;
+        if (ref != fused && node_mismatch <= 5)
+            std::printf("  node mismatch: reference %d fused %d eta %g r %g phi %g\n", ref, fused, eta, r, phi);
+        // A triangle about the same centre: random corners within r, normals tilted by up to ~60°.
+        glm::dvec3 p[3], n[3];
+        for (int j = 0; j < 3; ++j) p[j] = c + r * uniform(rng, 0.2, 1.0) * unit(rng);
+        const glm::dvec3 ng = glm::normalize(glm::cross(p[1] - p[0], p[2] - p[0]));
+        const double tilt = uniform(rng, 0.0, 1.0);
+        for (glm::dvec3& nj : n) nj = glm::normalize(ng + tilt * unit(rng));
+        const solver::SolverTriangle t = i % 5 == 0 ? test::make_triangle(p[0], p[1], p[2]) : test::make_triangle(p[0], p[1], p[2], &n[0], &n[1], &n[2]);
+        const bool tref = reference_triangle(f, o, t);
+        const bool tfused = solver::cull_triangle_fused(k, t) != solver::Culled::none;
+        ++tris, tri_culled += tref, tri_mismatch += tref != tfused;
+        if (tref != tfused && tri_mismatch <= 5) std::printf("  triangle mismatch: reference %d fused %d eta %g\n", tref, tfused, eta);
+    }
+    std::printf("nodes: %d, culled %d, mismatches %d; triangles: %d, culled %d, mismatches %d\n", nodes, node_culled,
+                node_mismatch, tris, tri_culled, tri_mismatch);
+    // The same formulas with products reordered: a decision can differ only within rounding of a threshold, which
+    // random draws essentially never hit.
+    EXPECT_LE(node_mismatch, nodes / 100000);
+    EXPECT_LE(tri_mismatch, tris / 100000);
+    EXPECT_GT(node_culled, nodes / 10);  // both outcomes well represented
+    EXPECT_LT(node_culled, nodes - nodes / 10);
+    EXPECT_GT(tri_culled, tris / 10);
+}
+
+} // namespace snell
