@@ -12,3 +12,5 @@ add_library(snell_solver STATIC
 )
 target_link_libraries(snell_solver PUBLIC snell::scene snell::core PRIVATE snell::warnings)
 add_library(snell::solver ALIAS snell_solver)
+# sqrt and friends without errno: no library-call fallback beside every square root, and the lane loops vectorize.
+target_compile_options(snell_solver PRIVATE -fno-math-errno)

@@ -230,6 +230,31 @@ BoundaryMesh build_boundary_mesh(const Scene& scene, uint32_t boundary, const Pn
                     mesh.nodes[a].radius = std::max(mesh.nodes[a].radius, glm::length(p - mesh.nodes[a].center));
         }
     }
+    // Geometric-normal slabs, from each node's triangles (its leaves' ranges are contiguous: [first of its leftmost
+    // leaf, end of its rightmost)).
+    std::vector<uint32_t> range_lo(mesh.nodes.size()), range_hi(mesh.nodes.size());
+    for (size_t i = mesh.nodes.size(); i-- > 0;) {
+        const PnNode& node = mesh.nodes[i];
+        if (node.leaf()) range_lo[i] = node.first, range_hi[i] = node.first + node.count;
+        else if (!mesh.triangles.empty()) range_lo[i] = range_lo[node.left], range_hi[i] = range_hi[node.right];
+    }
+    for (size_t i = 0; i < mesh.nodes.size() && !mesh.triangles.empty(); ++i) {
+        PnNode& node = mesh.nodes[i];
+        glm::dvec3 sum(0.0);
+        for (uint32_t t = range_lo[i]; t < range_hi[i]; ++t) sum += mesh.triangles[t].ng;
+        if (!(glm::length(sum) > 0)) continue;
+        const glm::dvec3 axis = glm::normalize(sum);
+        double min_cos = 1, lo = 1e300, hi = -1e300;
+        for (uint32_t t = range_lo[i]; t < range_hi[i]; ++t) {
+            const SolverTriangle& tr = mesh.triangles[t];
+            min_cos = std::min(min_cos, glm::dot(axis, tr.ng));
+            for (const glm::dvec3& p : {tr.p0, tr.p1, tr.p2}) lo = std::min(lo, glm::dot(axis, p)), hi = std::max(hi, glm::dot(axis, p));
+        }
+        if (!(min_cos > 0)) continue;
+        // |N_g − axis| = sqrt(2 − 2 cos) for unit vectors, widened by rounding.
+        node.plane_axis = axis, node.plane_lo = lo, node.plane_hi = hi;
+        node.plane_spread = std::sqrt(std::max(0.0, 2 - 2 * min_cos)) * (1 + 1e-12) + 1e-15;
+    }
     return mesh;
 }
 

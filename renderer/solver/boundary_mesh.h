@@ -52,6 +52,11 @@ struct PnNode {
     glm::dvec3 center{0.0};       ///< AABB centre
     double radius = 0.0;          ///< largest distance from the centre to a contained vertex
     NormalCone cone;              ///< union of the triangle cones
+    /// Geometric-normal slab (CPU traversal only, fused_cull.h): every triangle's N_g lies within `plane_spread`
+    /// (= 2 sin(φ_g/2), a chord) of the unit `plane_axis`, and plane_axis·p ∈ [plane_lo, plane_hi] for every vertex.
+    /// plane_spread < 0: the normals span a hemisphere or more (no slab test).
+    glm::dvec3 plane_axis{0, 0, 1};
+    double plane_lo = 0, plane_hi = 0, plane_spread = -1;
     uint32_t left = 0, right = 0; ///< inner node: children (left is always this index + 1)
     uint32_t first = 0, count = 0;///< leaf: triangle range
     bool leaf() const { return count > 0; }

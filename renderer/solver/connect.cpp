@@ -45,7 +45,20 @@ bool triangle_survives(Query& q, const SolverTriangle& t) {
     return false;
 }
 
-/// Node culls (fused_cull.h): the spindle's capsule, cone sidedness, critical angle, the spindle's cone, H-cone.
+/// One node test in the counters: visited, and culled by which test.
+void count_node(SolverStats& stats, Culled c) {
+    ++stats.nodes_visited;
+    switch (c) {
+    case Culled::none: break;
+    case Culled::sidedness: ++stats.nodes_culled[0]; break;
+    case Culled::critical: ++stats.nodes_culled[1]; break;
+    case Culled::spindle: ++stats.nodes_culled[2]; break;
+    default: ++stats.nodes_culled[3]; break;
+    }
+}
+
+/// Node culls (fused_cull.h): the spindle's capsule, the slab, cone sidedness, critical angle, the spindle's cone,
+/// H-cone. The traversal below runs the same tests two nodes at a time (cull_node_fused2).
 bool node_survives(Query& q, const PnNode& n) {
     ++q.stats.nodes_visited;
     if (q.index_matched) {
@@ -54,7 +67,7 @@ bool node_survives(Query& q, const PnNode& n) {
         // Zero-width spindle: the straight segment itself.
         return !(q.o.cull_spindle && point_segment_distance(n.center, q.frame.v, q.frame.l) > n.radius * (1 + 1e-12));
     }
-    switch (cull_node_fused(q.fused, n.center, n.radius, n.cone)) {
+    switch (cull_node_fused(q.fused, n)) {
     case Culled::none: return true;
     case Culled::sidedness: ++q.stats.nodes_culled[0]; break;
     case Culled::critical: ++q.stats.nodes_culled[1]; break;
@@ -154,12 +167,14 @@ void find_connections(const BoundaryMesh& mesh, const glm::dvec3& v, const glm::
     if (!o.use_tree) {
         for (uint32_t t = 0; t < mesh.triangles.size(); ++t) solve(q, t);
     } else {
+        // Depth first, left before right, each node tested once: expanding an inner node tests its two children
+        // together (fused_cull.h's two-lane test) and pushes the survivors, right first. The nodes and triangles
+        // visited, their order, and the counters are those of testing each node when popped.
         uint32_t stack[64];
         int sp = 0;
-        stack[sp++] = 0;
+        if (node_survives(q, mesh.nodes[0])) stack[sp++] = 0;
         while (sp > 0) {
             const PnNode& n = mesh.nodes[stack[--sp]];
-            if (!node_survives(q, n)) continue;
             if (n.leaf()) {
                 for (uint32_t t = n.first; t < n.first + n.count; ++t) solve(q, t);
                 continue;
@@ -168,8 +183,18 @@ void find_connections(const BoundaryMesh& mesh, const glm::dvec3& v, const glm::
                 ++stats.stack_overflows;  // counted, never silent; trees are ~log2(n/4) deep
                 continue;
             }
-            stack[sp++] = n.right;
-            stack[sp++] = n.left;
+            if (q.index_matched) {
+                const bool keep_left = node_survives(q, mesh.nodes[n.left]), keep_right = node_survives(q, mesh.nodes[n.right]);
+                if (keep_right) stack[sp++] = n.right;
+                if (keep_left) stack[sp++] = n.left;
+                continue;
+            }
+            Culled verdict[2];
+            cull_node_fused2(q.fused, mesh.nodes[n.left], mesh.nodes[n.right], verdict);
+            count_node(stats, verdict[0]);
+            count_node(stats, verdict[1]);
+            if (verdict[1] == Culled::none) stack[sp++] = n.right;
+            if (verdict[0] == Culled::none) stack[sp++] = n.left;
         }
     }
 

@@ -11,7 +11,7 @@
 #include "solver/boundary_mesh.h"
 #include "solver/connect.h"
 
-#include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -88,19 +88,22 @@ int main(int argc, char** argv) {
     for (int r = 0; r < reps; ++r) {
         solver::SolverStats s;
         std::vector<std::vector<glm::dvec3>> f;
-        auto t0 = std::chrono::steady_clock::now();
+        // Thread CPU time: on a shared machine it varies far less than wall time between runs.
+        timespec c0{}, c1{};
+        clock_gettime(CLOCK_THREAD_CPUTIME_ID, &c0);
         for (size_t b = 0; b < meshes.size(); ++b)
             for (const Query& q : queries[b]) {
                 solver::find_connections(meshes[b], q.v, q.l, o, cs, s);
                 f.emplace_back();
                 for (const solver::Connection& c : cs) f.back().push_back(c.p);
             }
-        double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        clock_gettime(CLOCK_THREAD_CPUTIME_ID, &c1);
+        double dt = double(c1.tv_sec - c0.tv_sec) + 1e-9 * double(c1.tv_nsec - c0.tv_nsec);
         if (dt < best) best = dt;
         stats = s, found = f;
     }
     const double q = double(stats.queries);
-    std::printf("%s: %.0f queries, best of %d: %.3f s, %.2f us/query\n", argv[1], q, reps, best, 1e6 * best / q);
+    std::printf("%s: %.0f queries, best of %d: %.3f s CPU, %.2f us/query\n", argv[1], q, reps, best, 1e6 * best / q);
     std::printf("  per receiver: nodes %.2f (culled side %.2f crit %.2f spindle %.2f hcone %.2f), triangles %.2f (culled "
                 "plane %.2f hcone %.2f spindle %.2f crit %.2f), solved %.3f (excluded %.3f), GN runs %.3f (iter %.2f, failed %.3f), "
                 "subdiv %.3f (children excluded %.3f), krawczyk %.2f, roots %.4f, dup %.3f\n",

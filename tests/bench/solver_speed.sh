@@ -3,6 +3,8 @@
 # (`--volume-estimator sample --sampler independent --split-depth 0` here, the baseline's only path), the two runs
 # alternating REPEATS times per scene; medians, their ratio, whether the two images agree (same seed, same paths: a
 # lost or invented root shows as a changed pixel), and the per-receiver funnel of both from --stats.
+# Besides the render's own wall time (time_seconds) it records the process's CPU time (user + sys, both threads, the
+# scene load included), which a shared machine disturbs far less.
 # Usage: solver_speed.sh BASELINE_SNELL SIZE SPP SCENE...   (REPEATS=3 by default; numpy for the arithmetic)
 root="$(cd "$(dirname "$0")/../.." && pwd)"
 B="$1" size="$2" spp="$3"; shift 3
@@ -10,9 +12,11 @@ N="$root/build/release/app/snell" A="$root/assets" R="${REPEATS:-3}" T="${TMPDIR
 mkdir -p "$T"
 for sc in "$@"; do
   for r in $(seq "$R"); do
-    "$B" render "$A/$sc.glb" --backend cpu --spp "$spp" --size "$size" --seed 1 --out "$T/b.pfm" --stats "$T/b$r.json" --quiet
-    "$N" render "$A/$sc.glb" --backend cpu --spp "$spp" --size "$size" --seed 1 --out "$T/n.pfm" --stats "$T/n$r.json" --quiet \
-      --volume-estimator sample --sampler independent --split-depth 0
+    TIMEFORMAT="%U %S"
+    { time "$B" render "$A/$sc.glb" --backend cpu --spp "$spp" --size "$size" --seed 1 --out "$T/b.pfm" --stats "$T/b$r.json" \
+      --quiet; } 2> "$T/b$r.cpu"
+    { time "$N" render "$A/$sc.glb" --backend cpu --spp "$spp" --size "$size" --seed 1 --out "$T/n.pfm" --stats "$T/n$r.json" \
+      --quiet --volume-estimator sample --sampler independent --split-depth 0; } 2> "$T/n$r.cpu"
   done
   python3 - "$sc" "$T" "$R" <<'PY'
 import json, sys, numpy as np
@@ -24,10 +28,13 @@ def pfm(p):
 runs = {k: [json.load(open(f'{T}/{k}{r}.json')) for r in range(1, R + 1)] for k in 'bn'}
 t = {k: sorted(j['time_seconds'] for j in runs[k]) for k in 'bn'}
 med = {k: t[k][len(t[k]) // 2] for k in 'bn'}
+cpu = {k: sorted(sum(map(float, open(f'{T}/{k}{r}.cpu').read().split()[-2:])) for r in range(1, R + 1)) for k in 'bn'}
+cmed = {k: cpu[k][len(cpu[k]) // 2] for k in 'bn'}
 a, b = pfm(f'{T}/b.pfm'), pfm(f'{T}/n.pfm')
 diff = np.abs(a - b).max() / max(a.mean(), 1e-30)
 print(f"{sc}: baseline {med['b']:.2f} s {t['b']}, this build {med['n']:.2f} s {t['n']}, "
-      f"speed-up {med['b'] / med['n']:.2f}x; images: max |diff| / mean {diff:.1e}")
+      f"speed-up {med['b'] / med['n']:.2f}x; CPU time {cmed['b']:.2f} s against {cmed['n']:.2f} s, "
+      f"{cmed['b'] / cmed['n']:.2f}x; images: max |diff| / mean {diff:.1e}")
 def funnel(j):
     q = j['receivers_queried']
     f = lambda k: j.get(k, 0) / q

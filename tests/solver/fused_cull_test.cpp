@@ -3,6 +3,7 @@
 // switch turns off exactly its test.
 #include "core/math.h"
 #include "core/rng.h"
+#include "scene/gltf_loader.h"
 #include "solver/cull.h"
 #include "solver/fused_cull.h"
 #include "tests/support/solver_fixtures.h"
@@ -10,6 +11,8 @@
 #include <cmath>
 #include <cstdio>
 #include <gtest/gtest.h>
+#include <string>
+#include <vector>
 
 namespace snell {
 
@@ -42,7 +45,9 @@ bool reference_triangle(const solver::CullFrame& f, const solver::SolverOptions&
 TEST(FusedCull, NodesAndTrianglesDecideAsTheReference) {
     Rng rng(8128, 1, 2);
     const double etas[] = {1.5, 0.75, 2.42, 1.0001, 1.33, 1.0 / 2.42};
-    int nodes = 0, node_culled = 0, node_mismatch = 0, tris = 0, tri_culled = 0, tri_mismatch = 0;
+    int nodes = 0, node_culled = 0, node_mismatch = 0, tris = 0, tri_culled = 0, tri_mismatch = 0, lane_mismatch = 0;
+    solver::PnNode previous;  // the other lane: the previous draw's node, tested under this draw's frame
+    previous.radius = 1;
     for (int i = 0; i < 200000; ++i) {
         const double eta = etas[i % 6];
         const glm::dvec3 c(uniform(rng, -10, 10), uniform(rng, -10, 10), uniform(rng, -10, 10));
@@ -60,7 +65,15 @@ TEST(FusedCull, NodesAndTrianglesDecideAsTheReference) {
         const solver::CullFrame f = solver::make_cull_frame(v, l, eta);
         const solver::FusedCull k = solver::make_fused_cull(f, o);
         const bool ref = reference_node(f, o, c, r, cone);
-        const bool fused = solver::cull_node_fused(k, c, r, cone) != solver::Culled::none;
+        solver::PnNode node;  // no slab (plane_spread < 0): the cull.h tests alone
+        node.center = c, node.radius = r, node.cone = cone;
+        const solver::Culled verdict = solver::cull_node_fused(k, node);
+        const bool fused = verdict != solver::Culled::none;
+        // The two-lane test must give each lane the scalar verdict, whatever the other lane holds.
+        solver::Culled pair[2];
+        solver::cull_node_fused2(k, node, previous, pair);
+        lane_mismatch += pair[0] != verdict || pair[1] != solver::cull_node_fused(k, previous);
+        previous = node;
         ++nodes, node_culled += ref, node_mismatch += ref != fused;
         if (ref != fused && node_mismatch <= 5)
             std::printf("  node mismatch: reference %d fused %d eta %g r %g phi %g\n", ref, fused, eta, r, phi);
@@ -76,8 +89,9 @@ TEST(FusedCull, NodesAndTrianglesDecideAsTheReference) {
         ++tris, tri_culled += tref, tri_mismatch += tref != tfused;
         if (tref != tfused && tri_mismatch <= 5) std::printf("  triangle mismatch: reference %d fused %d eta %g\n", tref, tfused, eta);
     }
-    std::printf("nodes: %d, culled %d, mismatches %d; triangles: %d, culled %d, mismatches %d\n", nodes, node_culled,
-                node_mismatch, tris, tri_culled, tri_mismatch);
+    std::printf("nodes: %d, culled %d, mismatches %d (two-lane test against the scalar one: %d); triangles: %d, culled %d, "
+                "mismatches %d\n", nodes, node_culled, node_mismatch, lane_mismatch, tris, tri_culled, tri_mismatch);
+    EXPECT_EQ(lane_mismatch, 0);  // the same operations in the same order: bit-identical verdicts
     // The same formulas with products reordered: a decision can differ only within rounding of a threshold, which
     // random draws essentially never hit.
     EXPECT_LE(node_mismatch, nodes / 100000);
@@ -85,6 +99,38 @@ TEST(FusedCull, NodesAndTrianglesDecideAsTheReference) {
     EXPECT_GT(node_culled, nodes / 10);  // both outcomes well represented
     EXPECT_LT(node_culled, nodes - nodes / 10);
     EXPECT_GT(tri_culled, tris / 10);
+}
+
+TEST(FusedCull, SlabCullsOnlyNodesWhoseTrianglesAllFailPlaneSidedness) {
+    // The Pool's boundary (planar walls and floor beside the wavy top) and the bumpy sphere: every node the slab test
+    // culls holds no triangle that passes the exact plane sidedness test of §6.2.
+    Rng rng(8128, 3, 4);
+    for (const char* name : {"pool", "bumpy_sphere"}) {
+        const Scene scene = load_scene(std::string(SNELL_SOURCE_DIR) + "/assets/" + name + ".glb");
+        const solver::BoundaryMesh mesh = solver::build_boundary_mesh(scene, 0);
+        std::vector<uint32_t> lo(mesh.nodes.size()), hi(mesh.nodes.size());
+        for (size_t i = mesh.nodes.size(); i-- > 0;) {
+            const solver::PnNode& n = mesh.nodes[i];
+            lo[i] = n.leaf() ? n.first : lo[n.left];
+            hi[i] = n.leaf() ? n.first + n.count : hi[n.right];
+        }
+        int culled = 0, violations = 0;
+        for (int q = 0; q < 200; ++q) {
+            const glm::dvec3 v = mesh.bound_center + mesh.bound_radius * 0.9 * uniform(rng, 0, 1) * unit(rng);
+            const glm::dvec3 l = mesh.bound_center + mesh.bound_radius * uniform(rng, 1.2, 5) * unit(rng);
+            const solver::CullFrame f = solver::make_cull_frame(v, l, mesh.eta);
+            const solver::FusedCull k = solver::make_fused_cull(f, {});
+            for (uint32_t i = 0; i < mesh.nodes.size(); ++i) {
+                const solver::PnNode& n = mesh.nodes[i];
+                if (!solver::fused_slab_culls(k, n, solver::fused_view(k, n.center, n.radius))) continue;
+                ++culled;
+                for (uint32_t t = lo[i]; t < hi[i]; ++t) violations += !solver::cull_plane_sidedness(f, mesh.triangles[t]);
+            }
+        }
+        std::printf("%s: %d nodes culled by the slab over 200 queries, %d violations\n", name, culled, violations);
+        EXPECT_EQ(violations, 0) << name;
+        EXPECT_GT(culled, 200) << name;
+    }
 }
 
 } // namespace snell
