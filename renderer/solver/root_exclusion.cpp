@@ -33,9 +33,17 @@ double unit_vector_curvature(double h, double d_max) {
     return 1.000001 * std::sqrt(c2 >= 2.0 / 3.0 ? c2 * (4 - 3 * c2) : 4.0 / 3.0);
 }
 
-} // namespace
+/// The first-order model of K about the sub-triangle's centroid and the bounds of the argument above.
+struct TaylorModel {
+    bool valid = false;
+    glm::dvec2 cu{0.0};           ///< the centroid (parent barycentrics)
+    glm::dvec3 k0{0.0}, jk[2];    ///< K(c) and ∂K/∂(u, v)
+    double need = 0;              ///< what |K| must exceed over the set to exclude it: remainder + tolerance + slack
+    double jacobian_spread = 0;   ///< bound on ‖J_K(x) − J_K(c)‖ over the set (operator norm, barycentric units)
+};
 
-bool excludes_roots(const SolverTriangle& t, const TriangleQuery& q, const SubTriangle& s) {
+TaylorModel taylor_model(const SolverTriangle& t, const TriangleQuery& q, const SubTriangle& s) {
+    TaylorModel m;
     const glm::dvec3 e[2] = {t.p1 - t.p0, t.p2 - t.p0};
     const glm::dvec3 dn[2] = {t.n1 - t.n0, t.n2 - t.n0};
     const glm::dvec2 cu = (s.a + s.b + s.c) / 3.0;
@@ -43,17 +51,16 @@ bool excludes_roots(const SolverTriangle& t, const TriangleQuery& q, const SubTr
     const glm::dvec3 to_v = q.v - p, to_l = q.l - p;
     const double dv_c = glm::length(to_v), dl_c = glm::length(to_l);
     const double h_v = -glm::dot(q.v - t.p0, t.ng), h_l = glm::dot(q.l - t.p0, t.ng);
-    if (!(dv_c > 0) || !(dl_c > 0) || !(h_v > 0) || !(h_l > 0)) return false;
+    if (!(dv_c > 0) || !(dl_c > 0) || !(h_v > 0) || !(h_l > 0)) return m;
     const glm::dvec3 w_v = to_v / dv_c, w_l = to_l / dl_c;
     const glm::dvec3 h_tilde = q.eta * w_v + w_l;
     const glm::dvec3 n_tilde = t.n0 + cu.x * dn[0] + cu.y * dn[1];
     // K(c) and its Jacobian ∂K/∂s = ∂h̃/∂s × Ñ + h̃ × ∂Ñ/∂s (∂w/∂s = −(I − w wᵀ) e_s / d, as residual_jacobian).
-    const glm::dvec3 k0 = glm::cross(h_tilde, n_tilde);
-    glm::dvec3 jk[2];
+    m.k0 = glm::cross(h_tilde, n_tilde);
     for (int i = 0; i < 2; ++i) {
         const glm::dvec3 dwv = -(e[i] - w_v * glm::dot(w_v, e[i])) / dv_c;
         const glm::dvec3 dwl = -(e[i] - w_l * glm::dot(w_l, e[i])) / dl_c;
-        jk[i] = glm::cross(q.eta * dwv + dwl, n_tilde) + glm::cross(h_tilde, dn[i]);
+        m.jk[i] = glm::cross(q.eta * dwv + dwl, n_tilde) + glm::cross(h_tilde, dn[i]);
     }
 
     // The edge band inside_owned accepts, w_i ≥ −β/h_i (h_i the altitude onto edge i), in barycentric units; β is
@@ -68,16 +75,16 @@ bool excludes_roots(const SolverTriangle& t, const TriangleQuery& q, const SubTr
     }
     const double twice_area = glm::length(glm::cross(e[0], e[1]));
     const double longest = std::max({glm::length(e[0]), glm::length(e[1]), glm::length(t.p2 - t.p1)});
-    if (!(twice_area > 0)) return false;
+    if (!(twice_area > 0)) return m;
     const double e_op = std::sqrt(glm::dot(e[0], e[0]) + glm::dot(e[1], e[1]));  // ≥ ‖[e1 e2]‖
     const double n_op = std::sqrt(glm::dot(dn[0], dn[0]) + glm::dot(dn[1], dn[1]));
     const double beta_reach = dv_c + rho_w + e_op * 2.0;  // |V − P| over the set and a band of at most 2 (checked below)
     const double beta = 1.01 * std::max(q.eps_len, 10.0 * tol::gauss_newton * beta_reach);
     const double band_uv = 6.0 * beta * longest / twice_area;  // 2·Σ β/h_i ≥ the band's reach in (u, v)
-    if (!(band_uv < 2.0)) return false;
+    if (!(band_uv < 2.0)) return m;
     const double r_w = rho_w + e_op * band_uv, r_n = rho_n + n_op * band_uv;
     const double dv_min = std::max(h_v, dv_c - r_w), dl_min = std::max(h_l, dl_c - r_w);
-    if (!(dv_min > 0) || !(dl_min > 0)) return false;
+    if (!(dv_min > 0) || !(dl_min > 0)) return m;
     const double d1 = q.eta / dv_min + 1 / dl_min;
     const double d2 = q.eta * unit_vector_curvature(h_v, dv_c + r_w) / (dv_min * dv_min) +
                       unit_vector_curvature(h_l, dl_c + r_w) / (dl_min * dl_min);
@@ -85,12 +92,28 @@ bool excludes_roots(const SolverTriangle& t, const TriangleQuery& q, const SubTr
     const double remainder = 0.5 * (d2 * r_w * r_w * n_max + 2 * d1 * r_w * r_n);
     // The accepted residual: τ_F, or residual_tolerance's rounding floor with |P|, 1/d and 1/|h̃| at their bounds.
     const double h_min = std::max(std::abs(q.eta - 1), glm::length(h_tilde) - d1 * r_w);
-    if (!(h_min > 0)) return false;
+    if (!(h_min > 0)) return m;
     const double p_mag = std::max({std::abs(p.x), std::abs(p.y), std::abs(p.z)}) + r_w;
     const double tau = std::max(tol::gauss_newton, 16 * std::numeric_limits<double>::epsilon() * p_mag * d1 / h_min);
-    const double jk_norm = std::sqrt(glm::dot(jk[0], jk[0]) + glm::dot(jk[1], jk[1]));
-    const double need = remainder + (q.eta + 1) * n_max * tau + jk_norm * band_uv +
-                        1e-12 * (1 + glm::length(k0) + jk_norm * rho_uv);
+    const double jk_norm = std::sqrt(glm::dot(m.jk[0], m.jk[0]) + glm::dot(m.jk[1], m.jk[1]));
+    m.need = remainder + (q.eta + 1) * n_max * tau + jk_norm * band_uv + 1e-12 * (1 + glm::length(m.k0) + jk_norm * rho_uv);
+    // J_K(x) − J_K(c) = ∫ K''[x − c, ·]: |K''[a, b]| ≤ |h̃''[a, b]||Ñ| + |h̃'[a]||Ñ'[b]| + |h̃'[b]||Ñ'[a]|, the quadratic
+    // bounds of step 3 holding for the symmetric bilinear form too (its norm is that of its quadratic form).
+    m.jacobian_spread = d2 * r_w * e_op * n_max + d1 * (r_w * n_op + e_op * r_n);
+    m.cu = cu;
+    m.valid = true;
+    return m;
+}
+
+} // namespace
+
+bool excludes_roots(const SolverTriangle& t, const TriangleQuery& q, const SubTriangle& s) {
+    const TaylorModel m = taylor_model(t, q, s);
+    if (!m.valid) return false;
+    const glm::dvec3& k0 = m.k0;
+    const glm::dvec3* jk = m.jk;
+    const glm::dvec2 cu = m.cu;
+    const double need = m.need;
     if (!(glm::length(k0) > need)) return false;  // |K(c)| bounds the linear model's minimum from above
 
     // Minimum of |K(c) + J_K (x − c)| over the sub-triangle: where the unconstrained (Gauss–Newton) minimiser may lie
@@ -109,10 +132,11 @@ bool excludes_roots(const SolverTriangle& t, const TriangleQuery& q, const SubTr
         const glm::dvec2 e1 = s.b - s.a, e2 = s.c - s.a, d = x - s.a;
         const double sd = e1.x * e2.y - e1.y * e2.x;
         const double bs = (d.x * e2.y - d.y * e2.x) / sd, bt = (e1.x * d.y - e1.y * d.x) / sd;
-        const double m = 1e-6;
-        if (!(bs < -m || bt < -m || bs + bt > 1 + m)) return std::abs(glm::dot(k0, normal)) / normal_len > need;
+        const double margin = 1e-6;
+        if (!(bs < -margin || bt < -margin || bs + bt > 1 + margin)) return std::abs(glm::dot(k0, normal)) / normal_len > need;
     }
     auto model = [&](const glm::dvec2& y) { return k0 + (y.x - cu.x) * jk[0] + (y.y - cu.y) * jk[1]; };
+    const glm::dvec2 corners[3] = {s.a, s.b, s.c};
     for (int i = 0; i < 3; ++i) {
         const glm::dvec2 xa = corners[i], xb = corners[(i + 1) % 3];
         const glm::dvec3 fa = model(xa), d = (xb.x - xa.x) * jk[0] + (xb.y - xa.y) * jk[1];
@@ -121,6 +145,19 @@ bool excludes_roots(const SolverTriangle& t, const TriangleQuery& q, const SubTr
         if (!(glm::length(fa + tt * d) > need)) return false;
     }
     return true;
+}
+
+bool at_most_one_root(const SolverTriangle& t, const TriangleQuery& q, const SubTriangle& s) {
+    const TaylorModel m = taylor_model(t, q, s);
+    if (!m.valid) return false;
+    // σ_min(J_K(c))² = det/λ_max of the 2×2 Gram matrix (det from the cross product, free of cancellation).
+    const double a = glm::dot(m.jk[0], m.jk[0]), c = glm::dot(m.jk[1], m.jk[1]), b = glm::dot(m.jk[0], m.jk[1]);
+    const glm::dvec3 cr = glm::cross(m.jk[0], m.jk[1]);
+    const double lambda_max = 0.5 * (a + c) + std::sqrt(0.25 * (a - c) * (a - c) + b * b);
+    if (!(lambda_max > 0)) return false;
+    const double sigma_min = std::sqrt(glm::dot(cr, cr) / lambda_max);
+    // |K(x) − K(y)| ≥ (σ_min − spread)|x − y|: K is one-to-one on the set, so it has one zero there at most.
+    return sigma_min * (1 - 1e-9) > m.jacobian_spread + 1e-12 * std::sqrt(a + c);
 }
 
 } // namespace snell::solver

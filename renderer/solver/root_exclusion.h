@@ -14,4 +14,9 @@ namespace snell::solver {
 /// False says nothing (the test is one-sided). Cost: about one Gauss–Newton iteration.
 bool excludes_roots(const SolverTriangle& t, const TriangleQuery& q, const SubTriangle& s);
 
+/// True when the sub-triangle (and its edge band) holds at most one root: the Jacobian of K at the centroid is
+/// further from singular than it can vary over the set, so K is one-to-one there (root_exclusion.cpp). A root found
+/// inside then needs no second Gauss–Newton run to look for another.
+bool at_most_one_root(const SolverTriangle& t, const TriangleQuery& q, const SubTriangle& s);
+
 } // namespace snell::solver
