@@ -7,6 +7,7 @@ add_library(snell_solver STATIC
     krawczyk.cpp
     effective_distance.cpp
     connect.cpp
+    fused_cull_avx2.cpp
     root_curve.cpp
     render_settings.cpp
 )

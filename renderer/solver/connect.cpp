@@ -22,8 +22,8 @@ struct Query {
     CullFrame frame;
     TriangleQuery tq;
     bool index_matched;
-    std::vector<Root> roots;
-    std::vector<uint32_t> root_triangle;
+    std::vector<Root>& roots;               ///< per-thread scratch, cleared per query (no allocation per query)
+    std::vector<uint32_t>& root_triangle;
     FusedCull fused;
 };
 
@@ -77,9 +77,9 @@ bool node_survives(Query& q, const PnNode& n) {
     return false;
 }
 
-void solve(Query& q, uint32_t index) {
+/// Solves triangle `index`, which has passed the culls.
+void solve_survivor(Query& q, uint32_t index) {
     const SolverTriangle& t = q.mesh.triangles[index];
-    if (!triangle_survives(q, t)) return;
     size_t before = q.roots.size();
     if (q.index_matched) {
         ++q.stats.triangles_solved;
@@ -96,6 +96,33 @@ void solve(Query& q, uint32_t index) {
     }
     while (q.root_triangle.size() < q.roots.size()) q.root_triangle.push_back(index);
     (void)before;
+}
+
+void solve(Query& q, uint32_t index) {
+    if (triangle_survives(q, q.mesh.triangles[index])) solve_survivor(q, index);
+}
+
+/// The triangles of a leaf, culled four at a time (cull_triangle_fused4) and solved in order.
+void solve_leaf(Query& q, const PnNode& n) {
+    if (q.index_matched || n.count > 4) {
+        for (uint32_t t = n.first; t < n.first + n.count; ++t) solve(q, t);
+        return;
+    }
+    const SolverTriangle* lanes[4];
+    for (uint32_t i = 0; i < 4; ++i) lanes[i] = &q.mesh.triangles[n.first + std::min(i, n.count - 1)];
+    Culled verdict[4];
+    cull_triangle_fused4(q.fused, lanes, verdict);
+    for (uint32_t i = 0; i < n.count; ++i) {
+        ++q.stats.triangles_tested;
+        if (lanes[i]->sliver) continue;
+        switch (verdict[i]) {
+        case Culled::none: solve_survivor(q, n.first + i); break;
+        case Culled::plane: ++q.stats.triangles_culled[0]; break;
+        case Culled::hcone: ++q.stats.triangles_culled[1]; break;
+        case Culled::spindle: ++q.stats.triangles_culled[2]; break;
+        default: ++q.stats.triangles_culled[3]; break;
+        }
+    }
 }
 
 } // namespace
@@ -157,7 +184,10 @@ void find_connections(const BoundaryMesh& mesh, const glm::dvec3& v, const glm::
     out.clear();
     ++stats.queries;
     if (mesh.triangles.empty()) return;
-    Query q{mesh, o, stats, make_cull_frame(v, l, mesh.eta), {}, std::abs(mesh.eta - 1.0) < tol::index_matched, {}, {}, {}};
+    thread_local std::vector<Root> roots;
+    thread_local std::vector<uint32_t> root_triangle;
+    roots.clear(), root_triangle.clear();
+    Query q{mesh, o, stats, make_cull_frame(v, l, mesh.eta), {}, std::abs(mesh.eta - 1.0) < tol::index_matched, roots, root_triangle, {}};
     q.fused = make_fused_cull(q.frame, o);
     q.tq.v = v, q.tq.l = l, q.tq.eta = mesh.eta;
     q.tq.sigma = mesh.eta > 1 ? 1.0 : -1.0;
@@ -176,10 +206,10 @@ void find_connections(const BoundaryMesh& mesh, const glm::dvec3& v, const glm::
         while (sp > 0) {
             const PnNode& n = mesh.nodes[stack[--sp]];
             if (n.leaf()) {
-                for (uint32_t t = n.first; t < n.first + n.count; ++t) solve(q, t);
+                solve_leaf(q, n);
                 continue;
             }
-            if (sp + 2 > 64) {
+            if (sp + 7 > 64) {  // room for eight pushes after three more pops
                 ++stats.stack_overflows;  // counted, never silent; trees are ~log2(n/4) deep
                 continue;
             }
@@ -187,6 +217,28 @@ void find_connections(const BoundaryMesh& mesh, const glm::dvec3& v, const glm::
                 const bool keep_left = node_survives(q, mesh.nodes[n.left]), keep_right = node_survives(q, mesh.nodes[n.right]);
                 if (keep_right) stack[sp++] = n.right;
                 if (keep_left) stack[sp++] = n.left;
+                continue;
+            }
+            // With more inner nodes under this one, expand up to four at once (their children in four-lane passes,
+            // independent of each other): the deepest one's children are pushed first, so this node's subtree is
+            // still visited before the next one's, as when each is expanded in turn.
+            if (sp > 0 && !mesh.nodes[stack[sp - 1]].leaf()) {
+                const PnNode* expand[4] = {&n, nullptr, nullptr, nullptr};
+                int count = 1;
+                while (count < 4 && sp > 0 && !mesh.nodes[stack[sp - 1]].leaf()) expand[count++] = &mesh.nodes[stack[--sp]];
+                const PnNode* lanes[8];
+                uint32_t ids[8];
+                for (int j = 0; j < count; ++j) {
+                    lanes[2 * j] = &mesh.nodes[expand[j]->left], lanes[2 * j + 1] = &mesh.nodes[expand[j]->right];
+                    ids[2 * j] = expand[j]->left, ids[2 * j + 1] = expand[j]->right;
+                }
+                Culled verdict[8];
+                cull_node_fused4(q.fused, lanes, verdict);
+                if (count == 3) cull_node_fused2(q.fused, *lanes[4], *lanes[5], verdict + 4);
+                if (count == 4) cull_node_fused4(q.fused, lanes + 4, verdict + 4);
+                for (int i = 0; i < 2 * count; ++i) count_node(stats, verdict[i]);
+                for (int i = 2 * count - 1; i >= 0; --i)
+                    if (verdict[i] == Culled::none) stack[sp++] = ids[i];
                 continue;
             }
             Culled verdict[2];

@@ -38,21 +38,45 @@ const Angle k_right_angle{0.0, 1.0, false};
 
 } // namespace
 
+namespace {
+
+/// The limits of §1.4 that depend on η alone: five trigonometric calls, kept per thread for the last η seen (every
+/// query of a boundary has the same η), so a query pays them once per boundary change instead of every time.
+struct EtaLimits {
+    double eta = -1, theta_v_max = 0, theta_l_max = 0, delta_max = 0, sin_delta = 0, tan_half_delta = 0;
+};
+
+const EtaLimits& eta_limits(double eta) {
+    thread_local EtaLimits c;
+    if (!(c.eta == eta)) {
+        c.eta = eta;
+        c.theta_v_max = std::asin(std::min(1.0, 1.0 / eta));
+        c.theta_l_max = std::asin(std::min(1.0, eta));
+        c.delta_max = std::acos(std::min(eta, 1.0 / eta));
+        c.sin_delta = std::sin(c.delta_max);
+        c.tan_half_delta = std::tan(0.5 * c.delta_max);
+    }
+    return c;
+}
+
+} // namespace
+
 CullFrame make_cull_frame(const glm::dvec3& v, const glm::dvec3& l, double eta) {
+    const EtaLimits& e = eta_limits(eta);
     CullFrame f;
     f.v = v, f.l = l, f.eta = eta;
     f.sigma = eta > 1 ? 1.0 : -1.0;
     f.kappa = std::min(eta, 1.0 / eta);
-    f.theta_v_max = std::asin(std::min(1.0, 1.0 / eta));
-    f.theta_l_max = std::asin(std::min(1.0, eta));
-    f.delta_max = std::acos(f.kappa);
+    f.theta_v_max = e.theta_v_max;
+    f.theta_l_max = e.theta_l_max;
+    f.delta_max = e.delta_max;
     f.ell = glm::length(l - v);
     f.axis = f.ell > 0 ? (l - v) / f.ell : glm::dvec3(0, 0, 1);
     f.mid = 0.5 * (v + l);
-    double sd = std::sin(f.delta_max);
+    double sd = e.sin_delta;
     f.spindle_r = sd > 0 ? f.ell / (2 * sd) : 1e300;
     f.spindle_c = f.spindle_r * f.kappa;
-    f.rho_max = 0.5 * f.ell * std::tan(0.5 * f.delta_max);
+    f.rho_max = 0.5 * f.ell * e.tan_half_delta;
     return f;
 }
 

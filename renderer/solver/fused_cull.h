@@ -100,15 +100,24 @@ inline bool fused_capsule_culls(const FusedCull& k, const glm::dvec3& center, do
     return glm::dot(off, off) > reach * reach;
 }
 
-/// The H-cone test (cull_half_vector_cone) on a view that does not contain V or L.
+/// The H-cone test (cull_half_vector_cone) on a view that does not contain V or L, with one square root where the
+/// reference takes four. The ball radius r_H = 2η sin(θ_V/2) + 2 sin(θ_L/2) is bounded from above without roots:
+/// 2 sin(θ/2) = sin θ / cos(θ/2), and 1/cos(θ/2) = (2/(1 + cos θ))^½ is convex in cos θ, so on [0, 1] (a sphere
+/// seen from outside has θ ≤ 90°) it lies under its chord 1 + (√2 − 1)(1 − cos θ): at most 0.06·θ² relative too
+/// large, so the test culls a hair less than the reference, never more. angle(c_H, −σa) > θ_H + φ + ε_ang is
+/// compared times |c_H| (sin θ_H = r_H/|c_H|, |c_H| cos θ_H = (|c_H|² − r_H²)^½), with ε_ang·|c_H| ≤ ε_ang(η + 1).
 inline bool fused_hcone_culls(const FusedCull& k, const FusedView& s, const NormalCone& cone) {
+    constexpr double chord = 0.41421356237309515;  // √2 − 1, rounded up
     const glm::dvec3 c_h = k.eta * s.v_hat + s.l_hat;
-    const double r_h = 2 * k.eta * std::sqrt(0.5 * (1 - s.theta_v.c)) + 2 * std::sqrt(0.5 * (1 - s.theta_l.c));
-    const double len = std::sqrt(glm::dot(c_h, c_h));
-    if (len <= r_h) return false;
-    const double sin_h = r_h / len;
-    const CosSin limit = CosSin{std::sqrt(std::max(0.0, 1 - sin_h * sin_h)), sin_h, false} + CosSin{cone.cos_angle, cone.sin_angle, false};
-    return angle_exceeds(-k.sigma * glm::dot(c_h, cone.axis) / len, limit);
+    const double r_h = (k.eta * s.theta_v.s * (1 + chord * (1 - s.theta_v.c)) + s.theta_l.s * (1 + chord * (1 - s.theta_l.c))) *
+                       (1 + 4e-16);
+    const double len2 = glm::dot(c_h, c_h), r_h2 = r_h * r_h;
+    if (len2 <= r_h2) return false;
+    const double len_cos_h = std::sqrt(len2 - r_h2);  // |c_H| cos θ_H
+    // θ_H + φ past π (cos φ < −cos θ_H, both sides times |c_H|): nothing can be culled.
+    if (cone.cos_angle < 0 && cone.cos_angle * cone.cos_angle * len2 > len_cos_h * len_cos_h) return false;
+    const double limit = len_cos_h * cone.cos_angle - r_h * cone.sin_angle;  // |c_H| cos(θ_H + φ)
+    return -k.sigma * glm::dot(c_h, cone.axis) < limit - tol::angle * (k.eta + 1);
 }
 
 /// Plane sidedness for a whole node (S3/S4 of every triangle in it, method.md §2.2), from its geometric-normal slab:
@@ -200,10 +209,10 @@ inline void cull_node_fused2(const FusedCull& k, const PnNode& a, const PnNode& 
     const __m128d plo = pair(a.plane_lo, b.plane_lo), phi_ = pair(a.plane_hi, b.plane_hi), spread = pair(a.plane_spread, b.plane_spread);
     const __m128d al = dot3(px, py, pz, lx, ly, lz), av = dot3(px, py, pz, vx, vy, vz);
     const __m128d abs_mask = _mm_castsi128_pd(_mm_set1_epi64x(0x7fffffffffffffffLL));
-    const __m128d chord = _mm_add_pd(spread, eps), tiny = _mm_set1_pd(1e-15);
-    const __m128d slack_l = _mm_add_pd(_mm_mul_pd(_mm_add_pd(dist_l, r), chord),
+    const __m128d spread_eps = _mm_add_pd(spread, eps), tiny = _mm_set1_pd(1e-15);
+    const __m128d slack_l = _mm_add_pd(_mm_mul_pd(_mm_add_pd(dist_l, r), spread_eps),
                                        _mm_mul_pd(tiny, _mm_add_pd(_mm_and_pd(al, abs_mask), _mm_and_pd(plo, abs_mask))));
-    const __m128d slack_v = _mm_add_pd(_mm_mul_pd(_mm_add_pd(dist_v, r), chord),
+    const __m128d slack_v = _mm_add_pd(_mm_mul_pd(_mm_add_pd(dist_v, r), spread_eps),
                                        _mm_mul_pd(tiny, _mm_add_pd(_mm_and_pd(av, abs_mask), _mm_and_pd(phi_, abs_mask))));
     const __m128d slab = _mm_and_pd(_mm_cmpge_pd(spread, zero),
                                     _mm_or_pd(_mm_cmplt_pd(_mm_add_pd(_mm_sub_pd(al, plo), slack_l), zero),
@@ -229,16 +238,21 @@ inline void cull_node_fused2(const FusedCull& k, const PnNode& a, const PnNode& 
     const __m128d crit = _mm_or_pd(exceeds(dot_v, add(add(uniform(k.v_max), phi), tv)), exceeds(dot_l, add(add(uniform(k.l_max), phi), tl)));
     const __m128d spin = exceeds(_mm_sub_pd(zero, dot3(hvx, hvy, hvz, hlx, hly, hlz)), add(add(uniform(k.delta), tv), tl));
     // The H-cone (fused_hcone_culls).
-    const __m128d eta = _mm_set1_pd(k.eta), two_eta = _mm_set1_pd(2 * k.eta), two = _mm_set1_pd(2.0), half = _mm_set1_pd(0.5);
+    const __m128d eta = _mm_set1_pd(k.eta), chord = _mm_set1_pd(0.41421356237309515);
     const __m128d chx = _mm_add_pd(_mm_mul_pd(eta, hvx), hlx), chy = _mm_add_pd(_mm_mul_pd(eta, hvy), hly),
                   chz = _mm_add_pd(_mm_mul_pd(eta, hvz), hlz);
-    const __m128d r_h = _mm_add_pd(_mm_mul_pd(two_eta, _mm_sqrt_pd(_mm_mul_pd(half, _mm_sub_pd(one, cos_v)))),
-                                   _mm_mul_pd(two, _mm_sqrt_pd(_mm_mul_pd(half, _mm_sub_pd(one, cos_l)))));
-    const __m128d len = _mm_sqrt_pd(dot3(chx, chy, chz, chx, chy, chz));
-    const __m128d sin_h = _mm_div_pd(r_h, len);
-    const CS th{_mm_sqrt_pd(_mm_max_pd(_mm_sub_pd(one, _mm_mul_pd(sin_h, sin_h)), zero)), sin_h, zero};
-    const __m128d hdot = _mm_div_pd(_mm_mul_pd(_mm_set1_pd(-k.sigma), dot3(chx, chy, chz, ax, ay, az)), len);
-    const __m128d hc = _mm_and_pd(_mm_cmpgt_pd(len, r_h), exceeds(hdot, add(th, phi)));
+    const __m128d r_h = _mm_mul_pd(
+        _mm_add_pd(_mm_mul_pd(_mm_mul_pd(eta, sin_v), _mm_add_pd(one, _mm_mul_pd(chord, _mm_sub_pd(one, cos_v)))),
+                   _mm_mul_pd(sin_l, _mm_add_pd(one, _mm_mul_pd(chord, _mm_sub_pd(one, cos_l))))),
+        _mm_set1_pd(1 + 4e-16));
+    const __m128d len2 = dot3(chx, chy, chz, chx, chy, chz), r_h2 = _mm_mul_pd(r_h, r_h);
+    const __m128d len_cos_h = _mm_sqrt_pd(_mm_max_pd(_mm_sub_pd(len2, r_h2), zero));
+    const __m128d past_pi = _mm_and_pd(_mm_cmplt_pd(cphi, zero),
+                                       _mm_cmpgt_pd(_mm_mul_pd(_mm_mul_pd(cphi, cphi), len2), _mm_mul_pd(len_cos_h, len_cos_h)));
+    const __m128d limit = _mm_sub_pd(_mm_mul_pd(len_cos_h, cphi), _mm_mul_pd(r_h, sphi));
+    const __m128d hdot = _mm_mul_pd(_mm_set1_pd(-k.sigma), dot3(chx, chy, chz, ax, ay, az));
+    const __m128d hc = _mm_andnot_pd(past_pi, _mm_and_pd(_mm_cmpgt_pd(len2, r_h2),
+                                                         _mm_cmplt_pd(hdot, _mm_sub_pd(limit, _mm_set1_pd(tol::angle * (k.eta + 1))))));
     // Combined in cull_node_fused's order.
     const __m128d any_normal = _mm_cmpge_pd(pair(a.cone.angle, b.cone.angle), _mm_set1_pd(k_pi));
     const __m128d cones = _mm_andnot_pd(contains, _mm_cmpeq_pd(zero, zero));  // lanes whose cone tests may cull
@@ -264,6 +278,27 @@ inline void cull_node_fused2(const FusedCull& k, const PnNode& a, const PnNode& 
 #endif
 }
 
+/// cull_node_fused on four nodes in one AVX2 pass where the CPU has AVX2 (fused_cull_avx2.cpp, chosen at run time),
+/// else two cull_node_fused2; each verdict is the scalar one bit for bit.
+void cull_node_fused4(const FusedCull& k, const PnNode* const n[4], Culled out[4]);
+bool fused_cull_has_avx2();
+
+/// The exact sphere-versus-spindle test (cull_spindle_exact) with sqrt for std::hypot (no overflow is possible at
+/// scene sizes; the two differ by an ulp, far inside the ε_ang·ℓ slack).
+inline bool fused_spindle_exact_culls(const CullFrame& f, const glm::dvec3& center, double radius) {
+    const glm::dvec3 q = center - f.mid;
+    const double z = glm::dot(q, f.axis);
+    const glm::dvec3 radial = q - z * f.axis;
+    const double rho = std::sqrt(glm::dot(radial, radial));
+    const double R = f.spindle_r, c = f.spindle_c;
+    const double qd = std::sqrt(z * z + (rho + c) * (rho + c));
+    double dist;
+    if (qd <= R) dist = 0.0;
+    else if (R * (rho + c) >= c * qd) dist = qd - R;  // the radial projection lands on the arc
+    else dist = std::min(glm::length(center - f.v), glm::length(center - f.l));  // nearest point is a tip
+    return dist > radius + tol::angle * std::max(f.ell, 1e-300);
+}
+
 /// The per-triangle tests (triangle_survives: plane sidedness, H-cone, exact spindle, critical angle), fused; the
 /// critical-angle cone (multiplications only) now runs before the H-cone and the exact spindle.
 inline Culled cull_triangle_fused(const FusedCull& k, const SolverTriangle& t) {
@@ -278,8 +313,12 @@ inline Culled cull_triangle_fused(const FusedCull& k, const SolverTriangle& t) {
         }
         if (k.hcone && fused_hcone_culls(k, s, t.cone)) return Culled::hcone;
     }
-    if (k.spindle && cull_spindle_exact(*k.frame, t.center, t.radius)) return Culled::spindle;
+    if (k.spindle && fused_spindle_exact_culls(*k.frame, t.center, t.radius)) return Culled::spindle;
     return Culled::none;
 }
+
+/// cull_triangle_fused on four triangles (AVX2 where the CPU has it, fused_cull_avx2.cpp): each verdict is the scalar
+/// one bit for bit.
+void cull_triangle_fused4(const FusedCull& k, const SolverTriangle* const t[4], Culled out[4]);
 
 } // namespace snell::solver

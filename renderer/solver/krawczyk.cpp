@@ -135,8 +135,9 @@ KrawczykVerdict krawczyk_test(const SolverTriangle& t, const TriangleQuery& q, I
 }
 
 void solve_triangle_krawczyk(const SolverTriangle& t, const TriangleQuery& q, int max_depth, std::vector<Root>& roots,
-                             SolverStats& stats) {
+                             SolverStats& stats, const TriangleShape* shape_in) {
     const Frame fr = make_frame(t);
+    const TriangleShape shape = shape_in ? *shape_in : triangle_shape(t);
     const glm::dvec2 seed = straight_line_seed(t, q);
     std::vector<SubTriangle> stack;
     stack.push_back(SubTriangle{});
@@ -148,7 +149,7 @@ void solve_triangle_krawczyk(const SolverTriangle& t, const TriangleQuery& q, in
         // g(X) does (Krawczyk tests per receiver on the bumpy sphere 308 → 9, on the Pool 126 → 9; the whole triangle
         // is tested in solve_triangle). A box it excludes holds no root. Only a depth-cap run seeded in it could have
         // reached a root elsewhere; the cap below no longer depends on such luck.
-        if (s.depth > 0 && excludes_roots(t, q, s)) {
+        if (s.depth > 0 && excludes_roots(t, q, s, shape)) {
             ++stats.subtriangles_excluded;
             continue;
         }

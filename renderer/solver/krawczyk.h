@@ -4,6 +4,7 @@
 #pragma once
 
 #include "solver/interval.h"
+#include "solver/root_exclusion.h"
 #include "solver/triangle_solve.h"
 
 #include <vector>
@@ -12,8 +13,9 @@ namespace snell::solver {
 
 /// Appends the accepted roots of one shading-normal triangle found by Krawczyk subdivision (depth cap
 /// `max_depth`; roots found at the cap are flagged uncertified). Inside test and dedupe are left to the caller.
+/// `shape` (optional): the triangle's root_exclusion.h shape, when the caller has it.
 void solve_triangle_krawczyk(const SolverTriangle& t, const TriangleQuery& q, int max_depth, std::vector<Root>& roots,
-                             SolverStats& stats);
+                             SolverStats& stats, const TriangleShape* shape = nullptr);
 
 /// Result of one Krawczyk test on a (u, v) box (exposed for tests).
 enum class KrawczykVerdict { no_root, unique_root, undecided };

@@ -393,22 +393,29 @@ void solve_triangle(const SolverTriangle& t, const TriangleQuery& query, const S
     // the Pool 3.3 of 5.5 (tests/bench/solver_bench.cpp); the roots returned are the same by construction.
     // Where the whole triangle's model is too coarse, its four halves' may still each exclude (the remainder bound
     // shrinks with the square of the size): the union is the triangle and its band, so the same holds. It stops at the
-    // first half that fails, which for a triangle holding a root is usually the first or second (Pool: 0.8 more
-    // triangles excluded per receiver, bumpy sphere 0.6; Gauss–Newton runs −40%).
-    bool excluded = excludes_roots(t, q, SubTriangle{});
+    // first half that fails, and starts with the half holding the straight-line seed, where a root usually is (Pool:
+    // 0.8 more triangles excluded per receiver, bumpy sphere 0.6; Gauss–Newton runs −40%).
+    const TriangleShape shape = triangle_shape(t);
+    bool excluded = excludes_roots(t, q, SubTriangle{}, shape);
     if (!excluded) {
         SubTriangle children[4];
         split4(SubTriangle{}, children);
-        excluded = true;
-        for (int i = 0; i < 4 && excluded; ++i) excluded = excludes_roots(t, q, children[i]);
+        const glm::dvec2 seed = clamp_into(SubTriangle{}, straight_line_seed(t, q));
+        int first = 3;
+        for (int i = 0; i < 3; ++i)
+            if (inside_sub(children[i], seed)) first = i;
+        excluded = excludes_roots(t, q, children[first], shape);
+        for (int i = 0; i < 4 && excluded; ++i)
+            if (i != first) excluded = excludes_roots(t, q, children[i], shape);
     }
     if (excluded) {
         ++stats.triangles_excluded;
         return;
     }
-    std::vector<Root> local;
+    thread_local std::vector<Root> local;  // per-thread scratch: no allocation per solved triangle
+    local.clear();
     if (o.oracle == Oracle::guaranteed) {
-        solve_triangle_krawczyk(t, q, o.guaranteed_depth, local, stats);
+        solve_triangle_krawczyk(t, q, o.guaranteed_depth, local, stats, &shape);
     } else {
         const glm::dvec2 seed = straight_line_seed(t, q);
         const int cap = std::clamp(o.heuristic_depth, 0, 8);  // the stack below holds 3·cap + 1 entries
@@ -443,7 +450,7 @@ void solve_triangle(const SolverTriangle& t, const TriangleQuery& query, const S
                 // The whole triangle holds one root at most (root_exclusion.h) and the first seed found one inside it:
                 // the centroid seed could only find it again, or a root outside that the inside test rejects
                 // (Pool: 63% of the receivers skip that second run).
-                if (k == 0 && s.depth == 0 && inside_sub(s, uv) && at_most_one_root(t, q, s)) break;
+                if (k == 0 && s.depth == 0 && inside_sub(s, uv) && at_most_one_root(t, q, s, shape)) break;
             }
         }
     }

@@ -1,6 +1,7 @@
-// The traversal's fused culling tests (solver/fused_cull.h) decide exactly as their cull.h references, node by node
-// and triangle by triangle, on random spheres, cones, triangles, receivers, lights and indices; and each ablation
-// switch turns off exactly its test.
+// The traversal's fused culling tests (solver/fused_cull.h) decide as their cull.h references, node by node and
+// triangle by triangle, on random spheres, cones, triangles, receivers, lights and indices, and with each ablation
+// switch off: never culling what a reference keeps, and keeping what one culls only where the fused H-cone's bounded
+// ball radius (a hair larger) makes it; the two-lane node test gives each lane the scalar verdict bit for bit.
 #include "core/math.h"
 #include "core/rng.h"
 #include "scene/gltf_loader.h"
@@ -46,8 +47,11 @@ TEST(FusedCull, NodesAndTrianglesDecideAsTheReference) {
     Rng rng(8128, 1, 2);
     const double etas[] = {1.5, 0.75, 2.42, 1.0001, 1.33, 1.0 / 2.42};
     int nodes = 0, node_culled = 0, node_mismatch = 0, tris = 0, tri_culled = 0, tri_mismatch = 0, lane_mismatch = 0;
+    int node_bolder = 0, tri_bolder = 0;
     solver::PnNode previous;  // the other lane: the previous draw's node, tested under this draw's frame
     previous.radius = 1;
+    solver::PnNode ring[4];
+    solver::SolverTriangle tring[4];
     for (int i = 0; i < 200000; ++i) {
         const double eta = etas[i % 6];
         const glm::dvec3 c(uniform(rng, -10, 10), uniform(rng, -10, 10), uniform(rng, -10, 10));
@@ -73,8 +77,16 @@ TEST(FusedCull, NodesAndTrianglesDecideAsTheReference) {
         solver::Culled pair[2];
         solver::cull_node_fused2(k, node, previous, pair);
         lane_mismatch += pair[0] != verdict || pair[1] != solver::cull_node_fused(k, previous);
+        // Four lanes (AVX2 where the CPU has it): this node and the last three, each against its scalar verdict.
+        ring[i % 4] = node;
+        if (i >= 3) {
+            const solver::PnNode* four[4] = {&ring[0], &ring[1], &ring[2], &ring[3]};
+            solver::Culled quad[4];
+            solver::cull_node_fused4(k, four, quad);
+            for (int j = 0; j < 4; ++j) lane_mismatch += quad[j] != solver::cull_node_fused(k, ring[j]);
+        }
         previous = node;
-        ++nodes, node_culled += ref, node_mismatch += ref != fused;
+        ++nodes, node_culled += ref, node_mismatch += ref != fused, node_bolder += fused && !ref;
         if (ref != fused && node_mismatch <= 5)
             std::printf("  node mismatch: reference %d fused %d eta %g r %g phi %g\n", ref, fused, eta, r, phi);
         // A triangle about the same centre: random corners within r, normals tilted by up to ~60°.
@@ -85,17 +97,29 @@ TEST(FusedCull, NodesAndTrianglesDecideAsTheReference) {
         for (glm::dvec3& nj : n) nj = glm::normalize(ng + tilt * unit(rng));
         const solver::SolverTriangle t = i % 5 == 0 ? test::make_triangle(p[0], p[1], p[2]) : test::make_triangle(p[0], p[1], p[2], &n[0], &n[1], &n[2]);
         const bool tref = reference_triangle(f, o, t);
-        const bool tfused = solver::cull_triangle_fused(k, t) != solver::Culled::none;
-        ++tris, tri_culled += tref, tri_mismatch += tref != tfused;
+        const solver::Culled tverdict = solver::cull_triangle_fused(k, t);
+        const bool tfused = tverdict != solver::Culled::none;
+        tring[i % 4] = t;
+        if (i >= 3) {
+            const solver::SolverTriangle* four[4] = {&tring[0], &tring[1], &tring[2], &tring[3]};
+            solver::Culled quad[4];
+            solver::cull_triangle_fused4(k, four, quad);
+            for (int j = 0; j < 4; ++j) lane_mismatch += quad[j] != solver::cull_triangle_fused(k, tring[j]);
+        }
+        ++tris, tri_culled += tref, tri_mismatch += tref != tfused, tri_bolder += tfused && !tref;
         if (tref != tfused && tri_mismatch <= 5) std::printf("  triangle mismatch: reference %d fused %d eta %g\n", tref, tfused, eta);
     }
-    std::printf("nodes: %d, culled %d, mismatches %d (two-lane test against the scalar one: %d); triangles: %d, culled %d, "
-                "mismatches %d\n", nodes, node_culled, node_mismatch, lane_mismatch, tris, tri_culled, tri_mismatch);
+    std::printf("nodes: %d, culled %d, differing %d (culled only by the fused test: %d; two- and four-lane tests against "
+                "the scalar ones: %d, AVX2 %s); triangles: %d, culled %d, differing %d (%d)\n",
+                nodes, node_culled, node_mismatch, node_bolder, lane_mismatch, solver::fused_cull_has_avx2() ? "used" : "absent",
+                tris, tri_culled, tri_mismatch, tri_bolder);
     EXPECT_EQ(lane_mismatch, 0);  // the same operations in the same order: bit-identical verdicts
-    // The same formulas with products reordered: a decision can differ only within rounding of a threshold, which
-    // random draws essentially never hit.
-    EXPECT_LE(node_mismatch, nodes / 100000);
-    EXPECT_LE(tri_mismatch, tris / 100000);
+    // Culling what the reference keeps could lose a root: only a rounding coincidence at a threshold could do it,
+    // which random draws do not hit. Keeping what it culls costs time only: rare (measured 0.02%).
+    EXPECT_EQ(node_bolder, 0);
+    EXPECT_EQ(tri_bolder, 0);
+    EXPECT_LE(node_mismatch, nodes / 500);
+    EXPECT_LE(tri_mismatch, tris / 500);
     EXPECT_GT(node_culled, nodes / 10);  // both outcomes well represented
     EXPECT_LT(node_culled, nodes - nodes / 10);
     EXPECT_GT(tri_culled, tris / 10);
