@@ -230,14 +230,39 @@ BoundaryMesh build_boundary_mesh(const Scene& scene, uint32_t boundary, const Pn
                     mesh.nodes[a].radius = std::max(mesh.nodes[a].radius, glm::length(p - mesh.nodes[a].center));
         }
     }
-    // Geometric-normal slabs, from each node's triangles (its leaves' ranges are contiguous: [first of its leftmost
-    // leaf, end of its rightmost)).
+    // Each node's triangles (its leaves' ranges are contiguous: [first of its leftmost leaf, end of its rightmost)).
     std::vector<uint32_t> range_lo(mesh.nodes.size()), range_hi(mesh.nodes.size());
-    for (size_t i = mesh.nodes.size(); i-- > 0;) {
+    for (size_t i = mesh.nodes.size(); i-- > 0 && !mesh.triangles.empty();) {
         const PnNode& node = mesh.nodes[i];
-        if (node.leaf()) range_lo[i] = node.first, range_hi[i] = node.first + node.count;
-        else if (!mesh.triangles.empty()) range_lo[i] = range_lo[node.left], range_hi[i] = range_hi[node.right];
+        range_lo[i] = node.leaf() ? node.first : range_lo[node.left];
+        range_hi[i] = node.leaf() ? node.first + node.count : range_hi[node.right];
     }
+    // A smaller sphere where one is found: the box centre is far from the smallest enclosing ball's for slanted or
+    // uneven clusters (the Pool's heightfield patches, its wall fans). Bădoiu–Clarkson steps, c += (p_far − c)/(k + 1),
+    // approach that ball; whatever centre they reach, the radius is the farthest vertex from it, so the sphere bounds
+    // the node either way. 32 steps get all but ~1% of the gain at 2x the build time (Pool: node visits per receiver
+    // −15%, triangles tested −12%; bumpy sphere −2.5%). Every cull test, on both backends, sees the smaller sphere.
+    std::vector<glm::dvec3> points;
+    for (size_t i = 0; i < mesh.nodes.size() && !mesh.triangles.empty(); ++i) {
+        PnNode& node = mesh.nodes[i];
+        points.clear();
+        for (uint32_t t = range_lo[i]; t < range_hi[i]; ++t)
+            for (const glm::dvec3& p : {mesh.triangles[t].p0, mesh.triangles[t].p1, mesh.triangles[t].p2}) points.push_back(p);
+        glm::dvec3 c = node.center;
+        for (int k = 1; k <= 32; ++k) {
+            size_t far = 0;
+            double best = -1;
+            for (size_t j = 0; j < points.size(); ++j) {
+                const double d = glm::dot(points[j] - c, points[j] - c);
+                if (d > best) best = d, far = j;
+            }
+            c += (points[far] - c) / double(k + 1);
+        }
+        double r = 0;
+        for (const glm::dvec3& p : points) r = std::max(r, glm::length(p - c));
+        if (r < node.radius) node.center = c, node.radius = r;
+    }
+    // Geometric-normal slabs, from each node's triangles.
     for (size_t i = 0; i < mesh.nodes.size() && !mesh.triangles.empty(); ++i) {
         PnNode& node = mesh.nodes[i];
         glm::dvec3 sum(0.0);

@@ -77,8 +77,13 @@ int main(int argc, char** argv) {
     Scene scene = load_scene(argv[1]);
     std::vector<solver::BoundaryMesh> meshes;
     std::vector<std::vector<Query>> queries;
+    double build_seconds = 0;
     for (uint32_t b = 0; b < scene.boundaries.size(); ++b) {
+        timespec b0{}, b1{};
+        clock_gettime(CLOCK_THREAD_CPUTIME_ID, &b0);
         meshes.push_back(solver::build_boundary_mesh(scene, b));
+        clock_gettime(CLOCK_THREAD_CPUTIME_ID, &b1);
+        build_seconds += double(b1.tv_sec - b0.tv_sec) + 1e-9 * double(b1.tv_nsec - b0.tv_nsec);
         queries.push_back(receivers(scene, meshes.back(), b, n, seed + b));
     }
     std::vector<solver::Connection> cs;
@@ -103,7 +108,8 @@ int main(int argc, char** argv) {
         stats = s, found = f;
     }
     const double q = double(stats.queries);
-    std::printf("%s: %.0f queries, best of %d: %.3f s CPU, %.2f us/query\n", argv[1], q, reps, best, 1e6 * best / q);
+    std::printf("%s: %.0f queries, best of %d: %.3f s CPU, %.2f us/query (boundary build %.3f s)\n", argv[1], q, reps, best,
+                1e6 * best / q, build_seconds);
     std::printf("  per receiver: nodes %.2f (culled side %.2f crit %.2f spindle %.2f hcone %.2f), triangles %.2f (culled "
                 "plane %.2f hcone %.2f spindle %.2f crit %.2f), solved %.3f (excluded %.3f), GN runs %.3f (iter %.2f, failed %.3f), "
                 "subdiv %.3f (children excluded %.3f), krawczyk %.2f, roots %.4f, dup %.3f\n",
