@@ -230,6 +230,56 @@ BoundaryMesh build_boundary_mesh(const Scene& scene, uint32_t boundary, const Pn
                     mesh.nodes[a].radius = std::max(mesh.nodes[a].radius, glm::length(p - mesh.nodes[a].center));
         }
     }
+    // Each node's triangles (its leaves' ranges are contiguous: [first of its leftmost leaf, end of its rightmost)).
+    std::vector<uint32_t> range_lo(mesh.nodes.size()), range_hi(mesh.nodes.size());
+    for (size_t i = mesh.nodes.size(); i-- > 0 && !mesh.triangles.empty();) {
+        const PnNode& node = mesh.nodes[i];
+        range_lo[i] = node.leaf() ? node.first : range_lo[node.left];
+        range_hi[i] = node.leaf() ? node.first + node.count : range_hi[node.right];
+    }
+    // A smaller sphere where one is found: the box centre is far from the smallest enclosing ball's for slanted or
+    // uneven clusters (the Pool's heightfield patches, its wall fans). Bădoiu–Clarkson steps, c += (p_far − c)/(k + 1),
+    // approach that ball; whatever centre they reach, the radius is the farthest vertex from it, so the sphere bounds
+    // the node either way. 32 steps get all but ~1% of the gain at 2x the build time (Pool: node visits per receiver
+    // −15%, triangles tested −12%; bumpy sphere −2.5%). Every cull test, on both backends, sees the smaller sphere.
+    std::vector<glm::dvec3> points;
+    for (size_t i = 0; i < mesh.nodes.size() && !mesh.triangles.empty(); ++i) {
+        PnNode& node = mesh.nodes[i];
+        points.clear();
+        for (uint32_t t = range_lo[i]; t < range_hi[i]; ++t)
+            for (const glm::dvec3& p : {mesh.triangles[t].p0, mesh.triangles[t].p1, mesh.triangles[t].p2}) points.push_back(p);
+        glm::dvec3 c = node.center;
+        for (int k = 1; k <= 32; ++k) {
+            size_t far = 0;
+            double best = -1;
+            for (size_t j = 0; j < points.size(); ++j) {
+                const double d = glm::dot(points[j] - c, points[j] - c);
+                if (d > best) best = d, far = j;
+            }
+            c += (points[far] - c) / double(k + 1);
+        }
+        double r = 0;
+        for (const glm::dvec3& p : points) r = std::max(r, glm::length(p - c));
+        if (r < node.radius) node.center = c, node.radius = r;
+    }
+    // Geometric-normal slabs, from each node's triangles.
+    for (size_t i = 0; i < mesh.nodes.size() && !mesh.triangles.empty(); ++i) {
+        PnNode& node = mesh.nodes[i];
+        glm::dvec3 sum(0.0);
+        for (uint32_t t = range_lo[i]; t < range_hi[i]; ++t) sum += mesh.triangles[t].ng;
+        if (!(glm::length(sum) > 0)) continue;
+        const glm::dvec3 axis = glm::normalize(sum);
+        double min_cos = 1, lo = 1e300, hi = -1e300;
+        for (uint32_t t = range_lo[i]; t < range_hi[i]; ++t) {
+            const SolverTriangle& tr = mesh.triangles[t];
+            min_cos = std::min(min_cos, glm::dot(axis, tr.ng));
+            for (const glm::dvec3& p : {tr.p0, tr.p1, tr.p2}) lo = std::min(lo, glm::dot(axis, p)), hi = std::max(hi, glm::dot(axis, p));
+        }
+        if (!(min_cos > 0)) continue;
+        // |N_g − axis| = sqrt(2 − 2 cos) for unit vectors, widened by rounding.
+        node.plane_axis = axis, node.plane_lo = lo, node.plane_hi = hi;
+        node.plane_spread = std::sqrt(std::max(0.0, 2 - 2 * min_cos)) * (1 + 1e-12) + 1e-15;
+    }
     return mesh;
 }
 
@@ -240,11 +290,13 @@ void SolverStats::merge(const SolverStats& o) {
     stack_overflows += o.stack_overflows;
     triangles_tested += o.triangles_tested;
     triangles_solved += o.triangles_solved;
+    triangles_excluded += o.triangles_excluded;
     newton_1d_iterations += o.newton_1d_iterations;
     gauss_newton_runs += o.gauss_newton_runs;
     gauss_newton_iterations += o.gauss_newton_iterations;
     gauss_newton_failures += o.gauss_newton_failures;
     subdivisions += o.subdivisions;
+    subtriangles_excluded += o.subtriangles_excluded;
     krawczyk_tests += o.krawczyk_tests;
     uncertified_roots += o.uncertified_roots;
     roots += o.roots;

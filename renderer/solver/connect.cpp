@@ -4,6 +4,7 @@
 
 #include "core/optics.h"
 #include "solver/cull.h"
+#include "solver/fused_cull.h"
 #include "solver/effective_distance.h"
 #include "solver/triangle_solve.h"
 
@@ -21,41 +22,64 @@ struct Query {
     CullFrame frame;
     TriangleQuery tq;
     bool index_matched;
-    std::vector<Root> roots;
-    std::vector<uint32_t> root_triangle;
+    std::vector<Root>& roots;               ///< per-thread scratch, cleared per query (no allocation per query)
+    std::vector<uint32_t>& root_triangle;
+    FusedCull fused;
 };
 
-/// Per-triangle culls in the order of §6.6: plane sidedness, H-cone, exact spindle, critical-angle cone.
+/// Per-triangle culls (fused_cull.h): plane sidedness, critical-angle cone, H-cone, exact spindle.
 bool triangle_survives(Query& q, const SolverTriangle& t) {
     ++q.stats.triangles_tested;
     if (t.sliver) return false;
-    if (q.o.cull_sidedness && cull_plane_sidedness(q.frame, t)) return ++q.stats.triangles_culled[0], false;
-    if (q.index_matched) return true;
-    SphereView sv = view_sphere(q.frame, t.center, t.radius);
-    if (q.o.cull_hcone && cull_half_vector_cone(q.frame, sv, t.cone)) return ++q.stats.triangles_culled[1], false;
-    if (q.o.cull_spindle && cull_spindle_exact(q.frame, t.center, t.radius)) return ++q.stats.triangles_culled[2], false;
-    if (q.o.cull_critical && cull_critical_angle(q.frame, sv, t.cone)) return ++q.stats.triangles_culled[3], false;
-    return true;
+    if (q.index_matched) {
+        if (q.o.cull_sidedness && cull_plane_sidedness(q.frame, t)) return ++q.stats.triangles_culled[0], false;
+        return true;
+    }
+    switch (cull_triangle_fused(q.fused, t)) {
+    case Culled::none: return true;
+    case Culled::plane: ++q.stats.triangles_culled[0]; break;
+    case Culled::hcone: ++q.stats.triangles_culled[1]; break;
+    case Culled::spindle: ++q.stats.triangles_culled[2]; break;
+    default: ++q.stats.triangles_culled[3]; break;
+    }
+    return false;
 }
 
-/// Node culls in the order of §6.6: cone sidedness, critical angle, spindle, H-cone.
+/// One node test in the counters: visited, and culled by which test.
+void count_node(SolverStats& stats, Culled c) {
+    ++stats.nodes_visited;
+    switch (c) {
+    case Culled::none: break;
+    case Culled::sidedness: ++stats.nodes_culled[0]; break;
+    case Culled::critical: ++stats.nodes_culled[1]; break;
+    case Culled::spindle: ++stats.nodes_culled[2]; break;
+    default: ++stats.nodes_culled[3]; break;
+    }
+}
+
+/// Node culls (fused_cull.h): the spindle's capsule, the slab, cone sidedness, critical angle, the spindle's cone,
+/// H-cone. The traversal below runs the same tests two nodes at a time (cull_node_fused2).
 bool node_survives(Query& q, const PnNode& n) {
     ++q.stats.nodes_visited;
-    SphereView sv = view_sphere(q.frame, n.center, n.radius);
-    if (q.o.cull_sidedness && cull_cone_sidedness(sv, n.cone)) return ++q.stats.nodes_culled[0], false;
     if (q.index_matched) {
+        SphereView sv = view_sphere(q.frame, n.center, n.radius);
+        if (q.o.cull_sidedness && cull_cone_sidedness(sv, n.cone)) return ++q.stats.nodes_culled[0], false;
         // Zero-width spindle: the straight segment itself.
         return !(q.o.cull_spindle && point_segment_distance(n.center, q.frame.v, q.frame.l) > n.radius * (1 + 1e-12));
     }
-    if (q.o.cull_critical && cull_critical_angle(q.frame, sv, n.cone)) return ++q.stats.nodes_culled[1], false;
-    if (q.o.cull_spindle && cull_spindle_node(q.frame, sv, n.center, n.radius)) return ++q.stats.nodes_culled[2], false;
-    if (q.o.cull_hcone && cull_half_vector_cone(q.frame, sv, n.cone)) return ++q.stats.nodes_culled[3], false;
-    return true;
+    switch (cull_node_fused(q.fused, n)) {
+    case Culled::none: return true;
+    case Culled::sidedness: ++q.stats.nodes_culled[0]; break;
+    case Culled::critical: ++q.stats.nodes_culled[1]; break;
+    case Culled::spindle: ++q.stats.nodes_culled[2]; break;
+    default: ++q.stats.nodes_culled[3]; break;
+    }
+    return false;
 }
 
-void solve(Query& q, uint32_t index) {
+/// Solves triangle `index`, which has passed the culls.
+void solve_survivor(Query& q, uint32_t index) {
     const SolverTriangle& t = q.mesh.triangles[index];
-    if (!triangle_survives(q, t)) return;
     size_t before = q.roots.size();
     if (q.index_matched) {
         ++q.stats.triangles_solved;
@@ -72,6 +96,33 @@ void solve(Query& q, uint32_t index) {
     }
     while (q.root_triangle.size() < q.roots.size()) q.root_triangle.push_back(index);
     (void)before;
+}
+
+void solve(Query& q, uint32_t index) {
+    if (triangle_survives(q, q.mesh.triangles[index])) solve_survivor(q, index);
+}
+
+/// The triangles of a leaf, culled four at a time (cull_triangle_fused4) and solved in order.
+void solve_leaf(Query& q, const PnNode& n) {
+    if (q.index_matched || n.count > 4) {
+        for (uint32_t t = n.first; t < n.first + n.count; ++t) solve(q, t);
+        return;
+    }
+    const SolverTriangle* lanes[4];
+    for (uint32_t i = 0; i < 4; ++i) lanes[i] = &q.mesh.triangles[n.first + std::min(i, n.count - 1)];
+    Culled verdict[4];
+    cull_triangle_fused4(q.fused, lanes, verdict);
+    for (uint32_t i = 0; i < n.count; ++i) {
+        ++q.stats.triangles_tested;
+        if (lanes[i]->sliver) continue;
+        switch (verdict[i]) {
+        case Culled::none: solve_survivor(q, n.first + i); break;
+        case Culled::plane: ++q.stats.triangles_culled[0]; break;
+        case Culled::hcone: ++q.stats.triangles_culled[1]; break;
+        case Culled::spindle: ++q.stats.triangles_culled[2]; break;
+        default: ++q.stats.triangles_culled[3]; break;
+        }
+    }
 }
 
 } // namespace
@@ -133,7 +184,11 @@ void find_connections(const BoundaryMesh& mesh, const glm::dvec3& v, const glm::
     out.clear();
     ++stats.queries;
     if (mesh.triangles.empty()) return;
-    Query q{mesh, o, stats, make_cull_frame(v, l, mesh.eta), {}, std::abs(mesh.eta - 1.0) < tol::index_matched, {}, {}};
+    thread_local std::vector<Root> roots;
+    thread_local std::vector<uint32_t> root_triangle;
+    roots.clear(), root_triangle.clear();
+    Query q{mesh, o, stats, make_cull_frame(v, l, mesh.eta), {}, std::abs(mesh.eta - 1.0) < tol::index_matched, roots, root_triangle, {}};
+    q.fused = make_fused_cull(q.frame, o);
     q.tq.v = v, q.tq.l = l, q.tq.eta = mesh.eta;
     q.tq.sigma = mesh.eta > 1 ? 1.0 : -1.0;
     q.tq.eps_len = tol::length_rel * mesh.scale;
@@ -142,22 +197,56 @@ void find_connections(const BoundaryMesh& mesh, const glm::dvec3& v, const glm::
     if (!o.use_tree) {
         for (uint32_t t = 0; t < mesh.triangles.size(); ++t) solve(q, t);
     } else {
+        // Depth first, left before right, each node tested once: expanding an inner node tests its two children
+        // together (fused_cull.h's two-lane test) and pushes the survivors, right first. The nodes and triangles
+        // visited, their order, and the counters are those of testing each node when popped.
         uint32_t stack[64];
         int sp = 0;
-        stack[sp++] = 0;
+        if (node_survives(q, mesh.nodes[0])) stack[sp++] = 0;
         while (sp > 0) {
             const PnNode& n = mesh.nodes[stack[--sp]];
-            if (!node_survives(q, n)) continue;
             if (n.leaf()) {
-                for (uint32_t t = n.first; t < n.first + n.count; ++t) solve(q, t);
+                solve_leaf(q, n);
                 continue;
             }
-            if (sp + 2 > 64) {
+            if (sp + 7 > 64) {  // room for eight pushes after three more pops
                 ++stats.stack_overflows;  // counted, never silent; trees are ~log2(n/4) deep
                 continue;
             }
-            stack[sp++] = n.right;
-            stack[sp++] = n.left;
+            if (q.index_matched) {
+                const bool keep_left = node_survives(q, mesh.nodes[n.left]), keep_right = node_survives(q, mesh.nodes[n.right]);
+                if (keep_right) stack[sp++] = n.right;
+                if (keep_left) stack[sp++] = n.left;
+                continue;
+            }
+            // With more inner nodes under this one, expand up to four at once (their children in four-lane passes,
+            // independent of each other): the deepest one's children are pushed first, so this node's subtree is
+            // still visited before the next one's, as when each is expanded in turn.
+            if (sp > 0 && !mesh.nodes[stack[sp - 1]].leaf()) {
+                const PnNode* expand[4] = {&n, nullptr, nullptr, nullptr};
+                int count = 1;
+                while (count < 4 && sp > 0 && !mesh.nodes[stack[sp - 1]].leaf()) expand[count++] = &mesh.nodes[stack[--sp]];
+                const PnNode* lanes[8];
+                uint32_t ids[8];
+                for (int j = 0; j < count; ++j) {
+                    lanes[2 * j] = &mesh.nodes[expand[j]->left], lanes[2 * j + 1] = &mesh.nodes[expand[j]->right];
+                    ids[2 * j] = expand[j]->left, ids[2 * j + 1] = expand[j]->right;
+                }
+                Culled verdict[8];
+                cull_node_fused4(q.fused, lanes, verdict);
+                if (count == 3) cull_node_fused2(q.fused, *lanes[4], *lanes[5], verdict + 4);
+                if (count == 4) cull_node_fused4(q.fused, lanes + 4, verdict + 4);
+                for (int i = 0; i < 2 * count; ++i) count_node(stats, verdict[i]);
+                for (int i = 2 * count - 1; i >= 0; --i)
+                    if (verdict[i] == Culled::none) stack[sp++] = ids[i];
+                continue;
+            }
+            Culled verdict[2];
+            cull_node_fused2(q.fused, mesh.nodes[n.left], mesh.nodes[n.right], verdict);
+            count_node(stats, verdict[0]);
+            count_node(stats, verdict[1]);
+            if (verdict[1] == Culled::none) stack[sp++] = n.right;
+            if (verdict[0] == Culled::none) stack[sp++] = n.left;
         }
     }
 
