@@ -49,7 +49,8 @@ struct SolverTriangle {
 /// A position–normal tree node. Leaves hold 1..4 consecutive triangles.
 struct PnNode {
     glm::dvec3 lo{0.0}, hi{0.0};  ///< AABB of the contained vertices
-    glm::dvec3 center{0.0};       ///< AABB centre
+    glm::dvec3 center{0.0};       ///< bounding-sphere centre: the AABB centre, or a point nearer the smallest
+                                  ///< enclosing ball's centre where that gives a smaller sphere (boundary_mesh.cpp)
     double radius = 0.0;          ///< largest distance from the centre to a contained vertex
     NormalCone cone;              ///< union of the triangle cones
     /// Geometric-normal slab (CPU traversal only, fused_cull.h): every triangle's N_g lies within `plane_spread`

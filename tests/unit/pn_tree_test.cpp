@@ -112,7 +112,16 @@ TEST(PnTree, NodeBoxesAndSpheresContainTheirTriangles) {
         auto range = node_ranges(mesh);
         for (uint32_t i = 0; i < mesh.nodes.size(); ++i) {
             const solver::PnNode& n = mesh.nodes[i];
-            EXPECT_LT(glm::length(n.center - 0.5 * (n.lo + n.hi)), 1e-12 * mesh.scale) << m.name;
+            // The centre: the box centre, or a point found closer to the smallest enclosing ball's (inside the box),
+            // whichever gives the smaller sphere (boundary_mesh.cpp).
+            const glm::dvec3 box_center = 0.5 * (n.lo + n.hi);
+            EXPECT_TRUE(glm::all(glm::greaterThanEqual(n.center, n.lo)) && glm::all(glm::lessThanEqual(n.center, n.hi)))
+                << m.name << " node " << i;
+            double box_radius = 0;
+            for (uint32_t t = range[i].first; t < range[i].second; ++t)
+                for (const glm::dvec3& p : {mesh.triangles[t].p0, mesh.triangles[t].p1, mesh.triangles[t].p2})
+                    box_radius = std::max(box_radius, glm::length(p - box_center));
+            EXPECT_LE(n.radius, box_radius + 1e-12 * mesh.scale) << m.name << " node " << i;
             for (uint32_t t = range[i].first; t < range[i].second; ++t) {
                 const solver::SolverTriangle& tr = mesh.triangles[t];
                 for (const glm::dvec3& p : {tr.p0, tr.p1, tr.p2}) {
