@@ -6,6 +6,7 @@
 #include "gpu/gpu_renderer.h"
 #include "scene/gltf_loader.h"
 #include "tests/support/gpu_renderer_gate.h"
+#include "tests/support/image_stats.h"
 
 #include <algorithm>
 #include <cmath>
@@ -17,6 +18,9 @@ namespace snell {
 namespace {
 
 using test::make_gpu;
+using test::mean_z;
+using test::two_seed_noise;
+using test::image_mean;
 
 RenderSettings settings(int size, uint32_t spp, uint32_t seed, VolumeEstimator e) {
     RenderSettings s;
@@ -28,32 +32,6 @@ RenderSettings settings(int size, uint32_t spp, uint32_t seed, VolumeEstimator e
     s.volume_estimator = e;
     s.anchors = 4;
     return s;
-}
-
-/// z of the difference of two images' means (all channels), from their variance images.
-double mean_z(const RenderResult& a, const RenderResult& b, double scale_b = 1.0) {
-    double ma = 0, mb = 0, v = 0;
-    for (size_t i = 0; i < a.mean.rgb.size(); ++i) {
-        ma += a.mean.rgb[i], mb += scale_b * b.mean.rgb[i];
-        v += a.variance.rgb[i] + scale_b * scale_b * b.variance.rgb[i];
-    }
-    return (ma - mb) / std::sqrt(v);
-}
-
-double image_mean(const Image& a) {
-    double m = 0;
-    for (float x : a.rgb) m += x;
-    return m / double(a.rgb.size());
-}
-
-/// Relative two-seed noise RMS(a − b)/√2 over the mean.
-double two_seed_noise(const Image& a, const Image& b) {
-    double d2 = 0;
-    for (size_t i = 0; i < a.rgb.size(); ++i) {
-        double d = double(a.rgb[i]) - double(b.rgb[i]);
-        d2 += d * d;
-    }
-    return std::sqrt(d2 / double(a.rgb.size()) / 2) / (0.5 * (image_mean(a) + image_mean(b)));
 }
 
 struct Case {
