@@ -7,6 +7,7 @@
 #include "core/error.h"
 #include "core/image.h"
 #include "cpu/cpu_renderer.h"
+#include "cpu/volume_choice.h"
 #include "gpu/gpu_renderer.h"
 #include "scene/gltf_loader.h"
 
@@ -68,7 +69,7 @@ int run_render(int argc, char** argv, int first) {
     const bool quiet = cmd.has("--quiet");
 
     Scene scene = load_scene(scene_path, LoadLimits{}, parse_load_options(cmd));
-    RenderSettings settings = parse_render_settings(cmd, scene, backend == "cpu");
+    RenderSettings settings = parse_render_settings(cmd, scene);
     if (!quiet)
         for (const std::string& w : scene.warnings) std::fprintf(stderr, "snell render: warning: %s\n", w.c_str());
     if (cmd.has("--device") && backend != "vulkan") throw UsageError("--device applies to --backend vulkan only");
@@ -80,6 +81,7 @@ int run_render(int argc, char** argv, int first) {
     if (backend == "vulkan") {
         gpu::ContextOptions options;
         options.device = cmd.get("--device");
+        settings = cpu::resolve_volume_estimator(scene, settings);
         gpu::GpuRenderer renderer(scene, settings, options);
         if (!quiet) std::fprintf(stderr, "snell render: %s\n", renderer.device_name().c_str());
         result = renderer.render(report, interrupted);
@@ -91,6 +93,7 @@ int run_render(int argc, char** argv, int first) {
                                  " the image is biased: use --backend cpu\n", result.gpu_truncated);
     } else {
         cpu::CpuRenderer renderer(scene, settings);
+        settings = renderer.settings();
         result = renderer.render(report, interrupted);
     }
 

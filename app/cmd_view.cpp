@@ -4,6 +4,7 @@
 #include "app/render_options.h"
 #include "app/viewer/viewer.h"
 #include "core/error.h"
+#include "cpu/volume_choice.h"
 #include "scene/gltf_loader.h"
 
 #include <cstdio>
@@ -55,11 +56,13 @@ int run_view(int argc, char** argv, int first) {
     v.frame_budget = cmd.get_double("--frame-budget", 83.0, 5.0, 10000.0) / 1000.0;
     v.context.device = cmd.get("--device");
     Scene scene = load_scene(v.scene_path, LoadLimits{}, parse_load_options(cmd));
-    v.settings = parse_render_settings(cmd, scene, false);
+    v.settings = parse_render_settings(cmd, scene);
     if (cmd.has("--size")) {
         auto [w, h] = parse_size("--size", cmd.get("--size"), 8192);
         v.settings.width = w, v.settings.height = h;
     }
+    // Chosen once for the view it opens with; moving the light or the camera keeps the choice.
+    v.settings = cpu::resolve_volume_estimator(scene, v.settings);
     for (const std::string& w : scene.warnings) std::fprintf(stderr, "snell view: warning: %s\n", w.c_str());
     return run_viewer(v, std::move(scene));
 }

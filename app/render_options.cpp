@@ -17,7 +17,7 @@ std::vector<OptionSpec> render_option_specs() {
         {"--light", "X,Y,Z", "move the first light to this world position (it must stay outside every medium)"},
         {"--time-limit", "SEC", "stop after the pass that crosses SEC seconds; the image keeps its true spp"},
         {"--oracle", "NAME", "subdivision oracle for shading normals: heuristic (default) | guaranteed (Krawczyk, CPU only)"},
-        {"--volume-estimator", "NAME", "walter inside media: integrate (CPU default, on Vulkan too: follow each root found at the anchors along the eye ray and integrate its piece; docs/volume_estimator.md) | sample (Vulkan default, round 1: the point value at each distance sample)"},
+        {"--volume-estimator", "NAME", "walter inside media: auto (default: integrate where a small pilot render finds its pieces ending at folds, else sample; docs/volume_estimator.md) | integrate (follow each root found at the anchors along the eye ray and integrate its piece) | sample (round 1: the point value at each distance sample)"},
         {"--anchors", "K", "integrate: stratified anchors per medium segment whose roots' pieces are followed (default 4, at most 64)"},
         {"--volume-samples", "K", "distance samples per medium segment per eye sample (default 1)"},
         {"--split-depth", "N", "follow both the reflected and the transmitted branch (Fresnel weighted) at the first N boundary events instead of choosing one (default 1; Vulkan: at most 3)"},
@@ -42,7 +42,7 @@ LoadOptions parse_load_options(const Command& cmd) {
     return options;
 }
 
-RenderSettings parse_render_settings(const Command& cmd, Scene& scene, bool cpu) {
+RenderSettings parse_render_settings(const Command& cmd, Scene& scene) {
     RenderSettings s;
     s.method = parse_method(cmd.get_choice("--method", "walter", {"walter", "naive", "pathtrace"}));
     s.spp = uint32_t(cmd.get_int("--spp", 16, 1, 1 << 24));
@@ -54,15 +54,15 @@ RenderSettings parse_render_settings(const Command& cmd, Scene& scene, bool cpu)
         s.height = std::max(1, int(std::lround(512.0 / (scene.camera.aspect > 0 ? scene.camera.aspect : 1.0))));
     }
     s.seed = uint32_t(cmd.get_int("--seed", 0, 0, 0xffffffffLL));
-    // The defaults are the converging ones of docs/volume_estimator.md; the Vulkan backend keeps round 1's volume
-    // estimator until its integrating twin exists (it refuses `integrate` with a one-line error).
+    // The defaults are the converging ones of docs/volume_estimator.md: Sobol samples, the Fresnel split at the first
+    // event and the `auto` volume estimator (resolved by the renderer, or by cpu::resolve_volume_estimator for Vulkan).
     s.sampler = cmd.get_choice("--sampler", "sobol", {"sobol", "independent"}) == "sobol" ? Sampler::sobol : Sampler::independent;
     s.time_limit = cmd.get_double("--time-limit", 0.0, 0.0, 1e9);
     s.solver.oracle = cmd.get_choice("--oracle", "heuristic", {"heuristic", "guaranteed"}) == "guaranteed" ? solver::Oracle::guaranteed
                                                                                                        : solver::Oracle::heuristic;
     s.volume_samples = uint32_t(cmd.get_int("--volume-samples", 1, 1, 4096));
     s.anchors = uint32_t(cmd.get_int("--anchors", 4, 1, 64));
-    s.volume_estimator = parse_volume_estimator(cmd.get_choice("--volume-estimator", cpu ? "integrate" : "sample", {"sample", "integrate"}));
+    s.volume_estimator = parse_volume_estimator(cmd.get_choice("--volume-estimator", "auto", {"auto", "sample", "integrate"}));
     s.max_specular_depth = uint32_t(cmd.get_int("--max-depth", 8, 0, 64));
     s.split_depth = uint32_t(cmd.get_int("--split-depth", 1, 0, 8));
     s.solver.d_eff_min = cmd.get_double("--d-eff-min", 0.0, 0.0, 1e30);

@@ -21,9 +21,9 @@ LoadOptions parse_load_options(const Command& cmd);
 
 /// Builds settings from parsed options; `scene` provides the default size (its camera's aspect) and is edited by
 /// --light. Throws UsageError on impossible values and snell::Error on an invalid light position.
-/// The settings the command line asks for. Both backends default to Sobol samples and both Fresnel branches at the
-/// first boundary event; `cpu`: the backend is the CPU reference, whose default is also the integrating estimator
-/// (4 anchors); the Vulkan backend keeps round 1's `sample` (its integrating twin is not written).
-RenderSettings parse_render_settings(const Command& cmd, Scene& scene, bool cpu);
+/// The settings the command line asks for. Both backends default to Sobol samples, both Fresnel branches at the
+/// first boundary event and the `auto` volume estimator, which the CPU renderer resolves itself and the Vulkan
+/// path through cpu::resolve_volume_estimator (docs/volume_estimator.md).
+RenderSettings parse_render_settings(const Command& cmd, Scene& scene);
 
 } // namespace snell::app

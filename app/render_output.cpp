@@ -43,6 +43,9 @@ std::map<std::string, std::string> render_metadata(const RenderSettings& s, cons
     m["snell.size"] = std::to_string(s.width) + "x" + std::to_string(s.height);
     m["snell.volume_samples"] = std::to_string(s.volume_samples);
     m["snell.volume_estimator"] = volume_estimator_name(s.volume_estimator);
+    if (s.volume_choice.automatic)
+        m["snell.volume_estimator_choice"] = "auto: " + std::to_string(s.volume_choice.fold_ends) + " of " +
+                                             std::to_string(s.volume_choice.piece_ends) + " pilot piece ends at folds";
     m["snell.sampler"] = s.sampler == Sampler::sobol ? "sobol" : "independent";
     m["snell.split_depth"] = std::to_string(s.split_depth);
     if (s.volume_estimator == VolumeEstimator::integrate) m["snell.anchors"] = std::to_string(s.anchors);
@@ -65,6 +68,10 @@ std::string stats_json(const RenderSettings& s, const RenderResult& r, const std
     kv("device", json_string(r.device));
     kv("method", json_string(method_name(s.method)));
     kv("volume_estimator", json_string(volume_estimator_name(s.volume_estimator)));
+    if (s.volume_choice.automatic)
+        kv("volume_estimator_choice", "{\"requested\": \"auto\", \"pilot_piece_ends\": " + std::to_string(s.volume_choice.piece_ends) +
+                                          ", \"pilot_fold_ends\": " + std::to_string(s.volume_choice.fold_ends) +
+                                          ", \"pilot_seconds\": " + num(s.volume_choice.seconds) + "}");
     kv("oracle", json_string(s.solver.oracle == solver::Oracle::guaranteed ? "guaranteed" : "heuristic"));
     kv("width", std::to_string(s.width));
     kv("height", std::to_string(s.height));

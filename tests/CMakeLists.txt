@@ -89,6 +89,7 @@ snell_add_test(snell_render_tests LABEL render TIMEOUT 1500
         render/reference_comparison_test.cpp
         render/determinism_test.cpp
         render/volume_estimator_test.cpp
+        render/volume_choice_test.cpp
         render/variance_calibration_test.cpp
         render/small_render_test.cpp
         render/sanitizer_controls_test.cpp

@@ -8,6 +8,7 @@
 #include "core/image.h"
 #include "core/image_compare.h"
 #include "cpu/cpu_renderer.h"
+#include "cpu/volume_choice.h"
 #include "gpu/gpu_renderer.h"
 #include "scene/gltf_loader.h"
 
@@ -72,13 +73,13 @@ struct Curve {
 };
 
 /// walter's settings for a bench curve: "round1" is the baseline build's estimator (sample, independent samples,
-/// a Fresnel choice at every event); "converging" is what each backend's command line defaults to now (Sobol
-/// samples, both Fresnel branches at the first event; on the CPU also integrate with 4 anchors).
-void apply_config(RenderSettings& s, const std::string& backend, const std::string& config) {
+/// a Fresnel choice at every event); "converging" is what the command line defaults to now (Sobol samples, both
+/// Fresnel branches at the first event, the `auto` volume estimator with 4 anchors when it integrates).
+void apply_config(RenderSettings& s, const std::string& config) {
     s.volume_estimator = VolumeEstimator::sample, s.sampler = Sampler::independent, s.split_depth = 0;
     if (config != "converging") return;
     s.sampler = Sampler::sobol, s.split_depth = 1;
-    if (backend == "cpu") s.volume_estimator = VolumeEstimator::integrate, s.anchors = 4;
+    s.volume_estimator = VolumeEstimator::automatic, s.anchors = 4;
 }
 
 std::string method_label(const Curve& c) {
@@ -132,7 +133,8 @@ int run_benchmark(const BenchOptions& o) {
         ref_settings.spp = o.reference_spp, ref_settings.seed = 1000003, ref_settings.volume_samples = o.volume_samples;
         // The reference converges fastest with the converging CPU settings (its noise is the floor under every
         // curve); the curves then reset what they compare (apply_config below).
-        apply_config(ref_settings, "cpu", "converging");
+        apply_config(ref_settings, "converging");
+        ref_settings.volume_estimator = VolumeEstimator::integrate;  // the estimator that never spikes, on every scene
         std::string key = hex(fnv1a(slurp(path) + "|" + std::to_string(o.width) + "x" + std::to_string(o.height) + "|" +
                                     std::to_string(o.reference_spp) + "|" + std::to_string(o.volume_samples) + "|v2-converging"));
         fs::path cache = fs::path(o.out) / "cache" / (stem + "-" + key + ".exr");
@@ -177,7 +179,7 @@ int run_benchmark(const BenchOptions& o) {
                 Curve c{backend, m, label, {}, "", config};
                 if (m == Method::pathtrace && !sphere) continue;  // pathtrace needs a sphere light
                 RenderSettings s = ref_settings;
-                apply_config(s, backend, config);
+                apply_config(s, config);
                 s.spp = o.max_spp;
                 s.seed = 7;
                 s.method = m;
@@ -188,7 +190,7 @@ int run_benchmark(const BenchOptions& o) {
                     if (backend == "vulkan") {
                         gpu::ContextOptions co;
                         co.device = o.device;
-                        gpu::GpuRenderer g(scene, s, co);
+                        gpu::GpuRenderer g(scene, cpu::resolve_volume_estimator(scene, s), co);
                         r = g.render();
                         if (c.note.empty()) c.note = g.device_name();
                     } else {
@@ -244,7 +246,7 @@ int run_benchmark(const BenchOptions& o) {
         if (o.ablations && any_cpu && !scene.boundaries.empty()) {
             for (const Variant& v : variants) {
                 RenderSettings s = ref_settings;
-                apply_config(s, "cpu", "round1");  // the paper's component study is of the point-query solver
+                apply_config(s, "round1");  // the paper's component study is of the point-query solver
                 s.spp = o.ablation_spp;
                 s.seed = 11;
                 v.apply(s.solver);

@@ -3,6 +3,7 @@ add_library(snell_cpu STATIC
     embree_scene.cpp
     transport.cpp
     cpu_renderer.cpp
+    volume_choice.cpp
 )
 target_link_libraries(snell_cpu PUBLIC snell::solver snell::scene snell::core PRIVATE snell::embree snell::warnings Threads::Threads)
 add_library(snell::cpu ALIAS snell_cpu)

@@ -6,6 +6,7 @@
 #include "core/error.h"
 #include "core/math.h"
 #include "cpu/transport.h"
+#include "cpu/volume_choice.h"
 
 #include <algorithm>
 #include <chrono>
@@ -37,9 +38,38 @@ CpuRenderer::CpuRenderer(const Scene& scene, const RenderSettings& settings) : m
         const BoundaryAnalysis& ba = c.analysis.boundaries[i];
         c.inner_visibility.push_back(!ba.convex || ba.occluder_triangles > 0);
     }
+    if (settings.volume_estimator == VolumeEstimator::automatic) resolve_volume_estimator_by_pilot();
 }
 
 CpuRenderer::~CpuRenderer() = default;
+
+const RenderSettings& CpuRenderer::settings() const { return m_impl->ctx.settings; }
+
+void CpuRenderer::resolve_volume_estimator_by_pilot() {
+    RenderSettings& rs = m_impl->ctx.settings;
+    const RenderSettings given = rs;
+    VolumeEstimatorChoice choice;
+    choice.automatic = true;
+    if (given.method == Method::walter) {
+        // A small render of the same view with the integrating estimator, to count how its pieces end.
+        rs.volume_estimator = VolumeEstimator::integrate;
+        rs.width = k_volume_pilot_width;
+        rs.height = std::max(1, int(std::lround(double(k_volume_pilot_width) * given.height / std::max(1, given.width))));
+        rs.spp = 1;
+        rs.seed = k_volume_pilot_seed;
+        rs.sampler = Sampler::sobol;
+        rs.time_limit = 0.0;
+        rs.snapshots.clear();
+        RenderResult pilot = render();
+        const uint64_t* ends = pilot.stats.solver.piece_ends;
+        choice.piece_ends = ends[0] + ends[1] + ends[2] + ends[3];
+        choice.fold_ends = ends[uint32_t(solver::PieceEnd::vanished)];
+        choice.seconds = pilot.seconds;
+    }
+    rs = given;
+    rs.volume_estimator = given.method == Method::walter ? volume_estimator_for(choice) : VolumeEstimator::sample;
+    rs.volume_choice = choice;
+}
 
 glm::dvec3 CpuRenderer::sample(int x, int y, uint32_t s, RenderStats& stats) const {
     const TransportContext& c = m_impl->ctx;

@@ -13,9 +13,13 @@ namespace snell::cpu {
 class CpuRenderer {
 public:
     /// Builds the Embree scene and one position–normal tree per boundary. Throws snell::Error when the method
-    /// cannot run on this scene (pathtrace without a sphere light).
+    /// cannot run on this scene (pathtrace without a sphere light). An `automatic` volume estimator is resolved
+    /// here by a pilot render (cpu/volume_choice.h).
     CpuRenderer(const Scene& scene, const RenderSettings& settings);
     ~CpuRenderer();
+
+    /// The settings rendered: those given, with an `automatic` volume estimator resolved (and `volume_choice` set).
+    const RenderSettings& settings() const;
 
     /// Renders settings.spp passes (one sample per pixel each); stops early after a pass when `cancel` is set or
     /// the time limit is crossed, returning the completed passes only.
@@ -25,6 +29,7 @@ public:
     glm::dvec3 sample(int x, int y, uint32_t s, RenderStats& stats) const;
 
 private:
+    void resolve_volume_estimator_by_pilot();
     struct Impl;
     std::unique_ptr<Impl> m_impl;
 };

@@ -183,6 +183,9 @@ struct GpuRenderer::Impl {
         if (rs.split_depth > SNELL_MAX_SPLIT_DEPTH)
             throw Error("--split-depth above " + std::to_string(SNELL_MAX_SPLIT_DEPTH) +
                         " runs on the CPU only (the Vulkan eye chain keeps that many pending branches)");
+        if (rs.volume_estimator == VolumeEstimator::automatic)
+            throw Error("the volume estimator 'auto' must be resolved before the Vulkan renderer is made "
+                        "(cpu::resolve_volume_estimator)");
         if (rs.method == Method::walter && rs.volume_estimator == VolumeEstimator::integrate && rs.anchors > 64)
             throw Error("--anchors above 64 is not supported (got " + std::to_string(rs.anchors) + ")");
         if (rs.method == Method::pathtrace) {

@@ -24,10 +24,18 @@ const char* method_name(Method m) {
 VolumeEstimator parse_volume_estimator(const std::string& name) {
     if (name == "integrate") return VolumeEstimator::integrate;
     if (name == "sample") return VolumeEstimator::sample;
-    throw Error("unknown volume estimator '" + name + "' (expected integrate or sample)");
+    if (name == "auto") return VolumeEstimator::automatic;
+    throw Error("unknown volume estimator '" + name + "' (expected auto, integrate or sample)");
 }
 
-const char* volume_estimator_name(VolumeEstimator e) { return e == VolumeEstimator::integrate ? "integrate" : "sample"; }
+const char* volume_estimator_name(VolumeEstimator e) {
+    switch (e) {
+    case VolumeEstimator::sample: return "sample";
+    case VolumeEstimator::integrate: return "integrate";
+    case VolumeEstimator::automatic: return "auto";
+    }
+    return "?";
+}
 
 void RenderStats::merge(const RenderStats& o) {
     eye_samples += o.eye_samples;

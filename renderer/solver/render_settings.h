@@ -26,8 +26,18 @@ const char* method_name(Method m);
 
 /// How `walter` estimates ∫ Tr·σ_s·L_ss(V(t)) dt over an eye segment in a medium (docs/volume_estimator.md).
 enum class VolumeEstimator : uint32_t {
-    sample = 0,     ///< round 1: L_ss at the anchor divided by the anchor's pdf (the paper's estimator; default)
-    integrate = 1,  ///< each root found at the anchor is followed along t and its piece integrated (CPU only)
+    sample = 0,     ///< round 1: L_ss at the anchor divided by the anchor's pdf (the paper's estimator)
+    integrate = 1,  ///< each root found at the anchors is followed along t and its piece integrated
+    automatic = 2,  ///< the command line's default: `integrate` where the scene's pieces end at folds, else `sample`
+                    ///< (a pilot render decides: cpu/volume_choice.h); renderers receive it resolved
+};
+
+/// How an `automatic` volume estimator was resolved (docs/volume_estimator.md, "Choosing the estimator").
+struct VolumeEstimatorChoice {
+    bool automatic = false;    ///< the estimator was chosen by the pilot, not given
+    uint64_t piece_ends = 0;   ///< the pilot's traced piece ends (each piece followed to both ends)
+    uint64_t fold_ends = 0;    ///< of which ended where the root vanished at a fold
+    double seconds = 0.0;      ///< the pilot's time
 };
 
 VolumeEstimator parse_volume_estimator(const std::string& name);  ///< throws snell::Error
@@ -43,6 +53,7 @@ struct RenderSettings {
     uint32_t volume_samples = 1;      ///< distance samples per medium segment per eye sample (stratified)
     uint32_t anchors = 4;             ///< integrate: stratified anchors per medium segment (pieces shared among them)
     VolumeEstimator volume_estimator = VolumeEstimator::sample;  ///< walter only; naive/pathtrace always sample
+    VolumeEstimatorChoice volume_choice;  ///< set when volume_estimator was resolved from `automatic`
     uint32_t max_specular_depth = 8;  ///< reflect/refract events on the eye chain before the path ends
     uint32_t split_depth = 0;         ///< CPU: the first this many boundary events follow both branches (Fresnel
                                       ///< weighted) instead of choosing one; 0 = round 1's choice everywhere

@@ -1,13 +1,13 @@
 #!/bin/bash
 # A baseline build (e.g. commit 1e3a373 built in a worktree) against this build's CPU defaults at equal spp, two
 # seeds each: time, two-seed noise, mean ratio, efficiency gain. Usage: vs_baseline.sh BASELINE_SNELL SCENE...
-# (numpy needed for the arithmetic: pip install numpy).
+# (numpy needed for the arithmetic: pip install numpy). CANDIDATE_ARGS adds options to this build's renders.
 root="$(cd "$(dirname "$0")/../.." && pwd)"
 B="$1"; shift; N="$root/build/release/app/snell"; A="$root/assets"
 for sc in "$@"; do
   for seed in 1 2; do
     $B render $A/$sc.glb --backend cpu --spp 16 --size 48x48 --seed $seed --out /tmp/vb_b$seed.pfm --stats /tmp/vb_b$seed.json --quiet
-    $N render $A/$sc.glb --backend cpu --spp 16 --size 48x48 --seed $seed --out /tmp/vb_n$seed.pfm --stats /tmp/vb_n$seed.json --quiet
+    $N render $A/$sc.glb $CANDIDATE_ARGS --backend cpu --spp 16 --size 48x48 --seed $seed --out /tmp/vb_n$seed.pfm --stats /tmp/vb_n$seed.json --quiet
   done
   python3 - $sc <<'PY'
 import json,sys,numpy as np
