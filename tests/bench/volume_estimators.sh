@@ -4,8 +4,8 @@
 # gain (noise_round1/noise_candidate)² · (time_round1/time_candidate): how many times longer round 1 needs for the
 # candidate's error. Round 1 is `--volume-estimator sample --sampler independent --split-depth 0` (the baseline
 # build's estimator, commit 1e3a373); the candidate's options come from CANDIDATE_ARGS (default: none, i.e. the
-# CPU defaults: integrate, 4 anchors, split depth 1, sobol).
-# BACKEND=vulkan compares on the Vulkan backend (its defaults: Sobol only). Usage: volume_estimators.sh [SIZE] [SPP]
+# command-line defaults: the auto volume estimator, split depth 1, sobol).
+# BACKEND=vulkan compares on the Vulkan backend (the same defaults). Usage: volume_estimators.sh [SIZE] [SPP]
 # [SCENES...]. Needs python3 with numpy (`pip install numpy`; for this
 # script's arithmetic only, not a dependency of snell).
 set -euo pipefail
