@@ -314,14 +314,15 @@ TEST(Cli, DiffCatchesAHalfPercentMeanBiasThatNoPixelShows) {
     std::string dir = test::make_temp_dir("cli-diff-bias");
     for (int seed : {1, 2}) {
         std::string n = dir + "/r" + std::to_string(seed);
-        CliRun r = snell("render " + k_assets + "flat_slab.glb --backend cpu --spp 256 --size 32x32 --seed " +
+        CliRun r = snell("render " + k_assets + "flat_slab.glb --backend cpu --volume-estimator integrate --spp 256 --size 32x32 --seed " +
                          std::to_string(seed) + " --out " + n + ".exr --variance " + n + "_var.exr --quiet");
         ASSERT_EQ(r.code, 0) << r.err;
     }
     Image b = read_image(dir + "/r2.exr"), vb = read_image(dir + "/r2_var.exr");
     Image va = read_image(dir + "/r1_var.exr");
     // The construction holds only if 0.5% of the mean is at least 5 standard errors of the mean difference
-    // (measured: 6.1 at 256 spp; 64 spp gave 2.9).
+    // (measured with integrate: 6.1 at 256 spp; 64 spp gave 2.9). The estimator is pinned: `auto` picks sample on this
+    // flat slab, whose point values are noisier here (4.8 standard errors at 256 spp), and the test is about diff.
     glm::dvec3 mean = b.mean(), var_sum(0.0);
     for (size_t i = 0; i < vb.rgb.size(); ++i) var_sum[int(i % 3)] += double(va.rgb[i]) + double(vb.rgb[i]);
     const double n = double(b.pixel_count());
