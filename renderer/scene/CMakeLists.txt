@@ -4,6 +4,10 @@ add_library(snell_scene STATIC
     mesh_topology.cpp
     gltf_loader.cpp
     gltf_model.cpp
+    gltf_accessors.cpp
+    gltf_extensions.cpp
+    gltf_materials.cpp
+    gltf_meshes.cpp
     scene_validate.cpp
     scene_analysis.cpp
     scene_edit.cpp

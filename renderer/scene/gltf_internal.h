@@ -1,5 +1,5 @@
-// Private to the glTF loader: the conversion context shared by gltf_loader.cpp, gltf_model.cpp and
-// scene_validate.cpp.
+// Private to the glTF loader: the conversion context shared by gltf_loader.cpp, the conversion (gltf_model.cpp and
+// the files of gltf_convert.h) and scene_validate.cpp.
 #pragma once
 
 #include "core/error.h"
