@@ -71,15 +71,18 @@ NormalCone cone_union(const NormalCone& a_in, const NormalCone& b_in) {
     return out;
 }
 
-BoundaryMesh build_boundary_mesh(const Scene& scene, uint32_t boundary, const PnTreeOptions& options) {
-    const Boundary& b = scene.boundaries[boundary];
-    BoundaryMesh mesh;
-    mesh.boundary = boundary;
-    mesh.eta = scene.media[b.medium].eta();
-    Bounds3 bounds = triangle_bounds(scene, b.first_triangle, b.triangle_count);
-    mesh.scale = std::max(bounds.diagonal(), 1e-30);
-    mesh.bound_center = bounds.center();
+namespace {
 
+// --- the steps of build_boundary_mesh, in order ---------------------------------------------------------------
+
+/// Welded vertex ids of a boundary's triangle corners, and the owner of each welded edge and vertex.
+struct Ownership {
+    std::vector<uint32_t> weld;  ///< per corner 3·t + k: its welded vertex id
+    std::map<std::pair<uint32_t, uint32_t>, uint32_t> edge_owner;
+    std::map<uint32_t, uint32_t> vertex_owner;
+};
+
+Ownership find_owners(const Scene& scene, const Boundary& b, const BoundaryMesh& mesh) {
     // Welded vertex ids for ownership (edge and vertex owners are the smallest incident triangle index).
     std::vector<glm::dvec3> positions;
     std::vector<uint32_t> corner_vertex;
@@ -101,7 +104,15 @@ BoundaryMesh build_boundary_mesh(const Scene& scene, uint32_t boundary, const Pn
             vertex_owner.emplace(v, t);                            // first (smallest) incident triangle wins
             edge_owner.emplace(std::minmax(a, c), t);               // edge opposite vertex k
         }
+    return {std::move(weld), std::move(edge_owner), std::move(vertex_owner)};
+}
 
+/// The solver records of a boundary's triangles, in scene order; sets mesh.any_shading.
+std::vector<SolverTriangle> solver_triangles(const Scene& scene, const Boundary& b, const Ownership& owners,
+                                             BoundaryMesh& mesh) {
+    const std::vector<uint32_t>& weld = owners.weld;
+    const auto& edge_owner = owners.edge_owner;
+    const auto& vertex_owner = owners.vertex_owner;
     std::vector<SolverTriangle> tris(b.triangle_count);
     for (uint32_t t = 0; t < b.triangle_count; ++t) {
         uint32_t st = b.first_triangle + t;
@@ -133,11 +144,12 @@ BoundaryMesh build_boundary_mesh(const Scene& scene, uint32_t boundary, const Pn
             if (eo != edge_owner.end() && eo->second == t) tr.owns_edge |= uint8_t(1u << k);
         }
     }
-    double rb = 0;
-    for (const SolverTriangle& tr : tris)
-        for (const glm::dvec3& p : {tr.p0, tr.p1, tr.p2}) rb = std::max(rb, glm::length(p - mesh.bound_center));
-    mesh.bound_radius = rb;
+    return tris;
+}
 
+/// Builds mesh.nodes and mesh.triangles (tree order); returns the build items in the order the leaves hold them.
+std::vector<BuildItem> build_tree(const std::vector<SolverTriangle>& tris, const PnTreeOptions& options,
+                                  BoundaryMesh& mesh) {
     // --- tree: top-down median split on the largest of six extents ---------------------------------------------
     std::vector<BuildItem> items(tris.size());
     for (uint32_t t = 0; t < tris.size(); ++t)
@@ -178,6 +190,11 @@ BoundaryMesh build_boundary_mesh(const Scene& scene, uint32_t boundary, const Pn
     };
     if (!items.empty()) build(0, uint32_t(items.size()), 0);
     else mesh.nodes.emplace_back();
+    return items;
+}
+
+void link_neighbors(BoundaryMesh& mesh, const std::vector<BuildItem>& items, const std::vector<uint32_t>& weld,
+                    const std::vector<SolverTriangle>& tris) {
     // Neighbours across each welded edge, by solver (tree-order) index; an edge shared by more than two triangles
     // (non-manifold) has none. The leaves hold the triangles in the order `items` ended in.
     {
@@ -198,6 +215,9 @@ BoundaryMesh build_boundary_mesh(const Scene& scene, uint32_t boundary, const Pn
                 mesh.triangles[list[1].first].neighbor[list[1].second] = list[0].first;
             }
     }
+}
+
+void fit_boxes_and_cones(BoundaryMesh& mesh) {
     // Bounds bottom-up (children have larger indices than their parent).
     for (size_t i = mesh.nodes.size(); i-- > 0;) {
         PnNode& node = mesh.nodes[i];
@@ -217,6 +237,9 @@ BoundaryMesh build_boundary_mesh(const Scene& scene, uint32_t boundary, const Pn
         }
         node.center = 0.5 * (node.lo + node.hi);
     }
+}
+
+void fit_vertex_spheres(BoundaryMesh& mesh) {
     // Node spheres from the contained vertices (tighter than the half-diagonal), via each leaf's triangles.
     std::vector<uint32_t> parent(mesh.nodes.size(), UINT32_MAX);
     for (uint32_t i = 0; i < mesh.nodes.size(); ++i)
@@ -230,13 +253,10 @@ BoundaryMesh build_boundary_mesh(const Scene& scene, uint32_t boundary, const Pn
                     mesh.nodes[a].radius = std::max(mesh.nodes[a].radius, glm::length(p - mesh.nodes[a].center));
         }
     }
-    // Each node's triangles (its leaves' ranges are contiguous: [first of its leftmost leaf, end of its rightmost)).
-    std::vector<uint32_t> range_lo(mesh.nodes.size()), range_hi(mesh.nodes.size());
-    for (size_t i = mesh.nodes.size(); i-- > 0 && !mesh.triangles.empty();) {
-        const PnNode& node = mesh.nodes[i];
-        range_lo[i] = node.leaf() ? node.first : range_lo[node.left];
-        range_hi[i] = node.leaf() ? node.first + node.count : range_hi[node.right];
-    }
+}
+
+void shrink_spheres(BoundaryMesh& mesh, const std::vector<uint32_t>& range_lo,
+                    const std::vector<uint32_t>& range_hi) {
     // A smaller sphere where one is found: the box centre is far from the smallest enclosing ball's for slanted or
     // uneven clusters (the Pool's heightfield patches, its wall fans). Bădoiu–Clarkson steps, c += (p_far − c)/(k + 1),
     // approach that ball; whatever centre they reach, the radius is the farthest vertex from it, so the sphere bounds
@@ -262,6 +282,10 @@ BoundaryMesh build_boundary_mesh(const Scene& scene, uint32_t boundary, const Pn
         for (const glm::dvec3& p : points) r = std::max(r, glm::length(p - c));
         if (r < node.radius) node.center = c, node.radius = r;
     }
+}
+
+void fit_normal_slabs(BoundaryMesh& mesh, const std::vector<uint32_t>& range_lo,
+                      const std::vector<uint32_t>& range_hi) {
     // Geometric-normal slabs, from each node's triangles.
     for (size_t i = 0; i < mesh.nodes.size() && !mesh.triangles.empty(); ++i) {
         PnNode& node = mesh.nodes[i];
@@ -280,6 +304,37 @@ BoundaryMesh build_boundary_mesh(const Scene& scene, uint32_t boundary, const Pn
         node.plane_axis = axis, node.plane_lo = lo, node.plane_hi = hi;
         node.plane_spread = std::sqrt(std::max(0.0, 2 - 2 * min_cos)) * (1 + 1e-12) + 1e-15;
     }
+}
+
+} // namespace
+
+BoundaryMesh build_boundary_mesh(const Scene& scene, uint32_t boundary, const PnTreeOptions& options) {
+    const Boundary& b = scene.boundaries[boundary];
+    BoundaryMesh mesh;
+    mesh.boundary = boundary;
+    mesh.eta = scene.media[b.medium].eta();
+    Bounds3 bounds = triangle_bounds(scene, b.first_triangle, b.triangle_count);
+    mesh.scale = std::max(bounds.diagonal(), 1e-30);
+    mesh.bound_center = bounds.center();
+    const Ownership owners = find_owners(scene, b, mesh);
+    const std::vector<SolverTriangle> tris = solver_triangles(scene, b, owners, mesh);
+    double rb = 0;
+    for (const SolverTriangle& tr : tris)
+        for (const glm::dvec3& p : {tr.p0, tr.p1, tr.p2}) rb = std::max(rb, glm::length(p - mesh.bound_center));
+    mesh.bound_radius = rb;
+    const std::vector<BuildItem> items = build_tree(tris, options, mesh);
+    link_neighbors(mesh, items, owners.weld, tris);
+    fit_boxes_and_cones(mesh);
+    fit_vertex_spheres(mesh);
+    // Each node's triangles (its leaves' ranges are contiguous: [first of its leftmost leaf, end of its rightmost)).
+    std::vector<uint32_t> range_lo(mesh.nodes.size()), range_hi(mesh.nodes.size());
+    for (size_t i = mesh.nodes.size(); i-- > 0 && !mesh.triangles.empty();) {
+        const PnNode& node = mesh.nodes[i];
+        range_lo[i] = node.leaf() ? node.first : range_lo[node.left];
+        range_hi[i] = node.leaf() ? node.first + node.count : range_hi[node.right];
+    }
+    shrink_spheres(mesh, range_lo, range_hi);
+    fit_normal_slabs(mesh, range_lo, range_hi);
     return mesh;
 }
 
