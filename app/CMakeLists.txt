@@ -16,6 +16,11 @@ add_executable(snell
     viewer/overlay_text.cpp
     viewer/script.cpp
     viewer/vulkan_window.cpp
+    viewer/viewer_input.cpp
+    viewer/script_player.cpp
+    viewer/screen_images.cpp
+    viewer/presenter.cpp
+    viewer/overlay.cpp
     viewer/viewer.cpp
     bench/bench.cpp
     bench/plot_svg.cpp
