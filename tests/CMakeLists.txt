@@ -108,6 +108,7 @@ snell_add_test(snell_parity_tests LABEL parity TIMEOUT 900
         parity/parity_harness.cpp
         parity/layout_probe_test.cpp
         parity/solver_parity_test.cpp
+        parity/optics_rng_parity_test.cpp
         parity/connect_parity_test.cpp
         parity/validation_test.cpp
         support/validation_check.cpp

@@ -99,24 +99,17 @@ uint32_t harness_consumption(test::ParityRunner& runner) {
     return r.u(0, 7).y;
 }
 
-Agreement compare_scene(const SceneCase& sc, bool serial) {
-    Scene scene = load_scene(std::string(SNELL_SOURCE_DIR) + "/assets/" + sc.file);
-    if (sc.int_ior > 0)
-        for (Medium& m : scene.media) m.int_ior = sc.int_ior;
-    std::vector<solver::BoundaryMesh> meshes;
-    for (uint32_t b = 0; b < scene.boundaries.size(); ++b) meshes.push_back(solver::build_boundary_mesh(scene, b));
-    gpu::SolverData data = gpu::build_solver_data(scene, meshes);
-    test::ParityRunner& runner = serial ? *test::parity_runner_serial() : *test::parity_runner();
-    runner.set_solver_data(data.nodes, data.triangles, data.media);
-    runner.reset_counters();
+/// A receiver, a light and the mesh whose medium holds the receiver.
+struct Query {
+    uint32_t mesh, medium;
+    glm::dvec3 v, l;
+    bool close;
+};
 
+/// The receivers and lights of a scene's case, each added to `cases` as well.
+std::vector<Query> draw_queries(const SceneCase& sc, const Scene& scene, const std::vector<solver::BoundaryMesh>& meshes,
+                                ParityCases& cases) {
     Rng rng(808, 0, 0);
-    ParityCases cases;
-    struct Query {
-        uint32_t mesh, medium;
-        glm::dvec3 v, l;
-        bool close;
-    };
     std::vector<Query> queries;
     for (uint32_t mi = 0; mi < meshes.size(); ++mi) {
         const solver::BoundaryMesh& mesh = meshes[mi];
@@ -160,105 +153,103 @@ Agreement compare_scene(const SceneCase& sc, bool serial) {
             queries.push_back(q);
         }
     }
-    // Small dispatches: one bumpy-sphere query costs lavapipe ~1 ms, and no fence wait may near its timeout. Serial
-    // runs (one invocation per workgroup) also probe how much of lavapipe's limit each query consumed.
-    const uint32_t base = serial ? harness_consumption(runner) : 0;
-    test::ParityResults res = runner.run(ParityMode::connect, cases, k_connect_stride, 256, serial);
-    std::vector<uint32_t> counters = runner.counters();
+    return queries;
+}
 
-    Agreement a;
-    a.max_loop = counters[gpu_layout::SNELL_COUNTER_MAX_LOOP];
-    a.budget_hits = counters[gpu_layout::SNELL_COUNTER_BUDGET_HITS];
-    for (size_t i = 0; i < queries.size(); ++i) {
-        const Query& q = queries[i];
-        const solver::BoundaryMesh& mesh = meshes[q.mesh];
-        std::vector<solver::Connection> cpu;
-        solver::SolverStats stats;
-        solver::find_connections(mesh, q.v, q.l, solver::SolverOptions{}, cpu, stats);
-        if (serial) {
-            glm::uvec4 probe = res.u(i, int(k_connect_stride) - 1);
-            a.max_consumed = std::max(a.max_consumed, probe.y);
-            a.accounting_violations += probe.y > probe.x + base;
-        }
-        std::vector<GpuConnection> gpu;
-        uint32_t n = std::min(res.u(i, 0).x, 8u);
-        for (uint32_t k = 0; k < n; ++k) {
-            glm::vec4 pd = res.f(i, 1 + 4 * int(k)), nt = res.f(i, 2 + 4 * int(k)), legs = res.f(i, 3 + 4 * int(k));
-            GpuConnection g{glm::dvec3(glm::vec3(pd)), pd.w, nt.w, legs.x, legs.z, res.u(i, 4 + 4 * int(k)).y};
-            if (!std::isfinite(g.D) || !std::isfinite(g.T) || !std::isfinite(g.p.x + g.p.y + g.p.z)) ++a.nan;
-            gpu.push_back(g);
-        }
-        a.loops.push_back(res.u(i, 0).y);
-        a.roots.emplace_back();
-        for (const GpuConnection& g : gpu) a.roots.back().push_back(g.p);
-        ++a.receivers;
-        a.cpu_roots += int(cpu.size()), a.gpu_roots += int(gpu.size());
-        // A match: within 1e-4·S. The f32 Gauss–Newton stops at |F| ≲ 1e-5, which pins P to ~1e-5·d_V/σ (σ the
-        // curvature-and-distance factor of J, O(1) on these meshes), and P's coordinates carry ~1e-7·|P|.
-        const double tol = 1e-4 * mesh.scale;
-        std::vector<bool> used(gpu.size(), false);
-        bool same = cpu.size() == gpu.size();
-        for (const solver::Connection& c : cpu) {
-            int best = -1;
-            double bd = 1e300;
-            for (size_t k = 0; k < gpu.size(); ++k)
-                if (!used[k] && glm::length(gpu[k].p - c.p) < bd) bd = glm::length(gpu[k].p - c.p), best = int(k);
-            if (best < 0 || bd > tol) {
-                same = false;
-                continue;
-            }
-            used[size_t(best)] = true;
-            a.worst_p = std::max(a.worst_p, bd / mesh.scale);
-            a.worst_d = std::max(a.worst_d, std::abs(gpu[size_t(best)].D - c.D) / c.D);
-            a.d_errors.push_back(std::abs(gpu[size_t(best)].D - c.D) / c.D);
-            a.worst_t = std::max(a.worst_t, std::abs(gpu[size_t(best)].T - c.transmittance));
-        }
-        if (same) {
-            ++a.agree;
+/// Compares the CPU's connections of query i with the GPU's (`res`) and counts the result in `a`: the same roots,
+/// or the hard case that explains the difference.
+void compare_receiver(const Query& q, const solver::BoundaryMesh& mesh, const test::ParityResults& res, size_t i,
+                      bool serial, uint32_t base, const gpu::SolverData& data, Agreement& a) {
+    std::vector<solver::Connection> cpu;
+    solver::SolverStats stats;
+    solver::find_connections(mesh, q.v, q.l, solver::SolverOptions{}, cpu, stats);
+    if (serial) {
+        glm::uvec4 probe = res.u(i, int(k_connect_stride) - 1);
+        a.max_consumed = std::max(a.max_consumed, probe.y);
+        a.accounting_violations += probe.y > probe.x + base;
+    }
+    std::vector<GpuConnection> gpu;
+    uint32_t n = std::min(res.u(i, 0).x, 8u);
+    for (uint32_t k = 0; k < n; ++k) {
+        glm::vec4 pd = res.f(i, 1 + 4 * int(k)), nt = res.f(i, 2 + 4 * int(k)), legs = res.f(i, 3 + 4 * int(k));
+        GpuConnection g{glm::dvec3(glm::vec3(pd)), pd.w, nt.w, legs.x, legs.z, res.u(i, 4 + 4 * int(k)).y};
+        if (!std::isfinite(g.D) || !std::isfinite(g.T) || !std::isfinite(g.p.x + g.p.y + g.p.z)) ++a.nan;
+        gpu.push_back(g);
+    }
+    a.loops.push_back(res.u(i, 0).y);
+    a.roots.emplace_back();
+    for (const GpuConnection& g : gpu) a.roots.back().push_back(g.p);
+    ++a.receivers;
+    a.cpu_roots += int(cpu.size()), a.gpu_roots += int(gpu.size());
+    // A match: within 1e-4·S. The f32 Gauss–Newton stops at |F| ≲ 1e-5, which pins P to ~1e-5·d_V/σ (σ the
+    // curvature-and-distance factor of J, O(1) on these meshes), and P's coordinates carry ~1e-7·|P|.
+    const double tol = 1e-4 * mesh.scale;
+    std::vector<bool> used(gpu.size(), false);
+    bool same = cpu.size() == gpu.size();
+    for (const solver::Connection& c : cpu) {
+        int best = -1;
+        double bd = 1e300;
+        for (size_t k = 0; k < gpu.size(); ++k)
+            if (!used[k] && glm::length(gpu[k].p - c.p) < bd) bd = glm::length(gpu[k].p - c.p), best = int(k);
+        if (best < 0 || bd > tol) {
+            same = false;
             continue;
         }
-        // Explain the difference by the hard case it belongs to (method.md §10), in this order:
-        //  * near-grazing: an unmatched root with cos θ_L < 0.05 (T → 0, D → ∞; the f32 residual floor and the
-        //    grazing cut c_L > 1e-6 decide such roots differently; their contribution is ≲ 5% of a normal one);
-        //  * edge band: an unmatched root within 2β_f32 = 2·max(1e-5·S, 1e-4·d_V) of its triangle's border, where the
-        //    f32 half-open test (band β_f32) and the f64 one (band 1e-9·d_V) assign it differently on flat facets;
-        //  * fold: two roots of the receiver (either list) within 2% of S, where roots merge at a caustic (det J → 0)
-        //    and neither precision resolves them reliably;
-        //  * receiver close to the boundary (d_V < 1e-2·S: the sub-triangle and ε_len regime of §10).
-        bool grazing = false, edge = false, fold = false, close = false;
-        auto classify = [&](const glm::dvec3& p, double cos_l, double d_v, uint32_t tri, bool gpu_tri) {
-            grazing |= cos_l < 0.05;
-            const solver::SolverTriangle& t =
-                gpu_tri ? test::cpu_triangle(data.triangles[tri]) : mesh.triangles[tri];
-            double beta = std::max(1e-5 * mesh.scale, 1e-4 * d_v);
-            edge |= std::abs(edge_distance(t, p)) < 2 * beta;
-            close |= d_v < 1e-2 * mesh.scale;
-        };
-        for (const solver::Connection& c : cpu) {
-            bool matched = false;
-            for (const GpuConnection& g : gpu) matched |= glm::length(g.p - c.p) <= tol;
-            if (!matched) classify(c.p, c.cos_l, c.d_v, c.triangle, false);
-        }
-        for (size_t k = 0; k < gpu.size(); ++k)
-            if (!used[k]) classify(gpu[k].p, gpu[k].cos_l, gpu[k].d_v, gpu[k].triangle, true);
-        for (size_t x = 0; x < cpu.size(); ++x)
-            for (size_t y = x + 1; y < cpu.size(); ++y) fold |= glm::length(cpu[x].p - cpu[y].p) < 0.02 * mesh.scale;
-        for (size_t x = 0; x < gpu.size(); ++x)
-            for (size_t y = x + 1; y < gpu.size(); ++y) fold |= glm::length(gpu[x].p - gpu[y].p) < 0.02 * mesh.scale;
-        if (grazing) ++a.grazing;
-        else if (edge) ++a.edge;
-        else if (fold) ++a.fold;
-        else if (close || q.close) ++a.close;
-        else {
-            ++a.unexplained;
-            std::printf("    unexplained: V (%.7g, %.7g, %.7g) L (%.7g, %.7g, %.7g): f64 %zu roots, f32 %zu\n", q.v.x, q.v.y, q.v.z,
-                        q.l.x, q.l.y, q.l.z, cpu.size(), gpu.size());
-            for (const solver::Connection& c : cpu)
-                std::printf("      f64 P (%.7g, %.7g, %.7g) cos_l %.3g tri %u\n", c.p.x, c.p.y, c.p.z, c.cos_l, c.triangle);
-            for (const GpuConnection& g : gpu)
-                std::printf("      f32 P (%.7g, %.7g, %.7g) cos_l %.3g tri %u\n", g.p.x, g.p.y, g.p.z, g.cos_l, g.triangle);
-        }
+        used[size_t(best)] = true;
+        a.worst_p = std::max(a.worst_p, bd / mesh.scale);
+        a.worst_d = std::max(a.worst_d, std::abs(gpu[size_t(best)].D - c.D) / c.D);
+        a.d_errors.push_back(std::abs(gpu[size_t(best)].D - c.D) / c.D);
+        a.worst_t = std::max(a.worst_t, std::abs(gpu[size_t(best)].T - c.transmittance));
     }
+    if (same) {
+        ++a.agree;
+        return;
+    }
+    // Explain the difference by the hard case it belongs to (method.md §10), in this order:
+    //  * near-grazing: an unmatched root with cos θ_L < 0.05 (T → 0, D → ∞; the f32 residual floor and the
+    //    grazing cut c_L > 1e-6 decide such roots differently; their contribution is ≲ 5% of a normal one);
+    //  * edge band: an unmatched root within 2β_f32 = 2·max(1e-5·S, 1e-4·d_V) of its triangle's border, where the
+    //    f32 half-open test (band β_f32) and the f64 one (band 1e-9·d_V) assign it differently on flat facets;
+    //  * fold: two roots of the receiver (either list) within 2% of S, where roots merge at a caustic (det J → 0)
+    //    and neither precision resolves them reliably;
+    //  * receiver close to the boundary (d_V < 1e-2·S: the sub-triangle and ε_len regime of §10).
+    bool grazing = false, edge = false, fold = false, close = false;
+    auto classify = [&](const glm::dvec3& p, double cos_l, double d_v, uint32_t tri, bool gpu_tri) {
+        grazing |= cos_l < 0.05;
+        const solver::SolverTriangle& t =
+            gpu_tri ? test::cpu_triangle(data.triangles[tri]) : mesh.triangles[tri];
+        double beta = std::max(1e-5 * mesh.scale, 1e-4 * d_v);
+        edge |= std::abs(edge_distance(t, p)) < 2 * beta;
+        close |= d_v < 1e-2 * mesh.scale;
+    };
+    for (const solver::Connection& c : cpu) {
+        bool matched = false;
+        for (const GpuConnection& g : gpu) matched |= glm::length(g.p - c.p) <= tol;
+        if (!matched) classify(c.p, c.cos_l, c.d_v, c.triangle, false);
+    }
+    for (size_t k = 0; k < gpu.size(); ++k)
+        if (!used[k]) classify(gpu[k].p, gpu[k].cos_l, gpu[k].d_v, gpu[k].triangle, true);
+    for (size_t x = 0; x < cpu.size(); ++x)
+        for (size_t y = x + 1; y < cpu.size(); ++y) fold |= glm::length(cpu[x].p - cpu[y].p) < 0.02 * mesh.scale;
+    for (size_t x = 0; x < gpu.size(); ++x)
+        for (size_t y = x + 1; y < gpu.size(); ++y) fold |= glm::length(gpu[x].p - gpu[y].p) < 0.02 * mesh.scale;
+    if (grazing) ++a.grazing;
+    else if (edge) ++a.edge;
+    else if (fold) ++a.fold;
+    else if (close || q.close) ++a.close;
+    else {
+        ++a.unexplained;
+        std::printf("    unexplained: V (%.7g, %.7g, %.7g) L (%.7g, %.7g, %.7g): f64 %zu roots, f32 %zu\n", q.v.x, q.v.y, q.v.z,
+                    q.l.x, q.l.y, q.l.z, cpu.size(), gpu.size());
+        for (const solver::Connection& c : cpu)
+            std::printf("      f64 P (%.7g, %.7g, %.7g) cos_l %.3g tri %u\n", c.p.x, c.p.y, c.p.z, c.cos_l, c.triangle);
+        for (const GpuConnection& g : gpu)
+            std::printf("      f32 P (%.7g, %.7g, %.7g) cos_l %.3g tri %u\n", g.p.x, g.p.y, g.p.z, g.cos_l, g.triangle);
+    }
+}
+
+/// Prints a scene's agreement and sets its |ΔD|/D 99th percentile.
+void summarize(const SceneCase& sc, bool serial, uint32_t base, Agreement& a) {
     std::printf("  %-28s %5d receivers: agree %5d (%.2f%%); exceptions: grazing %d, edge band %d, fold %d, close to the "
                 "boundary %d, unexplained %d\n",
                 (std::string(sc.file) + (sc.int_ior > 0 ? " (bubble)" : "")).c_str(), a.receivers, a.agree,
@@ -277,6 +268,33 @@ Agreement compare_scene(const SceneCase& sc, bool serial) {
         std::printf("  %-28s g_loop median %u, 99th percentile %u, max %u; |ΔD|/D median %.1e, 99th percentile %.1e\n", "",
                     loops[loops.size() / 2], loops[loops.size() * 99 / 100], loops.back(), de[de.size() / 2],
                     de[de.size() * 99 / 100]);
+}
+
+Agreement compare_scene(const SceneCase& sc, bool serial) {
+    Scene scene = load_scene(std::string(SNELL_SOURCE_DIR) + "/assets/" + sc.file);
+    if (sc.int_ior > 0)
+        for (Medium& m : scene.media) m.int_ior = sc.int_ior;
+    std::vector<solver::BoundaryMesh> meshes;
+    for (uint32_t b = 0; b < scene.boundaries.size(); ++b) meshes.push_back(solver::build_boundary_mesh(scene, b));
+    gpu::SolverData data = gpu::build_solver_data(scene, meshes);
+    test::ParityRunner& runner = serial ? *test::parity_runner_serial() : *test::parity_runner();
+    runner.set_solver_data(data.nodes, data.triangles, data.media);
+    runner.reset_counters();
+
+    ParityCases cases;
+    const std::vector<Query> queries = draw_queries(sc, scene, meshes, cases);
+    // Small dispatches: one bumpy-sphere query costs lavapipe ~1 ms, and no fence wait may near its timeout. Serial
+    // runs (one invocation per workgroup) also probe how much of lavapipe's limit each query consumed.
+    const uint32_t base = serial ? harness_consumption(runner) : 0;
+    test::ParityResults res = runner.run(ParityMode::connect, cases, k_connect_stride, 256, serial);
+    std::vector<uint32_t> counters = runner.counters();
+
+    Agreement a;
+    a.max_loop = counters[gpu_layout::SNELL_COUNTER_MAX_LOOP];
+    a.budget_hits = counters[gpu_layout::SNELL_COUNTER_BUDGET_HITS];
+    for (size_t i = 0; i < queries.size(); ++i)
+        compare_receiver(queries[i], meshes[queries[i].mesh], res, i, serial, base, data, a);
+    summarize(sc, serial, base, a);
     return a;
 }
 
