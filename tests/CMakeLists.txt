@@ -194,6 +194,18 @@ if(SNELL_TSAN)
         "ThreadSanitizer: data race.*renderer/cpu/transport" tsan "${tsan_options}")
 endif()
 
+# --- Code size (issue 13 item 3): label style ---------------------------------------------------------------------
+# No C++ source file under app/, renderer/ or tests/ over 600 lines and no function over 120 (declaration to closing
+# brace). Debian 12 packages no lizard, so style/check_code_size.py counts function bodies by braces, for this
+# tree's style; its self-test shows that it catches a 121-line function and a 601-line file and is not fooled by
+# braces in comments, literals, raw strings, initializers or lambdas.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME code_size
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/style/check_code_size.py ${PROJECT_SOURCE_DIR} app renderer tests)
+add_test(NAME code_size_checker_self_test
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/style/check_code_size.py --self-test)
+set_tests_properties(code_size code_size_checker_self_test PROPERTIES LABELS style TIMEOUT 60)
+
 add_subdirectory(fuzz)
 
 # Solver timing and root-set comparison between builds (tests/bench/solver_bench.cpp); not a test.
