@@ -41,7 +41,7 @@ int run_bench(int argc, char** argv, int first) {
                     {"--ablation-spp", "N", "samples per pixel of each ablation render (default 8)"},
                     {"--no-ablations", "", "skip the component ablations"},
                     {"--volume-samples", "K", "distance samples per medium segment (default 1)"},
-                    {"--configs", "LIST", "walter's settings side by side: round1 (sample, independent; the baseline build's) and converging (the defaults now: Sobol and split depth 1, on the CPU also integrate with 4 anchors); default both"},
+                    {"--configs", "LIST", "walter's settings side by side: round1 (sample, independent; the baseline build's) and converging (the defaults now: Sobol, split depth 1 and the auto volume estimator); default both"},
                     {"--device", "NAME|INDEX", "Vulkan device"},
                 },
                 {}, 0, 0);

@@ -126,7 +126,7 @@ struct Reference {
 Reference reference_image(const BenchOptions& o, const Scene& scene, const std::string& path, const std::string& stem,
                           const RenderSettings& ref_settings) {
     std::string key = hex(fnv1a(slurp(path) + "|" + std::to_string(o.width) + "x" + std::to_string(o.height) + "|" +
-                                std::to_string(o.reference_spp) + "|" + std::to_string(o.volume_samples) + "|v2-converging"));
+                                std::to_string(o.reference_spp) + "|" + std::to_string(o.volume_samples) + "|v3-fitted-quadrature"));  // v3: integrate lost its +1% e^{−σt} bias
     fs::path cache = fs::path(o.out) / "cache" / (stem + "-" + key + ".exr");
     fs::path cache_var = fs::path(o.out) / "cache" / (stem + "-" + key + "-variance.exr");
     Image reference, reference_var;

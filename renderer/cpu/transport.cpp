@@ -289,7 +289,7 @@ dvec3 integrate_segment(const TransportContext& c, uint32_t medium, const dvec3&
                         scratch.value.push_back(exp3(-sigma_t * node.t) * m.sigma_s * connection_radiance(c, medium, r, lp, node.c, stats));
                     }
                     dvec3 e(0.0);
-                    piece += solver::integrate_half_piece_corrected(scratch.t, scratch.value, half.t_end, half.end, &e);
+                    piece += solver::integrate_half_piece_corrected(scratch.t, scratch.value, half.t_end, half.end, &e, sigma_t);
                     error += e;
                     if (direction < 0) {
                         x.t_min = half.t_end;

@@ -233,8 +233,53 @@ bool on_piece(const BoundaryMesh& mesh, const TracedPiece& x, double t, const Co
     return glm::length(root.p - p) <= tol;
 }
 
+double fitted_panel_weight(double x) {
+    x = std::clamp(x, -40.0, 40.0);
+    if (std::abs(x) < 0.5) {
+        // B(x) = Σ xⁿ/(n + 2)!, n = 0…8: the tail is below 0.5⁹/11! = 5e-11.
+        double term = 0.5, sum = 0.5;
+        for (int n = 1; n <= 8; ++n) term *= x / (n + 2), sum += term;
+        return sum;
+    }
+    return (std::expm1(x) - x) / (x * x);
+}
+
+namespace {
+
+/// One fitted panel of channel-wise values fa → fb, length h in the rule's variable, transmittance rate σ over the
+/// panel's t-extent dt (signed: t_b − t_a).
+glm::dvec3 fitted_panel(double h, const glm::dvec3& fa, const glm::dvec3& fb, const glm::dvec3& sigma, double dt) {
+    glm::dvec3 r;
+    for (int k = 0; k < 3; ++k) {
+        const double x = sigma[k] * dt;
+        r[k] = h * (fa[k] * fitted_panel_weight(-x) + fb[k] * fitted_panel_weight(x));
+    }
+    return r;
+}
+
+/// ∫₀^Δ f·e^{−σ s} ds: the value f held over an edge's partial panel, decaying with the transmittance.
+glm::dvec3 held_panel(double delta, const glm::dvec3& f, const glm::dvec3& sigma) {
+    glm::dvec3 r;
+    for (int k = 0; k < 3; ++k) {
+        const double x = std::min(sigma[k] * delta, 40.0);
+        // (1 − e^{−x})/x = Σ (−x)ⁿ/(n + 1)! below 0.5 (as fitted_panel_weight), closed form above.
+        double w;
+        if (x < 0.5) {
+            double term = 1.0;
+            w = 1.0;
+            for (int n = 1; n <= 8; ++n) term *= -x / (n + 1), w += term;
+        } else {
+            w = -std::expm1(-x) / x;
+        }
+        r[k] = delta * f[k] * w;
+    }
+    return r;
+}
+
+} // namespace
+
 glm::dvec3 integrate_half_piece(const std::vector<double>& t, const std::vector<glm::dvec3>& value, double t_end,
-                                PieceEnd end, int stride) {
+                                PieceEnd end, int stride, const glm::dvec3& sigma) {
     const size_t n = std::min(t.size(), value.size());
     if (n == 0) return glm::dvec3(0.0);
     // The nodes used: 0, stride, 2·stride, …, and always the last.
@@ -243,20 +288,24 @@ glm::dvec3 integrate_half_piece(const std::vector<double>& t, const std::vector<
     if (idx.back() != n - 1) idx.push_back(n - 1);
     glm::dvec3 sum(0.0);
     if (end != PieceEnd::vanished) {
-        for (size_t k = 1; k < idx.size(); ++k)
-            sum += 0.5 * std::abs(t[idx[k]] - t[idx[k - 1]]) * (value[idx[k]] + value[idx[k - 1]]);
+        for (size_t k = 1; k < idx.size(); ++k) {
+            const double dt = t[idx[k]] - t[idx[k - 1]];
+            sum += fitted_panel(std::abs(dt), value[idx[k - 1]], value[idx[k]], sigma, dt);
+        }
         // To an edge: the last value held over the last, partial panel (the contribution jumps there).
-        if (end == PieceEnd::edge) sum += std::abs(t_end - t[n - 1]) * value[n - 1];
+        if (end == PieceEnd::edge) sum += held_panel(std::abs(t_end - t[n - 1]), value[n - 1], sigma);
         return sum;
     }
     // To a vanished end (a fold: value ∝ |t − t_f|^(−1/2)): t = t_end ∓ u², dt = 2u du, g = 2u·value is finite.
+    // The panels in u are fitted to the transmittance between their nodes' t as well.
     std::vector<double> u(idx.size());
     std::vector<glm::dvec3> g(idx.size());
     for (size_t k = 0; k < idx.size(); ++k) {
         u[k] = std::sqrt(std::abs(t_end - t[idx[k]]));
         g[k] = 2.0 * u[k] * value[idx[k]];
     }
-    for (size_t k = 1; k < idx.size(); ++k) sum += 0.5 * std::abs(u[k - 1] - u[k]) * (g[k] + g[k - 1]);
+    for (size_t k = 1; k < idx.size(); ++k)
+        sum += fitted_panel(std::abs(u[k - 1] - u[k]), g[k - 1], g[k], sigma, t[idx[k]] - t[idx[k - 1]]);
     const size_t m = idx.size() - 1;
     glm::dvec3 g0 = g[m];
     if (m >= 1 && u[m - 1] > u[m]) g0 = g[m] + (g[m] - g[m - 1]) * (u[m] / (u[m - 1] - u[m]));
@@ -266,9 +315,9 @@ glm::dvec3 integrate_half_piece(const std::vector<double>& t, const std::vector<
 }
 
 glm::dvec3 integrate_half_piece_corrected(const std::vector<double>& t, const std::vector<glm::dvec3>& value,
-                                          double t_end, PieceEnd end, glm::dvec3* error) {
-    const glm::dvec3 fine = integrate_half_piece(t, value, t_end, end, 1);
-    const glm::dvec3 coarse = integrate_half_piece(t, value, t_end, end, 2);
+                                          double t_end, PieceEnd end, glm::dvec3* error, const glm::dvec3& sigma) {
+    const glm::dvec3 fine = integrate_half_piece(t, value, t_end, end, 1, sigma);
+    const glm::dvec3 coarse = integrate_half_piece(t, value, t_end, end, 2, sigma);
     if (error) *error = glm::abs(fine - coarse);
     return glm::max(fine + (fine - coarse) / 3.0, glm::dvec3(0.0));
 }

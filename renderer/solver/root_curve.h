@@ -83,19 +83,31 @@ void trace_half_piece(const BoundaryMesh& mesh, const ReceiverLine& line, const 
                       const Connection& start, int direction, const SolverOptions& o, const TraceOptions& to,
                       HalfPiece& out, SolverStats& stats);
 
+/// The weights of one exponentially fitted trapezoid: ∫ over a panel of length h of E(s)·g(s), with E exponential
+/// and g linear between the panel's ends, is h·(f_a·A(x) + f_b·B(x)), where f = E·g at the two ends and
+/// x = ln(E_a/E_b) (for the transmittance e^{−σ t}: x = σ·(t_b − t_a)). B(x) = (eˣ − 1 − x)/x² and A(x) = B(−x);
+/// both are ½ at x = 0 (the plain trapezoid). Series below |x| = 0.5, so the f32 twin (root_curve.glsl) keeps its
+/// digits; |x| is clamped at 40 (a panel whose transmittance falls by e⁻⁴⁰ contributes nothing either way).
+double fitted_panel_weight(double x);
+
 /// ∫ value dt from nodes[0].t to t_end (|dt|: always ≥ 0 for values ≥ 0), by the rule matching the end:
 /// trapezoids in t to a segment end; trapezoids plus the last node's value held to an edge end; and, to a
 /// vanished end, trapezoids in u = √|t_end − t| on g = 2u·value (the fold's |t − t_f|^(−1/2) is finite in u),
 /// with g at u = 0 extrapolated linearly from the last two nodes (clamped at 0). `stride` 2 uses every other node
 /// (with the first and last kept): the difference of the two is the error estimate the renderer reports.
+/// `sigma` (per channel) is the rate of the transmittance e^{−σ t} inside `value`: every panel is then an
+/// exponentially fitted trapezoid (fitted_panel_weight), exact for e^{−σ t} times a linear function, and the
+/// value held to an edge decays by e^{−σ t}. Plain trapezoids, with σ = 0, overestimate the convex e^{−σ t}: by
+/// (σh)²/12 per panel, +1.1% on the flat slab's image, whose pieces have 2–3 nodes each.
 glm::dvec3 integrate_half_piece(const std::vector<double>& t, const std::vector<glm::dvec3>& value, double t_end,
-                                PieceEnd end, int stride = 1);
+                                PieceEnd end, int stride = 1, const glm::dvec3& sigma = glm::dvec3(0.0));
 
 /// The renderer's rule: integrate_half_piece with Richardson's correction I + (I − I₂)/3 (I₂: every other node),
 /// which removes the trapezoids' O(h²) error — one-signed near folds, where the integrand is convex — clamped at 0
 /// where a jump (visibility) makes it overshoot. `error` (optional) receives |I − I₂|, an upper estimate of the
 /// uncorrected rule's error (the corrected one's is smaller).
 glm::dvec3 integrate_half_piece_corrected(const std::vector<double>& t, const std::vector<glm::dvec3>& value,
-                                          double t_end, PieceEnd end, glm::dvec3* error = nullptr);
+                                          double t_end, PieceEnd end, glm::dvec3* error = nullptr,
+                                          const glm::dvec3& sigma = glm::dvec3(0.0));
 
 } // namespace snell::solver

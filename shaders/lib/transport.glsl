@@ -309,9 +309,9 @@ vec3 integrate_segment(uint medium, vec3 origin, vec3 d, float s_out, uint pixel
                 vec3 value0 = piece_node_value(s, c);
                 HalfPiece lo = trace_half_piece(line, s, c, value0, -1, s_prev);
                 if (lo.passed_stop || lo.t_end <= s_prev) continue;  // an earlier anchor's piece
-                vec3 piece = integrate_half_piece_corrected(lo.t_end, lo.end);
+                vec3 piece = integrate_half_piece_corrected(lo.t_end, lo.end, sigma_t);
                 HalfPiece hi = trace_half_piece(line, s, c, value0, 1, -1e30);
-                piece += integrate_half_piece_corrected(hi.t_end, hi.end);
+                piece += integrate_half_piece_corrected(hi.t_end, hi.end, sigma_t);
                 // P(at least one anchor lands on [t_min, t_max]): anchor j is uniform on its stratum of the CDF.
                 float u0 = distance_cdf(pdf, lo.t_end), u1 = distance_cdf(pdf, hi.t_end), miss = 1.0;
                 for (uint j = 0u; j < K; ++j) {

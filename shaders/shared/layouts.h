@@ -161,12 +161,14 @@ SNELL_CONST(uint, SNELL_SPEC_VOLUME_ESTIMATOR, 10u) ///< walter inside media: 0 
 /// Root following along an eye segment (renderer/solver/root_curve.h TraceOptions, shaders/lib/solver/
 /// root_curve.glsl): the step control both back ends use. Lengths are fractions of the segment's length.
 SNELL_CONST(float, SNELL_TRACE_TARGET_CHANGE, 0.1f)        ///< shading normals: relative change of 1/D per step
-SNELL_CONST(float, SNELL_TRACE_TARGET_CHANGE_FLAT, 0.15f)  ///< flat triangles: the same
+/// Flat triangles step at 0.05 and 1/8 of the segment at most: 0.15 and 1/2 left 2–3 nodes per half piece, +0.3% on
+/// the flat slab's mean even after the exponential fit (tests/render/analytic_radiance_test.cpp).
+SNELL_CONST(float, SNELL_TRACE_TARGET_CHANGE_FLAT, 0.05f)  ///< flat triangles: the same
 SNELL_CONST(float, SNELL_TRACE_TARGET_MOVE, 0.5f)          ///< flat triangles: barycentric distance per step
 SNELL_CONST(float, SNELL_TRACE_FIRST_STEP, 0.015625f)      ///< shading: first step from the anchor (1/64)
 SNELL_CONST(float, SNELL_TRACE_FIRST_STEP_FLAT, 0.125f)    ///< flat: the same (1/8)
 SNELL_CONST(float, SNELL_TRACE_MAX_STEP, 0.25f)            ///< shading: largest step (exp(−σ_t t) and phase vary)
-SNELL_CONST(float, SNELL_TRACE_MAX_STEP_FLAT, 0.5f)
+SNELL_CONST(float, SNELL_TRACE_MAX_STEP_FLAT, 0.125f)
 SNELL_CONST(float, SNELL_TRACE_VANISH_RESOLUTION, 1e-5f)   ///< a vanishing root's end is bracketed to this
 /// Nodes one half piece may hold on the GPU (they are kept for the end-matched quadrature; the CPU keeps 1 024).
 /// A half piece cut here is counted in SNELL_COUNTER_PIECE_CUT: the bumpy sphere's average is 44 (docs/benchmarks.md).

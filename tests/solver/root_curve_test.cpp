@@ -64,6 +64,38 @@ TEST(PieceQuadrature, SmoothToASegmentEnd) {
     EXPECT_NEAR(integrate(tr, fr, 0.0, PieceEnd::segment).x, 1.0 - std::exp(-1.0), 1e-4);
 }
 
+TEST(PieceQuadrature, FittedPanelsAreExactForTransmittanceTimesLinear) {
+    // (1 + t)·e^{−σt} on [0, 2] with two nodes, σ = (0.1, 1.5, 6) per channel: the fitted panel is exact (up to
+    // rounding), where the plain trapezoid, the rule before, is off by 3% or more in every channel.
+    const glm::dvec3 sigma(0.1, 1.5, 6.0);
+    auto f = [&](double t) { return (1.0 + t) * glm::exp(-sigma * t); };
+    // ∫₀² (1 + t) e^{−σt} dt = (1 − 3e^{−2σ})/σ + (1 − e^{−2σ})/σ².
+    const glm::dvec3 e2 = glm::exp(-2.0 * sigma), exact = (1.0 - 3.0 * e2) / sigma + (1.0 - e2) / (sigma * sigma);
+    const std::vector<double> t = {0.0, 2.0};
+    const std::vector<glm::dvec3> v = {f(0.0), f(2.0)};
+    const glm::dvec3 fitted = solver::integrate_half_piece(t, v, 2.0, PieceEnd::segment, 1, sigma);
+    const glm::dvec3 plain = solver::integrate_half_piece(t, v, 2.0, PieceEnd::segment, 1);
+    for (int k = 0; k < 3; ++k) {
+        EXPECT_NEAR(fitted[k] / exact[k], 1.0, 1e-12) << k;
+        EXPECT_GT(std::abs(plain[k] / exact[k] - 1.0), 0.03) << k;
+    }
+    // Backwards, the same integral.
+    const glm::dvec3 back = solver::integrate_half_piece({2.0, 0.0}, {f(2.0), f(0.0)}, 0.0, PieceEnd::segment, 1, sigma);
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(back[k] / exact[k], 1.0, 1e-12) << k;
+    // An edge end holds the last value and lets it decay: 1·∫₀^0.5 e^{−σs} ds from a node at 0 to an edge at 0.5.
+    const glm::dvec3 held = solver::integrate_half_piece({0.0}, {glm::dvec3(1.0)}, 0.5, PieceEnd::edge, 1, sigma);
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(held[k], -std::expm1(-0.5 * sigma[k]) / sigma[k], 1e-12) << k;
+}
+
+TEST(PieceQuadrature, FittedWeightSeriesMeetsTheClosedForm) {
+    // The series (|x| < 0.5) and (eˣ − 1 − x)/x² agree at the switch to 1e-10, and the weight is ½ at 0.
+    for (double x : {-0.5, 0.5}) {
+        EXPECT_NEAR(solver::fitted_panel_weight(std::nextafter(x, 0.0)), (std::expm1(x) - x) / (x * x), 1e-10) << x;
+    }
+    EXPECT_DOUBLE_EQ(solver::fitted_panel_weight(0.0), 0.5);
+    EXPECT_TRUE(std::isfinite(solver::fitted_panel_weight(1e6)));  // clamped at 40
+}
+
 TEST(PieceQuadrature, EdgeEndHoldsTheLastValue) {
     // A constant 2 on nodes up to 0.5 and an edge at 0.6: exactly 1.2 (the contribution jumps to 0 at the edge).
     std::vector<double> t = {0.0, 0.25, 0.5}, f = {2.0, 2.0, 2.0};

@@ -317,9 +317,37 @@ HalfPiece trace_half_piece(TraceLine line, float t0, Connection start, vec3 valu
 
 const uint k_loop_sites_integrate_half_piece = 2u;
 
+/// root_curve.cpp's fitted_panel_weight per channel: B(x) = (eˣ − 1 − x)/x² (A(x) = B(−x)), the series
+/// Σ xⁿ/(n + 2)!, n = 0…8, below |x| = 0.5 so f32 keeps its digits (Horner, no loop: lavapipe counts loop
+/// iterations against its budget), |x| clamped at 40.
+vec3 fitted_panel_weight(vec3 x) {
+    x = clamp(x, vec3(-40.0), vec3(40.0));
+    vec3 series = 1.0 / 2.0 + x * (1.0 / 6.0 + x * (1.0 / 24.0 + x * (1.0 / 120.0 + x * (1.0 / 720.0 + x * (1.0 / 5040.0 +
+                  x * (1.0 / 40320.0 + x * (1.0 / 362880.0 + x * (1.0 / 3628800.0))))))));
+    vec3 closed = (exp(x) - 1.0 - x) / (x * x);
+    return mix(closed, series, lessThan(abs(x), vec3(0.5)));  // a selection: closed's 0/0 at x = 0 is not used
+}
+
+/// One exponentially fitted trapezoid of length h from fa to fb, transmittance rate σ over the signed t-extent dt.
+vec3 fitted_panel(float h, vec3 fa, vec3 fb, vec3 sigma, float dt) {
+    vec3 x = sigma * dt;
+    return h * (fa * fitted_panel_weight(-x) + fb * fitted_panel_weight(x));
+}
+
+/// ∫₀^Δ f·e^{−σ s} ds: the value held over an edge's partial panel (root_curve.cpp's held_panel), the series
+/// Σ (−x)ⁿ/(n + 1)! below 0.5.
+vec3 held_panel(float delta, vec3 f, vec3 sigma) {
+    vec3 x = min(sigma * delta, vec3(40.0)), y = -x;
+    vec3 series = 1.0 + y * (1.0 / 2.0 + y * (1.0 / 6.0 + y * (1.0 / 24.0 + y * (1.0 / 120.0 + y * (1.0 / 720.0 +
+                  y * (1.0 / 5040.0 + y * (1.0 / 40320.0 + y * (1.0 / 362880.0))))))));
+    vec3 closed = (1.0 - exp(-x)) / x;
+    return delta * f * mix(closed, series, lessThan(x, vec3(0.5)));
+}
+
 /// ∫ value dt over g_piece_* from the anchor to t_end by the rule matching the end, on every `stride`-th node (the
-/// first and last kept): root_curve.cpp's integrate_half_piece.
-vec3 integrate_half_piece(float t_end, uint end, uint stride) {
+/// first and last kept), each panel exponentially fitted to the transmittance e^{−σ t} inside the values:
+/// root_curve.cpp's integrate_half_piece.
+vec3 integrate_half_piece(float t_end, uint end, uint stride, vec3 sigma) {
     uint n = g_piece_nodes;
     if (n == 0u) return vec3(0.0);
     vec3 sum = vec3(0.0);
@@ -329,14 +357,15 @@ vec3 integrate_half_piece(float t_end, uint end, uint stride) {
         for (uint k = 1u; k <= m; ++k) {
             if (!solver_loop_tick(0u)) break;
             uint i = min(k * stride, n - 1u), j = (k - 1u) * stride;
-            sum += 0.5 * abs(g_piece_t[i] - g_piece_t[j]) * (g_piece_value[i] + g_piece_value[j]);
+            float dt = g_piece_t[i] - g_piece_t[j];
+            sum += fitted_panel(abs(dt), g_piece_value[j], g_piece_value[i], sigma, dt);
         }
         // To an edge: the last value held over the last, partial panel (the contribution jumps there).
-        if (end == k_end_edge) sum += abs(t_end - g_piece_t[n - 1u]) * g_piece_value[n - 1u];
+        if (end == k_end_edge) sum += held_panel(abs(t_end - g_piece_t[n - 1u]), g_piece_value[n - 1u], sigma);
         return sum;
     }
     // To a vanished end (a fold: value ∝ |t − t_f|^(−1/2)): t = t_end ∓ u², dt = 2u du, g = 2u·value is finite.
-    float u_prev = sqrt(abs(t_end - g_piece_t[0]));
+    float u_prev = sqrt(abs(t_end - g_piece_t[0])), t_prev = g_piece_t[0];
     vec3 g_prev = 2.0 * u_prev * g_piece_value[0];
     float u_last = u_prev, u_before = u_prev;
     vec3 g_last = g_prev, g_before = g_prev;
@@ -345,9 +374,9 @@ vec3 integrate_half_piece(float t_end, uint end, uint stride) {
         uint i = min(k * stride, n - 1u);
         float u = sqrt(abs(t_end - g_piece_t[i]));
         vec3 g = 2.0 * u * g_piece_value[i];
-        sum += 0.5 * abs(u_prev - u) * (g + g_prev);
+        sum += fitted_panel(abs(u_prev - u), g_prev, g, sigma, g_piece_t[i] - t_prev);
         u_before = u_prev, g_before = g_prev;
-        u_prev = u, g_prev = g;
+        u_prev = u, g_prev = g, t_prev = g_piece_t[i];
         u_last = u, g_last = g;
     }
     vec3 g0 = g_last;
@@ -359,9 +388,9 @@ vec3 integrate_half_piece(float t_end, uint end, uint stride) {
 
 /// The renderer's rule: Richardson's correction I + (I − I₂)/3 of the trapezoids (I₂ on every other node), clamped
 /// at 0 (root_curve.cpp's integrate_half_piece_corrected).
-vec3 integrate_half_piece_corrected(float t_end, uint end) {
-    vec3 fine = integrate_half_piece(t_end, end, 1u);
-    vec3 coarse = integrate_half_piece(t_end, end, 2u);
+vec3 integrate_half_piece_corrected(float t_end, uint end, vec3 sigma) {
+    vec3 fine = integrate_half_piece(t_end, end, 1u, sigma);
+    vec3 coarse = integrate_half_piece(t_end, end, 2u, sigma);
     return max(fine + (fine - coarse) / 3.0, vec3(0.0));
 }
 
