@@ -73,7 +73,7 @@ TEST_P(GpuIntegrate, ConvergesToTheCpuIntegrate) {
 // over a floor (glass tile), and a shading-normal water surface whose pieces cross triangles (Pool).
 INSTANTIATE_TEST_SUITE_P(Scenes, GpuIntegrate,
                          ::testing::Values(Case{"cuboctahedron", 32, 128}, Case{"glass_tile", 32, 64},
-                                           Case{"pool", 16, 32}),
+                                           Case{"pool", 16, 128}),
                          [](const ::testing::TestParamInfo<Case>& i) { return std::string(i.param.scene); });
 
 TEST(GpuIntegrateNoise, QuieterThanPointSamplesAtEqualSpp) {

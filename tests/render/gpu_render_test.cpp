@@ -69,11 +69,14 @@ void gpu_matches_cpu(const Case& c) {
     }
     // The negative control where this sample count gives the mean test the power (issue 12 item 5): the image
     // mean with its standard error σ ≤ 0.125% alone (no 1% floor) — a GPU image scaled by 1.01 must then fail the
-    // 4σ test that the unscaled one passes. Measured σ: 0.15–0.25% on the glass tile, glass mosaic and Pool at these
-    // sizes (a helper's survey), so only scenes whose σ is below the bound are held to it; the rest keep the 1%
-    // floor above, with their σ printed.
+    // 4σ test that the unscaled one passes. Only scenes whose σ is below the bound are held to it (the glass tile,
+    // its sphere-light variant, the glass mosaic and Pool, at 96 spp: at 32 spp their σ was 0.155–0.182% once it
+    // stopped assuming independent channels); the rest keep the 1% floor above, with their σ printed.
     double lum_a = (z.mean_a.x + z.mean_a.y + z.mean_a.z) / 3, lum_b = (z.mean_b.x + z.mean_b.y + z.mean_b.z) / 3;
-    double sigma = glm::length(z.mean_sigma) / std::sqrt(3.0) / std::sqrt(3.0);  // of the channel average
+    // σ of the channel average: at most the average of the channels' σ (exact when they are equal, as in a grey
+    // medium; the root of the summed variances, used before, assumed independent channels and was √3 too small
+    // there: flat_slab's "+0.84% at 3.8σ" was 2.2σ, and 12 seeds at 32², 32 spp scatter by 0.32% against 0.27%).
+    double sigma = (z.mean_sigma.x + z.mean_sigma.y + z.mean_sigma.z) / 3.0;
     std::printf("  %s: mean ratio %.4f, relative σ of the difference %.3f%%\n", c.scene, lum_a / lum_b, 100 * sigma / lum_b);
     if (c.mean_power) {
         EXPECT_LE(sigma, 0.00125 * lum_b) << c.scene << ": the mean test lost its power (more samples needed)";
@@ -92,9 +95,9 @@ TEST_P(GpuVsCpu, AgreesStatistically) { gpu_matches_cpu(GetParam()); }
 INSTANTIATE_TEST_SUITE_P(
     EveryCommittedScene, GpuVsCpu,
     ::testing::Values(Case{"cuboctahedron", 32, 32, 1}, Case{"cuboctahedron_sphere_light", 32, 32, 1}, Case{"teapot", 32, 32, 1},
-                      Case{"teapot_sphere_light", 32, 32, 1}, Case{"amber", 32, 32, 1}, Case{"glass_tile", 32, 32, 1, true},
-                      Case{"glass_tile_sphere_light", 32, 32, 1, true}, Case{"glass_mosaic", 32, 32, 1, true},
-                      Case{"pool", 32, 32, 1, true},
+                      Case{"teapot_sphere_light", 32, 32, 1}, Case{"amber", 32, 32, 1}, Case{"glass_tile", 32, 96, 1, true},
+                      Case{"glass_tile_sphere_light", 32, 96, 1, true}, Case{"glass_mosaic", 32, 96, 1, true},
+                      Case{"pool", 32, 96, 1, true},
                       Case{"pool_sphere_light", 32, 16, 1}, Case{"bumpy_sphere", 32, 16, 1}, Case{"bumpy_sphere_sphere_light", 32, 16, 1},
                       Case{"index_matched_box", 32, 32, 1}, Case{"index_matched_box_sphere_light", 32, 32, 1},
                       Case{"flat_slab", 32, 32, 1}, Case{"flat_slab_sphere_light", 32, 32, 1}, Case{"sphere_80", 32, 32, 1},

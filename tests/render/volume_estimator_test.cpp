@@ -4,6 +4,7 @@
 // and 8×8 block z-tests, each with a power floor: the same test must fail on `integrate` scaled by a known bias.
 #include "cpu/cpu_renderer.h"
 #include "scene/gltf_loader.h"
+#include "tests/support/image_stats.h"
 #include "tests/support/render_compare.h"
 
 #include <cmath>
@@ -52,16 +53,6 @@ RenderResult render_reference(const Scene& scene, const Case& c, uint32_t seed) 
     return cpu::CpuRenderer(scene, s).render();
 }
 
-/// z of the difference of the two images' means (all channels together), from their variance images.
-double mean_z(const Image& a, const Image& va, const Image& b, const Image& vb, double scale_b = 1.0) {
-    double ma = 0, mb = 0, v = 0;
-    for (size_t i = 0; i < a.rgb.size(); ++i) {
-        ma += a.rgb[i], mb += scale_b * b.rgb[i];
-        v += va.rgb[i] + scale_b * scale_b * vb.rgb[i];
-    }
-    return (ma - mb) / std::sqrt(v);
-}
-
 class VolumeEstimators : public ::testing::TestWithParam<Case> {};
 
 } // namespace
@@ -73,8 +64,8 @@ TEST_P(VolumeEstimators, IntegrateAndSampleAgree) {
     RenderResult i = render_integrate(scene, c, 32);
     ASSERT_GT(i.stats.solver.pieces_traced, 0u);
     EXPECT_EQ(i.stats.solver.piece_ends[3], 0u) << "pieces cut by the node budget depend on their anchor (bias)";
-    const double z = mean_z(i.mean, i.variance, s.mean, s.variance);
-    const double z_biased = mean_z(i.mean, i.variance, s.mean, s.variance, 1.0 + c.bias);
+    const double z = test::mean_z(i.mean, i.variance, s.mean, s.variance);
+    const double z_biased = test::mean_z(i.mean, i.variance, s.mean, s.variance, 1.0 + c.bias);
     std::printf("%s: reference %.2fs, integrate %.2fs (quadrature error estimate %.2g); mean z %.2f, with a %.1f%% bias %.2f\n",
                 c.scene, s.seconds, i.seconds, i.stats.piece_error / std::max(1e-300, i.stats.piece_integral), z,
                 100 * c.bias, z_biased);

@@ -9,14 +9,21 @@
 
 namespace snell::test {
 
-/// z of the difference of two images' means (all channels), from their variance images; b scaled by scale_b.
-inline double mean_z(const RenderResult& a, const RenderResult& b, double scale_b = 1.0) {
-    double ma = 0, mb = 0, v = 0;
-    for (size_t i = 0; i < a.mean.rgb.size(); ++i) {
-        ma += a.mean.rgb[i], mb += scale_b * b.mean.rgb[i];
-        v += a.variance.rgb[i] + scale_b * scale_b * b.variance.rgb[i];
+/// z of the difference of two images' means (all channels), from their variance images; b scaled by scale_b. The
+/// channels of a pixel are not independent (in a grey medium they are equal), so the standard error of the channel
+/// sum is bounded by the sum of the channels' standard errors (exact when they are equal) rather than the root of
+/// their summed variances, which is √3 too small for a grey scene.
+inline double mean_z(const Image& a, const Image& va, const Image& b, const Image& vb, double scale_b = 1.0) {
+    double ma = 0, mb = 0, v[3] = {0, 0, 0};
+    for (size_t i = 0; i < a.rgb.size(); ++i) {
+        ma += a.rgb[i], mb += scale_b * b.rgb[i];
+        v[i % 3] += va.rgb[i] + scale_b * scale_b * vb.rgb[i];
     }
-    return (ma - mb) / std::sqrt(v);
+    return (ma - mb) / (std::sqrt(v[0]) + std::sqrt(v[1]) + std::sqrt(v[2]));
+}
+
+inline double mean_z(const RenderResult& a, const RenderResult& b, double scale_b = 1.0) {
+    return mean_z(a.mean, a.variance, b.mean, b.variance, scale_b);
 }
 
 inline double image_mean(const Image& a) {
