@@ -58,7 +58,8 @@ int run_bench(int argc, char** argv, int first) {
         o.ablation_spp = 2;
     } else {
         o.scenes = {"teapot", "cuboctahedron", "amber", "glass_tile", "glass_mosaic", "pool", "bumpy_sphere",
-                    "cuboctahedron_sphere_light", "glass_tile_sphere_light", "pool_sphere_light", "bumpy_sphere_sphere_light"};
+                    "cuboctahedron_sphere_light", "glass_tile_sphere_light", "pool_sphere_light", "bumpy_sphere_sphere_light",
+                    "pool_sun"};
     }
     if (cmd.has("--scenes")) o.scenes = split_list(cmd.get("--scenes"));
     if (o.scenes.empty()) throw UsageError("--scenes lists no scene");

@@ -57,7 +57,15 @@ int run_info(int argc, char** argv, int first) {
             std::printf("  '%s' albedo %s\n", mat.name.c_str(), v3(glm::dvec3(mat.albedo)).c_str());
     std::printf("lights: %zu\n", s.lights.size());
     for (const Light& l : s.lights) {
-        if (l.radius > 0)
+        if (l.type == LightType::directional)
+            std::printf("  '%s' %s along %s, irradiance %s W/m^2\n", l.name.c_str(), light_kind(l).c_str(),
+                        v3(l.direction).c_str(), v3(l.intensity).c_str());
+        else if (l.type == LightType::spot)
+            std::printf("  '%s' %s at %s along %s, cone %.4g..%.4g deg, intensity %s W/sr\n", l.name.c_str(),
+                        light_kind(l).c_str(), v3(l.position).c_str(), v3(l.direction).c_str(),
+                        l.inner_cone * 180.0 / 3.14159265358979, l.outer_cone * 180.0 / 3.14159265358979,
+                        v3(l.intensity).c_str());
+        else if (l.radius > 0)
             std::printf("  '%s' %s at %s, radius %.6g, intensity %s W/sr (radiance I/(pi r^2))\n", l.name.c_str(),
                         light_kind(l).c_str(), v3(l.position).c_str(), l.radius, v3(l.intensity).c_str());
         else

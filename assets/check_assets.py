@@ -185,8 +185,10 @@ def load_scene(path):
     light_nodes = [n for n in gltf["nodes"] if "KHR_lights_punctual" in n.get("extensions", {})]
     require(len(lights) == 1 and len(light_nodes) == 1, "expected exactly one light")
     light = lights[0]
-    require(light["type"] == "point" and light["intensity"] > 0, "light must be a point light")
+    require(light["type"] in ("point", "directional") and light["intensity"] > 0,
+            "light must be a point light or a directional light (a sun)")
     radius = light.get("extensions", {}).get("SNELL_light_sphere", {}).get("radius", 0.0)
+    require(light["type"] == "point" or radius == 0.0, "a sun has no sphere")
     cam_nodes = [n for n in gltf["nodes"] if "camera" in n]
     require(len(cam_nodes) == 1 and len(gltf["cameras"]) == 1, "expected exactly one camera")
     cam = gltf["cameras"][0]
@@ -195,6 +197,7 @@ def load_scene(path):
     require(abs(math.sqrt(sum(c * c for c in q)) - 1.0) < 1e-9, "camera rotation not a unit quaternion")
     camera = {"eye": tuple(cam_nodes[0]["translation"]), "q": q, **cam["perspective"]}
     return {"prims": prims, "light": (tuple(light_nodes[0]["translation"]), light["intensity"], radius),
+            "sun": light["type"] == "directional",
             "camera": camera, "gltf": gltf}
 
 
@@ -496,6 +499,7 @@ def corner_rays(cam):
 def check_file(path):
     name = os.path.basename(path)[:-4]
     base = name[:-len("_sphere_light")] if name.endswith("_sphere_light") else name
+    base = base[:-len("_sun")] if base.endswith("_sun") else base
     require(base in EXPECT, "no expectations for scene %s" % base)
     expect = EXPECT[base]
     sc = load_scene(path)
@@ -558,10 +562,14 @@ def check_file(path):
 
     # light
     lpos, intensity, lrad = sc["light"]
-    require(not inside(bvh, lpos), "light inside a medium")
-    dl = bvh.distance(lpos)
     centre = tuple(0.5 * (l + h) for l, h in zip(lo, hi))
-    e_centre = intensity / dot(sub(lpos, centre), sub(lpos, centre))
+    if sc["sun"]:   # a light at infinity: no position to check; its intensity is the irradiance
+        dl, e_centre = float("inf"), intensity
+        notes.append("sun (directional light)")
+    else:
+        require(not inside(bvh, lpos), "light inside a medium")
+        dl = bvh.distance(lpos)
+        e_centre = intensity / dot(sub(lpos, centre), sub(lpos, centre))
     if lrad > 0:
         require(dl >= MIN_LIGHT_RADII * lrad, "sphere light closer than %g radii to a boundary" % MIN_LIGHT_RADII)
         frac = lrad / length(sub(lpos, centre))
@@ -572,7 +580,7 @@ def check_file(path):
     cam = sc["camera"]
     require(not inside(bvh, cam["eye"]), "camera inside a medium")
     require(bvh.distance(cam["eye"]) > 10 * cam["znear"], "camera too close to a boundary")
-    require(sphere_out_of_view(cam, lpos, lrad), "light visible in the frame")
+    require(sc["sun"] or sphere_out_of_view(cam, lpos, lrad), "light visible in the frame")
     proj = [project(cam, q) for p in bounds for q in p.positions]
     if expect.get("partial_view"):
         fill = "partial"

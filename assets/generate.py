@@ -437,13 +437,15 @@ def fit_yfov(eye, target, points, fill, aspect=1.0, up=(0.0, 0.0, 1.0)):
 # glTF / GLB writer
 
 class Scene:
-    """One snell scene: materials, meshes (one node each), one point light and one perspective camera."""
+    """One snell scene: materials, meshes (one node each), one light (a point light, or a sun: a directional
+    light) and one perspective camera."""
 
     def __init__(self, centre):
         self.centre = centre          # object centre (for the sphere-light radius)
         self.materials = []
         self.meshes = []              # (name, [(Mesh, material index)])
         self.light = None
+        self.sun = None               # (direction of travel, irradiance in W/m^2): replaces the point light
         self.camera = None
 
     def medium(self, name, ior, sigma_s, sigma_a, g):
@@ -481,6 +483,13 @@ class Scene:
 
     def set_light(self, position, intensity, color=(1.0, 1.0, 1.0)):
         self.light = (position, intensity, color)
+
+    def set_sun(self, elevation_deg, azimuth_deg, irradiance):
+        """A directional light from `elevation_deg` above the horizon, from the compass direction `azimuth_deg`
+        (0 = from +y, 90 = from +x), with `irradiance` W/m^2 on a surface facing it (KHR_lights_punctual's lux)."""
+        e, a = math.radians(elevation_deg), math.radians(azimuth_deg)
+        towards_sun = (math.cos(e) * math.sin(a), math.cos(e) * math.cos(a), math.sin(e))
+        self.sun = (mul(towards_sun, -1.0), irradiance)
 
     def set_camera(self, eye, target, yfov, aspect=1.0):
         self.camera = (eye, target, yfov, aspect)
@@ -535,8 +544,17 @@ class Scene:
         light = {"type": "point", "color": [float(c) for c in color], "intensity": float(intensity)}
         if light_radius is not None:
             light["extensions"] = {"SNELL_light_sphere": {"radius": light_radius}}
-        nodes.append({"name": "light0", "translation": [rnd(c) for c in position],
-                      "extensions": {"KHR_lights_punctual": {"light": 0}}})
+        if self.sun is not None:
+            # The node's -Z is the direction of travel (a camera's look_at turns -Z the same way); the node sits
+            # where the point light was, which a light at infinity ignores.
+            direction, irradiance = self.sun
+            light = {"type": "directional", "color": [float(c) for c in color], "intensity": float(irradiance)}
+            nodes.append({"name": "sun", "translation": [rnd(c) for c in position],
+                          "rotation": [rnd(c) for c in look_at_quaternion(position, add(position, direction))],
+                          "extensions": {"KHR_lights_punctual": {"light": 0}}})
+        else:
+            nodes.append({"name": "light0", "translation": [rnd(c) for c in position],
+                          "extensions": {"KHR_lights_punctual": {"light": 0}}})
         eye, target, yfov, aspect = self.camera
         znear = float(f"{1e-3 * length(sub(target, eye)):.2g}")
         nodes.append({"name": "camera", "camera": 0, "translation": [rnd(c) for c in eye],
@@ -827,6 +845,15 @@ def scene_pool():
     return s
 
 
+def scene_pool_sun():
+    """The pool under a low sun: a directional light 25 degrees above the horizon behind the pool's right corner,
+    with the irradiance the point light gives at the centre (4.5 W/m^2): the waves focus the collimated beam into
+    caustics on the basin floor, with no 1/d^2 falloff across the water."""
+    s = scene_pool()
+    s.set_sun(25.0, 35.0, 4.5)
+    return s
+
+
 def scene_bumpy_sphere():
     """W09 'bumpy sphere': 9680-triangle geodesic sphere with smooth radial bumps, radius 9.33 to 10.62."""
     IOR, SIGMA_S, SIGMA_A, G = 1.5, (0.21, 0.21, 0.21), (0.01, 0.1, 0.25), 0.0
@@ -907,6 +934,7 @@ SCENES = [
     ("glass_tile", scene_glass_tile, True),
     ("glass_mosaic", scene_glass_mosaic, False),
     ("pool", scene_pool, True),
+    ("pool_sun", scene_pool_sun, False),
     ("bumpy_sphere", scene_bumpy_sphere, True),
     ("index_matched_box", scene_index_matched_box, True),
     ("flat_slab", scene_flat_slab, True),

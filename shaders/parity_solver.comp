@@ -45,7 +45,7 @@ void out_u(uint k, uvec4 v) { results[push.mode_count_stride.z * g_case + k] = v
 SolverTriangle case_triangle(uint index) { return solver_triangle_from_gpu(solver_tris[index]); }
 TriangleQuery case_query() {
     vec4 a = in_f(0u), b = in_f(1u);
-    return TriangleQuery(a.xyz, b.xyz, a.w, a.w > 1.0 ? 1.0 : -1.0, b.w);
+    return TriangleQuery(a.xyz, b.xyz, a.w, a.w > 1.0 ? 1.0 : -1.0, b.w, false);
 }
 
 void run_cull() {

@@ -81,6 +81,7 @@ snell_add_test(snell_solver_tests LABEL solver TIMEOUT 1200
         solver/recall_holdout_test.cpp
         solver/root_exclusion_test.cpp
         solver/fused_cull_test.cpp
+        solver/directional_light_test.cpp
     LIBS snell::solver)
 
 snell_add_test(snell_render_tests LABEL render TIMEOUT 1500
@@ -92,6 +93,7 @@ snell_add_test(snell_render_tests LABEL render TIMEOUT 1500
         render/variance_calibration_test.cpp
         render/small_render_test.cpp
         render/sanitizer_controls_test.cpp
+        render/light_kinds_test.cpp
     LIBS snell::cpu)
 
 snell_add_test(snell_app_tests LABEL app TIMEOUT 600
@@ -119,6 +121,7 @@ snell_add_test(snell_gpu_render_tests LABEL render TIMEOUT 1500
         render/gpu_sampler_test.cpp
         render/gpu_integrate_test.cpp
         render/gpu_timeout_test.cpp
+        render/gpu_light_kinds_test.cpp
         support/validation_check.cpp
     LIBS snell::gpu snell::cpu)
 # The Vulkan tests once more under VK_LAYER_KHRONOS_validation: each binary fails on any validation message, those

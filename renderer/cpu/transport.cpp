@@ -22,10 +22,14 @@ dvec3 exp3(const dvec3& v) { return {std::exp(v.x), std::exp(v.y), std::exp(v.z)
 
 /// A point chosen on a light for one receiver query.
 struct LightPoint {
-    dvec3 y{0.0};        ///< the point (the light's centre for point lights)
+    dvec3 y{0.0};        ///< the point (the light's centre for point lights); for a light at infinity the unit ω_L
+                         ///< towards it (−direction of travel)
     dvec3 n{0.0};        ///< outward sphere normal at y (sphere lights)
-    dvec3 weight{0.0};   ///< point light: I; sphere: L_e / pdf_A (multiply by max(0, n·unit(P − y)) per root)
+    dvec3 weight{0.0};   ///< point, spot: I; sphere: L_e / pdf_A (multiply by max(0, n·unit(P − y)) per root);
+                         ///< directional: the beam's irradiance E
     bool sphere = false;
+    bool at_infinity = false;
+    const Light* spot = nullptr;  ///< a spot light: its falloff applies to the direction P − y of each root
 };
 
 dvec3 sphere_radiance(const Light& l) { return l.intensity / (k_pi * l.radius * l.radius); }
@@ -35,9 +39,16 @@ dvec3 sphere_radiance(const Light& l) { return l.intensity / (k_pi * l.radius * 
 LightPoint sample_light(const Light& l, const dvec3& bound_center, double bound_radius, Rng& rng) {
     LightPoint p;
     double u0 = rng.next_double(), u1 = rng.next_double();
+    if (l.at_infinity()) {
+        p.y = -l.direction;
+        p.weight = l.intensity;
+        p.at_infinity = true;
+        return p;
+    }
     if (!(l.radius > 0)) {
         p.y = l.position;
         p.weight = l.intensity;
+        if (l.type == LightType::spot) p.spot = &l;
         return p;
     }
     dvec3 to_b = bound_center - l.position;
@@ -52,17 +63,29 @@ LightPoint sample_light(const Light& l, const dvec3& bound_center, double bound_
     return p;
 }
 
-/// Intensity towards the boundary point P of one root (§9.7: the cosine faces P, not V).
+/// Intensity towards the boundary point P of one root (§9.7: the cosine faces P, not V); a spot light's falloff
+/// likewise applies to the direction in which the light leaves towards P (the path bends there).
 dvec3 intensity_towards(const LightPoint& lp, const dvec3& p) {
+    if (lp.spot) return lp.weight * spot_falloff(*lp.spot, glm::normalize(p - lp.y));
     if (!lp.sphere) return lp.weight;
     return lp.weight * std::max(0.0, glm::dot(lp.n, glm::normalize(p - lp.y)));
 }
+
+/// Nothing on the ray from a towards a light at infinity (unit direction w).
+bool ray_clear(const TransportContext& c, const dvec3& a, const dvec3& w) { return !c.embree->occluded(a, w, c.ray_eps, 1e30); }
+
+/// Nothing between a and the light point: the segment to y, or the ray along ω_L = y for a light at infinity.
+bool light_clear(const TransportContext& c, const dvec3& a, const LightPoint& lp);
 
 bool segment_clear(const TransportContext& c, const dvec3& a, const dvec3& b) {
     dvec3 d = b - a;
     double len = glm::length(d);
     if (len <= 2 * c.ray_eps) return true;
     return !c.embree->occluded(a, d / len, c.ray_eps, len - c.ray_eps);
+}
+
+bool light_clear(const TransportContext& c, const dvec3& a, const LightPoint& lp) {
+    return lp.at_infinity ? ray_clear(c, a, lp.y) : segment_clear(c, a, lp.y);
 }
 
 /// First intersection t > 0 of the ray with a sphere, or −1.
@@ -110,7 +133,7 @@ dvec3 connection_radiance(const TransportContext& c, uint32_t medium, const Rece
     dvec3 f = r.response(k.w_v);
     if (f.x == 0 && f.y == 0 && f.z == 0) return dvec3(0.0);
     if (c.inner_visibility[medium] && !segment_clear(c, r.position, k.p)) return dvec3(0.0);
-    if (!segment_clear(c, k.p + c.ray_eps * k.n_g, lp.y)) return dvec3(0.0);
+    if (!light_clear(c, k.p + c.ray_eps * k.n_g, lp)) return dvec3(0.0);
     ++stats.connections_visible;
     const double eta = m.eta();
     dvec3 irradiance = k.transmittance * eta * eta * intensity_towards(lp, k.p) / k.D;
@@ -124,7 +147,7 @@ dvec3 receive_walter(const TransportContext& c, uint32_t medium, const Receiver&
     for (const Light& light : c.scene->lights) {
         LightPoint lp = sample_light(light, mesh.bound_center, mesh.bound_radius, rng);
         ++stats.receivers;
-        solver::find_connections(mesh, r.position, lp.y, c.settings.solver, scratch.connections, stats.solver);
+        solver::find_connections(mesh, r.position, lp.y, c.settings.solver, scratch.connections, stats.solver, lp.at_infinity);
         stats.connections += scratch.connections.size();
         for (const solver::Connection& k : scratch.connections) sum += connection_radiance(c, medium, r, lp, k, stats);
     }
@@ -140,9 +163,10 @@ dvec3 receive_naive(const TransportContext& c, uint32_t medium, const Receiver& 
     for (const Light& light : c.scene->lights) {
         LightPoint lp = sample_light(light, mesh.bound_center, mesh.bound_radius, rng);
         ++stats.receivers;
+        // A light at infinity: the ray along ω_L, no 1/dist² (the beam's irradiance arrives undiminished).
         dvec3 to_l = lp.y - r.position;
-        double dist = glm::length(to_l);
-        dvec3 dir = to_l / dist;
+        double dist = lp.at_infinity ? 1e30 : glm::length(to_l);
+        dvec3 dir = lp.at_infinity ? lp.y : to_l / dist;
         // Walk the segment: opaque hits block; the first boundary crossing ends the in-medium part.
         double t = c.ray_eps, inside_len = -1;
         bool blocked = false;
@@ -160,7 +184,8 @@ dvec3 receive_naive(const TransportContext& c, uint32_t medium, const Receiver& 
         if (inside_len < 0) inside_len = dist;
         double eta = m.eta();
         dvec3 f = r.response(-dir);
-        sum += f * eta * eta * intensity_towards(lp, r.position) / (dist * dist) * exp3(-m.sigma_t() * inside_len);
+        if (lp.at_infinity) sum += f * eta * eta * intensity_towards(lp, r.position) * exp3(-m.sigma_t() * inside_len);
+        else sum += f * eta * eta * intensity_towards(lp, r.position) / (dist * dist) * exp3(-m.sigma_t() * inside_len);
     }
     return sum;
 }
@@ -250,6 +275,7 @@ dvec3 integrate_segment(const TransportContext& c, uint32_t medium, const dvec3&
     solver::ReceiverLine line;
     line.origin = origin, line.dir = d;
     line.t_lo = c.ray_eps, line.t_hi = std::max(c.ray_eps, pdf.s_out - c.ray_eps);  // receivers ε_len inside (§10)
+    line.l_at_infinity = false;
     double anchor[64];
     for (uint32_t k = 0; k < n && k < 64; ++k)
         anchor[k] = std::clamp(pdf.sample((k + rng.next_double()) / n), line.t_lo, line.t_hi);
@@ -259,17 +285,18 @@ dvec3 integrate_segment(const TransportContext& c, uint32_t medium, const dvec3&
     dvec3 sum(0.0);
     for (const Light& light : c.scene->lights) {
         LightPoint lp = sample_light(light, mesh.bound_center, mesh.bound_radius, rng);
+        line.l_at_infinity = lp.at_infinity;
         std::vector<solver::TracedPiece>& found = scratch.found;
         found.clear();
         for (uint32_t k = 0; k < n && k < 64; ++k) {
             const double s = anchor[k];
             ++stats.receivers;
             r.position = line.at(s);
-            solver::find_connections(mesh, r.position, lp.y, c.settings.solver, scratch.connections, stats.solver);
+            solver::find_connections(mesh, r.position, lp.y, c.settings.solver, scratch.connections, stats.solver, lp.at_infinity);
             stats.connections += scratch.connections.size();
             const std::vector<solver::Connection> roots = scratch.connections;  // tracing reuses the scratch
             for (const solver::Connection& root : roots) {
-                const int sign = solver::branch_sign(mesh, root, r.position, lp.y);
+                const int sign = solver::branch_sign(mesh, root, r.position, lp.y, lp.at_infinity);
                 bool known = false;
                 for (const solver::TracedPiece& x : found) known = known || solver::on_piece(mesh, x, s, root, sign);
                 if (known) {
@@ -359,13 +386,20 @@ dvec3 direct_outside(const TransportContext& c, const dvec3& x, const dvec3& n, 
     dvec3 sum(0.0);
     for (const Light& l : c.scene->lights) {
         double u0 = rng.next_double(), u1 = rng.next_double();
+        if (l.at_infinity()) {
+            const dvec3 w = -l.direction;
+            double cos = glm::dot(n, w);
+            if (cos <= 0 || !ray_clear(c, x, w)) continue;
+            sum += albedo * k_inv_pi * l.intensity * cos;
+            continue;
+        }
         dvec3 to_c = l.position - x;
         double dist = glm::length(to_c);
         if (!(l.radius > 0)) {
             dvec3 w = to_c / dist;
             double cos = glm::dot(n, w);
             if (cos <= 0 || !segment_clear(c, x, l.position)) continue;
-            sum += albedo * k_inv_pi * l.intensity * cos / (dist * dist);
+            sum += albedo * k_inv_pi * l.intensity * spot_falloff(l, -w) * cos / (dist * dist);
             continue;
         }
         if (dist <= l.radius) continue;

@@ -3,6 +3,8 @@
 // 16·(member count) with no padding. tests/parity/layout_probe_test.cpp checks the same numbers on the device.
 #include "shared/layouts.h"
 
+#include "scene/scene.h"
+
 #include <cstddef>
 #include <type_traits>
 
@@ -64,9 +66,14 @@ SNELL_STD430_MEMBER(GpuMedium, scale, 4);
 SNELL_STD430_SIZE(GpuMaterial, 1);
 SNELL_STD430_MEMBER(GpuMaterial, albedo_kind, 0);
 
-SNELL_STD430_SIZE(GpuLight, 2);
+SNELL_STD430_SIZE(GpuLight, 4);
 SNELL_STD430_MEMBER(GpuLight, position_radius, 0);
 SNELL_STD430_MEMBER(GpuLight, intensity, 1);
+SNELL_STD430_MEMBER(GpuLight, direction_kind, 2);
+SNELL_STD430_MEMBER(GpuLight, spot_cone, 3);
+static_assert(gpu_layout::SNELL_LIGHT_POINT == uint32_t(LightType::point) &&
+              gpu_layout::SNELL_LIGHT_DIRECTIONAL == uint32_t(LightType::directional) &&
+              gpu_layout::SNELL_LIGHT_SPOT == uint32_t(LightType::spot), "GpuLight kinds are snell::LightType's values");
 
 SNELL_STD430_SIZE(GpuFrame, 8);
 SNELL_STD430_MEMBER(GpuFrame, camera_position, 0);

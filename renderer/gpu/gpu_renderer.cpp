@@ -5,6 +5,7 @@
 #include "gpu/gpu_scene.h"
 #include "gpu/solver_data.h"
 #include "gpu/vk_resources.h"
+#include "scene/scene_analysis.h"
 #include "spirv/render.h"
 
 #include <algorithm>
@@ -189,6 +190,7 @@ struct GpuRenderer::Impl {
             bool sphere = false;
             for (const Light& l : s.lights) sphere |= l.radius > 0;
             if (!sphere) throw Error(s.source + ": method pathtrace needs a sphere light (SNELL_light_sphere radius > 0)");
+            if (std::string why = pathtrace_directional_problem(s); !why.empty()) throw Error(why);
         }
         if (!rs.solver.use_tree || !rs.solver.cull_sidedness || !rs.solver.cull_critical || !rs.solver.cull_spindle ||
             !rs.solver.cull_hcone)

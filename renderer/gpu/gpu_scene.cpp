@@ -14,7 +14,16 @@ glm::vec4 v4(const glm::dvec3& v, double w = 0.0) { return glm::vec4(float(v.x),
 
 void update_gpu_lights_and_media(const Scene& scene, GpuSceneData& d) {
     d.lights.clear();
-    for (const Light& l : scene.lights) d.lights.push_back({v4(l.position, l.radius), v4(l.intensity)});
+    for (const Light& l : scene.lights) {
+        GpuLight g{v4(l.position, l.radius), v4(l.intensity), v4(glm::dvec3(0.0), double(uint32_t(l.type))), v4(glm::dvec3(0.0))};
+        if (l.type != LightType::point) g.direction_kind = v4(l.direction, double(uint32_t(l.type)));
+        if (l.at_infinity()) g.position_radius = v4(-l.direction, 0.0);  // ω_L, towards the light
+        if (l.type == LightType::spot) {
+            const glm::dvec2 so = spot_scale_offset(l);
+            g.spot_cone = glm::vec4(float(so.x), float(so.y), 0.0f, 0.0f);
+        }
+        d.lights.push_back(g);
+    }
     for (size_t i = 0; i < scene.media.size() && i < d.media.size(); ++i) {
         const Medium& m = scene.media[i];
         d.media[i].sigma_s_g = v4(m.sigma_s, m.g);

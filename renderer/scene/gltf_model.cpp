@@ -562,11 +562,11 @@ void add_light(Context& ctx, const tinygltf::Model& m, int index, const glm::dma
         ctx.error(who, "KHR_lights_punctual light " + std::to_string(index) + " does not exist");
     const tinygltf::Light& l = m.lights[size_t(index)];
     std::string lw = named("KHR_lights_punctual.lights", size_t(index), l.name);
-    if (l.type != "point") {
-        ctx.warn_once("light:" + l.type, "'" + l.type + "' lights are not modelled yet and are ignored (" + lw + ")");
-        return;
-    }
     Light light;
+    if (l.type == "point") light.type = LightType::point;
+    else if (l.type == "directional") light.type = LightType::directional;
+    else if (l.type == "spot") light.type = LightType::spot;
+    else ctx.error(lw, "type '" + l.type + "' is not one of KHR_lights_punctual's point, directional, spot");
     light.name = l.name.empty() ? lw : l.name;
     glm::dvec3 color(1.0);  // tinygltf 2.7 leaves an absent color empty: apply the [1,1,1] default
     if (!l.color.empty()) {
@@ -579,11 +579,28 @@ void add_light(Context& ctx, const tinygltf::Model& m, int index, const glm::dma
     if (!std::isfinite(l.intensity) || l.intensity < 0) ctx.error(lw, "intensity must be finite and >= 0");
     light.intensity = color * l.intensity;
     if (const tinygltf::Value* sphere = ext_object(l.extensions, "SNELL_light_sphere")) {
+        if (light.type != LightType::point) ctx.error(lw, "SNELL_light_sphere applies to point lights only, not " + l.type);
         if (!sphere->IsObject()) ctx.error(lw, "SNELL_light_sphere is not an object");
         light.radius = number_field(ctx, *sphere, "radius", lw + " SNELL_light_sphere").value_or(0.0);
         if (light.radius < 0) ctx.error(lw, "SNELL_light_sphere radius must be >= 0");
     }
     light.position = glm::dvec3(world[3]);
+    if (light.type != LightType::point) {
+        // Directional and spot lights shine along the node's local −Z, a direction (scale does not move it).
+        const glm::dvec3 minus_z = -glm::dvec3(world[2]);
+        const double len = glm::length(minus_z);
+        if (!(len > 0) || !std::isfinite(len)) ctx.error(who, "the transform of " + lw + " has no -Z direction (zero scale)");
+        light.direction = minus_z / len;
+    }
+    if (light.type == LightType::spot) {
+        // The specification: 0 <= innerConeAngle < outerConeAngle <= pi/2.
+        const double inner = l.spot.innerConeAngle, outer = l.spot.outerConeAngle;
+        if (!std::isfinite(outer) || !(outer > 0) || !(outer <= 0.5 * k_pi))
+            ctx.error(lw, "spot outerConeAngle must lie in (0, pi/2], not " + std::to_string(outer));
+        if (!std::isfinite(inner) || !(inner >= 0) || !(inner < outer))
+            ctx.error(lw, "spot innerConeAngle must lie in [0, outerConeAngle), not " + std::to_string(inner));
+        light.inner_cone = inner, light.outer_cone = outer;
+    }
     ctx.scene->lights.push_back(light);
 }
 

@@ -39,17 +39,40 @@ struct Material {
     glm::vec3 albedo{0.8f};          ///< Lambertian albedo for opaque surfaces (baseColorFactor × texture mean)
 };
 
-/// A point light, or a uniform sphere of the same total power when radius > 0 (radiance I/(π r²)).
-struct Light {
-    std::string name;
-    glm::dvec3 position{0.0};
-    glm::dvec3 intensity{1.0};   ///< radiant intensity, W/sr, linear RGB (glTF intensity · color)
-    double radius = 0.0;         ///< 0 = point light
-    bool is_default = false;     ///< placed by add_default_light (the file has no light), not read from the file
+/// KHR_lights_punctual's light types. The values are those of GpuLight's kind (shaders/shared/layouts.h).
+enum class LightType : uint32_t {
+    point = 0,        ///< a point light, or a sphere light when radius > 0
+    directional = 1,  ///< a light at infinity: a collimated beam along `direction`
+    spot = 2,         ///< a point light with the glTF cone falloff about `direction`
 };
 
-/// The kind of a light as `snell info` and the viewer overlay name it: "point" or "sphere", with "default "
-/// in front for the light add_default_light placed.
+/// A point light, or a uniform sphere of the same total power when radius > 0 (radiance I/(π r²)); a directional
+/// light (a beam along `direction`); or a spot light (a point light whose intensity falls off away from `direction`).
+struct Light {
+    std::string name;
+    LightType type = LightType::point;
+    glm::dvec3 position{0.0};    ///< point and spot lights (unused for directional lights)
+    glm::dvec3 direction{0.0, 0.0, -1.0};  ///< directional and spot: unit world direction the light travels (node −Z)
+    glm::dvec3 intensity{1.0};   ///< point, spot: radiant intensity, W/sr; directional: irradiance on a surface facing
+                                 ///< the beam, W/m²; linear RGB (glTF intensity · color)
+    double radius = 0.0;         ///< 0 = point light (point lights only)
+    double inner_cone = 0.0;     ///< spot: full intensity within this angle of `direction` (radians)
+    double outer_cone = 0.7853981633974483;  ///< spot: no light beyond this angle (radians, glTF default π/4)
+    bool is_default = false;     ///< placed by add_default_light (the file has no light), not read from the file
+
+    bool at_infinity() const { return type == LightType::directional; }
+};
+
+/// The glTF specification's smooth spot falloff for a spot light's cone, as the pair (scale, offset) of its
+/// recommended implementation: the factor is clamp(cos θ·scale + offset, 0, 1)², θ the angle from the axis.
+glm::dvec2 spot_scale_offset(const Light& light);
+
+/// The factor of KHR_lights_punctual's spot falloff for the unit direction `w` in which light leaves the light
+/// (1 for other light types).
+double spot_falloff(const Light& light, const glm::dvec3& w);
+
+/// The kind of a light as `snell info` and the viewer overlay name it: "point", "sphere", "directional" or "spot",
+/// with "default " in front for the light add_default_light placed.
 std::string light_kind(const Light& light);
 
 /// One medium boundary: a contiguous triangle range, closed and outward oriented (checked at load).

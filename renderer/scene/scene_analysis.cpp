@@ -75,6 +75,10 @@ SceneAnalysis analyze_scene(const Scene& s) {
         if (!ba.convex || ba.occluder_triangles) a.needs_inner_visibility = true;
     for (const Light& l : s.lights)
         if (l.radius > 0) a.sphere_lights = true;
+    for (const Light& l : s.lights) {
+        a.directional_lights = a.directional_lights || l.type == LightType::directional;
+        a.spot_lights = a.spot_lights || l.type == LightType::spot;
+    }
     return a;
 }
 
@@ -94,8 +98,20 @@ std::vector<std::string> SceneAnalysis::machinery() const {
                                            : "no visibility test V->P (convex boundaries without occluders)");
     if (occluders_in_media) m.push_back("surface receivers on opaque surfaces inside media");
     if (opaque_outside) m.push_back("direct lighting with shadow rays on opaque surfaces outside media");
-    m.push_back(sphere_lights ? "spherical-light sampling" : "point lights only");
+    if (directional_lights) m.push_back("directional lights: connections to a light at infinity (fixed w_L, collimated D)");
+    if (spot_lights) m.push_back("spot lights: the glTF cone falloff on the direction leaving the light, per root");
+    if (directional_lights || spot_lights) m.push_back(sphere_lights ? "spherical-light sampling" : "no sphere lights");
+    else m.push_back(sphere_lights ? "spherical-light sampling" : "point lights only");
     return m;
+}
+
+std::string pathtrace_directional_problem(const Scene& scene) {
+    for (const Light& l : scene.lights)
+        if (l.at_infinity())
+            return scene.source + ": method pathtrace cannot reach the directional light '" + l.name +
+                   "': it reaches lights by hitting them, and a light at infinity without angular size is hit by no "
+                   "sampled ray (use walter or naive)";
+    return "";
 }
 
 } // namespace snell

@@ -34,6 +34,8 @@ struct SceneAnalysis {
     bool flat_boundaries = false;      ///< some boundary triangle uses the 1-D Newton solver
     bool occluders_in_media = false;   ///< V→P visibility needed
     bool sphere_lights = false;        ///< some light has radius > 0
+    bool directional_lights = false;   ///< some light is directional (at infinity)
+    bool spot_lights = false;          ///< some light is a spot light
     bool needs_inner_visibility = false; ///< some boundary is non-convex or holds occluders
     std::vector<BoundaryAnalysis> boundaries;
 
@@ -42,5 +44,9 @@ struct SceneAnalysis {
 };
 
 SceneAnalysis analyze_scene(const Scene& scene);
+
+/// Why method pathtrace cannot render the scene's directional lights ("" when there are none): it reaches lights by
+/// hitting them, and a light at infinity without angular size is hit by no sampled ray.
+std::string pathtrace_directional_problem(const Scene& scene);
 
 } // namespace snell

@@ -99,7 +99,7 @@ void validate_scene(Context& ctx) {
     // Lights outside every medium (method.md connects exactly one boundary crossing).
     const double touch = 1e-6 * scene_scale;  // 10^3·ε_len with ε_len = 1e-9·S (method.md §1.6, §10)
     for (const Light& l : s.lights)
-        for (size_t b = 0; b < geo.size(); ++b) {
+        for (size_t b = 0; b < geo.size() && !l.at_infinity(); ++b) {  // a light at infinity is outside everything
             std::string who = "light '" + l.name + "'";
             bool near = inside_bounds(geo[b].bounds, l.position, l.radius + touch);
             if (near && point_inside_mesh(l.position, geo[b].positions, geo[b].triangles))

@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace snell::solver {
 
@@ -22,6 +23,8 @@ struct Query {
     CullFrame frame;
     TriangleQuery tq;
     bool index_matched;
+    bool scalar;                            ///< index-matched or light at infinity: the scalar culls of cull.h, not
+                                            ///< the fused ones (whose spindle is the segment V–L's)
     std::vector<Root>& roots;               ///< per-thread scratch, cleared per query (no allocation per query)
     std::vector<uint32_t>& root_triangle;
     FusedCull fused;
@@ -33,6 +36,15 @@ bool triangle_survives(Query& q, const SolverTriangle& t) {
     if (t.sliver) return false;
     if (q.index_matched) {
         if (q.o.cull_sidedness && cull_plane_sidedness(q.frame, t)) return ++q.stats.triangles_culled[0], false;
+        return true;
+    }
+    if (q.scalar) {
+        // The fused order (§6.6): plane sidedness, H-cone, spindle, critical angle.
+        if (q.o.cull_sidedness && cull_plane_sidedness(q.frame, t)) return ++q.stats.triangles_culled[0], false;
+        const SphereView sv = view_sphere(q.frame, t.center, t.radius);
+        if (q.o.cull_hcone && cull_half_vector_cone(q.frame, sv, t.cone)) return ++q.stats.triangles_culled[1], false;
+        if (q.o.cull_spindle && cull_spindle_exact(q.frame, t.center, t.radius)) return ++q.stats.triangles_culled[2], false;
+        if (q.o.cull_critical && cull_critical_angle(q.frame, sv, t.cone)) return ++q.stats.triangles_culled[3], false;
         return true;
     }
     switch (cull_triangle_fused(q.fused, t)) {
@@ -64,8 +76,20 @@ bool node_survives(Query& q, const PnNode& n) {
     if (q.index_matched) {
         SphereView sv = view_sphere(q.frame, n.center, n.radius);
         if (q.o.cull_sidedness && cull_cone_sidedness(sv, n.cone)) return ++q.stats.nodes_culled[0], false;
-        // Zero-width spindle: the straight segment itself.
-        return !(q.o.cull_spindle && point_segment_distance(n.center, q.frame.v, q.frame.l) > n.radius * (1 + 1e-12));
+        // Zero-width spindle: the straight segment itself (a ray from V along ω_L for a light at infinity: the segment
+        // to V + 2(|C − V| + r)ω_L holds every point of the ray within r of C).
+        const glm::dvec3 far = q.frame.l_at_infinity ? q.frame.v + 2 * (glm::length(n.center - q.frame.v) + n.radius) * q.frame.l
+                                                     : q.frame.l;
+        return !(q.o.cull_spindle && point_segment_distance(n.center, q.frame.v, far) > n.radius * (1 + 1e-12));
+    }
+    if (q.scalar) {
+        // The fused order (§6.6): cone sidedness, critical angle, spindle, H-cone.
+        const SphereView sv = view_sphere(q.frame, n.center, n.radius);
+        if (q.o.cull_sidedness && cull_cone_sidedness(sv, n.cone)) return ++q.stats.nodes_culled[0], false;
+        if (q.o.cull_critical && cull_critical_angle(q.frame, sv, n.cone)) return ++q.stats.nodes_culled[1], false;
+        if (q.o.cull_spindle && cull_spindle_node(q.frame, sv, n.center, n.radius)) return ++q.stats.nodes_culled[2], false;
+        if (q.o.cull_hcone && cull_half_vector_cone(q.frame, sv, n.cone)) return ++q.stats.nodes_culled[3], false;
+        return true;
     }
     switch (cull_node_fused(q.fused, n)) {
     case Culled::none: return true;
@@ -84,7 +108,7 @@ void solve_survivor(Query& q, uint32_t index) {
     if (q.index_matched) {
         ++q.stats.triangles_solved;
         glm::dvec3 p;
-        if (!segment_hits_plane(t, q.tq.v, q.tq.l, p)) return;
+        if (!segment_hits_plane(t, q.tq.v, q.tq.l, p, q.tq.l_at_infinity)) return;
         glm::dvec2 uv = barycentrics(t, p);
         double beta = band_width(q.tq, p);
         if (!inside_owned(t, uv, beta)) return;
@@ -104,7 +128,7 @@ void solve(Query& q, uint32_t index) {
 
 /// The triangles of a leaf, culled four at a time (cull_triangle_fused4) and solved in order.
 void solve_leaf(Query& q, const PnNode& n) {
-    if (q.index_matched || n.count > 4) {
+    if (q.scalar || n.count > 4) {
         for (uint32_t t = n.first; t < n.first + n.count; ++t) solve(q, t);
         return;
     }
@@ -130,21 +154,21 @@ void solve_leaf(Query& q, const PnNode& n) {
 // Whether the point lies inside is left to the half-open ownership test (§4.7): rejecting slightly
 // negative barycentrics here left gaps at shared vertices and edges, where rounding put the hit outside every
 // incident triangle (tests/solver/hard_cases_geometry_test.cpp, RootsOnSharedEdges).
-bool segment_hits_plane(const SolverTriangle& t, const glm::dvec3& v, const glm::dvec3& l, glm::dvec3& p) {
-    glm::dvec3 d = l - v, e1 = t.p1 - t.p0, e2 = t.p2 - t.p0;
+bool segment_hits_plane(const SolverTriangle& t, const glm::dvec3& v, const glm::dvec3& l, glm::dvec3& p, bool l_at_infinity) {
+    glm::dvec3 d = light_offset(l, l_at_infinity, v), e1 = t.p1 - t.p0, e2 = t.p2 - t.p0;
     glm::dvec3 pv = glm::cross(d, e2);
     double det = glm::dot(e1, pv);
     if (std::abs(det) < 1e-300) return false;
     glm::dvec3 tv = v - t.p0;
     glm::dvec3 qv = glm::cross(tv, e1);
     double s = glm::dot(e2, qv) / det;
-    if (!(s > 0 && s < 1)) return false;
+    if (!(s > 0 && (s < 1 || l_at_infinity))) return false;
     p = v + s * d;
     return true;
 }
 
 bool build_connection(const BoundaryMesh& mesh, uint32_t triangle, const Root& r, const glm::dvec3& v, const glm::dvec3& l,
-                      const SolverOptions& o, Connection& c, SolverStats& stats) {
+                      const SolverOptions& o, Connection& c, SolverStats& stats, bool l_at_infinity) {
     const SolverTriangle& t = mesh.triangles[triangle];
     const double eta = mesh.eta;
     const double eps_len = tol::length_rel * mesh.scale;
@@ -159,14 +183,22 @@ bool build_connection(const BoundaryMesh& mesh, uint32_t triangle, const Root& r
     c.n_g = t.ng;
     c.n_s = t.flat ? t.ng : glm::normalize((1.0 - r.uv.x - r.uv.y) * t.n0 + r.uv.x * t.n1 + r.uv.y * t.n2);
     // The receiver the root was solved for: V pushed under this triangle's plane when it lies on it (§10).
-    glm::dvec3 to_v = effective_receiver(t, v, eps_len) - r.p, to_l = l - r.p;
-    c.d_v = glm::length(to_v), c.d_l = glm::length(to_l);
+    glm::dvec3 to_v = effective_receiver(t, v, eps_len) - r.p, to_l = light_offset(l, l_at_infinity, r.p);
+    c.d_v = glm::length(to_v), c.d_l = l_at_infinity ? std::numeric_limits<double>::infinity() : glm::length(to_l);
     if (!(c.d_v > eps_len) || !(c.d_l > eps_len)) return false;
-    c.w_v = to_v / c.d_v, c.w_l = to_l / c.d_l;
+    c.w_v = to_v / c.d_v, c.w_l = l_at_infinity ? l : to_l / c.d_l;
     c.cos_l = glm::dot(c.w_l, c.n_s);
     c.cos_v = -glm::dot(c.w_v, c.n_s);
     if (!(c.cos_l > tol::grazing) || !(c.cos_v > 0)) return false;  // grazing: T → 0 and D → ∞ (§8.5)
     c.transmittance = fresnel_transmittance_connection(c.cos_l, c.cos_v, eta);
+    if (l_at_infinity) {
+        // D∞ (method.md §8.4, derived in effective_distance.cpp); a straight beam keeps its cross-section, D∞ = 1.
+        if (index_matched) c.D = 1.0;
+        else if (t.flat) c.D = effective_distance_flat_at_infinity(c.cos_l, c.cos_v, eta);
+        else c.D = effective_distance_ray_differential_at_infinity(t, r.p, c.w_v, c.w_l, c.d_v, eta);
+        // No clamp: d_eff_min is a distance, and a beam has none (solver_types.h).
+        return c.D > 0 && std::isfinite(c.D);
+    }
     if (index_matched) c.D = (c.d_v + c.d_l) * (c.d_v + c.d_l);
     else if (t.flat) c.D = effective_distance_flat(c.d_v, c.d_l, c.cos_l, c.cos_v, eta);
     else c.D = effective_distance_ray_differential(t, r.p, c.w_v, c.w_l, c.d_v, c.d_l, eta);
@@ -180,19 +212,22 @@ bool build_connection(const BoundaryMesh& mesh, uint32_t triangle, const Root& r
 }
 
 void find_connections(const BoundaryMesh& mesh, const glm::dvec3& v, const glm::dvec3& l, const SolverOptions& o,
-                      std::vector<Connection>& out, SolverStats& stats) {
+                      std::vector<Connection>& out, SolverStats& stats, bool l_at_infinity) {
     out.clear();
     ++stats.queries;
     if (mesh.triangles.empty()) return;
     thread_local std::vector<Root> roots;
     thread_local std::vector<uint32_t> root_triangle;
     roots.clear(), root_triangle.clear();
-    Query q{mesh, o, stats, make_cull_frame(v, l, mesh.eta), {}, std::abs(mesh.eta - 1.0) < tol::index_matched, roots, root_triangle, {}};
-    q.fused = make_fused_cull(q.frame, o);
+    const bool index_matched = std::abs(mesh.eta - 1.0) < tol::index_matched;
+    Query q{mesh, o, stats, make_cull_frame(v, l, mesh.eta, l_at_infinity), {}, index_matched, index_matched || l_at_infinity,
+            roots, root_triangle, {}};
+    if (!q.scalar) q.fused = make_fused_cull(q.frame, o);
     q.tq.v = v, q.tq.l = l, q.tq.eta = mesh.eta;
+    q.tq.l_at_infinity = l_at_infinity;
     q.tq.sigma = mesh.eta > 1 ? 1.0 : -1.0;
     q.tq.eps_len = tol::length_rel * mesh.scale;
-    if (glm::length(l - v) < q.tq.eps_len) return;
+    if (!l_at_infinity && glm::length(l - v) < q.tq.eps_len) return;
 
     if (!o.use_tree) {
         for (uint32_t t = 0; t < mesh.triangles.size(); ++t) solve(q, t);
@@ -213,7 +248,7 @@ void find_connections(const BoundaryMesh& mesh, const glm::dvec3& v, const glm::
                 ++stats.stack_overflows;  // counted, never silent; trees are ~log2(n/4) deep
                 continue;
             }
-            if (q.index_matched) {
+            if (q.scalar) {
                 const bool keep_left = node_survives(q, mesh.nodes[n.left]), keep_right = node_survives(q, mesh.nodes[n.right]);
                 if (keep_right) stack[sp++] = n.right;
                 if (keep_left) stack[sp++] = n.left;
@@ -252,7 +287,7 @@ void find_connections(const BoundaryMesh& mesh, const glm::dvec3& v, const glm::
 
     for (size_t i = 0; i < q.roots.size(); ++i) {
         Connection c;
-        if (!build_connection(mesh, q.root_triangle[i], q.roots[i], v, l, o, c, stats)) continue;
+        if (!build_connection(mesh, q.root_triangle[i], q.roots[i], v, l, o, c, stats, l_at_infinity)) continue;
         if (out.size() >= k_max_connections) {
             ++stats.root_overflows;
             continue;

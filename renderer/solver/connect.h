@@ -14,17 +14,22 @@ namespace snell::solver {
 inline constexpr size_t k_max_connections = 16;
 
 /// Segment V–L against a triangle's plane (Möller–Trumbore, double): the straight connection of an index-matched
-/// boundary, at parameter s ∈ (0, 1); whether it lies inside the triangle is the caller's ownership test.
-bool segment_hits_plane(const SolverTriangle& t, const glm::dvec3& v, const glm::dvec3& l, glm::dvec3& p);
+/// boundary, at parameter s ∈ (0, 1); whether it lies inside the triangle is the caller's ownership test. For a light
+/// at infinity, `l` is the unit ω_L and the ray V + s·ω_L, s > 0, is cut instead.
+bool segment_hits_plane(const SolverTriangle& t, const glm::dvec3& v, const glm::dvec3& l, glm::dvec3& p,
+                        bool l_at_infinity = false);
 
 /// Completes a root of triangle `triangle` for receiver `v` and light point `l` into a connection: directions,
 /// cosines, Fresnel transmittance and the effective distance (flat closed form, ray differentials, or the straight
 /// line of an index-matched boundary). False when a leg vanishes, the light leg grazes, or D is not finite.
+/// `l_at_infinity`: `l` is the unit direction ω_L towards a directional light; D is then D∞ (method.md §8.4).
 bool build_connection(const BoundaryMesh& mesh, uint32_t triangle, const Root& r, const glm::dvec3& v, const glm::dvec3& l,
-                      const SolverOptions& o, Connection& c, SolverStats& stats);
+                      const SolverOptions& o, Connection& c, SolverStats& stats, bool l_at_infinity = false);
 
-/// Finds all connections from receiver `v` (inside the medium) to light point `l` (outside). `out` is cleared.
+/// Finds all connections from receiver `v` (inside the medium) to light point `l` (outside), or, with
+/// `l_at_infinity`, to a light at infinity in the unit direction `l` (ω_L, from the scene towards the light).
+/// `out` is cleared.
 void find_connections(const BoundaryMesh& mesh, const glm::dvec3& v, const glm::dvec3& l, const SolverOptions& o,
-                      std::vector<Connection>& out, SolverStats& stats);
+                      std::vector<Connection>& out, SolverStats& stats, bool l_at_infinity = false);
 
 } // namespace snell::solver

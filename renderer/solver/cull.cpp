@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace snell::solver {
 
@@ -61,10 +62,11 @@ const EtaLimits& eta_limits(double eta) {
 
 } // namespace
 
-CullFrame make_cull_frame(const glm::dvec3& v, const glm::dvec3& l, double eta) {
+CullFrame make_cull_frame(const glm::dvec3& v, const glm::dvec3& l, double eta, bool l_at_infinity) {
     const EtaLimits& e = eta_limits(eta);
     CullFrame f;
     f.v = v, f.l = l, f.eta = eta;
+    f.l_at_infinity = l_at_infinity;
     f.sigma = eta > 1 ? 1.0 : -1.0;
     f.kappa = std::min(eta, 1.0 / eta);
     f.theta_v_max = e.theta_v_max;
@@ -77,11 +79,28 @@ CullFrame make_cull_frame(const glm::dvec3& v, const glm::dvec3& l, double eta) 
     f.spindle_r = sd > 0 ? f.ell / (2 * sd) : 1e300;
     f.spindle_c = f.spindle_r * f.kappa;
     f.rho_max = 0.5 * f.ell * e.tan_half_delta;
+    if (l_at_infinity) {  // no segment V–L: the spindle tests use the cone from V (cull_spindle_node/exact)
+        f.ell = std::numeric_limits<double>::infinity();
+        f.axis = l, f.mid = v;
+        f.spindle_r = f.spindle_c = f.rho_max = std::numeric_limits<double>::infinity();
+    }
     return f;
 }
 
 SphereView view_sphere(const CullFrame& f, const glm::dvec3& center, double radius) {
     SphereView s;
+    if (f.l_at_infinity) {
+        // Every P sees a light at infinity in the one direction ω_L: θ_L = 0 whatever the sphere.
+        glm::dvec3 dv = f.v - center;
+        double lv = glm::length(dv);
+        if (lv <= radius) {
+            s.contains = true;
+            return s;
+        }
+        s.v_hat = dv / lv, s.l_hat = f.l;
+        s.sin_v = radius / lv, s.cos_v = std::sqrt(std::max(0.0, 1 - s.sin_v * s.sin_v));
+        return s;
+    }
     glm::dvec3 dv = f.v - center, dl = f.l - center;
     double lv = glm::length(dv), ll = glm::length(dl);
     if (lv <= radius || ll <= radius) {
@@ -121,6 +140,13 @@ double point_segment_distance(const glm::dvec3& p, const glm::dvec3& a, const gl
 }
 
 bool cull_spindle_node(const CullFrame& f, const SphereView& s, const glm::dvec3& center, double radius) {
+    // A light at infinity has no segment VL, and no capsule: the cone test below is the whole spindle (with θ_L = 0
+    // it says angle(P − V, ω_L) ≤ δ_max for some P in the sphere, the spindle's limit as L recedes along ω_L).
+    if (f.l_at_infinity) {
+        if (s.contains) return false;
+        Angle delta = angle_cs(f.kappa, std::sqrt(std::max(0.0, 1 - f.kappa * f.kappa)));
+        return angle_exceeds(s.v_hat, -s.l_hat, delta + angle_cs(s.cos_v, s.sin_v));
+    }
     // Every root lies within ρ_max of the segment VL (the spindle is inside that capsule).
     double slack = tol::angle * std::max(f.ell, 1e-300);
     if (point_segment_distance(center, f.v, f.l) - radius > f.rho_max + slack) return true;
@@ -131,6 +157,16 @@ bool cull_spindle_node(const CullFrame& f, const SphereView& s, const glm::dvec3
 }
 
 bool cull_spindle_exact(const CullFrame& f, const glm::dvec3& center, double radius) {
+    if (f.l_at_infinity) {
+        // The lemon's limit is the cone {P : angle(P − V, ω_L) ≤ δ_max}; the sphere misses it when its centre's
+        // direction from V is farther from ω_L than δ_max plus the sphere's angular radius seen from V.
+        glm::dvec3 dv = f.v - center;
+        double lv = glm::length(dv);
+        if (lv <= radius) return false;
+        double sin_r = radius / lv;
+        Angle delta = angle_cs(f.kappa, std::sqrt(std::max(0.0, 1 - f.kappa * f.kappa)));
+        return angle_exceeds(dv / lv, -f.l, delta + angle_cs(std::sqrt(std::max(0.0, 1 - sin_r * sin_r)), sin_r));
+    }
     // Distance from the sphere centre to the convex lemon z² + (ρ + c)² <= R² (method.md §6.4).
     glm::dvec3 q = center - f.mid;
     double z = glm::dot(q, f.axis);
@@ -159,7 +195,8 @@ bool cull_half_vector_cone(const CullFrame& f, const SphereView& s, const Normal
 }
 
 bool cull_plane_sidedness(const CullFrame& f, const SolverTriangle& t) {
-    return !(glm::dot(f.l - t.p0, t.ng) > 0 && glm::dot(f.v - t.p0, t.ng) < 0);
+    const glm::dvec3 to_l = f.l_at_infinity ? f.l : f.l - t.p0;  // L above the plane, or ω_L pointing out of it
+    return !(glm::dot(to_l, t.ng) > 0 && glm::dot(f.v - t.p0, t.ng) < 0);
 }
 
 } // namespace snell::solver

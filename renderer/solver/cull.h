@@ -11,7 +11,9 @@ namespace snell::solver {
 
 /// Per-query constants shared by every test: V, L, η and the derived limits of method.md §1.4.
 struct CullFrame {
-    glm::dvec3 v{0.0}, l{0.0};
+    glm::dvec3 v{0.0};
+    glm::dvec3 l{0.0};          ///< the light point L, or the unit ω_L towards a light at infinity
+    bool l_at_infinity = false;  ///< directional light: θ_L = 0 from every set, the spindle is a cone from V (below)
     double eta = 1.5;
     double sigma = 1.0;        ///< sgn(η − 1)
     double kappa = 1.0 / 1.5;  ///< min(η, 1/η) = cos δ_max
@@ -21,12 +23,12 @@ struct CullFrame {
     double rho_max = 0;        ///< spindle's largest radius (ℓ/2)·tan(δ_max/2)
     double spindle_r = 0;      ///< R = ℓ/(2 sin δ_max)
     double spindle_c = 0;      ///< c = R κ
-    double ell = 0;            ///< |L − V|
+    double ell = 0;            ///< |L − V| (infinite for a light at infinity; the spindle terms are then unused)
     glm::dvec3 axis{0.0};      ///< (L − V)/ℓ
     glm::dvec3 mid{0.0};       ///< (V + L)/2
 };
 
-CullFrame make_cull_frame(const glm::dvec3& v, const glm::dvec3& l, double eta);
+CullFrame make_cull_frame(const glm::dvec3& v, const glm::dvec3& l, double eta, bool l_at_infinity = false);
 
 /// Angles of a bounding sphere seen from V and L (method.md §6.1).
 struct SphereView {
@@ -42,9 +44,11 @@ SphereView view_sphere(const CullFrame& f, const glm::dvec3& center, double radi
 bool cull_cone_sidedness(const SphereView& s, const NormalCone& cone);
 /// §6.3 critical-angle cone.
 bool cull_critical_angle(const CullFrame& f, const SphereView& s, const NormalCone& cone);
-/// §6.4 spindle for nodes: capsule distance and the bounding-sphere cone test.
+/// §6.4 spindle for nodes: capsule distance and the bounding-sphere cone test. For a light at infinity the spindle
+/// becomes the cone of half-angle δ_max about ω_L with apex V (angle(w_V, −ω_L) ≤ δ_max) and only the cone test runs.
 bool cull_spindle_node(const CullFrame& f, const SphereView& s, const glm::dvec3& center, double radius);
-/// §6.4 exact sphere-versus-spindle distance test (triangles).
+/// §6.4 exact sphere-versus-spindle distance test (triangles); for a light at infinity, the sphere against the cone
+/// of half-angle δ_max about ω_L with apex V.
 bool cull_spindle_exact(const CullFrame& f, const glm::dvec3& center, double radius);
 /// §6.5 half-vector cone.
 bool cull_half_vector_cone(const CullFrame& f, const SphereView& s, const NormalCone& cone);

@@ -13,8 +13,12 @@ double effective_distance_flat(double d_v, double d_l, double cos_l, double cos_
     return (d_v + eta * d_l) * ((cos_l / cos_v) * d_v + (cos_v / cos_l) * eta * d_l);
 }
 
-double effective_distance_ray_differential(const SolverTriangle& t, const glm::dvec3& p, const glm::dvec3& w_v,
-                                           const glm::dvec3& w_l, double d_v, double d_l, double eta) {
+namespace {
+
+/// The two backward ray differentials of §8.3 at the root, for an orthonormal pair u_1, u_2 ⊥ w_v: the change dP of
+/// the boundary point and dω_L of the outgoing direction per unit change of the backward ray's direction.
+void ray_differentials(const SolverTriangle& t, const glm::dvec3& p, const glm::dvec3& w_v, const glm::dvec3& w_l,
+                       double d_v, double eta, glm::dvec3 dp_out[2], glm::dvec3 dwl_out[2]) {
     const glm::dvec3 e1 = t.p1 - t.p0, e2 = t.p2 - t.p0;
     const double g11 = glm::dot(e1, e1), g12 = glm::dot(e1, e2), g22 = glm::dot(e2, e2);
     const double gdet = g11 * g22 - g12 * g12;
@@ -34,7 +38,6 @@ double effective_distance_ray_differential(const SolverTriangle& t, const glm::d
     // Any orthonormal pair perpendicular to w_v gives the same D (a general basis, valid at normal incidence).
     glm::dvec3 u_axes[2];
     orthonormal_basis(w_v, u_axes[0], u_axes[1]);
-    glm::dvec3 delta[2];
     for (int k = 0; k < 2; ++k) {
         const glm::dvec3& u = u_axes[k];
         // 1. the backward ray (direction −w_v perturbed by u) cut with the triangle plane
@@ -46,11 +49,37 @@ double effective_distance_ray_differential(const SolverTriangle& t, const glm::d
         glm::dvec3 dn = (dn_tilde - n_s * glm::dot(n_s, dn_tilde)) / n_len;
         // 5.–6. differentiate w_l = −η w_v + μ N_s with μ fixed by |w_l| = 1 (dw_v = −u)
         double dmu = eta * (mu / c_l) * (-glm::dot(u, n_s) + glm::dot(w_v, dn));
-        glm::dvec3 dwl = eta * u + dmu * n_s + mu * dn;
-        // 7. the outgoing ray's displacement perpendicular to w_l at distance d_L beyond P
-        delta[k] = dp - glm::dot(dp, w_l) * w_l + d_l * dwl;
+        dp_out[k] = dp;
+        dwl_out[k] = eta * u + dmu * n_s + mu * dn;
     }
+}
+
+} // namespace
+
+double effective_distance_ray_differential(const SolverTriangle& t, const glm::dvec3& p, const glm::dvec3& w_v,
+                                           const glm::dvec3& w_l, double d_v, double d_l, double eta) {
+    glm::dvec3 dp[2], dwl[2], delta[2];
+    ray_differentials(t, p, w_v, w_l, d_v, eta, dp, dwl);
+    // 7. the outgoing ray's displacement perpendicular to w_l at distance d_L beyond P
+    for (int k = 0; k < 2; ++k) delta[k] = dp[k] - glm::dot(dp[k], w_l) * w_l + d_l * dwl[k];
     return glm::length(glm::cross(delta[0], delta[1]));
+}
+
+// A light at infinity (method.md §8.4). Take a point light at distance R along ω_L with I = E·R², which gives the beam's
+// irradiance E at the medium as R → ∞. Its D of §8.1 is |Δ(u_1) × Δ(u_2)| with Δ = dP⊥ + d_L·dω_L, and d_L/R → 1:
+// D/R² → |dω_L(u_1) × dω_L(u_2)| =: D∞, since dP and dω_L do not depend on d_L (the root P and w_L tend to their
+// at-infinity values, which the solver finds directly). The irradiance T·η²·I/D → T·η²·E/D∞: no 1/d² from the light
+// and the boundary's focusing, dω_L, kept. On a flat facet (dN = 0) dω_L = η u + dμ N with
+// dμ = −η (μ/c_L)(u·N), and |dω_L(u_1) × dω_L(u_2)| = η²·cos θ_V/cos θ_L, which is the d_L² coefficient of §8.2's
+// D = (d_V + η d_L)((c_L/c_V) d_V + (c_V/c_L) η d_L): E = T·E·cos θ_L/cos θ_V, the beam's flux per area of the facet
+// (E cos θ_L, times T) spread over the refracted beam's cross-section per area (cos θ_V).
+double effective_distance_flat_at_infinity(double cos_l, double cos_v, double eta) { return eta * eta * cos_v / cos_l; }
+
+double effective_distance_ray_differential_at_infinity(const SolverTriangle& t, const glm::dvec3& p, const glm::dvec3& w_v,
+                                                       const glm::dvec3& w_l, double d_v, double eta) {
+    glm::dvec3 dp[2], dwl[2];
+    ray_differentials(t, p, w_v, w_l, d_v, eta, dp, dwl);
+    return glm::length(glm::cross(dwl[0], dwl[1]));
 }
 
 } // namespace snell::solver

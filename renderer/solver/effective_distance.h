@@ -16,4 +16,12 @@ double effective_distance_flat(double d_v, double d_l, double cos_l, double cos_
 double effective_distance_ray_differential(const SolverTriangle& t, const glm::dvec3& p, const glm::dvec3& w_v,
                                            const glm::dvec3& w_l, double d_v, double d_l, double eta);
 
+/// §8.4, a light at infinity: D∞ = lim D/d_L² as the light recedes along ω_L with I = E·d_L² (so the irradiance at V
+/// is T·η²·E/D∞, E the beam's irradiance). Flat: η²·cos θ_V/cos θ_L (unsigned cosines).
+double effective_distance_flat_at_infinity(double cos_l, double cos_v, double eta);
+
+/// §8.4 with shading normals: D∞ = |dω_L(u_1) × dω_L(u_2)|, the ray differential of §8.3 without its d_L-free terms.
+double effective_distance_ray_differential_at_infinity(const SolverTriangle& t, const glm::dvec3& p, const glm::dvec3& w_v,
+                                                       const glm::dvec3& w_l, double d_v, double eta);
+
 } // namespace snell::solver

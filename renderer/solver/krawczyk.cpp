@@ -35,10 +35,11 @@ Enclosure enclose(const SolverTriangle& t, const TriangleQuery& q, const Frame& 
     Enclosure e;
     const glm::dvec3 e1 = t.p1 - t.p0, e2 = t.p2 - t.p0;
     IVec3 p = ivec(t.p0) + u * ivec(e1) + v * ivec(e2);
-    IVec3 to_v = ivec(q.v) - p, to_l = ivec(q.l) - p;
-    Interval d_v = length(to_v), d_l = length(to_l);
+    // A light at infinity: w_L is the fixed ω_L (a point interval) and does not move with P.
+    IVec3 to_v = ivec(q.v) - p, to_l = q.l_at_infinity ? ivec(q.l) : ivec(q.l) - p;
+    Interval d_v = length(to_v), d_l = q.l_at_infinity ? Interval(1.0) : length(to_l);
     if (!(d_v.lo > 0) || !(d_l.lo > 0)) return e;
-    IVec3 w_v = to_v / d_v, w_l = to_l / d_l;
+    IVec3 w_v = to_v / d_v, w_l = q.l_at_infinity ? ivec(q.l) : to_l / d_l;
     IVec3 ht = Interval(q.eta) * w_v + w_l;
     Interval h_len = length(ht);
     Interval w = Interval(1.0) - u - v;
@@ -55,7 +56,7 @@ Enclosure enclose(const SolverTriangle& t, const TriangleQuery& q, const Frame& 
         for (int s = 0; s < 2; ++s) {
             IVec3 ie = ivec(es[s]);
             IVec3 dwv = Interval(-1.0) * ((ie - dot(w_v, ie) * w_v) / d_v);
-            IVec3 dwl = Interval(-1.0) * ((ie - dot(w_l, ie) * w_l) / d_l);
+            IVec3 dwl = q.l_at_infinity ? ivec(glm::dvec3(0.0)) : Interval(-1.0) * ((ie - dot(w_l, ie) * w_l) / d_l);
             IVec3 dht = Interval(q.eta) * dwv + dwl;
             IVec3 dh = (dht - dot(h, dht) * h) / h_len;
             IVec3 in = ivec(dn[s]);

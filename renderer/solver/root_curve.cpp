@@ -26,21 +26,23 @@ int det_sign(const SolverTriangle& t, const TriangleQuery& q, const glm::dvec2& 
     return det > 0 ? 1 : det < 0 ? -1 : 0;
 }
 
-TriangleQuery make_query(const BoundaryMesh& mesh, const SolverTriangle& t, const glm::dvec3& v, const glm::dvec3& l) {
+TriangleQuery make_query(const BoundaryMesh& mesh, const SolverTriangle& t, const glm::dvec3& v, const glm::dvec3& l,
+                         bool l_at_infinity) {
     TriangleQuery q;
     q.l = l, q.eta = mesh.eta;
+    q.l_at_infinity = l_at_infinity;
     q.sigma = mesh.eta > 1 ? 1.0 : -1.0;
     q.eps_len = tol::length_rel * mesh.scale;
     q.v = effective_receiver(t, v, q.eps_len);  // as solve_triangle sees it (§10)
     return q;
 }
 
-Probe probe(const BoundaryMesh& mesh, const SolverTriangle& t, const glm::dvec3& v, const glm::dvec3& l,
+Probe probe(const BoundaryMesh& mesh, const SolverTriangle& t, const glm::dvec3& v, const glm::dvec3& l, bool l_at_infinity,
             const glm::dvec2& predicted, SolverStats& stats, const glm::dvec3* near = nullptr) {
     Probe pr;
-    const TriangleQuery q = make_query(mesh, t, v, l);
+    const TriangleQuery q = make_query(mesh, t, v, l, l_at_infinity);
     if (std::abs(mesh.eta - 1.0) < tol::index_matched) {
-        if (!segment_hits_plane(t, v, l, pr.p)) return pr;
+        if (!segment_hits_plane(t, v, l, pr.p, l_at_infinity)) return pr;
         pr.uv = barycentrics(t, pr.p);
     } else if (t.flat) {
         uint32_t iterations = 0;
@@ -109,7 +111,7 @@ void trace_half_piece(const BoundaryMesh& mesh, const ReceiverLine& line, const 
     out.nodes.push_back({t0, start});
     ++stats.pieces_traced;
     int sign0 = 0;
-    if (shading) sign0 = det_sign(mesh.triangles[tri_index], make_query(mesh, mesh.triangles[tri_index], line.at(t0), l), start.uv);
+    if (shading) sign0 = det_sign(mesh.triangles[tri_index], make_query(mesh, mesh.triangles[tri_index], line.at(t0), l, line.l_at_infinity), start.uv);
 
     double t = t0, t_prev = t0, h = (shading ? to.first_step : to.first_step_flat) * len;
     glm::dvec2 uv = start.uv;
@@ -133,13 +135,13 @@ void trace_half_piece(const BoundaryMesh& mesh, const ReceiverLine& line, const 
         uint32_t cand = tri_index;
         glm::dvec2 uv_pred = uv;
         if (shading) cand = locate(mesh, tri_index, p_pred, uv_pred);
-        Probe pr = probe(mesh, mesh.triangles[cand], line.at(t_try), l, uv_pred, stats, &p_pred);
+        Probe pr = probe(mesh, mesh.triangles[cand], line.at(t_try), l, line.l_at_infinity, uv_pred, stats, &p_pred);
         // Gauss–Newton may land just outside the predicted triangle: relocate once from where it landed.
         if (shading && pr.converged && !pr.inside) {
             glm::dvec2 uv2;
             uint32_t c2 = locate(mesh, cand, pr.p, uv2);
             if (c2 != cand) {
-                Probe p2 = probe(mesh, mesh.triangles[c2], line.at(t_try), l, uv2, stats);
+                Probe p2 = probe(mesh, mesh.triangles[c2], line.at(t_try), l, line.l_at_infinity, uv2, stats);
                 if (p2.converged) pr = p2, cand = c2;
             }
         }
@@ -150,7 +152,7 @@ void trace_half_piece(const BoundaryMesh& mesh, const ReceiverLine& line, const 
                           (!shading || (pr.sign == sign0 && glm::length(pr.p - p_pred) <= std::max(0.2 * radius, 2.0 * glm::length(p - p_prev))));
         if (same && pr.inside) {
             Connection c;
-            if (build_connection(mesh, cand, Root{pr.p, pr.uv, true}, line.at(t_try), l, o, c, stats)) {
+            if (build_connection(mesh, cand, Root{pr.p, pr.uv, true}, line.at(t_try), l, o, c, stats, line.l_at_infinity)) {
                 out.nodes.push_back({t_try, c});
                 ++stats.piece_nodes;
                 if (cand != tri_index) ++stats.piece_crossings;
@@ -179,7 +181,7 @@ void trace_half_piece(const BoundaryMesh& mesh, const ReceiverLine& line, const 
                 // Inside the bracket, or its middle: where the root left by the ownership band of an edge, not by a
                 // barycentric turning negative, wb ≥ 0 and the secant points outside (the Vulkan twin found it).
                 if (!(tm > std::min(ta, tb) && tm < std::max(ta, tb))) tm = 0.5 * (ta + tb);
-                Probe pm = probe(mesh, mesh.triangles[tri_index], line.at(tm), l, uv, stats, &p);
+                Probe pm = probe(mesh, mesh.triangles[tri_index], line.at(tm), l, line.l_at_infinity, uv, stats, &p);
                 if (!pm.converged) break;
                 double wm = w_of(pm.uv);
                 pe = pm.p, uve = pm.uv;
@@ -196,7 +198,7 @@ void trace_half_piece(const BoundaryMesh& mesh, const ReceiverLine& line, const 
             out.end = PieceEnd::edge;
             out.t_end = 0.5 * (ta + tb);
             Connection c;
-            if (build_connection(mesh, tri_index, Root{pe, uve, true}, line.at(out.t_end), l, o, c, stats)) {
+            if (build_connection(mesh, tri_index, Root{pe, uve, true}, line.at(out.t_end), l, o, c, stats, line.l_at_infinity)) {
                 out.nodes.push_back({out.t_end, c});
                 ++stats.piece_nodes;
             }
@@ -213,10 +215,10 @@ void trace_half_piece(const BoundaryMesh& mesh, const ReceiverLine& line, const 
     ++stats.piece_ends[uint32_t(out.end)];
 }
 
-int branch_sign(const BoundaryMesh& mesh, const Connection& root, const glm::dvec3& v, const glm::dvec3& l) {
+int branch_sign(const BoundaryMesh& mesh, const Connection& root, const glm::dvec3& v, const glm::dvec3& l, bool l_at_infinity) {
     const SolverTriangle& t = mesh.triangles[root.triangle];
     if (t.flat || std::abs(mesh.eta - 1.0) < tol::index_matched) return 0;
-    return det_sign(t, make_query(mesh, t, v, l), root.uv);
+    return det_sign(t, make_query(mesh, t, v, l, l_at_infinity), root.uv);
 }
 
 bool on_piece(const BoundaryMesh& mesh, const TracedPiece& x, double t, const Connection& root, int sign) {

@@ -31,6 +31,7 @@ enum class PieceEnd : uint32_t {
 struct ReceiverLine {
     glm::dvec3 origin{0.0}, dir{0.0, 0.0, 1.0};
     double t_lo = 0, t_hi = 1;
+    bool l_at_infinity = false;  ///< the light its receivers connect to is at infinity (the `l` passed is then ω_L)
     glm::dvec3 at(double t) const { return origin + t * dir; }
 };
 
@@ -70,7 +71,8 @@ struct TracedPiece {
 
 /// The branch of a root: the sign of det(BᵀJ) at it for shading-normal triangles (the two roots born at a fold
 /// have opposite signs), 0 for flat and index-matched ones.
-int branch_sign(const BoundaryMesh& mesh, const Connection& root, const glm::dvec3& v, const glm::dvec3& l);
+int branch_sign(const BoundaryMesh& mesh, const Connection& root, const glm::dvec3& v, const glm::dvec3& l,
+                bool l_at_infinity = false);
 
 /// True when `root` of the receiver at t (branch `sign`) lies on piece x: a flat piece keeps one triangle, whose
 /// plane has one root per receiver; a shading-normal piece must pass within a node spacing (at least a quarter of

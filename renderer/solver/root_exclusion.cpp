@@ -70,12 +70,14 @@ TaylorModel taylor_model(const SolverTriangle& t, const TriangleQuery& q, const 
     const glm::dvec3 dn[2] = {t.n1 - t.n0, t.n2 - t.n0};
     const glm::dvec2 cu = (s.a + s.b + s.c) / 3.0;
     const glm::dvec3 p = t.p0 + cu.x * e[0] + cu.y * e[1];
-    const glm::dvec3 to_v = q.v - p, to_l = q.l - p;
-    const double dv_c = glm::length(to_v), dl_c = glm::length(to_l);
-    const double h_v = -glm::dot(q.v - t.p0, t.ng), h_l = glm::dot(q.l - t.p0, t.ng);
+    // A light at infinity: d_L = ∞ and w_L fixed, so every 1/d_L and 1/d_L² term below is 0 (h_l is then ω_L·N_g,
+    // used only for its sign and in unit_vector_curvature, whose result is divided by d_L² = ∞).
+    const glm::dvec3 to_v = q.v - p, to_l = light_offset(q, p);
+    const double dv_c = glm::length(to_v), dl_c = q.l_at_infinity ? std::numeric_limits<double>::infinity() : glm::length(to_l);
+    const double h_v = -glm::dot(q.v - t.p0, t.ng), h_l = glm::dot(light_offset(q, t.p0), t.ng);
     if (!(dv_c > 0) || !(dl_c > 0) || !(h_v > 0) || !(h_l > 0)) return m;
-    const double inv_dv = 1 / dv_c, inv_dl = 1 / dl_c;
-    const glm::dvec3 w_v = to_v * inv_dv, w_l = to_l * inv_dl;
+    const double inv_dv = 1 / dv_c, inv_dl = q.l_at_infinity ? 0.0 : 1 / dl_c;
+    const glm::dvec3 w_v = to_v * inv_dv, w_l = q.l_at_infinity ? q.l : to_l * inv_dl;
     const glm::dvec3 h_tilde = q.eta * w_v + w_l;
     const glm::dvec3 n_tilde = t.n0 + cu.x * dn[0] + cu.y * dn[1];
     // K(c) and its Jacobian ∂K/∂s = ∂h̃/∂s × Ñ + h̃ × ∂Ñ/∂s (∂w/∂s = −(I − w wᵀ) e_s / d, as residual_jacobian).

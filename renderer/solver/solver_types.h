@@ -14,15 +14,16 @@ namespace snell::solver {
 struct Connection {
     glm::dvec3 p{0.0};         ///< boundary point P (world)
     glm::dvec3 w_v{0.0};       ///< unit, from P to V (also the light's propagation direction at V)
-    glm::dvec3 w_l{0.0};       ///< unit, from P to L
+    glm::dvec3 w_l{0.0};       ///< unit, from P to L (the fixed ω_L of a light at infinity)
     glm::dvec3 n_s{0.0};       ///< unit outward shading normal at P
     glm::dvec3 n_g{0.0};       ///< unit outward geometric normal of the triangle
     glm::dvec2 uv{0.0};        ///< barycentrics of p in the triangle (the seed for following the root)
-    double d_v = 0, d_l = 0;   ///< |V − P|, |L − P|
+    double d_v = 0, d_l = 0;   ///< |V − P|, |L − P| (infinite for a light at infinity)
     double cos_l = 0;          ///< w_l·n_s > 0 (outside)
     double cos_v = 0;          ///< −w_v·n_s > 0 (inside)
     double transmittance = 0;  ///< 1 − F_r (shading normal)
-    double D = 0;              ///< effective-distance term: irradiance at V is T·eta²·I / D (method.md §8.1)
+    double D = 0;              ///< effective-distance term: irradiance at V is T·eta²·I / D (method.md §8.1); for a
+                               ///< light at infinity the dimensionless D∞ = lim D/d_L², irradiance T·eta²·E / D∞ (§8.4)
     uint32_t triangle = 0;     ///< index into the boundary's solver triangles
     uint32_t scene_triangle = 0;
     bool certified = true;     ///< false when the guaranteed oracle hit its depth cap (method.md §5.1)
@@ -44,7 +45,8 @@ struct SolverOptions {
     double heuristic_kappa = 0.25;    ///< κ_H (§5.2); tuned from the spec's 0.5 against the guaranteed oracle
                                       ///< and exhaustive search (see triangle_solve.cpp)
     int guaranteed_depth = 8;         ///< D_K (§1.6)
-    double d_eff_min = 0.0;           ///< effective-distance clamp (§8.6); 0 = off
+    double d_eff_min = 0.0;           ///< effective-distance clamp (§8.6); 0 = off. Point lights only: a beam from a
+                                      ///< light at infinity has no distance to clamp (its connections are never clamped)
 };
 
 /// Counters (summed over queries; per-thread copies are merged).

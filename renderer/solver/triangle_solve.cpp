@@ -41,9 +41,11 @@ glm::dvec2 barycentrics(const SolverTriangle& t, const glm::dvec3& p) {
 }
 
 glm::dvec2 straight_line_seed(const SolverTriangle& t, const TriangleQuery& q) {
-    double denom = glm::dot(q.l - q.v, t.ng);  // h_V + h_L > 0 after the plane sidedness test
+    // The line from V towards the light: to L, or along ω_L for a light at infinity.
+    const glm::dvec3 to_l = light_offset(q, q.v);
+    double denom = glm::dot(to_l, t.ng);  // h_V + h_L (or ω_L·N_g) > 0 after the plane sidedness test
     double s = denom != 0 ? glm::dot(t.p0 - q.v, t.ng) / denom : 0.5;
-    return barycentrics(t, q.v + s * (q.l - q.v));
+    return barycentrics(t, q.v + s * to_l);
 }
 
 bool inside_owned(const SolverTriangle& t, const glm::dvec2& uv, double beta) {
@@ -68,12 +70,12 @@ bool inside_owned(const SolverTriangle& t, const glm::dvec2& uv, double beta) {
 Residual evaluate_residual(const SolverTriangle& t, const TriangleQuery& q, const glm::dvec2& uv) {
     Residual r;
     r.p = t.p0 + uv.x * (t.p1 - t.p0) + uv.y * (t.p2 - t.p0);
-    glm::dvec3 to_v = q.v - r.p, to_l = q.l - r.p;
+    glm::dvec3 to_v = q.v - r.p, to_l = light_offset(q, r.p);
     r.d_v = glm::length(to_v);
-    r.d_l = glm::length(to_l);
+    r.d_l = q.l_at_infinity ? std::numeric_limits<double>::infinity() : glm::length(to_l);
     if (!(r.d_v > q.eps_len) || !(r.d_l > q.eps_len)) return r;
     r.w_v = to_v / r.d_v;
-    r.w_l = to_l / r.d_l;
+    r.w_l = q.l_at_infinity ? q.l : to_l / r.d_l;
     r.h_tilde = q.eta * r.w_v + r.w_l;
     r.h_len = glm::length(r.h_tilde);
     r.n_tilde = (1.0 - uv.x - uv.y) * t.n0 + uv.x * t.n1 + uv.y * t.n2;
@@ -93,7 +95,8 @@ void residual_jacobian(const SolverTriangle& t, const TriangleQuery& q, const Re
     for (int s = 0; s < 2; ++s) {
         // ∂w/∂s = −(I − w wᵀ) e_s / d for both legs; H and N_s differentiate as normalisations.
         glm::dvec3 dwv = -(e[s] - r.w_v * glm::dot(r.w_v, e[s])) / r.d_v;
-        glm::dvec3 dwl = -(e[s] - r.w_l * glm::dot(r.w_l, e[s])) / r.d_l;
+        // A light at infinity: w_L does not move with P.
+        glm::dvec3 dwl = q.l_at_infinity ? glm::dvec3(0.0) : -(e[s] - r.w_l * glm::dot(r.w_l, e[s])) / r.d_l;
         glm::dvec3 dht = q.eta * dwv + dwl;
         glm::dvec3 dh = (dht - h * glm::dot(h, dht)) / r.h_len;
         glm::dvec3 dn = (n[s] - r.n_s * glm::dot(r.n_s, n[s])) / r.n_len;
@@ -102,8 +105,37 @@ void residual_jacobian(const SolverTriangle& t, const TriangleQuery& q, const Re
     du = out[0], dv = out[1];
 }
 
+namespace {
+
+/// §3 with the light at infinity (method.md §8.4): sin θ_L = |ω_L,t| is fixed, so f(x) = η x/sqrt(x² + h_V²) − sin θ_L
+/// along the tangential direction of ω_L from V's foot, and f = 0 has the closed form x = h_V sin θ_L/sqrt(η² − sin² θ_L)
+/// (the limit of the point light's root as L recedes along ω_L). No root when η ≤ sin θ_L: for η < 1 the light is past
+/// the critical angle of the light side (θ_L > θ_L,max).
+bool solve_flat_plane_at_infinity(const SolverTriangle& t, const TriangleQuery& q, glm::dvec3& p) {
+    const double cos_l = glm::dot(q.l, t.ng);
+    if (!(cos_l > tol::grazing)) return false;  // light below or grazing the plane: T → 0 (§8.5)
+    double h_v = -glm::dot(q.v - t.p0, t.ng);
+    if (!(h_v > -q.eps_len)) return false;      // V above the plane: wrong side (S4)
+    const glm::dvec3 v = effective_receiver(t, q.v, q.eps_len);
+    h_v = -glm::dot(v - t.p0, t.ng);
+    const glm::dvec3 v_foot = v + h_v * t.ng;
+    const glm::dvec3 tangential = q.l - cos_l * t.ng;
+    const double sin_l = glm::length(tangential);
+    if (!(sin_l > 1e-300)) {  // normal incidence
+        p = v_foot;
+        return true;
+    }
+    const double rest = q.eta * q.eta - sin_l * sin_l;
+    if (!(rest > 0)) return false;
+    p = v_foot + (h_v * sin_l / std::sqrt(rest)) * (tangential / sin_l);
+    return true;
+}
+
+} // namespace
+
 bool solve_flat_plane(const SolverTriangle& t, const TriangleQuery& q, glm::dvec3& p, uint32_t& iterations, const glm::dvec3* seed) {
     iterations = 0;
+    if (q.l_at_infinity) return solve_flat_plane_at_infinity(t, q, p);
     double h_v = -glm::dot(q.v - t.p0, t.ng);
     double h_l = glm::dot(q.l - t.p0, t.ng);
     if (!(h_l > q.eps_len)) return false;  // the light touches the plane (warned at load)
@@ -242,8 +274,9 @@ bool accept_root(const SolverTriangle& t, const TriangleQuery& q, const glm::dve
     // Mirror roots of the projected system have h̃ on the wrong side of the facet (§2.3).
     bool ok = q.sigma * glm::dot(r.h_tilde, t.ng) < 0;
     // S1–S5 (§2.2): transmission for N_s and N_g, and N_s not flipped against the facet.
-    ok = ok && glm::dot(q.l - r.p, r.n_s) > 0 && glm::dot(q.v - r.p, r.n_s) < 0;
-    ok = ok && glm::dot(q.l - r.p, t.ng) > 0 && glm::dot(q.v - r.p, t.ng) < 0;
+    const glm::dvec3 to_l = light_offset(q, r.p);
+    ok = ok && glm::dot(to_l, r.n_s) > 0 && glm::dot(q.v - r.p, r.n_s) < 0;
+    ok = ok && glm::dot(to_l, t.ng) > 0 && glm::dot(q.v - r.p, t.ng) < 0;
     ok = ok && glm::dot(r.n_tilde, t.ng) > 0;
     if (!ok) ++stats.rejected_sidedness;
     return ok;
@@ -302,10 +335,11 @@ HeuristicVerdict heuristic_verdict(const SolverTriangle& t, const TriangleQuery&
     if (s.depth >= cap) return HeuristicVerdict::accept;
     glm::dvec3 qa = point_at(t, s.a), qb = point_at(t, s.b), qc = point_at(t, s.c);
     double omega_v = solid_angle(qa - q.v, qb - q.v, qc - q.v);
-    double omega_l = solid_angle(qa - q.l, qb - q.l, qc - q.l);
+    // Seen from a light at infinity every sub-triangle is a point: w_L does not turn over it.
+    double omega_l = q.l_at_infinity ? 0.0 : solid_angle(qa - q.l, qb - q.l, qc - q.l);
     double omega_n = solid_angle(normal_at(t, s.a), normal_at(t, s.b), normal_at(t, s.c));
     glm::dvec3 centroid = (qa + qb + qc) / 3.0;
-    glm::dvec3 h = q.eta * safe_normalize(q.v - centroid, t.ng) + safe_normalize(q.l - centroid, t.ng);
+    glm::dvec3 h = q.eta * safe_normalize(q.v - centroid, t.ng) + safe_normalize(light_offset(q, centroid), t.ng);
     double h_len = std::max(glm::length(h), 1e-300);
     double alpha_h = (q.eta * std::sqrt(omega_v) + std::sqrt(omega_l)) / h_len;
     // §5.2: normals turning much more slowly than H make a perturbation of the flat case, which has one root.

@@ -20,7 +20,9 @@ struct Root {
 
 /// Per-query context for one triangle solve.
 struct TriangleQuery {
-    glm::dvec3 v{0.0}, l{0.0};
+    glm::dvec3 v{0.0};
+    glm::dvec3 l{0.0};         ///< the light point L, or the unit direction ω_L towards a light at infinity
+    bool l_at_infinity = false;  ///< directional light: every w_L is the fixed l, d_L is infinite (method.md §8.4)
     double eta = 1.5;
     double sigma = 1.0;
     double eps_len = 1e-9;  ///< ε_len = 1e-9·S
@@ -33,6 +35,13 @@ struct Residual {
     double d_v = 0, d_l = 0, h_len = 0, n_len = 0;
     bool valid = false;      ///< false when |V − P|, |L − P|, |h̃| or |Ñ| vanishes
 };
+
+/// The light leg from P: L − P for a light point, the fixed unit ω_L for a light at infinity. Its sign against any
+/// normal says on which side of that normal's plane through P the light lies, for both kinds.
+inline glm::dvec3 light_offset(const glm::dvec3& l, bool l_at_infinity, const glm::dvec3& p) {
+    return l_at_infinity ? l : l - p;
+}
+inline glm::dvec3 light_offset(const TriangleQuery& q, const glm::dvec3& p) { return light_offset(q.l, q.l_at_infinity, p); }
 
 Residual evaluate_residual(const SolverTriangle& t, const TriangleQuery& q, const glm::dvec2& uv);
 

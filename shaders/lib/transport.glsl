@@ -10,11 +10,21 @@
 // --- lights -----------------------------------------------------------------------------------------------------
 
 struct LightPoint {
-    vec3 y;
+    vec3 y;           ///< the point; for a light at infinity the unit ω_L towards it
     vec3 n;
-    vec3 weight;  ///< point light: I; sphere: L_e / pdf_A (times max(0, n·unit(P − y)) per root)
+    vec3 weight;      ///< point, spot: I; sphere: L_e / pdf_A (times max(0, n·unit(P − y)) per root); directional: E
     bool sphere;
+    bool at_infinity;
+    bool spot;        ///< the spot falloff applies to the direction P − y of each root
+    vec3 spot_axis;   ///< spot: unit direction of travel
+    vec2 spot_cone;   ///< spot: the falloff's scale and offset (GpuLight::spot_cone)
 };
+
+/// KHR_lights_punctual's spot falloff for the unit direction w in which light leaves the light (snell::spot_falloff).
+float spot_falloff(vec3 axis, vec2 scale_offset, vec3 w) {
+    float a = clamp(dot(axis, w) * scale_offset.x + scale_offset.y, 0.0, 1.0);
+    return a * a;
+}
 
 vec3 sphere_radiance(GpuLight l) { return l.intensity.xyz / (SNELL_PI * l.position_radius.w * l.position_radius.w); }
 
@@ -24,8 +34,13 @@ LightPoint sample_light(GpuLight l, vec4 bound, inout Rng rng) {
     float u0 = rng_next(rng), u1 = rng_next(rng);
     p.sphere = false;
     p.n = vec3(0.0);
-    p.y = l.position_radius.xyz;
+    p.y = l.position_radius.xyz;  // ω_L for a directional light
     p.weight = l.intensity.xyz;
+    uint kind = uint(l.direction_kind.w);
+    p.at_infinity = kind == SNELL_LIGHT_DIRECTIONAL;
+    p.spot = kind == SNELL_LIGHT_SPOT;
+    p.spot_axis = l.direction_kind.xyz;
+    p.spot_cone = l.spot_cone.xy;
     float radius = l.position_radius.w;
     if (!k_sphere_lights || !(radius > 0.0)) return p;
     vec3 to_b = bound.xyz - p.y;
@@ -40,7 +55,9 @@ LightPoint sample_light(GpuLight l, vec4 bound, inout Rng rng) {
     return p;
 }
 
+/// Intensity towards the boundary point P of one root: a sphere's cosine and a spot's falloff face P, not V.
 vec3 intensity_towards(LightPoint lp, vec3 p) {
+    if (lp.spot) return lp.weight * spot_falloff(lp.spot_axis, lp.spot_cone, normalize(p - lp.y));
     if (!lp.sphere) return lp.weight;
     return lp.weight * max(0.0, dot(lp.n, normalize(p - lp.y)));
 }
@@ -98,7 +115,7 @@ vec3 connection_radiance(uint medium, Receiver r, LightPoint lp, Connection c) {
     if (k_inner_visibility && (m.range.w & SNELL_MEDIUM_INNER_VISIBILITY) != 0u &&
         !segment_clear(r.position, c.p, frame.camera_up.w))
         return vec3(0.0);
-    if (!segment_clear(c.p + frame.camera_up.w * c.n_g, lp.y, frame.camera_up.w)) return vec3(0.0);
+    if (!clear_towards(c.p + frame.camera_up.w * c.n_g, lp.y, lp.at_infinity, frame.camera_up.w)) return vec3(0.0);
     g_visible++;
     vec3 irradiance = c.transmittance * eta * eta * intensity_towards(lp, c.p) / c.D;
     return f * irradiance * exp3(-sigma_t * c.d_v);
@@ -115,7 +132,7 @@ vec3 receive_walter(uint medium, Receiver r, inout Rng rng) {
         g_loop += 1u + k_loop_sites_find_connections;
         LightPoint lp = sample_light(lights[li], m.bound, rng);
         g_receivers++;
-        uint n = find_connections(medium, r.position, lp.y, frame.solver.y);
+        uint n = find_connections(medium, r.position, lp.y, frame.solver.y, lp.at_infinity);
         for (uint k = 0u; k < n; ++k) {
             g_loop++;
             sum += connection_radiance(medium, r, lp, g_connections[k]);
@@ -134,9 +151,10 @@ vec3 receive_naive(uint medium, Receiver r, inout Rng rng) {
         g_loop++;
         LightPoint lp = sample_light(lights[li], m.bound, rng);
         g_receivers++;
+        // A light at infinity: the ray along ω_L, no 1/dist² (the beam arrives undiminished).
         vec3 to_l = lp.y - r.position;
-        float dist = length(to_l);
-        vec3 dir = to_l / dist;
+        float dist = lp.at_infinity ? 1e30 : length(to_l);
+        vec3 dir = lp.at_infinity ? lp.y : to_l / dist;
         float t = eps, inside_len = -1.0;
         bool blocked = false;
         for (int guard = 0; guard < 64; ++guard) {
@@ -153,8 +171,9 @@ vec3 receive_naive(uint medium, Receiver r, inout Rng rng) {
         }
         if (blocked) continue;
         if (inside_len < 0.0) inside_len = dist;
-        sum += receiver_response(r, -dir) * eta * eta * intensity_towards(lp, r.position) / (dist * dist) *
-               exp3(-sigma_t * inside_len);
+        if (lp.at_infinity) sum += receiver_response(r, -dir) * eta * eta * lp.weight * exp3(-sigma_t * inside_len);
+        else sum += receiver_response(r, -dir) * eta * eta * intensity_towards(lp, r.position) / (dist * dist) *
+                    exp3(-sigma_t * inside_len);
     }
     return sum;
 }
@@ -211,7 +230,7 @@ vec3 receive(uint medium, Receiver r, inout Rng rng) {
 /// The medium segment that `integrate` is following roots along (piece_node_value's context).
 uint g_piece_medium = 0u;
 vec3 g_piece_origin = vec3(0.0), g_piece_dir = vec3(0.0, 0.0, 1.0);
-LightPoint g_piece_light = LightPoint(vec3(0.0), vec3(0.0), vec3(0.0), false);
+LightPoint g_piece_light = LightPoint(vec3(0.0), vec3(0.0), vec3(0.0), false, false, false, vec3(0.0), vec2(0.0));
 
 /// The integrand of a piece at its node (t, c): Tr(0, t)·σ_s·(what c carries to the volume receiver at t).
 vec3 piece_node_value(float t, Connection c) {
@@ -282,6 +301,7 @@ vec3 integrate_segment(uint medium, vec3 origin, vec3 d, float s_out, uint pixel
     line.origin = origin, line.dir = d;
     line.t_lo = eps, line.t_hi = max(eps, s_out - eps);  // receivers ε_len inside (§10)
     line.l = vec3(0.0);
+    line.l_at_infinity = false;
     line.eta = m.sigma_a_eta.w;
     line.eps_len = m.scale.y;
     line.index_matched = k_index_matched && (m.range.w & SNELL_MEDIUM_INDEX_MATCHED) != 0u;
@@ -300,9 +320,10 @@ vec3 integrate_segment(uint medium, vec3 origin, vec3 d, float s_out, uint pixel
             Rng lrng = rng_make(pixel, sample_index, pcg4d(uvec4(segment, li, frame.params.x, 0x1197u)).x);
             LightPoint lp = sample_light(lights[li], m.bound, lrng);
             line.l = lp.y;
+            line.l_at_infinity = lp.at_infinity;
             g_piece_light = lp;
             g_receivers++;
-            uint n = find_connections(medium, line_at(line, s), lp.y, frame.solver.y);
+            uint n = find_connections(medium, line_at(line, s), lp.y, frame.solver.y, lp.at_infinity);
             for (uint r = 0u; r < n; ++r) {
                 if (!solver_loop_tick(k_loop_sites_integrate_root)) break;
                 Connection c = g_connections[r];
@@ -387,10 +408,17 @@ vec3 direct_outside(vec3 x, vec3 n, vec3 albedo, inout Rng rng) {
         float dist = length(to_c);
         float radius = l.position_radius.w;
         if (!k_sphere_lights || !(radius > 0.0)) {
-            vec3 w = to_c / dist;
+            // Point and spot lights; a directional light's position_radius.xyz is ω_L, with no 1/dist².
+            uint kind = uint(l.direction_kind.w);
+            bool infinite = kind == SNELL_LIGHT_DIRECTIONAL;
+            vec3 w = infinite ? l.position_radius.xyz : to_c / dist;
             float c = dot(n, w);
-            if (c <= 0.0 || !segment_clear(x, l.position_radius.xyz, eps)) continue;
-            sum += albedo / SNELL_PI * l.intensity.xyz * c / (dist * dist);
+            if (c <= 0.0 || !clear_towards(x, l.position_radius.xyz, infinite, eps)) continue;
+            if (infinite) sum += albedo / SNELL_PI * l.intensity.xyz * c;
+            else if (kind == SNELL_LIGHT_SPOT)
+                sum += albedo / SNELL_PI * l.intensity.xyz * spot_falloff(l.direction_kind.xyz, l.spot_cone.xy, -w) * c /
+                       (dist * dist);
+            else sum += albedo / SNELL_PI * l.intensity.xyz * c / (dist * dist);
             continue;
         }
         if (dist <= radius) continue;

@@ -74,10 +74,13 @@ struct GpuMaterial {
     vec4 albedo_kind;     ///< xyz: albedo, w: 0 opaque, 1 boundary
 };
 
-/// A point light or a uniform sphere light. 32 bytes.
+/// A point light, a uniform sphere light, a directional light or a spot light. 64 bytes.
 struct GpuLight {
-    vec4 position_radius; ///< xyz: centre, w: radius (0 = point)
-    vec4 intensity;       ///< xyz: radiant intensity I (W/sr)
+    vec4 position_radius; ///< point, spot: xyz centre, w radius (0 = point, always 0 for spots); directional: xyz
+                          ///< the unit ω_L towards the light (minus its direction of travel), w 0
+    vec4 intensity;       ///< xyz: radiant intensity I (W/sr), or a directional light's irradiance E (W/m²); w: 0
+    vec4 direction_kind;  ///< xyz: spot, directional: unit world direction of travel; w: SNELL_LIGHT_* as a float
+    vec4 spot_cone;       ///< spot: x, y the glTF falloff's scale and offset, clamp(cos θ·x + y, 0, 1)²; zw: 0
 };
 
 /// Per-render constants. 128 bytes.
@@ -108,6 +111,10 @@ SNELL_CONST(uint, SNELL_MEDIUM_INNER_VISIBILITY, 1u)
 SNELL_CONST(uint, SNELL_MEDIUM_INDEX_MATCHED, 2u)
 SNELL_CONST(uint, SNELL_MEDIUM_HAS_SHADING, 4u)
 SNELL_CONST(uint, SNELL_MEDIUM_HAS_FLAT, 8u)
+// GpuLight::direction_kind.w (the values of snell::LightType).
+SNELL_CONST(uint, SNELL_LIGHT_POINT, 0u)
+SNELL_CONST(uint, SNELL_LIGHT_DIRECTIONAL, 1u)
+SNELL_CONST(uint, SNELL_LIGHT_SPOT, 2u)
 
 /// Debug counters (uint array at binding SNELL_BINDING_COUNTERS), indices:
 SNELL_CONST(uint, SNELL_COUNTER_MAX_LOOP, 0u)        ///< atomicMax of loop iterations of any invocation

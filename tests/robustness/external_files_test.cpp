@@ -88,7 +88,7 @@ const std::map<std::string, Deviation>& deviations() {
         {"glTF-Validator-tests/base/data/root/extensions_non_objects.gltf", {Outcome::load, "tinygltf drops non-object extension values of objects snell does not read"}},
         {"glTF-Validator-tests/base/data/root/extensions_undeclared_wrong_pointer.gltf", {Outcome::load, "undeclared extension of an object snell does not read"}},
         {"glTF-Validator-tests/base/data/root/invalid_collection_type.gltf", {Outcome::load, "a wrong-typed collection snell does not read"}},
-        {"glTF-Validator-tests/ext/KHR_lights_punctual/data/light/spot_invalid_angles.gltf", {Outcome::load, "spot lights are ignored with a warning"}},
+        {"glTF-Validator-tests/ext/KHR_lights_punctual/data/light/spot_invalid_angles.gltf", {Outcome::load, "a light no node uses is not read (snell checks the angles of the spot lights it renders)"}},
         {"glTF-Validator-tests/ext/KHR_lights_punctual/data/node/unexpected_extension.gltf", {Outcome::load, "the extension is read where snell expects it"}},
         {"glTF-Validator-tests/ext/KHR_materials_ior/data/material/unexpected_extension.gltf", {Outcome::load, "extension on an object snell does not read"}},
         {"glTF-Validator-tests/ext/KHR_materials_transmission/data/material/unexpected_extension.gltf", {Outcome::load, "extension on an object snell does not read"}},
@@ -187,11 +187,17 @@ TEST(ExternalFiles, BlenderAndKhronosScenesLoad) {
     Scene att = load_scene(k_root + "BlenderIO-AttenuationTest/16_volume.gltf");
     EXPECT_GT(att.boundaries.size(), 10u);  // the blue-glass cubes are closed media
     Scene lights = load_scene(k_root + "Khronos-KHR_lights_punctual-example/lights.gltf");
-    ASSERT_EQ(lights.lights.size(), 1u);  // the point light; directional and spot are warned and ignored
-    EXPECT_NEAR(lights.lights[0].intensity.x, 20.0, 1e-9);
-    bool warned = false;
-    for (const auto& w : lights.warnings) warned |= w.find("not modelled") != std::string::npos;
-    EXPECT_TRUE(warned);
+    // The nodes use the directional and the point light (the spot light is in the list, used by no node).
+    ASSERT_EQ(lights.lights.size(), 2u);
+    const Light* point = nullptr;
+    const Light* sun = nullptr;
+    for (const Light& l : lights.lights) (l.type == LightType::directional ? sun : point) = &l;
+    ASSERT_TRUE(point && sun);
+    EXPECT_EQ(point->type, LightType::point);
+    EXPECT_NEAR(point->intensity.x, 20.0, 1e-9);
+    EXPECT_NEAR(sun->intensity.y, 3.0 * 0.9, 1e-9);  // lux · color
+    EXPECT_NEAR(sun->direction.z, -1.0, 1e-12);        // an untransformed node shines along −Z
+    EXPECT_EQ(light_kind(*sun), "directional");
 }
 
 } // namespace snell

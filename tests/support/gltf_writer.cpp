@@ -147,7 +147,11 @@ std::string to_gltf_json(const TestScene& sc, std::vector<uint8_t>* bin_out) {
       << ",\"aspectRatio\":1.0,\"znear\":0.001}}],";
     j << "\"extensions\":{\"KHR_lights_punctual\":{\"lights\":[";
     for (size_t i = 0; i < sc.lights.size(); ++i) {
-        j << (i ? "," : "") << "{\"type\":\"point\",\"color\":[1,1,1],\"intensity\":" << sc.lights[i].intensity;
+        j << (i ? "," : "") << "{\"type\":\"" << sc.lights[i].type << "\",\"color\":[1,1,1],\"intensity\":" << sc.lights[i].intensity;
+        if (sc.lights[i].spot.size() == 2)
+            j << ",\"spot\":{\"innerConeAngle\":" << sc.lights[i].spot[0] << ",\"outerConeAngle\":" << sc.lights[i].spot[1] << "}";
+        else if (sc.lights[i].type == "spot")
+            j << ",\"spot\":{}";  // required for spot lights (tinygltf refuses the file without it)
         if (sc.lights[i].radius > 0) j << ",\"extensions\":{\"SNELL_light_sphere\":{\"radius\":" << sc.lights[i].radius << "}}";
         j << "}";
     }

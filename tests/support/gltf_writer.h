@@ -47,6 +47,8 @@ struct TestMaterial {
 struct TestLight {
     double intensity = 10.0;
     double radius = 0.0;
+    std::string type = "point";       ///< KHR_lights_punctual type: point, directional, spot (or anything, for errors)
+    std::vector<double> spot;         ///< spot: empty (an empty spot object: the defaults) or {inner, outer}ConeAngle
 };
 
 struct TestScene {

@@ -33,6 +33,7 @@ const std::map<std::string, Expected>& expectations() {
         {"glass_mosaic", {20224, 0, 1450, true, false, 1.5}},
         {"pool", {2788, 4324, 0, true, false, 1.33}},
         {"pool_sphere_light", {2788, 4324, 0, true, true, 1.33}},
+        {"pool_sun", {2788, 4324, 0, true, false, 1.33}},
         {"bumpy_sphere", {9680, 0, 0, true, false, 1.5}},
         {"bumpy_sphere_sphere_light", {9680, 0, 0, true, true, 1.5}},
         {"index_matched_box", {12, 0, 0, false, false, 1.0}},
@@ -68,6 +69,9 @@ TEST(Assets, EveryCommittedSceneMatchesItsSummary) {
         EXPECT_EQ(a.shading_normals, x.shading) << name;
         ASSERT_EQ(s.lights.size(), 1u) << name;
         EXPECT_EQ(s.lights[0].radius > 0, x.sphere) << name;
+        // The sun analogues (`*_sun`) carry a directional light, every other asset a point light.
+        const bool sun = name.size() > 4 && name.compare(name.size() - 4, 4, "_sun") == 0;
+        EXPECT_EQ(s.lights[0].type, sun ? LightType::directional : LightType::point) << name;
         EXPECT_TRUE(s.camera_from_file) << name;
         ASSERT_FALSE(s.media.empty()) << name;
         EXPECT_NEAR(s.media[0].eta(), x.eta, 1e-9) << name;

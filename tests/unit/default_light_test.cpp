@@ -63,6 +63,16 @@ TEST(DefaultLight, AppearsExactlyWhenTheFileHasNone) {
         EXPECT_DOUBLE_EQ(lit.lights[0].position.z, 4.0);
         EXPECT_FALSE(has_warning(lit, "default light"));
     }
+    // A directional or a spot light is a light too: no default light beside it.
+    for (const char* type : {"directional", "spot"}) {
+        test::TestScene sc = test::glass_box_scene();
+        sc.lights[0].type = type;
+        Scene s = load(sc, true);
+        ASSERT_EQ(s.lights.size(), 1u) << type;
+        EXPECT_FALSE(s.lights[0].is_default) << type;
+        EXPECT_EQ(light_kind(s.lights[0]), type);
+        EXPECT_FALSE(has_warning(s, "default light")) << type;
+    }
     // No geometry: nothing to light, no light added.
     Scene empty;
     EXPECT_FALSE(add_default_light(empty));

@@ -4,6 +4,7 @@
 #include "scene/scene_analysis.h"
 #include "tests/support/gltf_writer.h"
 
+#include <cmath>
 #include <fstream>
 #include <functional>
 #include <gtest/gtest.h>
@@ -124,6 +125,76 @@ TEST(Loader, SphereLightTouchingBoundaryIsRejected) {
     TestScene sc = test::glass_box_scene();
     sc.lights[0].radius = 3.5;  // centre 4 above the top face at z = 1 → 3 away
     expect_rejected(sc, {"intersects the medium boundary"});
+}
+
+TEST(Loader, DirectionalLightShinesAlongTheNodesMinusZ) {
+    TestScene sc = test::glass_box_scene();
+    sc.lights[0].type = "directional";
+    sc.lights[0].intensity = 3.0;
+    // 90° about +X turns the node's −Z into +Y; the node sits inside the box, which a light at infinity may.
+    sc.nodes[1].rotation = {std::sqrt(0.5), 0, 0, std::sqrt(0.5)};
+    sc.nodes[1].translation = {0.1, 0.2, 0.3};
+    sc.nodes[1].scale = {2, 5, 0.5};  // scale does not turn a direction
+    Scene s = load(sc);
+    ASSERT_EQ(s.lights.size(), 1u);
+    const Light& l = s.lights[0];
+    EXPECT_EQ(l.type, LightType::directional);
+    EXPECT_TRUE(l.at_infinity());
+    EXPECT_NEAR(l.direction.x, 0.0, 1e-12);
+    EXPECT_NEAR(l.direction.y, 1.0, 1e-12);
+    EXPECT_NEAR(l.direction.z, 0.0, 1e-12);
+    EXPECT_DOUBLE_EQ(l.intensity.x, 3.0);  // lux, read as W/m² (scene-format.md)
+    EXPECT_EQ(light_kind(l), "directional");
+    SceneAnalysis a = analyze_scene(s);
+    EXPECT_TRUE(a.directional_lights);
+}
+
+TEST(Loader, SpotLightKeepsItsConeAndFallsOffAsTheSpecificationSays) {
+    TestScene sc = test::glass_box_scene();
+    sc.lights[0].type = "spot";
+    sc.lights[0].spot = {0.2, 0.5};
+    Scene s = load(sc);
+    ASSERT_EQ(s.lights.size(), 1u);
+    const Light& l = s.lights[0];
+    EXPECT_EQ(l.type, LightType::spot);
+    EXPECT_DOUBLE_EQ(l.inner_cone, 0.2);
+    EXPECT_DOUBLE_EQ(l.outer_cone, 0.5);
+    EXPECT_DOUBLE_EQ(l.position.z, 4.0);
+    EXPECT_NEAR(l.direction.z, -1.0, 1e-12);
+    // The specification's falloff: 1 inside the inner cone, 0 outside the outer, (cos θ·scale + offset)² between.
+    auto at = [&](double theta) { return spot_falloff(l, glm::dvec3(std::sin(theta), 0, -std::cos(theta))); };
+    EXPECT_DOUBLE_EQ(at(0.0), 1.0);
+    EXPECT_DOUBLE_EQ(at(0.19), 1.0);
+    EXPECT_DOUBLE_EQ(at(0.51), 0.0);
+    const double mid = (std::cos(0.35) - std::cos(0.5)) / (std::cos(0.2) - std::cos(0.5));
+    EXPECT_NEAR(at(0.35), mid * mid, 1e-12);
+    // An empty spot object: the defaults 0 and π/4.
+    sc.lights[0].spot.clear();
+    Scene d = load(sc);
+    EXPECT_DOUBLE_EQ(d.lights[0].inner_cone, 0.0);
+    EXPECT_NEAR(d.lights[0].outer_cone, 0.25 * 3.14159265358979, 1e-9);
+}
+
+TEST(Loader, BadLightsAreRejectedNamingTheLight) {
+    auto with = [](const char* type, std::vector<double> spot = {}, double radius = 0.0) {
+        TestScene sc = test::glass_box_scene();
+        sc.lights[0].type = type;
+        sc.lights[0].spot = std::move(spot);
+        sc.lights[0].radius = radius;
+        return sc;
+    };
+    expect_rejected(with("spot", {0.5, 0.2}), {"lights[0]", "innerConeAngle"});         // inner >= outer
+    expect_rejected(with("spot", {0.3, 0.3}), {"lights[0]", "innerConeAngle"});
+    expect_rejected(with("spot", {-0.1, 0.3}), {"lights[0]", "innerConeAngle"});
+    expect_rejected(with("spot", {0.1, 1.6}), {"lights[0]", "outerConeAngle"});         // past π/2
+    expect_rejected(with("spot", {0.0, 0.0}), {"lights[0]", "outerConeAngle"});
+    expect_rejected(with("area"), {"lights[0]", "type 'area'"});
+    expect_rejected(with("spot", {}, 0.1), {"lights[0]", "SNELL_light_sphere", "point lights only"});
+    expect_rejected(with("directional", {}, 0.1), {"lights[0]", "SNELL_light_sphere", "point lights only"});
+    // A directional light's node with zero scale has no direction (refused as a singular transform).
+    TestScene flat = with("directional");
+    flat.nodes[1].scale = {1, 1, 0};
+    expect_rejected(flat, {"nodes[1]", "singular"});
 }
 
 TEST(Loader, CameraInsideMediumIsRejected) {

@@ -8,6 +8,7 @@
 //
 //   uint n = find_connections(medium, v, l);          // results in g_connections[0 .. n-1]
 //   uint n = find_connections(medium, v, l, d_eff_min);  // with the effective-distance clamp of §8.6 (counted)
+//   uint n = find_connections(medium, v, w_l, d_eff_min, true);  // a light at infinity in the unit direction w_l
 //
 // Every loop here stops when loop_budget_left() turns false (counted once per invocation in
 // counters[SNELL_COUNTER_BUDGET_HITS]); g_loop then bounds lavapipe's count for the invocation when the caller's
@@ -30,18 +31,19 @@ Connection g_connections[SNELL_MAX_CONNECTIONS];
 /// Depth of the traversal stack (method.md §7.5); the measured maximum tree depth is 13.
 const int k_pn_stack_size = 64;
 
-/// Segment V–L against a triangle's plane (Möller–Trumbore): the straight connection of an index-matched boundary.
-/// Whether the point lies inside is left to the half-open ownership test (the CPU's shared-edge fix).
-bool segment_hits_plane(SolverTriangle t, vec3 v, vec3 l, out vec3 p) {
+/// Segment V–L against a triangle's plane (Möller–Trumbore): the straight connection of an index-matched boundary;
+/// for a light at infinity (`l` = ω_L) the ray V + s·ω_L, s > 0. Whether the point lies inside is left to the
+/// half-open ownership test (the CPU's shared-edge fix).
+bool segment_hits_plane(SolverTriangle t, vec3 v, vec3 l, bool l_at_infinity, out vec3 p) {
     p = vec3(0.0);
-    vec3 d = l - v, e1 = t.p1 - t.p0, e2 = t.p2 - t.p0;
+    vec3 d = l_at_infinity ? l : l - v, e1 = t.p1 - t.p0, e2 = t.p2 - t.p0;
     vec3 pv = cross(d, e2);
     float det = dot(e1, pv);
     if (abs(det) < 1e-30) return false;
     vec3 tv = v - t.p0;
     vec3 qv = cross(tv, e1);
     float s = dot(e2, qv) / det;
-    if (!(s > 0.0 && s < 1.0)) return false;
+    if (!(s > 0.0 && (s < 1.0 || l_at_infinity))) return false;
     p = v + s * d;
     return true;
 }
@@ -68,8 +70,12 @@ bool node_survives(CullFrame frame, GpuPnNode n, bool index_matched) {
     SphereView sv = view_sphere(frame, center, radius);
     if (cull_cone_sidedness(sv, cone)) return false;
     if (index_matched) {
-        // Zero-width spindle: the straight segment itself (slack: the f32 rounding of the distance).
-        return !(point_segment_distance(center, frame.v, frame.l) > radius * (1.0 + 1e-5) + tol_angle * frame.ell);
+        // Zero-width spindle: the straight segment itself (slack: the f32 rounding of the distance); for a light at
+        // infinity the segment to V + 2(|C − V| + r)ω_L, which holds every point of the ray within r of C.
+        float reach = 2.0 * (length(center - frame.v) + radius);
+        vec3 far_end = frame.l_at_infinity ? frame.v + reach * frame.l : frame.l;
+        float slack = tol_angle * (frame.l_at_infinity ? reach : frame.ell);
+        return !(point_segment_distance(center, frame.v, far_end) > radius * (1.0 + 1e-5) + slack);
     }
     if (cull_critical_angle(frame, sv, cone)) return false;
     if (cull_spindle_node(frame, sv, center, radius)) return false;
@@ -83,7 +89,7 @@ void solve(uint index, TriangleQuery tq, bool index_matched) {
     SolverTriangle t = solver_triangle_from_gpu(solver_tris[index]);
     if (k_index_matched && index_matched) {
         vec3 p;
-        if (!segment_hits_plane(t, tq.v, tq.l, p)) return;
+        if (!segment_hits_plane(t, tq.v, tq.l, tq.l_at_infinity, p)) return;
         vec2 uv = barycentrics(t, p);
         float beta = band_width(tq, p);
         if (!inside_owned(t, uv, beta)) return;
@@ -120,8 +126,9 @@ void flush_solver_counters(uint roots) {
 /// The connection of root `r` of triangle `t` for receiver `v` and light point `l`: directions, Fresnel
 /// transmittance and effective distance (twin of solver::build_connection). False where a leg is shorter than ε_len,
 /// the light leg grazes or D is not finite. D below η²·d_eff_min² is clamped to it and counted (§8.6; 0 = off).
-bool build_connection(SolverTriangle t, Root r, vec3 v, vec3 l, float eta, float eps_len, bool index_matched,
-                      float d_eff_min, out Connection c) {
+/// `l_at_infinity`: `l` is the unit ω_L towards a directional light, D is D∞ (§8.4) and never clamped.
+bool build_connection(SolverTriangle t, Root r, vec3 v, vec3 l, bool l_at_infinity, float eta, float eps_len,
+                      bool index_matched, float d_eff_min, out Connection c) {
     c.p = r.p;
     c.triangle = r.triangle;
     c.scene_triangle = t.scene_triangle;
@@ -131,14 +138,22 @@ bool build_connection(SolverTriangle t, Root r, vec3 v, vec3 l, float eta, float
     c.w_v = vec3(0.0), c.w_l = vec3(0.0);
     c.cos_l = 0.0, c.cos_v = 0.0, c.transmittance = 0.0, c.D = 0.0;
     // The receiver the root was solved for: V pushed under this triangle's plane when it lies on it (§10).
-    vec3 to_v = effective_receiver(t, v, eps_len) - r.p, to_l = l - r.p;
-    c.d_v = length(to_v), c.d_l = length(to_l);
+    vec3 to_v = effective_receiver(t, v, eps_len) - r.p, to_l = l_at_infinity ? l : l - r.p;
+    c.d_v = length(to_v), c.d_l = l_at_infinity ? k_infinite_distance : length(to_l);
     if (!(c.d_v > eps_len) || !(c.d_l > eps_len)) return false;
-    c.w_v = to_v / c.d_v, c.w_l = to_l / c.d_l;
+    c.w_v = to_v / c.d_v, c.w_l = l_at_infinity ? l : to_l / c.d_l;
     c.cos_l = dot(c.w_l, c.n_s);
     c.cos_v = -dot(c.w_v, c.n_s);
     if (!(c.cos_l > tol_grazing) || !(c.cos_v > 0.0)) return false;  // grazing: T → 0 and D → ∞ (§8.5)
     c.transmittance = fresnel_transmittance_connection(c.cos_l, c.cos_v, eta);
+    if (l_at_infinity) {
+        // D∞ (§8.4); a straight beam keeps its cross-section, D∞ = 1. No clamp: a beam has no distance.
+        if (index_matched) c.D = 1.0;
+        else if (t.is_flat) c.D = effective_distance_flat_at_infinity(c.cos_l, c.cos_v, eta);
+        else if (k_shading) c.D = effective_distance_ray_differential(t, r.p, c.w_v, c.w_l, c.d_v, c.d_l, eta, true);
+        else c.D = 0.0;
+        return c.D > 0.0 && !isinf(c.D) && !isnan(c.D);
+    }
     if (index_matched) c.D = (c.d_v + c.d_l) * (c.d_v + c.d_l);
     else if (t.is_flat) c.D = effective_distance_flat(c.d_v, c.d_l, c.cos_l, c.cos_v, eta);
     else if (k_shading) c.D = effective_distance_ray_differential(t, r.p, c.w_v, c.w_l, c.d_v, c.d_l, eta);
@@ -152,18 +167,19 @@ bool build_connection(SolverTriangle t, Root r, vec3 v, vec3 l, float eta, float
     return true;
 }
 
-/// Finds the connections from receiver `v` (inside medium `medium`) to light point `l` (outside) into
-/// g_connections and returns their number. D below η²·d_eff_min² is clamped to it and counted (§8.6; 0 = off).
-uint find_connections(uint medium, vec3 v, vec3 l, float d_eff_min) {
+/// Finds the connections from receiver `v` (inside medium `medium`) to light point `l` (outside), or with
+/// `l_at_infinity` to a light at infinity in the unit direction `l`, into g_connections and returns their number.
+/// D below η²·d_eff_min² is clamped to it and counted (§8.6; 0 = off; point lights only).
+uint find_connections(uint medium, vec3 v, vec3 l, float d_eff_min, bool l_at_infinity) {
     solver_loop_sites(k_loop_sites_find_connections);
     g_root_count = 0u;
     GpuMedium m = media[medium];
     if (m.range.z == 0u) return 0u;
     float eta = m.sigma_a_eta.w;
     bool index_matched = k_index_matched && (m.range.w & SNELL_MEDIUM_INDEX_MATCHED) != 0u;
-    CullFrame frame = make_cull_frame(v, l, eta);
-    TriangleQuery tq = TriangleQuery(v, l, eta, eta > 1.0 ? 1.0 : -1.0, m.scale.y);
-    if (length(l - v) < tq.eps_len) return 0u;
+    CullFrame frame = make_cull_frame(v, l, eta, l_at_infinity);
+    TriangleQuery tq = TriangleQuery(v, l, eta, eta > 1.0 ? 1.0 : -1.0, m.scale.y, l_at_infinity);
+    if (!l_at_infinity && length(l - v) < tq.eps_len) return 0u;
 
     // Two phases per batch, in the CPU's order: the traversal culls nodes and triangles and collects the survivors,
     // then they are solved. Interleaving the solve into the traversal, as the C++ twin does, makes lavapipe run the
@@ -205,7 +221,7 @@ uint find_connections(uint medium, vec3 v, vec3 l, float d_eff_min) {
         if (!solver_loop_tick(0u)) break;
         Root r = g_roots[i];
         Connection c;
-        if (build_connection(solver_triangle_from_gpu(solver_tris[r.triangle]), r, v, l, eta, tq.eps_len,
+        if (build_connection(solver_triangle_from_gpu(solver_tris[r.triangle]), r, v, l, l_at_infinity, eta, tq.eps_len,
                              index_matched, d_eff_min, c))
             g_connections[count++] = c;
     }
@@ -213,6 +229,7 @@ uint find_connections(uint medium, vec3 v, vec3 l, float d_eff_min) {
     return count;
 }
 
-uint find_connections(uint medium, vec3 v, vec3 l) { return find_connections(medium, v, l, 0.0); }
+uint find_connections(uint medium, vec3 v, vec3 l, float d_eff_min) { return find_connections(medium, v, l, d_eff_min, false); }
+uint find_connections(uint medium, vec3 v, vec3 l) { return find_connections(medium, v, l, 0.0, false); }
 
 #endif

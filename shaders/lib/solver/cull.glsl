@@ -11,7 +11,9 @@
 
 /// Per-query constants shared by every test: V, L, η and the derived limits of method.md §1.4.
 struct CullFrame {
-    vec3 v, l;
+    vec3 v;
+    vec3 l;             ///< the light point L, or the unit ω_L towards a light at infinity
+    bool l_at_infinity; ///< directional light: θ_L = 0 from every set, the spindle is a cone from V
     float eta;
     float sigma;        ///< sgn(η − 1)
     float kappa;        ///< min(η, 1/η) = cos δ_max
@@ -22,7 +24,7 @@ struct CullFrame {
     float rho_max;      ///< spindle's largest radius (ℓ/2)·tan(δ_max/2)
     float spindle_r;    ///< R = ℓ/(2 sin δ_max)
     float spindle_c;    ///< c = R κ
-    float ell;          ///< |L − V|
+    float ell;          ///< |L − V| (0 for a light at infinity: the spindle tests use the cone from V instead)
     vec3 axis;          ///< (L − V)/ℓ
     vec3 mid;           ///< (V + L)/2
 };
@@ -61,9 +63,10 @@ const Angle k_right_angle = Angle(0.0, 1.0, false);
 /// the same quantity without the cancellation.
 float half_angle_sin(float s, float c) { return s / sqrt(2.0 * (1.0 + c)); }
 
-CullFrame make_cull_frame(vec3 v, vec3 l, float eta) {
+CullFrame make_cull_frame(vec3 v, vec3 l, float eta, bool l_at_infinity) {
     CullFrame f;
     f.v = v, f.l = l, f.eta = eta;
+    f.l_at_infinity = l_at_infinity;
     f.sigma = eta > 1.0 ? 1.0 : -1.0;
     f.kappa = min(eta, 1.0 / eta);
     f.theta_v_max = asin(min(1.0, 1.0 / eta));
@@ -80,16 +83,23 @@ CullFrame make_cull_frame(vec3 v, vec3 l, float eta) {
     f.spindle_r = sd > 0.0 ? f.ell / (2.0 * sd) : 3.0e38;
     f.spindle_c = f.spindle_r * f.kappa;
     f.rho_max = 0.5 * f.ell * sd / (1.0 + f.kappa);  // (ℓ/2)·tan(δ_max/2), trig-free
+    if (l_at_infinity) {  // no segment V–L (the C++ twin stores ∞ here; f32 keeps finite values, unused)
+        f.ell = 0.0, f.axis = l, f.mid = v;
+        f.spindle_r = f.spindle_c = f.rho_max = 3.0e38;
+    }
     return f;
 }
+
+CullFrame make_cull_frame(vec3 v, vec3 l, float eta) { return make_cull_frame(v, l, eta, false); }
 
 SphereView view_sphere(CullFrame f, vec3 center, float radius) {
     SphereView s;
     s.contains = false;
     s.v_hat = vec3(0.0), s.l_hat = vec3(0.0);
     s.sin_v = 0.0, s.cos_v = 1.0, s.sin_l = 0.0, s.cos_l = 1.0;
-    vec3 dv = f.v - center, dl = f.l - center;
-    float lv = length(dv), ll = length(dl);
+    // Every P sees a light at infinity in the one direction ω_L: θ_L = 0 whatever the sphere.
+    vec3 dv = f.v - center, dl = f.l_at_infinity ? f.l : f.l - center;
+    float lv = length(dv), ll = f.l_at_infinity ? 3.0e38 : length(dl);
     if (lv <= radius || ll <= radius) {
         s.contains = true;
         return s;
@@ -101,6 +111,7 @@ SphereView view_sphere(CullFrame f, vec3 center, float radius) {
     s.v_hat = dv / lv, s.l_hat = dl / ll;
     s.sin_v = min(1.0, radius / lv * (1.0 + 4.0 * k_float_epsilon));
     s.cos_v = sqrt((1.0 - s.sin_v) * (1.0 + s.sin_v));
+    if (f.l_at_infinity) return s;  // l̂ = ω_L, θ_L = 0
     s.sin_l = min(1.0, radius / ll * (1.0 + 4.0 * k_float_epsilon));
     s.cos_l = sqrt((1.0 - s.sin_l) * (1.0 + s.sin_l));
     return s;
@@ -137,9 +148,10 @@ float point_segment_distance(vec3 p, vec3 a, vec3 b) {
 
 /// §6.4 spindle for nodes: capsule distance and the bounding-sphere cone test.
 bool cull_spindle_node(CullFrame f, SphereView s, vec3 center, float radius) {
-    // Every root lies within ρ_max of the segment VL (the spindle is inside that capsule).
+    // Every root lies within ρ_max of the segment VL (the spindle is inside that capsule). A light at infinity has no
+    // segment and no capsule: the cone test below (θ_L = 0) is its whole spindle, as in the C++ twin.
     float slack = tol_angle * max(f.ell, 1e-30);
-    if (point_segment_distance(center, f.v, f.l) - radius > f.rho_max + slack) return true;
+    if (!f.l_at_infinity && point_segment_distance(center, f.v, f.l) - radius > f.rho_max + slack) return true;
     if (s.contains) return false;
     // The deviation angle(w_v, −w_l) <= δ_max, and w_v, w_l stay within θ_V, θ_L of v̂, l̂.
     Angle delta = angle_cs(f.kappa, f.sin_delta);
@@ -149,6 +161,16 @@ bool cull_spindle_node(CullFrame f, SphereView s, vec3 center, float radius) {
 /// §6.4 exact sphere-versus-spindle distance test (triangles): distance from the centre to the convex lemon
 /// z² + (ρ + c)² <= R².
 bool cull_spindle_exact(CullFrame f, vec3 center, float radius) {
+    if (f.l_at_infinity) {
+        // The lemon's limit, the cone {P : angle(P − V, ω_L) ≤ δ_max}, against the sphere seen from V (the C++ twin);
+        // the sine rounded up as in view_sphere.
+        vec3 dv = f.v - center;
+        float lv = length(dv);
+        if (lv <= radius) return false;
+        float sin_r = min(1.0, radius / lv * (1.0 + 4.0 * k_float_epsilon));
+        return angle_exceeds(dv / lv, -f.l, angle_add(angle_cs(f.kappa, f.sin_delta),
+                                                      angle_cs(sqrt((1.0 - sin_r) * (1.0 + sin_r)), sin_r)));
+    }
     vec3 q = center - f.mid;
     float z = dot(q, f.axis);
     float rho = length(q - z * f.axis);
@@ -177,7 +199,8 @@ bool cull_half_vector_cone(CullFrame f, SphereView s, NormalCone cone) {
 
 /// §6.2 exact plane sidedness of a triangle: L above and V below its plane.
 bool cull_plane_sidedness(CullFrame f, SolverTriangle t) {
-    return !(dot(f.l - t.p0, t.ng) > 0.0 && dot(f.v - t.p0, t.ng) < 0.0);
+    vec3 to_l = f.l_at_infinity ? f.l : f.l - t.p0;  // L above the plane, or ω_L pointing out of it
+    return !(dot(to_l, t.ng) > 0.0 && dot(f.v - t.p0, t.ng) < 0.0);
 }
 
 #endif

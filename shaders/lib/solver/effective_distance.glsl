@@ -13,13 +13,13 @@ float effective_distance_flat(float d_v, float d_l, float cos_l, float cos_v, fl
     return (d_v + eta * d_l) * ((cos_l / cos_v) * d_v + (cos_v / cos_l) * eta * d_l);
 }
 
-/// The outgoing ray's displacement Δ(u) of §8.3 for one direction u ⊥ w_v (steps 1–7).
-vec3 ray_differential_delta(SolverTriangle t, vec3 u, vec3 n_s, float n_len, float mu, float c_l, float wv_ng,
-                            vec3 w_v, vec3 w_l, float d_v, float d_l, float eta, float g11, float g12, float g22,
-                            float gdet) {
+/// Steps 1–6 of §8.3 for one direction u ⊥ w_v: the boundary point's change dP and the outgoing direction's dω_L.
+void ray_differential_steps(SolverTriangle t, vec3 u, vec3 n_s, float n_len, float mu, float c_l, float wv_ng,
+                            vec3 w_v, float d_v, float eta, float g11, float g12, float g22, float gdet,
+                            out vec3 dp, out vec3 dwl) {
     vec3 e1 = t.p1 - t.p0, e2 = t.p2 - t.p0;
     // 1. the backward ray (direction −w_v perturbed by u) cut with the triangle plane
-    vec3 dp = d_v * (u - (dot(u, t.ng) / wv_ng) * w_v);
+    dp = d_v * (u - (dot(u, t.ng) / wv_ng) * w_v);
     // 2. barycentric change, 3.–4. normal change projected off N_s
     float r1 = dot(dp, e1), r2 = dot(dp, e2);
     float du = (g22 * r1 - g12 * r2) / gdet, dv = (g11 * r2 - g12 * r1) / gdet;
@@ -27,13 +27,24 @@ vec3 ray_differential_delta(SolverTriangle t, vec3 u, vec3 n_s, float n_len, flo
     vec3 dn = (dn_tilde - n_s * dot(n_s, dn_tilde)) / n_len;
     // 5.–6. differentiate w_l = −η w_v + μ N_s with μ fixed by |w_l| = 1 (dw_v = −u)
     float dmu = eta * (mu / c_l) * (-dot(u, n_s) + dot(w_v, dn));
-    vec3 dwl = eta * u + dmu * n_s + mu * dn;
+    dwl = eta * u + dmu * n_s + mu * dn;
+}
+
+/// The outgoing ray's displacement Δ(u) of §8.3 for one direction u ⊥ w_v (steps 1–7).
+vec3 ray_differential_delta(SolverTriangle t, vec3 u, vec3 n_s, float n_len, float mu, float c_l, float wv_ng,
+                            vec3 w_v, vec3 w_l, float d_v, float d_l, float eta, float g11, float g12, float g22,
+                            float gdet) {
+    vec3 dp, dwl;
+    ray_differential_steps(t, u, n_s, n_len, mu, c_l, wv_ng, w_v, d_v, eta, g11, g12, g22, gdet, dp, dwl);
     // 7. the outgoing ray's displacement perpendicular to w_l at distance d_L beyond P
     return dp - dot(dp, w_l) * w_l + d_l * dwl;
 }
 
-/// §8.3: backward ray differential through the interpolated normals of `t` at the root P (unit w_v, w_l from P).
-float effective_distance_ray_differential(SolverTriangle t, vec3 p, vec3 w_v, vec3 w_l, float d_v, float d_l, float eta) {
+/// §8.3: backward ray differential through the interpolated normals of `t` at the root P (unit w_v, w_l from P);
+/// `at_infinity`: the light is at infinity and the result is D∞ = |dω_L(u_1) × dω_L(u_2)| (§8.4, derived in the C++
+/// twin), `d_l` unused.
+float effective_distance_ray_differential(SolverTriangle t, vec3 p, vec3 w_v, vec3 w_l, float d_v, float d_l, float eta,
+                                          bool at_infinity) {
     vec3 e1 = t.p1 - t.p0, e2 = t.p2 - t.p0;
     float g11 = dot(e1, e1), g12 = dot(e1, e2), g22 = dot(e2, e2);
     float gdet = g11 * g22 - g12 * g12;
@@ -50,9 +61,22 @@ float effective_distance_ray_differential(SolverTriangle t, vec3 p, vec3 w_v, ve
     // Any orthonormal pair perpendicular to w_v gives the same D (a general basis, valid at normal incidence).
     vec3 u1, u2;
     orthonormal_basis(w_v, u1, u2);
+    if (at_infinity) {
+        vec3 dp1, dwl1, dp2, dwl2;
+        ray_differential_steps(t, u1, n_s, n_len, mu, c_l, wv_ng, w_v, d_v, eta, g11, g12, g22, gdet, dp1, dwl1);
+        ray_differential_steps(t, u2, n_s, n_len, mu, c_l, wv_ng, w_v, d_v, eta, g11, g12, g22, gdet, dp2, dwl2);
+        return length(cross(dwl1, dwl2));
+    }
     vec3 delta1 = ray_differential_delta(t, u1, n_s, n_len, mu, c_l, wv_ng, w_v, w_l, d_v, d_l, eta, g11, g12, g22, gdet);
     vec3 delta2 = ray_differential_delta(t, u2, n_s, n_len, mu, c_l, wv_ng, w_v, w_l, d_v, d_l, eta, g11, g12, g22, gdet);
     return length(cross(delta1, delta2));
 }
+
+float effective_distance_ray_differential(SolverTriangle t, vec3 p, vec3 w_v, vec3 w_l, float d_v, float d_l, float eta) {
+    return effective_distance_ray_differential(t, p, w_v, w_l, d_v, d_l, eta, false);
+}
+
+/// §8.4, flat: D∞ = η²·cos θ_V/cos θ_L (twin of effective_distance_flat_at_infinity).
+float effective_distance_flat_at_infinity(float cos_l, float cos_v, float eta) { return eta * eta * cos_v / cos_l; }
 
 #endif

@@ -29,7 +29,8 @@ const uint k_end_budget = 3u;
 struct TraceLine {
     vec3 origin, dir;
     float t_lo, t_hi;
-    vec3 l;
+    vec3 l;              ///< the light point, or the unit ω_L towards a light at infinity
+    bool l_at_infinity;
     float eta, eps_len;
     bool index_matched;
     float d_eff_min;
@@ -49,7 +50,7 @@ struct Probe {
 TriangleQuery trace_query(SolverTriangle t, TraceLine line, vec3 v) {
     // As solve_triangle sees the receiver (§10).
     return TriangleQuery(effective_receiver(t, v, line.eps_len), line.l, line.eta, line.eta > 1.0 ? 1.0 : -1.0,
-                         line.eps_len);
+                         line.eps_len, line.l_at_infinity);
 }
 
 int det_sign(SolverTriangle t, TriangleQuery q, vec2 uv) {
@@ -71,7 +72,7 @@ Probe probe(SolverTriangle t, TraceLine line, vec3 v, vec2 predicted) {
     pr.converged = false, pr.inside = false, pr.uv = predicted, pr.p = vec3(0.0), pr.sign = 0;
     TriangleQuery q = trace_query(t, line, v);
     if (k_index_matched && line.index_matched) {
-        if (!segment_hits_plane(t, v, line.l, pr.p)) return pr;
+        if (!segment_hits_plane(t, v, line.l, line.l_at_infinity, pr.p)) return pr;
         pr.uv = barycentrics(t, pr.p);
     } else if (t.is_flat) {
         if (!k_flat) return pr;
@@ -254,7 +255,7 @@ HalfPiece trace_half_piece(TraceLine line, float t0, Connection start, vec3 valu
             res.t_end = 0.5 * (ta + tb);
             Connection c;
             SolverTriangle te = solver_triangle_from_gpu(solver_tris[tri]);
-            if (build_connection(te, Root(pe, uve, tri), line_at(line, res.t_end), line.l, line.eta, line.eps_len,
+            if (build_connection(te, Root(pe, uve, tri), line_at(line, res.t_end), line.l, line.l_at_infinity, line.eta, line.eps_len,
                                  line.index_matched, line.d_eff_min, c)) {
                 g_piece_t[g_piece_nodes] = res.t_end;
                 g_piece_value[g_piece_nodes] = piece_node_value(res.t_end, c);
@@ -269,7 +270,7 @@ HalfPiece trace_half_piece(TraceLine line, float t0, Connection start, vec3 valu
                     (!shading || (pr.sign == sign0 && length(pr.p - p_pred) <= max(0.2 * tc.radius, 2.0 * length(p - p_prev))));
         if (same && pr.inside) {
             Connection c;
-            if (build_connection(tc, Root(pr.p, pr.uv, cand), line_at(line, t_try), line.l, line.eta, line.eps_len,
+            if (build_connection(tc, Root(pr.p, pr.uv, cand), line_at(line, t_try), line.l, line.l_at_infinity, line.eta, line.eps_len,
                                  line.index_matched, line.d_eff_min, c)) {
                 g_piece_t[g_piece_nodes] = t_try;
                 g_piece_value[g_piece_nodes] = piece_node_value(t_try, c);

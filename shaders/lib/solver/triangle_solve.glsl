@@ -31,11 +31,22 @@ struct Root {
 
 /// Per-query context for one triangle solve.
 struct TriangleQuery {
-    vec3 v, l;
+    vec3 v;
+    vec3 l;              ///< the light point L, or the unit direction ω_L towards a light at infinity
     float eta;
     float sigma;
-    float eps_len;  ///< ε_len = 1e-5·S
+    float eps_len;       ///< ε_len = 1e-5·S
+    bool l_at_infinity;  ///< directional light: every w_L is the fixed l, d_L is infinite (method.md §8.4)
 };
+
+/// d_L of a light at infinity (the C++ twin's ∞): 1/it is 0 to f32, and no product with it is formed.
+const float k_infinite_distance = 3.0e38;
+
+/// The light leg from P, relative to P0 (f32: the offset P − P0 = `offset`): L − P, or the fixed ω_L of a light at
+/// infinity. Its sign against a normal says on which side of that normal's plane through P the light lies.
+vec3 light_offset(TriangleQuery q, SolverTriangle t, vec3 offset) {
+    return q.l_at_infinity ? q.l : (q.l - t.p0) - offset;
+}
 
 /// Residual F(u, v) = H(P) + σN_s(u, v) and what it is made of, at barycentrics (u, v).
 struct Residual {
@@ -108,9 +119,10 @@ vec2 barycentrics(SolverTriangle t, vec3 p) { return barycentrics_of_offset(t, p
 
 /// The straight-line seed (§4.3): where the segment V–L crosses the triangle plane, in barycentrics.
 vec2 straight_line_seed(SolverTriangle t, TriangleQuery q) {
-    float denom = dot(q.l - q.v, t.ng);  // h_V + h_L > 0 after the plane sidedness test
+    vec3 to_l = q.l_at_infinity ? q.l : q.l - q.v;  // the line from V towards the light
+    float denom = dot(to_l, t.ng);  // h_V + h_L (or ω_L·N_g) > 0 after the plane sidedness test
     float s = denom != 0.0 ? dot(t.p0 - q.v, t.ng) / denom : 0.5;
-    return barycentrics_of_offset(t, (q.v - t.p0) + s * (q.l - q.v));
+    return barycentrics_of_offset(t, (q.v - t.p0) + s * to_l);
 }
 
 /// The half-open inside test (§4.7 item 4): interior, or in the band of an edge/vertex this triangle owns.
@@ -137,12 +149,12 @@ Residual evaluate_residual(SolverTriangle t, TriangleQuery q, vec2 uv) {
     r.h_len = 0.0, r.n_len = 0.0, r.valid = false;
     r.offset = uv.x * (t.p1 - t.p0) + uv.y * (t.p2 - t.p0);
     r.p = t.p0 + r.offset;
-    vec3 to_v = (q.v - t.p0) - r.offset, to_l = (q.l - t.p0) - r.offset;
+    vec3 to_v = (q.v - t.p0) - r.offset, to_l = light_offset(q, t, r.offset);
     r.d_v = length(to_v);
-    r.d_l = length(to_l);
+    r.d_l = q.l_at_infinity ? k_infinite_distance : length(to_l);
     if (!(r.d_v > q.eps_len) || !(r.d_l > q.eps_len)) return r;
     r.w_v = to_v / r.d_v;
-    r.w_l = to_l / r.d_l;
+    r.w_l = q.l_at_infinity ? q.l : to_l / r.d_l;
     r.h_tilde = q.eta * r.w_v + r.w_l;
     r.h_len = length(r.h_tilde);
     r.n_tilde = (1.0 - uv.x - uv.y) * t.n0 + uv.x * t.n1 + uv.y * t.n2;
@@ -158,7 +170,7 @@ Residual evaluate_residual(SolverTriangle t, TriangleQuery q, vec2 uv) {
 vec3 residual_jacobian_column(TriangleQuery q, Residual r, vec3 h, vec3 e_s, vec3 n_s) {
     // ∂w/∂s = −(I − w wᵀ) e_s / d for both legs; H and N_s differentiate as normalisations.
     vec3 dwv = -(e_s - r.w_v * dot(r.w_v, e_s)) / r.d_v;
-    vec3 dwl = -(e_s - r.w_l * dot(r.w_l, e_s)) / r.d_l;
+    vec3 dwl = q.l_at_infinity ? vec3(0.0) : -(e_s - r.w_l * dot(r.w_l, e_s)) / r.d_l;  // fixed for a light at infinity
     vec3 dht = q.eta * dwv + dwl;
     vec3 dh = (dht - h * dot(h, dht)) / r.h_len;
     vec3 dn = (n_s - r.n_s * dot(r.n_s, n_s)) / r.n_len;
@@ -174,9 +186,36 @@ void residual_jacobian(SolverTriangle t, TriangleQuery q, Residual r, out vec3 d
 
 /// §3: the unique root of a flat triangle's plane (may be outside the triangle). False when the light is on or
 /// below the plane or the receiver above it; a receiver on the plane is pushed under it (effective_receiver).
+/// §3 with the light at infinity, the closed form x = h_V sin θ_L/sqrt(η² − sin² θ_L) (twin of the C++
+/// solve_flat_plane_at_infinity, which derives it). f32: sin θ_L is sqrt((1 − cos θ_L)(1 + cos θ_L)), whose factors
+/// are exact, not the length of ω_L − (ω_L·N_g)N_g, which cancels; that difference gives only the direction (at small
+/// θ_L a noisy one, but then x ∝ sin θ_L is as small), and η² − sin² θ_L is formed as (η − s)(η + s).
+bool solve_flat_plane_at_infinity(SolverTriangle t, TriangleQuery q, out vec3 p) {
+    p = vec3(0.0);
+    float cos_l = dot(q.l, t.ng);
+    if (!(cos_l > tol_grazing)) return false;  // light below or grazing the plane: T → 0 (§8.5)
+    float h_v = -dot(q.v - t.p0, t.ng);
+    if (!(h_v > -q.eps_len)) return false;     // V above the plane: wrong side (S4)
+    vec3 v_rel = effective_receiver(t, q.v, q.eps_len) - t.p0;
+    h_v = -dot(v_rel, t.ng);
+    vec3 v_foot = v_rel + h_v * t.ng;
+    vec3 tangential = q.l - cos_l * t.ng;
+    float t_len = length(tangential);
+    float sin_l = sqrt(max(0.0, (1.0 - cos_l) * (1.0 + cos_l)));
+    if (!(t_len > 0.0) || !(sin_l > 0.0)) {  // normal incidence
+        p = t.p0 + v_foot;
+        return true;
+    }
+    float rest = (q.eta - sin_l) * (q.eta + sin_l);
+    if (!(rest > 0.0)) return false;  // η < 1 past the light side's critical angle: no root
+    p = t.p0 + v_foot + (h_v * sin_l / sqrt(rest)) * (tangential / t_len);
+    return true;
+}
+
 bool solve_flat_plane(SolverTriangle t, TriangleQuery q, out vec3 p, out uint iterations) {
     iterations = 0u;
     p = vec3(0.0);
+    if (q.l_at_infinity) return solve_flat_plane_at_infinity(t, q, p);
     float h_v = -dot(q.v - t.p0, t.ng);
     float h_l = dot(q.l - t.p0, t.ng);
     if (!(h_l > q.eps_len)) return false;   // the light touches the plane (warned at load)
@@ -381,10 +420,10 @@ uint heuristic_verdict(SolverTriangle t, TriangleQuery q, SubTriangle s, float k
     vec3 qa = point_offset_at(t, s.a), qb = point_offset_at(t, s.b), qc = point_offset_at(t, s.c);
     vec3 v_rel = q.v - t.p0, l_rel = q.l - t.p0;
     float omega_v = solid_angle(qa - v_rel, qb - v_rel, qc - v_rel);
-    float omega_l = solid_angle(qa - l_rel, qb - l_rel, qc - l_rel);
+    float omega_l = q.l_at_infinity ? 0.0 : solid_angle(qa - l_rel, qb - l_rel, qc - l_rel);  // a point from infinity
     float omega_n = solid_angle(normal_at(t, s.a), normal_at(t, s.b), normal_at(t, s.c));
     vec3 centroid_offset = (qa + qb + qc) / 3.0;
-    vec3 to_v = v_rel - centroid_offset, to_l = l_rel - centroid_offset;
+    vec3 to_v = v_rel - centroid_offset, to_l = q.l_at_infinity ? q.l : l_rel - centroid_offset;
     float lv = length(to_v), ll = length(to_l);
     vec3 h = q.eta * (lv > 0.0 ? to_v / lv : t.ng) + (ll > 0.0 ? to_l / ll : t.ng);
     float h_len = max(length(h), 1e-30);
