@@ -24,10 +24,11 @@ CpuRenderer::CpuRenderer(const Scene& scene, const RenderSettings& settings) : m
     c.scene = &scene;
     c.settings = settings;
     c.analysis = analyze_scene(scene);
-    if (settings.method == Method::pathtrace && !c.analysis.sphere_lights)
-        throw Error(scene.source + ": method pathtrace needs a sphere light (SNELL_light_sphere radius > 0)");
+    // A directional light first: a scene with a sun and no sphere light should hear about the sun.
     if (settings.method == Method::pathtrace)
         if (std::string why = pathtrace_directional_problem(scene); !why.empty()) throw Error(why);
+    if (settings.method == Method::pathtrace && !c.analysis.sphere_lights)
+        throw Error(scene.source + ": method pathtrace needs a sphere light (SNELL_light_sphere radius > 0)");
     Bounds3 b = triangle_bounds(scene, 0, uint32_t(scene.triangles.size()));
     // Rays spawn this far from surfaces: 1e-5 of the scene size is ~100 float ulps of the coordinates, enough to
     // clear self-intersection in Embree's single precision and far below any feature of the assets.

@@ -192,8 +192,8 @@ struct GpuRenderer::Impl {
         if (rs.method == Method::pathtrace) {
             bool sphere = false;
             for (const Light& l : s.lights) sphere |= l.radius > 0;
+            if (std::string why = pathtrace_directional_problem(s); !why.empty()) throw Error(why);  // before the sphere
             if (!sphere) throw Error(s.source + ": method pathtrace needs a sphere light (SNELL_light_sphere radius > 0)");
-            if (std::string why = pathtrace_directional_problem(s); !why.empty()) throw Error(why);
         }
         if (!rs.solver.use_tree || !rs.solver.cull_sidedness || !rs.solver.cull_critical || !rs.solver.cull_spindle ||
             !rs.solver.cull_hcone)

@@ -108,7 +108,7 @@ SphereView view_sphere(CullFrame f, vec3 center, float radius) {
     // (it carries ~2 ulps from the length and the division) and the cosine taken as sqrt((1 − s)(1 + s)), whose
     // factors are exact or relative-exact: θ_V is then never under-estimated, where sqrt(1 − s²) erred by up to
     // 6e-4 in cos θ_V with V just outside the sphere (sqrt of a cancelled difference).
-    s.v_hat = dv / lv, s.l_hat = dl / ll;
+    s.v_hat = dv / lv, s.l_hat = f.l_at_infinity ? f.l : dl / ll;  // ω_L is already unit (dl/3e38 would vanish)
     s.sin_v = min(1.0, radius / lv * (1.0 + 4.0 * k_float_epsilon));
     s.cos_v = sqrt((1.0 - s.sin_v) * (1.0 + s.sin_v));
     if (f.l_at_infinity) return s;  // l̂ = ω_L, θ_L = 0
