@@ -1,6 +1,7 @@
 // Directional and spot lights on the Vulkan renderer: a directional light renders as the far point light with the same
-// irradiance and as the CPU reference does (flat and shading-normal boundaries); a spot whose cone covers the boundary
-// renders as its point light, and one aimed away renders black. Small images: lavapipe is slow.
+// irradiance and as the CPU reference does (flat and shading-normal boundaries, both volume estimators on the flat
+// ones); a spot whose cone covers the boundary renders as its point light, and one aimed away renders black. Small
+// images: lavapipe is slow.
 #include "cpu/cpu_renderer.h"
 #include "scene/gltf_loader.h"
 #include "tests/support/gpu_renderer_gate.h"
@@ -15,13 +16,11 @@ namespace {
 
 const std::string k_assets = std::string(SNELL_SOURCE_DIR) + "/assets/";
 
-/// As in light_kinds_test.cpp: ±0.2% irradiance and 1e-3 rad over the boundary, far below what the test resolves.
-/// In f32 the light sits 1000 radii away: its position's rounding turns directions by ~1e-7 rad, negligible.
-constexpr double k_far = 1000.0;
 
-RenderSettings settings(int size, uint32_t spp, uint32_t seed, Method method = Method::walter) {
+RenderSettings settings(int size, uint32_t spp, uint32_t seed, VolumeEstimator estimator = VolumeEstimator::sample) {
     RenderSettings s;
-    s.width = s.height = size, s.spp = spp, s.seed = seed, s.method = method;
+    s.width = s.height = size, s.spp = spp, s.seed = seed;
+    s.volume_estimator = estimator;
     return s;
 }
 
@@ -38,24 +37,39 @@ bool gpu_render(const Scene& scene, const RenderSettings& s, RenderResult& out, 
     return true;
 }
 
-void sun_on_gpu(const std::string& name, int size, uint32_t spp) {
+/// The sun against the far point light on Vulkan (`far_too`) and against the CPU reference, which takes 4× the
+/// samples (it is cheap: the comparison's noise is then mostly Vulkan's); image means resolved to `resolve`.
+void sun_on_gpu(const std::string& name, int size, uint32_t spp, VolumeEstimator estimator, bool far_too, double resolve) {
     const Scene sun = test::with_sun(load_scene(k_assets + name + ".glb"));
-    const Scene point = test::with_far_point(sun, k_far);
+    const Scene point = test::with_far_point(sun, test::k_far_radii_f32);
+    const std::string tag = name + " (" + volume_estimator_name(estimator) + ")";
     RenderResult a, b;
     std::string why;
-    bool ok = gpu_render(sun, settings(size, spp, 41), a, why);
+    bool ok = gpu_render(sun, settings(size, spp, 41, estimator), a, why);
     REQUIRE_GPU(ok ? &a : nullptr, why);
-    ASSERT_TRUE(gpu_render(point, settings(size, spp, 42), b, why)) << why;
-    test::expect_same_light(a, b, name + " sun vs far point (vulkan)");
-    RenderResult c = cpu::CpuRenderer(sun, settings(size, spp, 43)).render();
-    test::expect_same_light(a, c, name + " sun, vulkan vs cpu");
+    if (far_too) {
+        ASSERT_TRUE(gpu_render(point, settings(size, spp, 42, estimator), b, why)) << why;
+        test::expect_same_light(a, b, tag + " sun vs far point (vulkan)", resolve, test::far_model_error(test::k_far_radii_f32));
+    }
+    RenderResult c = cpu::CpuRenderer(sun, settings(size, 4 * spp, 43, estimator)).render();
+    test::expect_same_light(a, c, tag + " sun, vulkan vs cpu", resolve);
 }
 
 } // namespace
 
-TEST(GpuDirectionalLight, FlatSlabEqualsTheFarPointLightAndTheCpu) { sun_on_gpu("flat_slab", 16, 16); }
+// Flat facets: the closed-form root and D∞; `integrate` follows the roots of a light at infinity along the eye rays.
+TEST(GpuDirectionalLight, FlatSlabEqualsTheFarPointLightAndTheCpu) {
+    sun_on_gpu("flat_slab", 16, 16, VolumeEstimator::sample, true, 0.05);
+    sun_on_gpu("flat_slab", 16, 16, VolumeEstimator::integrate, false, 0.05);
+}
 
-TEST(GpuDirectionalLight, TeapotEqualsTheFarPointLightAndTheCpu) { sun_on_gpu("teapot", 16, 16); }
+// Shading normals: Gauss–Newton with a fixed w_L and the ray-differential D∞ in f32. The smooth sphere focuses the
+// beam into folds inside the medium, where `sample`'s point values are heavy-tailed (a few pixels hold half the
+// variance): the means are resolved to 10%, not 5%, at a sample count lavapipe runs in ~10 s (the CPU test holds
+// the same comparison to 5%, with `integrate` too).
+TEST(GpuDirectionalLight, ShadingNormalSphereEqualsTheFarPointLightAndTheCpu) {
+    sun_on_gpu("sphere_1280", 16, 192, VolumeEstimator::sample, true, 0.10);
+}
 
 TEST(GpuSpotLight, ConeCoveringTheBoundaryEqualsThePointLightAndAwayIsBlack) {
     const Scene point = load_scene(k_assets + "teapot.glb");

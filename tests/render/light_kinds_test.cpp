@@ -1,6 +1,7 @@
 // Directional and spot lights on the CPU reference: a directional light renders as the point light far away with
-// the same irradiance (flat and shading-normal boundaries, both volume estimators, and naive); a spot whose cone
-// covers the boundary renders as its point light; a narrow spot darkens what its cone leaves out.
+// the same irradiance (flat and shading-normal boundaries, an occluder inside the medium, both volume estimators, and
+// naive); a spot whose cone covers the boundary renders as its point light; a narrow spot darkens what its cone
+// leaves out.
 #include "core/error.h"
 #include "cpu/cpu_renderer.h"
 #include "scene/gltf_loader.h"
@@ -15,9 +16,6 @@ namespace {
 
 const std::string k_assets = std::string(SNELL_SOURCE_DIR) + "/assets/";
 
-/// The far point light's distance in boundary radii: its irradiance varies by ±0.2% over the boundary and its
-/// directions by 1e-3 rad, an order below these renders' per-pixel noise and far below the 5% the test resolves.
-constexpr double k_far = 1000.0;
 
 RenderResult render(const Scene& scene, int size, uint32_t spp, uint32_t seed, VolumeEstimator estimator,
                     Method method = Method::walter) {
@@ -30,9 +28,10 @@ RenderResult render(const Scene& scene, int size, uint32_t spp, uint32_t seed, V
 void sun_equals_far_point(const std::string& name, int size, uint32_t spp, VolumeEstimator estimator,
                           Method method = Method::walter) {
     const Scene sun = test::with_sun(load_scene(k_assets + name + ".glb"));
-    const Scene point = test::with_far_point(sun, k_far);
+    const Scene point = test::with_far_point(sun, test::k_far_radii);
     RenderResult a = render(sun, size, spp, 31, estimator, method), b = render(point, size, spp, 32, estimator, method);
-    test::expect_same_light(a, b, name + " sun vs far point (" + volume_estimator_name(estimator) + ")");
+    test::expect_same_light(a, b, name + " sun vs far point (" + volume_estimator_name(estimator) + ")", 0.05,
+                            test::far_model_error(test::k_far_radii));
 }
 
 } // namespace
@@ -40,15 +39,18 @@ void sun_equals_far_point(const std::string& name, int size, uint32_t spp, Volum
 // The flat slab: flat facets, the closed-form root and D∞ = η² cos θ_V/cos θ_L.
 TEST(DirectionalLight, FlatSlabEqualsTheFarPointLight) { sun_equals_far_point("flat_slab", 24, 16, VolumeEstimator::sample); }
 
-// The teapot: shading normals, Gauss–Newton with a fixed w_L and the ray-differential D∞; `integrate` follows the
-// roots along the eye rays (root_curve.h with a light at infinity).
-TEST(DirectionalLight, TeapotEqualsTheFarPointLight) {
-    sun_equals_far_point("teapot", 24, 16, VolumeEstimator::sample);
-    sun_equals_far_point("teapot", 24, 8, VolumeEstimator::integrate);
+// The teapot: flat facets with an occluder inside the medium (visibility V→P, surface receivers on the teapot).
+TEST(DirectionalLight, TeapotEqualsTheFarPointLight) { sun_equals_far_point("teapot", 24, 64, VolumeEstimator::sample); }
+
+// The smooth sphere: shading normals, Gauss–Newton with a fixed w_L and the ray-differential D∞ (the beam's
+// focusing); `integrate` follows the roots along the eye rays (root_curve.h with a light at infinity).
+TEST(DirectionalLight, ShadingNormalSphereEqualsTheFarPointLight) {
+    sun_equals_far_point("sphere_1280", 24, 64, VolumeEstimator::sample);
+    sun_equals_far_point("sphere_1280", 24, 16, VolumeEstimator::integrate);
 }
 
 // naive: the straight shadow ray to infinity, no 1/d².
-TEST(DirectionalLight, NaiveEqualsTheFarPointLight) { sun_equals_far_point("teapot", 24, 16, VolumeEstimator::sample, Method::naive); }
+TEST(DirectionalLight, NaiveEqualsTheFarPointLight) { sun_equals_far_point("teapot", 24, 64, VolumeEstimator::sample, Method::naive); }
 
 TEST(DirectionalLight, PathtraceSaysItCannotReachALightAtInfinity) {
     const Scene sun = test::with_sun(load_scene(k_assets + "teapot_sphere_light.glb"));

@@ -44,6 +44,21 @@ inline Scene with_sun(Scene s) {
     return s;
 }
 
+/// How far the far point light stands on the CPU, in boundary radii R: its irradiance varies by ±2/1e6 over the
+/// boundary and its directions by 1e-6 rad, far below any pixel's noise (f64 keeps L − P to 1e-10 of R there).
+inline constexpr double k_far_radii = 1e6;
+/// On Vulkan, 1000 radii: at 1e6 the f32 far light raised the flat slab's image mean by 6% (measured; the likely
+/// cause is the flat solver's 1-D Newton along |L' − V'| ≈ far·R, whose f32 rounding, 6e-8 of it, is 0.06·R there and
+/// 6e-5·R at 1000 radii). The ±0.2% irradiance difference this leaves is covered by far_model_error below.
+inline constexpr double k_far_radii_f32 = 1e3;
+
+/// The far point light's largest relative irradiance difference from the sun's over what the images show, for a far
+/// light `far` boundary radii away: ±2/far at the boundary, with room for floors up to five boundary radii from its
+/// centre. The comparison adds it to each pixel's error (expect_same_light): floor pixels under direct light are
+/// nearly noise-free (measured 7e-9 relative on the glass tile's floor), so without it the far light's 2/far failed
+/// them while testing nothing about the sun (the tile's floor at 1000 radii: 200 standard errors).
+inline double far_model_error(double far) { return 10.0 / far; }
+
 /// The point light standing in for the scene's directional light: `far` boundary radii away along −direction from
 /// the boundary's centre, with intensity E·d² (the same irradiance at the centre). Over the boundary its irradiance
 /// varies by ±2/far and its directions by 1/far rad from the sun's.
@@ -74,23 +89,33 @@ inline Scene with_spot(Scene s, double inner, double outer, bool away = false) {
     return s;
 }
 
-/// Two renders of the same quantity agree: per pixel (Šidák-corrected z-test, ≥ 99.75% of pixel-channels), and the
-/// image means within 4 standard errors. The mean test must have the power to see a 5% error: its relative standard
-/// error must be ≤ 1.25% (4σ = 5%), and the same comparison with `a` scaled by 1.05 must fail (the negative control).
-inline void expect_same_light(const RenderResult& a, const RenderResult& b, const std::string& what) {
-    StatCompare z = compare_statistically(a.mean, a.variance, b.mean, b.variance, 1);
+/// Two renders of the same quantity agree: per pixel (Šidák-corrected z-test, ≥ 99.75% of pixel-channels, each
+/// pixel's error widened by `model_error` × its value, the known difference of what the two renders model), and the
+/// image means per channel within 4 standard errors (two-sided p = 6e-5 per channel). Per channel, because the
+/// channels of one render are correlated (the same paths carry all three), so a z-score of their average with the
+/// channel errors added in quadrature would understate its error. The mean test must have the power to see an error
+/// of `resolve` (relative): each channel's standard error must be ≤ resolve/4 of its mean, so that such a bias sits
+/// ≥ 4 standard errors out — the negative control, failing when too few samples were taken.
+inline void expect_same_light(const RenderResult& a, const RenderResult& b, const std::string& what, double resolve = 0.05,
+                              double model_error = 0.0) {
+    Image var_b = b.variance;
+    for (size_t i = 0; i < var_b.rgb.size(); ++i)
+        var_b.rgb[i] = float(double(var_b.rgb[i]) + std::pow(model_error * double(b.mean.rgb[i]), 2));
+    StatCompare z = compare_statistically(a.mean, a.variance, b.mean, var_b, 1);
     std::printf("%s: %s\n", what.c_str(), z.report().c_str());
     EXPECT_EQ(z.nonfinite, 0u) << what;
     EXPECT_GE(z.pass_fraction, 0.9975) << what << ": " << z.report();
-    const double mean = image_mean(b.mean);
-    const double sigma = glm::length(z.mean_sigma) / 3.0;  // of the channel average
-    ASSERT_GT(mean, 0.0) << what << ": black image";
-    EXPECT_LE(sigma, 0.0125 * mean) << what << ": the mean test lost its power (more samples needed)";
-    const double za = (image_mean(a.mean) - mean) / sigma;
-    EXPECT_LT(std::abs(za), 4.0) << what << ": image means differ by " << za << " sigma";
-    const double zc = (1.05 * image_mean(a.mean) - mean) / sigma;
-    EXPECT_GE(std::abs(zc), 4.0) << what << ": a 5% error would pass";
-    if (z.pass_fraction < 0.9975 || std::abs(za) >= 4.0) write_failure_images(what, a.mean, b.mean);
+    bool means_differ = false;
+    for (int c = 0; c < 3; ++c) {
+        const double mean = z.mean_b[c], sigma = z.mean_sigma[c];
+        ASSERT_GT(mean, 0.0) << what << ": black channel " << c;
+        EXPECT_LE(sigma, 0.25 * resolve * mean)
+            << what << ": channel " << c << ": the mean test cannot see a " << 100 * resolve << "% error (more samples needed)";
+        const double za = (z.mean_a[c] - mean) / sigma;
+        EXPECT_LT(std::abs(za), 4.0) << what << ": channel " << c << " means differ by " << za << " sigma";
+        means_differ = means_differ || !(std::abs(za) < 4.0);
+    }
+    if (z.pass_fraction < 0.9975 || means_differ) write_failure_images(what, a.mean, b.mean);
 }
 
 } // namespace snell::test
