@@ -1,6 +1,7 @@
 // Parity harness for the GLSL solver twins (lib/solver/*.glsl, lib/optics, phase, rng): one invocation per test case,
 // the push constant's mode picks the function family; tests/parity/solver_parity_test.cpp runs the C++ twins on the
-// same inputs and compares. Inputs are 8 uvec4 per case (floats as bits), outputs out_stride uvec4 per case.
+// same inputs and compares. Inputs are 8 uvec4 per case (floats as bits; slot 7.x flags a light at infinity), outputs
+// out_stride uvec4 per case.
 #version 460
 #extension GL_GOOGLE_include_directive : require
 #include "shared/layouts.h"
@@ -43,14 +44,16 @@ void out_f(uint k, vec4 v) { results[push.mode_count_stride.z * g_case + k] = fl
 void out_u(uint k, uvec4 v) { results[push.mode_count_stride.z * g_case + k] = v; }
 
 SolverTriangle case_triangle(uint index) { return solver_triangle_from_gpu(solver_tris[index]); }
+/// Slot 7.x = 1: the case's light is at infinity (a directional light) and slot 1's xyz is the unit ω_L towards it.
+bool case_at_infinity() { return in_u(7u).x == 1u; }
 TriangleQuery case_query() {
     vec4 a = in_f(0u), b = in_f(1u);
-    return TriangleQuery(a.xyz, b.xyz, a.w, a.w > 1.0 ? 1.0 : -1.0, b.w, false);
+    return TriangleQuery(a.xyz, b.xyz, a.w, a.w > 1.0 ? 1.0 : -1.0, b.w, case_at_infinity());
 }
 
 void run_cull() {
     vec4 a = in_f(0u), b = in_f(1u), sphere = in_f(2u), axis = in_f(3u), cs = in_f(4u);
-    CullFrame f = make_cull_frame(a.xyz, b.xyz, a.w);
+    CullFrame f = make_cull_frame(a.xyz, b.xyz, a.w, case_at_infinity());
     SphereView s = view_sphere(f, sphere.xyz, sphere.w);
     NormalCone cone = NormalCone(axis.xyz, axis.w, cs.x, cs.y);
     uint bits = 0u;
@@ -145,7 +148,7 @@ void run_rng() {
 
 void run_connect() {
     vec4 a = in_f(0u), b = in_f(1u);
-    uint n = find_connections(floatBitsToUint(a.w), a.xyz, b.xyz, b.w);
+    uint n = find_connections(floatBitsToUint(a.w), a.xyz, b.xyz, b.w, case_at_infinity());
     out_u(0u, uvec4(n, g_loop, g_solver_budget_hit ? 1u : 0u, g_root_count));  // w: roots before finalising
     // (The results buffer is zeroed by the host, so only the n connections are written.)
     solver_loop_sites(1u);

@@ -1,8 +1,9 @@
 // Parity of the whole GPU query, find_connections (shaders/lib/solver/connect.glsl, f32 on the Vulkan device), with
 // solver::find_connections (f64) on the committed meshes: root counts and positions per receiver, D and Fresnel T at
 // matched roots, over a few thousand receivers (uniform inside each medium, a fifth of them close to the boundary),
-// with the scene's light and random lights around the object. Also the data flattening (gpu::build_solver_data)
-// and the loop budget: the largest per-invocation loop count must stay below SNELL_LOOP_BUDGET.
+// with the scene's light and random lights around the object, and with directional lights (random directions). Also
+// the data flattening (gpu::build_solver_data) and the loop budget: the largest per-invocation loop count must stay
+// below SNELL_LOOP_BUDGET.
 #include "core/rng.h"
 #include "gpu/solver_data.h"
 #include "scene/gltf_loader.h"
@@ -73,11 +74,13 @@ struct SceneCase {
     const char* file;
     double int_ior;  ///< 0: as in the file; otherwise the medium's inner index is replaced (the bubble: η < 1)
     int receivers;
+    bool at_infinity = false;  ///< directional lights (random unit ω_L) instead of light points
 };
 
 struct Agreement {
     double d_error_p99 = 0;
-    int receivers = 0, agree = 0, grazing = 0, edge = 0, fold = 0, close = 0, unexplained = 0, nan = 0;
+    int receivers = 0, agree = 0, grazing = 0, edge = 0, fold = 0, close = 0, overflow = 0, unexplained = 0, nan = 0;
+    uint32_t root_overflows = 0;  ///< the shader's count of roots its full list could not take
     int cpu_roots = 0, gpu_roots = 0;
     double worst_p = 0, worst_d = 0, worst_t = 0;
     uint32_t max_loop = 0, budget_hits = 0;
@@ -102,8 +105,9 @@ uint32_t harness_consumption(test::ParityRunner& runner) {
 /// A receiver, a light and the mesh whose medium holds the receiver.
 struct Query {
     uint32_t mesh, medium;
-    glm::dvec3 v, l;
+    glm::dvec3 v, l;  ///< l: the light point, or the unit ω_L towards a light at infinity
     bool close;
+    bool at_infinity;
 };
 
 /// The receivers and lights of a scene's case, each added to `cases` as well.
@@ -122,6 +126,7 @@ std::vector<Query> draw_queries(const SceneCase& sc, const Scene& scene, const s
             Query q;
             q.mesh = mi, q.medium = medium;
             q.close = i % 5 == 0;
+            q.at_infinity = sc.at_infinity;
             for (int attempt = 0; attempt < 1000; ++attempt) {
                 if (q.close) {
                     // Close to the boundary: a random surface point moved inward by 1e-4–1e-2 of the scale (§10).
@@ -140,7 +145,9 @@ std::vector<Query> draw_queries(const SceneCase& sc, const Scene& scene, const s
                 if (inside_mesh(mesh, q.v)) break;
             }
             // Half with the scene's light, half with a light on a sphere 1.5–3 bounding radii around the object.
-            if (i % 2 == 0 && !scene.lights.empty()) q.l = scene.lights[0].position;
+            // A light at infinity: a random direction ω_L, f32-rounded (both twins see the same, unit to 1e-7).
+            if (sc.at_infinity) q.l = unit_vector(rng);
+            else if (i % 2 == 0 && !scene.lights.empty()) q.l = scene.lights[0].position;
             else {
                 glm::dvec3 dir = unit_vector(rng);  // drawn first, as GCC evaluated the product
                 q.l = mesh.bound_center + uniform(rng, 1.5, 3.0) * mesh.bound_radius * dir;
@@ -150,6 +157,7 @@ std::vector<Query> draw_queries(const SceneCase& sc, const Scene& scene, const s
             cases.f(c, 0, glm::vec4(glm::vec3(q.v), 0.0f));
             cases.u(c, 0, glm::uvec4(cases.words()[8 * c].x, cases.words()[8 * c].y, cases.words()[8 * c].z, medium));
             cases.f(c, 1, glm::vec4(glm::vec3(q.l), 0.0f));
+            cases.u(c, 7, glm::uvec4(q.at_infinity ? 1u : 0u, 0u, 0u, 0u));
             queries.push_back(q);
         }
     }
@@ -162,7 +170,7 @@ void compare_receiver(const Query& q, const solver::BoundaryMesh& mesh, const te
                       bool serial, uint32_t base, const gpu::SolverData& data, Agreement& a) {
     std::vector<solver::Connection> cpu;
     solver::SolverStats stats;
-    solver::find_connections(mesh, q.v, q.l, solver::SolverOptions{}, cpu, stats);
+    solver::find_connections(mesh, q.v, q.l, solver::SolverOptions{}, cpu, stats, q.at_infinity);
     if (serial) {
         glm::uvec4 probe = res.u(i, int(k_connect_stride) - 1);
         a.max_consumed = std::max(a.max_consumed, probe.y);
@@ -212,7 +220,10 @@ void compare_receiver(const Query& q, const solver::BoundaryMesh& mesh, const te
     //    f32 half-open test (band β_f32) and the f64 one (band 1e-9·d_V) assign it differently on flat facets;
     //  * fold: two roots of the receiver (either list) within 2% of S, where roots merge at a caustic (det J → 0)
     //    and neither precision resolves them reliably;
-    //  * receiver close to the boundary (d_V < 1e-2·S: the sub-triangle and ε_len regime of §10).
+    //  * receiver close to the boundary (d_V < 1e-2·S: the sub-triangle and ε_len regime of §10);
+    //  * root overflow: f64 found more than the shader's list holds (SNELL_MAX_CONNECTIONS = 8; the CPU keeps 16) and
+    //    f32 kept a full list, the rest counted in SNELL_COUNTER_ROOT_OVERFLOW (checked in compare_scene). Seen only
+    //    under a sun on the bumpy sphere, whose bumps focus a collimated beam onto up to 12 roots per receiver.
     bool grazing = false, edge = false, fold = false, close = false;
     auto classify = [&](const glm::dvec3& p, double cos_l, double d_v, uint32_t tri, bool gpu_tri) {
         grazing |= cos_l < 0.05;
@@ -233,7 +244,9 @@ void compare_receiver(const Query& q, const solver::BoundaryMesh& mesh, const te
         for (size_t y = x + 1; y < cpu.size(); ++y) fold |= glm::length(cpu[x].p - cpu[y].p) < 0.02 * mesh.scale;
     for (size_t x = 0; x < gpu.size(); ++x)
         for (size_t y = x + 1; y < gpu.size(); ++y) fold |= glm::length(gpu[x].p - gpu[y].p) < 0.02 * mesh.scale;
-    if (grazing) ++a.grazing;
+    const bool overflow = gpu.size() == 8 && cpu.size() > 8;
+    if (overflow) ++a.overflow;
+    else if (grazing) ++a.grazing;
     else if (edge) ++a.edge;
     else if (fold) ++a.fold;
     else if (close || q.close) ++a.close;
@@ -251,9 +264,11 @@ void compare_receiver(const Query& q, const solver::BoundaryMesh& mesh, const te
 /// Prints a scene's agreement and sets its |ΔD|/D 99th percentile.
 void summarize(const SceneCase& sc, bool serial, uint32_t base, Agreement& a) {
     std::printf("  %-28s %5d receivers: agree %5d (%.2f%%); exceptions: grazing %d, edge band %d, fold %d, close to the "
-                "boundary %d, unexplained %d\n",
-                (std::string(sc.file) + (sc.int_ior > 0 ? " (bubble)" : "")).c_str(), a.receivers, a.agree,
-                100.0 * a.agree / std::max(1, a.receivers), a.grazing, a.edge, a.fold, a.close, a.unexplained);
+                "boundary %d, root overflow %d (counted %u), unexplained %d\n",
+                (std::string(sc.file) + (sc.int_ior > 0 ? " (bubble)" : "") + (sc.at_infinity ? " (sun)" : "")).c_str(),
+                a.receivers, a.agree,
+                100.0 * a.agree / std::max(1, a.receivers), a.grazing, a.edge, a.fold, a.close, a.overflow, a.root_overflows,
+                a.unexplained);
     std::printf("  %-28s roots f64 %d, f32 %d; worst matched |ΔP|/S %.2e, |ΔD|/D %.2e, |ΔT| %.2e; max g_loop %u, budget hits %u",
                 "", a.cpu_roots, a.gpu_roots, a.worst_p, a.worst_d, a.worst_t, a.max_loop, a.budget_hits);
     if (serial) std::printf("; lavapipe limit consumed at most %u (harness %u), accounting violations %d", a.max_consumed, base,
@@ -292,6 +307,7 @@ Agreement compare_scene(const SceneCase& sc, bool serial) {
     Agreement a;
     a.max_loop = counters[gpu_layout::SNELL_COUNTER_MAX_LOOP];
     a.budget_hits = counters[gpu_layout::SNELL_COUNTER_BUDGET_HITS];
+    a.root_overflows = counters[gpu_layout::SNELL_COUNTER_ROOT_OVERFLOW];
     for (size_t i = 0; i < queries.size(); ++i)
         compare_receiver(queries[i], meshes[queries[i].mesh], res, i, serial, base, data, a);
     summarize(sc, serial, base, a);
@@ -360,6 +376,13 @@ const SceneCase k_scenes[] = {
     {"cuboctahedron.glb", 0.0, 800},
     {"glass_tile.glb", 0.0, 1000},
     {"index_matched_box.glb", 0.0, 300},
+    // Directional lights (method.md §8.4): Gauss–Newton with a fixed ω_L and D∞ on the curved meshes, the closed-form
+    // flat root, the straight beam of an index-matched boundary, and the culls' cone from V instead of the spindle.
+    {"bumpy_sphere.glb", 0.0, 600, true},
+    {"bumpy_sphere.glb", 1.0 / 1.33, 300, true},
+    {"cuboctahedron.glb", 0.0, 400, true},
+    {"glass_tile.glb", 0.0, 500, true},
+    {"index_matched_box.glb", 0.0, 200, true},
 };
 
 TEST(ConnectParity, CommittedMeshesAgreePerReceiver) {
@@ -376,6 +399,8 @@ TEST(ConnectParity, CommittedMeshesAgreePerReceiver) {
         // 99.5% of receivers have the same roots; the rest are the explained hard cases listed above.
         EXPECT_GE(a.agree, int(std::ceil(0.995 * a.receivers))) << sc.file;
         EXPECT_EQ(a.unexplained, 0) << sc.file;
+        // A root lost to the shader's full list is counted, never silent.
+        EXPECT_GE(a.root_overflows, uint32_t(a.overflow)) << sc.file;
         EXPECT_EQ(a.budget_hits, 0u) << sc.file << ": an invocation ran out of its loop budget";
         // g_loop (plus the harness's own masked loops) bounds what lavapipe really counted, so no loop was cut short
         // without the shader knowing.

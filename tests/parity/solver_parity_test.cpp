@@ -162,8 +162,11 @@ test::ParityRunner& runner_with(const std::vector<GpuSolverTriangle>& triangles)
 
 } // namespace
 
-TEST(SolverParity, CullTestsAgreeAndNeverCullWhatTheReferenceKeeps) {
-    SNELL_PARITY_REQUIRE_VULKAN();
+namespace {
+
+/// The cull tests of cull.glsl against cull.h on random spheres, cones, receivers and lights: light points, or with
+/// `at_infinity` unit directions ω_L towards lights at infinity (θ_L = 0, the spindle a cone from V).
+void cull_parity(bool at_infinity) {
     std::vector<GpuSolverTriangle> gpu;
     std::vector<Config> tris = shading_configs(20, gpu);
     Rng rng(303, 0, 0);
@@ -188,6 +191,7 @@ TEST(SolverParity, CullTestsAgreeAndNeverCullWhatTheReferenceKeeps) {
         double r = round_f32(std::exp(uniform(rng, std::log(1e-4), std::log(8.0))));
         glm::dvec3 v = round_f32(c + std::exp(uniform(rng, std::log(1e-3), std::log(20.0))) * unit());
         glm::dvec3 l = round_f32(c + std::exp(uniform(rng, std::log(0.1), std::log(200.0))) * unit());
+        if (at_infinity) l = round_f32(unit());
         double eta = round_f32(etas[i % 5]);
         solver::NormalCone cone;
         double phi = i % 7 == 0 ? k_pi : i % 7 == 1 ? 0.0 : std::exp(uniform(rng, std::log(1e-5), std::log(2.0)));
@@ -202,16 +206,17 @@ TEST(SolverParity, CullTestsAgreeAndNeverCullWhatTheReferenceKeeps) {
         cases.f(k, 2, f4(c, r));
         cases.f(k, 3, f4(cone.axis, cone.angle));
         cases.f(k, 4, glm::vec4(float(cone.cos_angle), float(cone.sin_angle), from_bits(tri), 0.0f));
+        cases.u(k, 7, glm::uvec4(at_infinity ? 1u : 0u, 0u, 0u, 0u));
         Cpu x;
-        x.f = solver::make_cull_frame(v, l, eta);
+        x.f = solver::make_cull_frame(v, l, eta, at_infinity);
         x.s = solver::view_sphere(x.f, c, r);
         const solver::SolverTriangle& t = tris[tri].t;
         x.bits = (solver::cull_cone_sidedness(x.s, cone) ? 1u : 0u) | (solver::cull_critical_angle(x.f, x.s, cone) ? 2u : 0u) |
                  (solver::cull_spindle_node(x.f, x.s, c, r) ? 4u : 0u) | (solver::cull_spindle_exact(x.f, c, r) ? 8u : 0u) |
                  (solver::cull_half_vector_cone(x.f, x.s, cone) ? 16u : 0u) |
                  (solver::cull_plane_sidedness(x.f, t) ? 32u : 0u) | (x.s.contains ? 64u : 0u);
-        x.margin_plane = std::min(std::abs(glm::dot(l - t.p0, t.ng)), std::abs(glm::dot(v - t.p0, t.ng)));
-        x.margin_contains = std::min(std::abs(glm::length(v - c) - r), std::abs(glm::length(l - c) - r));
+        x.margin_plane = std::min(std::abs(glm::dot(at_infinity ? l : l - t.p0, t.ng)), std::abs(glm::dot(v - t.p0, t.ng)));
+        x.margin_contains = std::min(std::abs(glm::length(v - c) - r), at_infinity ? 1e300 : std::abs(glm::length(l - c) - r));
         cpu.push_back(x);
     }
     test::ParityResults res = runner_with(gpu).run(ParityMode::cull, cases, 8);
@@ -239,6 +244,7 @@ TEST(SolverParity, CullTestsAgreeAndNeverCullWhatTheReferenceKeeps) {
             view_err = std::max({view_err, std::abs(gv - tv) * x.cos_v, std::abs(gl - tl) * x.cos_l});
             view_under = std::max({view_under, tv - gv, tl - gl});
         }
+        if (at_infinity) continue;  // no segment V–L: the spindle's ρ_max, R, c are unused (∞ in f64, finite in f32)
         glm::vec4 fr = res.f(size_t(i), 2);
         const solver::CullFrame& f = cpu[size_t(i)].f;
         frame_err = std::max({frame_err, std::abs(fr.x - f.rho_max) / f.ell, std::abs(fr.w - f.ell) / f.ell,
@@ -263,6 +269,18 @@ TEST(SolverParity, CullTestsAgreeAndNeverCullWhatTheReferenceKeeps) {
     // ρ_max, R, c relative to ℓ and R: f32 sqrt and division, and the trig-free ρ_max against tan(acos κ / 2) in f64
     // (measured ~1e-7).
     EXPECT_LT(frame_err, 1e-5);
+}
+
+} // namespace
+
+TEST(SolverParity, CullTestsAgreeAndNeverCullWhatTheReferenceKeeps) {
+    SNELL_PARITY_REQUIRE_VULKAN();
+    cull_parity(false);
+}
+
+TEST(SolverParity, CullTestsAgreeForALightAtInfinity) {
+    SNELL_PARITY_REQUIRE_VULKAN();
+    cull_parity(true);
 }
 
 TEST(SolverParity, FlatPlaneSolveMatches) {
