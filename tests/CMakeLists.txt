@@ -59,6 +59,7 @@ snell_add_test(snell_unit_tests LABEL unit
         ${PROJECT_SOURCE_DIR}/app/viewer/script.cpp
         ${PROJECT_SOURCE_DIR}/app/viewer/display_rows.cpp
         ${PROJECT_SOURCE_DIR}/app/viewer/overlay_text.cpp
+        ${PROJECT_SOURCE_DIR}/app/viewer/camera_control.cpp
     LIBS snell::solver snell::scene snell::core)
 add_dependencies(snell_unit_tests snell)
 

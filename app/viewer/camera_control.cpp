@@ -68,6 +68,22 @@ glm::dvec3 CameraControl::nudge_light(const glm::dvec3& light, int axis, double 
     return light + dir * (0.02 * m_scene_size * sign);
 }
 
+glm::dvec3 CameraControl::turn_light(const glm::dvec3& direction, double dx, double dy, double height) const {
+    // The drag as a tangent of the unit sphere at ω_L = −direction, turned by its length (π per viewport height):
+    // ω_L' = cos|t| ω_L + sin|t| t/|t|, a rotation about ω_L × t that moves ω_L towards the drag.
+    const double k = 3.14159265358979 / std::max(1.0, height);
+    const glm::dvec3 w = -glm::normalize(direction);
+    glm::dvec3 t = (dx * m_camera.right() - dy * m_camera.up) * k;
+    t -= glm::dot(t, w) * w;
+    const double a = glm::length(t);
+    if (!(a > 0)) return direction;
+    return -glm::normalize(std::cos(a) * w + std::sin(a) * (t / a));
+}
+
+glm::dvec3 CameraControl::light_marker(const glm::dvec3& direction) const {
+    return m_focal - 0.2 * glm::length(m_camera.position - m_focal) * glm::normalize(direction);
+}
+
 bool CameraControl::project(const glm::dvec3& p, int width, int height, glm::dvec2& pixel) const {
     glm::dvec3 d = p - m_camera.position;
     double z = glm::dot(d, m_camera.forward);

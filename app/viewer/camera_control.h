@@ -1,6 +1,6 @@
 // Interactive camera and light manipulation with f3d's conventions: left-drag orbits around the focal point,
-// middle or Shift-drag pans, the wheel zooms, Enter resets; Ctrl-drag moves the light in the view plane and
-// Ctrl-wheel along the view axis. Pure math on snell::Camera (no GLFW here), so scripts and tests drive it too.
+// middle or Shift-drag pans, the wheel zooms, Enter resets; Ctrl-drag moves the light in the view plane (turns a
+// directional light) and Ctrl-wheel along the view axis. Pure math on snell::Camera (no GLFW here), so scripts and tests drive it too.
 #pragma once
 
 #include "core/camera.h"
@@ -29,6 +29,13 @@ public:
     glm::dvec3 push_light(const glm::dvec3& light, double steps) const;
     /// Nudge by one step (2% of the scene size) along the camera's right (x), up (y) or forward (z) axis.
     glm::dvec3 nudge_light(const glm::dvec3& light, int axis, double sign) const;
+    /// A directional light's unit direction of travel turned by a drag of (dx, dy) pixels (Ctrl-drag): the direction
+    /// towards the light (its marker, light_marker) follows the cursor in the view plane, by 180° per viewport height
+    /// as orbit turns the camera.
+    glm::dvec3 turn_light(const glm::dvec3& direction, double dx, double dy, double height) const;
+    /// Where the viewer marks a light at infinity travelling along unit `direction`: towards it from the focal point,
+    /// a fifth of the focal distance out (always in front of the camera, within 14° of the focal point).
+    glm::dvec3 light_marker(const glm::dvec3& direction) const;
 
     const Camera& camera() const { return m_camera; }
     const glm::dvec3& focal() const { return m_focal; }

@@ -2,6 +2,7 @@
 #include "app/viewer/overlay.h"
 
 #include "app/viewer/overlay_text.h"
+#include "scene/scene_analysis.h"
 
 #define GLFW_INCLUDE_VULKAN
 #include <GLFW/glfw3.h>
@@ -76,9 +77,11 @@ void Overlay::build(ViewerState& s, const std::string& scene_name, gpu::GpuRende
         ImGui::Separator();
         int method = int(s.method);
         if (ImGui::Combo("method", &method, "walter\0naive\0pathtrace\0")) {
+            // pathtrace needs a sphere light to hit, and cannot hit a directional one (the renderers refuse both).
             bool sphere = false;
             for (const Light& l : s.scene.lights) sphere |= l.radius > 0;
-            if (Method(method) != Method::pathtrace || sphere) s.method = Method(method), s.method_dirty = true;
+            const bool can_pathtrace = sphere && pathtrace_directional_problem(s.scene).empty();
+            if (Method(method) != Method::pathtrace || can_pathtrace) s.method = Method(method), s.method_dirty = true;
         }
         int compare = int(s.compare);
         if (ImGui::Combo("compare with naive", &compare, "off\0split\0toggle (N)\0")) {
@@ -107,7 +110,8 @@ void Overlay::build(ViewerState& s, const std::string& scene_name, gpu::GpuRende
         if (!s.scene.lights.empty()) {
             Light& l = s.scene.lights[0];
             float power = float(l.intensity.x), radius = float(l.radius);
-            if (ImGui::SliderFloat("light intensity", &power, 0.0f, float(std::max(10.0, 4 * l.intensity.x)))) {
+            const char* label = l.at_infinity() ? "light irradiance (W/m^2)" : "light intensity (W/sr)";
+            if (ImGui::SliderFloat(label, &power, 0.0f, float(std::max(10.0, 4 * l.intensity.x)))) {
                 l.intensity = glm::dvec3(power) * (l.intensity.x > 0 ? l.intensity / l.intensity.x : glm::dvec3(1.0));
                 s.scene_dirty = true;
             }
@@ -115,7 +119,8 @@ void Overlay::build(ViewerState& s, const std::string& scene_name, gpu::GpuRende
                 l.radius = radius;
                 s.scene_dirty = true;
             }
-            ImGui::TextDisabled("Ctrl-drag / Ctrl-wheel / arrows / PgUp PgDn: move the light");
+            if (l.at_infinity()) ImGui::TextDisabled("Ctrl-drag / arrows: turn the light");
+            else ImGui::TextDisabled("Ctrl-drag / Ctrl-wheel / arrows / PgUp PgDn: move the light");
         }
         ImGui::SliderFloat("exposure", &s.exposure, -10.0f, 10.0f);
         int mapper = int(s.mapper);

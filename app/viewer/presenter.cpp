@@ -43,9 +43,11 @@ void Presenter::prepare(const gpu::GpuRenderer& left, const gpu::GpuRenderer& ri
     uint32_t split = split_screen ? ext.width / 2 : ext.width;
     m_push.size = glm::uvec4(ext.width, ext.height, split, uint32_t(s.mapper == ToneMapper::pbr_neutral ? 0 : s.mapper == ToneMapper::aces ? 1 : 2));
     glm::dvec2 marker(-1.0);
-    if (!s.scene.lights.empty() && s.control->project(s.scene.lights[0].position, int(ext.width), int(ext.height), marker)) {
-    } else {
-        marker = glm::dvec2(-1.0);
+    if (!s.scene.lights.empty()) {
+        // A light at infinity is marked in its direction from the focal point (CameraControl::light_marker).
+        const Light& l = s.scene.lights[0];
+        const glm::dvec3 at = l.at_infinity() ? s.control->light_marker(l.direction) : l.position;
+        if (!s.control->project(at, int(ext.width), int(ext.height), marker)) marker = glm::dvec2(-1.0);
     }
     m_push.params = glm::vec4(s.exposure, float(marker.x), float(marker.y), 6.0f);
     m_push.format = glm::uvec4(m_vw.bgra() ? 1u : 0u, 0, 0, 0);

@@ -25,8 +25,8 @@ int apply_script(const ScriptCommand& c, ViewerState& s, GLFWwindow* window, std
     else if (n == "zoom") s.control->zoom(num(0)), s.scene_dirty = true;
     else if (n == "reset") s.control->reset(), s.scene_dirty = true;
     else if (n == "light") set_light_position(s.scene, 0, {num(0), num(1), num(2)}), s.scene_dirty = true;
-    else if (n == "light-drag") move_light(s, s.control->drag_light(s.scene.lights.at(0).position, num(0), num(1), s.fb_height));
-    else if (n == "light-push") move_light(s, s.control->push_light(s.scene.lights.at(0).position, num(0)));
+    else if (n == "light-drag") drag_light(s, num(0), num(1));  // Ctrl-drag: moves, or turns a directional light
+    else if (n == "light-push") push_light(s, num(0));
     else if (n == "method") s.method = parse_method(c.args[0]), s.method_dirty = true;
     else if (n == "compare") {
         if (c.args[0] == "off") s.compare = Compare::off, s.show_naive = false;

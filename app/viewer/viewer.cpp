@@ -7,6 +7,7 @@
 #include "app/viewer/viewer.h"
 
 #include "app/viewer/overlay.h"
+#include "app/viewer/overlay_text.h"
 #include "app/viewer/presenter.h"
 #include "app/viewer/screen_images.h"
 #include "app/viewer/script_player.h"
@@ -68,6 +69,10 @@ void write_screenshot(const std::string& path, const Presenter& presenter, Scree
         mean.metadata["snell.backend"] = "vulkan";
         mean.metadata["snell.device"] = shown.device_name();
         mean.metadata["snell.seed"] = std::to_string(options.settings.seed);
+        // The lights as the overlay describes them (kind, direction): the viewer's light edits, for scripts and tests.
+        std::string lights;
+        for (const std::string& line : light_overlay_lines(s.scene)) lights += (lights.empty() ? "" : "; ") + line;
+        mean.metadata["snell.lights"] = lights;
         write_image(path, mean);
     }
     std::fprintf(stderr, "snell view: wrote %s\n", path.c_str());

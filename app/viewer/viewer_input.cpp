@@ -1,5 +1,5 @@
 // Camera and light control from the window (viewer_input.h): GLFW's mouse, scroll, key and framebuffer-size
-// callbacks, each offered to Dear ImGui first.
+// callbacks, each offered to Dear ImGui first. Ctrl-drag moves light 0, or turns it when it is directional.
 #include "app/viewer/viewer_input.h"
 
 #include "scene/scene_edit.h"
@@ -22,7 +22,7 @@ bool imgui_wants_keyboard() { return ImGui::GetCurrentContext() && ImGui::GetIO(
 } // namespace
 
 void move_light(ViewerState& s, const glm::dvec3& p) {
-    if (s.scene.lights.empty()) return;
+    if (s.scene.lights.empty() || s.scene.lights[0].at_infinity()) return;  // a light at infinity has no position
     // Positions inside a medium are refused (the method needs the light outside): the light stops at the edge.
     if (light_position_valid(s.scene, 0, p)) {
         s.scene.lights[0].position = p;
@@ -30,7 +30,36 @@ void move_light(ViewerState& s, const glm::dvec3& p) {
     }
 }
 
+void drag_light(ViewerState& s, double dx, double dy) {
+    if (s.scene.lights.empty()) return;
+    Light& l = s.scene.lights[0];
+    if (l.at_infinity()) {
+        // A light at infinity has no position to move: the drag turns its direction (its marker follows the cursor).
+        l.direction = s.control->turn_light(l.direction, dx, dy, s.fb_height);
+        s.scene_dirty = true;
+        return;
+    }
+    move_light(s, s.control->drag_light(l.position, dx, dy, s.fb_height));
+}
+
+void push_light(ViewerState& s, double steps) {
+    if (!s.scene.lights.empty()) move_light(s, s.control->push_light(s.scene.lights[0].position, steps));
+}
+
 namespace {
+
+/// Arrows and Page Up/Down: a 2%-of-the-scene step along the camera's axes; a directional light turns by 2° instead
+/// (arrows only: along the view axis it has nothing to move).
+void nudge_light(ViewerState& s, int axis, double sign) {
+    if (s.scene.lights.empty()) return;
+    if (!s.scene.lights[0].at_infinity()) {
+        move_light(s, s.control->nudge_light(s.scene.lights[0].position, axis, sign));
+        return;
+    }
+    const double step = std::max(1, s.fb_height) / 90.0;  // 2° at turn_light's 180° per viewport height
+    if (axis == 0) drag_light(s, sign * step, 0);
+    if (axis == 1) drag_light(s, 0, -sign * step);
+}
 
 void on_mouse_button(GLFWwindow* w, int button, int action, int mods) {
     ImGui_ImplGlfw_MouseButtonCallback(w, button, action, mods);
@@ -49,7 +78,7 @@ void on_cursor(GLFWwindow* w, double x, double y) {
     bool ctrl = glfwGetKey(w, GLFW_KEY_LEFT_CONTROL) == GLFW_PRESS || glfwGetKey(w, GLFW_KEY_RIGHT_CONTROL) == GLFW_PRESS;
     bool shift = glfwGetKey(w, GLFW_KEY_LEFT_SHIFT) == GLFW_PRESS || glfwGetKey(w, GLFW_KEY_RIGHT_SHIFT) == GLFW_PRESS;
     if (ctrl && s.left && !s.scene.lights.empty()) {
-        move_light(s, s.control->drag_light(s.scene.lights[0].position, dx, dy, s.fb_height));
+        drag_light(s, dx, dy);
     } else if (s.middle || (s.left && shift)) {
         s.control->pan(dx, dy, s.fb_height);
         s.scene_dirty = true;
@@ -64,7 +93,7 @@ void on_scroll(GLFWwindow* w, double xoff, double yoff) {
     ViewerState& s = *g_state;
     if (imgui_wants_mouse()) return;
     bool ctrl = glfwGetKey(w, GLFW_KEY_LEFT_CONTROL) == GLFW_PRESS || glfwGetKey(w, GLFW_KEY_RIGHT_CONTROL) == GLFW_PRESS;
-    if (ctrl && !s.scene.lights.empty()) move_light(s, s.control->push_light(s.scene.lights[0].position, yoff));
+    if (ctrl && !s.scene.lights.empty()) push_light(s, yoff);
     else {
         s.control->zoom(yoff);
         s.scene_dirty = true;
@@ -86,12 +115,12 @@ void on_key(GLFWwindow* w, int key, int scancode, int action, int mods) {
         break;
     case GLFW_KEY_C: s.compare = s.compare == Compare::split ? Compare::off : Compare::split; break;
     // Light nudges: arrows in the view plane, Page Up/Down along the view axis.
-    case GLFW_KEY_LEFT: if (!s.scene.lights.empty()) move_light(s, s.control->nudge_light(s.scene.lights[0].position, 0, -1)); break;
-    case GLFW_KEY_RIGHT: if (!s.scene.lights.empty()) move_light(s, s.control->nudge_light(s.scene.lights[0].position, 0, 1)); break;
-    case GLFW_KEY_UP: if (!s.scene.lights.empty()) move_light(s, s.control->nudge_light(s.scene.lights[0].position, 1, 1)); break;
-    case GLFW_KEY_DOWN: if (!s.scene.lights.empty()) move_light(s, s.control->nudge_light(s.scene.lights[0].position, 1, -1)); break;
-    case GLFW_KEY_PAGE_UP: if (!s.scene.lights.empty()) move_light(s, s.control->nudge_light(s.scene.lights[0].position, 2, 1)); break;
-    case GLFW_KEY_PAGE_DOWN: if (!s.scene.lights.empty()) move_light(s, s.control->nudge_light(s.scene.lights[0].position, 2, -1)); break;
+    case GLFW_KEY_LEFT: nudge_light(s, 0, -1); break;
+    case GLFW_KEY_RIGHT: nudge_light(s, 0, 1); break;
+    case GLFW_KEY_UP: nudge_light(s, 1, 1); break;
+    case GLFW_KEY_DOWN: nudge_light(s, 1, -1); break;
+    case GLFW_KEY_PAGE_UP: nudge_light(s, 2, 1); break;
+    case GLFW_KEY_PAGE_DOWN: nudge_light(s, 2, -1); break;
     default: break;
     }
 }

@@ -3,7 +3,8 @@
 // validation on the resize path, leaks at teardown included, with a negative control), keeps its
 // memory bounded while the light moves, and its screenshot matches a headless render of the same view
 // statistically; "spp N" waits for every image on screen, no frame shows a row not yet rendered, --frames stops a
-// scripted run, and a file without a light is lit by the default light. Gated on a display (xvfb-run, installed by setup.sh). A machine with no Vulkan at all skips,
+// scripted run, a file without a light is lit by the default light, and Ctrl-drag turns a directional light (the
+// overlay's light line, carried by the screenshot, says so). Gated on a display (xvfb-run, installed by setup.sh). A machine with no Vulkan at all skips,
 // saying why, unless SNELL_REQUIRE_VULKAN=1 (CI), where every viewer test then fails; a Vulkan that is
 // present but fails never skips.
 #include "core/image.h"
@@ -286,6 +287,50 @@ TEST(Viewer, NoFrameShowsRowsNotYetRendered) {
     ASSERT_EQ(std::system((k_snell + " render " + scene + " --size 320x240 --spp 1 --quiet --out " + dir + "/full.png").c_str()), 0);
     const double full = read_image(dir + "/full.png").mean().x;
     EXPECT_NEAR(shown.mean().x / full, 1.0, 0.05) << "frame mean " << shown.mean().x << ", full image " << full;
+}
+
+namespace {
+
+/// The direction "along (x, y, z)" of light 0 in a viewer screenshot's snell.lights metadata; false when absent.
+bool light0_direction(const Image& shot, glm::dvec3& d) {
+    std::smatch m;
+    static const std::regex re("^light 0 [^;]*along \\(([-0-9.]+), ([-0-9.]+), ([-0-9.]+)\\)");
+    auto it = shot.metadata.find("snell.lights");
+    if (it == shot.metadata.end() || !std::regex_search(it->second, m, re)) return false;
+    d = glm::dvec3(std::stod(m[1]), std::stod(m[2]), std::stod(m[3]));
+    return true;
+}
+
+} // namespace
+
+TEST(Viewer, CtrlDragTurnsADirectionalLight) {
+    REQUIRE_VIEWER();
+    std::string dir = test::make_temp_dir("viewer-sun");
+    // The glass box under a sun shining straight down the camera's view axis (the light node's −Z); light-drag is
+    // Ctrl-drag. 30 pixels right on a 96-pixel viewport turn ω_L (towards the sun) by 30·π/96 towards the camera's
+    // right (+x), so the direction of travel, (0, 0, −1), leans to −x.
+    test::TestScene sc = test::glass_box_scene();
+    sc.lights[0].type = "directional";
+    std::string scene = test::write_gltf(sc, dir);
+    std::string script = write_script(dir, "frames 2\nscreenshot " + dir + "/before.exr\nlight-drag 30 0\nframes 2\n"
+                                           "screenshot " + dir + "/after.exr\n");
+    std::string err;
+    ASSERT_EQ(view(scene + " --size 96x96 --script " + script, err, "SNELL_VK_VALIDATION=1"), 0) << err;
+    EXPECT_EQ(err.find("validation:"), std::string::npos) << err;
+    Image before = read_image(dir + "/before.exr"), after = read_image(dir + "/after.exr");
+    // The overlay's light line, which the screenshot carries: the kind, the direction, and what Ctrl-drag does.
+    EXPECT_NE(before.metadata["snell.lights"].find("directional, along"), std::string::npos) << before.metadata["snell.lights"];
+    EXPECT_NE(before.metadata["snell.lights"].find("Ctrl-drag turns it"), std::string::npos) << before.metadata["snell.lights"];
+    glm::dvec3 d0, d1;
+    ASSERT_TRUE(light0_direction(before, d0)) << before.metadata["snell.lights"];
+    ASSERT_TRUE(light0_direction(after, d1)) << after.metadata["snell.lights"];
+    EXPECT_NEAR(d0.z, -1.0, 1e-3);  // three decimals in the overlay line
+    const double turn = 30 * 3.14159265358979 / 96;
+    EXPECT_NEAR(d1.x, -std::sin(turn), 2e-3);
+    EXPECT_NEAR(d1.y, 0.0, 2e-3);
+    EXPECT_NEAR(d1.z, -std::cos(turn), 2e-3);
+    EXPECT_GT(std::stoi(after.metadata["snell.spp"]), 0);
+    EXPECT_GT(after.mean().x, 0.0);
 }
 
 TEST(Viewer, FramesStopsAScriptedRun) {
