@@ -326,6 +326,7 @@ GpuCounters GpuRenderer::read_counters() {
     c.visible = raw[SNELL_COUNTER_VISIBLE];
     c.leaks = raw[SNELL_COUNTER_LEAKS];
     c.stack_overflows = raw[SNELL_COUNTER_STACK_OVERFLOW];
+    c.root_overflows = raw[SNELL_COUNTER_ROOT_OVERFLOW];
     c.pieces = raw[SNELL_COUNTER_PIECES];
     c.piece_nodes = raw[SNELL_COUNTER_PIECE_NODES];
     c.pieces_cut = raw[SNELL_COUNTER_PIECE_CUT];
@@ -368,6 +369,7 @@ RenderResult GpuRenderer::render(const ProgressFn& progress, const std::atomic<b
     r.stats.connections_visible = c.visible;
     r.stats.path_leaks = c.leaks;
     r.stats.solver.stack_overflows = c.stack_overflows;
+    r.stats.solver.root_overflows = c.root_overflows;
     r.stats.solver.pieces_traced = c.pieces;
     r.stats.solver.piece_nodes = c.piece_nodes;
     r.stats.solver.piece_ends[3] = c.pieces_cut;  // PieceEnd::budget
