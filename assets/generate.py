@@ -548,7 +548,8 @@ class Scene:
             # The node's -Z is the direction of travel (a camera's look_at turns -Z the same way); the node sits
             # where the point light was, which a light at infinity ignores.
             direction, irradiance = self.sun
-            light = {"type": "directional", "color": [float(c) for c in color], "intensity": float(irradiance)}
+            light = {"name": "sun", "type": "directional", "color": [float(c) for c in color],
+                     "intensity": float(irradiance)}
             nodes.append({"name": "sun", "translation": [rnd(c) for c in position],
                           "rotation": [rnd(c) for c in look_at_quaternion(position, add(position, direction))],
                           "extensions": {"KHR_lights_punctual": {"light": 0}}})

@@ -14,6 +14,8 @@ namespace {
 /// Empty string when valid, else the reason.
 std::string light_problem(const Scene& s, size_t index, const glm::dvec3& p) {
     if (index >= s.lights.size()) return "the scene has no light " + std::to_string(index);
+    if (s.lights[index].at_infinity())
+        return "light '" + s.lights[index].name + "' is directional: it has a direction, not a position";
     if (!(std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z))) return "the light position is not finite";
     const double radius = s.lights[index].radius;
     for (const Boundary& b : s.boundaries) {

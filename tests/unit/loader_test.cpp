@@ -2,6 +2,7 @@
 #include "core/error.h"
 #include "scene/gltf_loader.h"
 #include "scene/scene_analysis.h"
+#include "scene/scene_edit.h"
 #include "tests/support/gltf_writer.h"
 
 #include <cmath>
@@ -147,6 +148,14 @@ TEST(Loader, DirectionalLightShinesAlongTheNodesMinusZ) {
     EXPECT_EQ(light_kind(l), "directional");
     SceneAnalysis a = analyze_scene(s);
     EXPECT_TRUE(a.directional_lights);
+    // It has no position to move (`render --light`, the viewer script's `light`): refused, saying why.
+    EXPECT_FALSE(light_position_valid(s, 0, {0, 0, 5}));
+    try {
+        set_light_position(s, 0, {0, 0, 5});
+        ADD_FAILURE() << "a directional light was given a position";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("is directional"), std::string::npos) << e.what();
+    }
 }
 
 TEST(Loader, SpotLightKeepsItsConeAndFallsOffAsTheSpecificationSays) {
