@@ -1,0 +1,88 @@
+// Directional and spot lights on the Vulkan renderer: a directional light renders as the far point light with the same
+// irradiance and as the CPU reference does (flat and shading-normal boundaries, both volume estimators on the flat
+// ones); a spot whose cone covers the boundary renders as its point light, and one aimed away renders black. Small
+// images: lavapipe is slow.
+#include "cpu/cpu_renderer.h"
+#include "scene/gltf_loader.h"
+#include "tests/support/gpu_renderer_gate.h"
+#include "tests/support/light_fixtures.h"
+
+#include <cstdio>
+#include <gtest/gtest.h>
+
+namespace snell {
+
+namespace {
+
+const std::string k_assets = std::string(SNELL_SOURCE_DIR) + "/assets/";
+
+
+RenderSettings settings(int size, uint32_t spp, uint32_t seed, VolumeEstimator estimator = VolumeEstimator::sample) {
+    RenderSettings s;
+    s.width = s.height = size, s.spp = spp, s.seed = seed;
+    s.volume_estimator = estimator;
+    return s;
+}
+
+/// A Vulkan render with the checks every GPU render test makes: no loop-budget stop, no truncation, no validation
+/// message. Null (and the test skipped or failed by REQUIRE_GPU) without Vulkan.
+bool gpu_render(const Scene& scene, const RenderSettings& s, RenderResult& out, std::string& why) {
+    auto gpu = test::make_gpu(scene, s, why);
+    if (!gpu) return false;
+    out = gpu->render();
+    gpu::GpuCounters counters = gpu->read_counters();
+    EXPECT_EQ(counters.budget_hits, 0u) << "invocations reached the loop budget";
+    EXPECT_EQ(counters.truncated, 0u) << "the driver truncated invocations";
+    EXPECT_EQ(gpu->context().validation_message_count(), 0u) << "validation-layer messages";
+    return true;
+}
+
+/// The sun against the far point light on Vulkan (`far_too`) and against the CPU reference, which takes 4× the
+/// samples (it is cheap: the comparison's noise is then mostly Vulkan's); image means resolved to `resolve`.
+void sun_on_gpu(const std::string& name, int size, uint32_t spp, VolumeEstimator estimator, bool far_too, double resolve) {
+    const Scene sun = test::with_sun(load_scene(k_assets + name + ".glb"));
+    const Scene point = test::with_far_point(sun, test::k_far_radii_f32);
+    const std::string tag = name + " (" + volume_estimator_name(estimator) + ")";
+    RenderResult a, b;
+    std::string why;
+    bool ok = gpu_render(sun, settings(size, spp, 41, estimator), a, why);
+    REQUIRE_GPU(ok ? &a : nullptr, why);
+    if (far_too) {
+        ASSERT_TRUE(gpu_render(point, settings(size, spp, 42, estimator), b, why)) << why;
+        test::expect_same_light(a, b, tag + " sun vs far point (vulkan)", resolve, test::far_model_error(test::k_far_radii_f32));
+    }
+    RenderResult c = cpu::CpuRenderer(sun, settings(size, 4 * spp, 43, estimator)).render();
+    test::expect_same_light(a, c, tag + " sun, vulkan vs cpu", resolve);
+}
+
+} // namespace
+
+// Flat facets: the closed-form root and D∞; `integrate` follows the roots of a light at infinity along the eye rays.
+TEST(GpuDirectionalLight, FlatSlabEqualsTheFarPointLightAndTheCpu) {
+    sun_on_gpu("flat_slab", 16, 16, VolumeEstimator::sample, true, 0.05);
+    sun_on_gpu("flat_slab", 16, 16, VolumeEstimator::integrate, false, 0.05);
+}
+
+// Shading normals: Gauss–Newton with a fixed w_L and the ray-differential D∞ in f32. The smooth sphere focuses the
+// beam into folds inside the medium, where `sample`'s point values are heavy-tailed (a few pixels hold half the
+// variance): the means are resolved to 10%, not 5%, at a sample count lavapipe runs in ~10 s (the CPU test holds
+// the same comparison to 5%, with `integrate` too).
+TEST(GpuDirectionalLight, ShadingNormalSphereEqualsTheFarPointLightAndTheCpu) {
+    sun_on_gpu("sphere_1280", 16, 192, VolumeEstimator::sample, true, 0.10);
+}
+
+TEST(GpuSpotLight, ConeCoveringTheBoundaryEqualsThePointLightAndAwayIsBlack) {
+    const Scene point = load_scene(k_assets + "teapot.glb");
+    RenderResult p, s, away;
+    std::string why;
+    bool ok = gpu_render(point, settings(16, 2, 5), p, why);
+    REQUIRE_GPU(ok ? &p : nullptr, why);
+    // Inside the inner cone the falloff is exactly 1: the same image, seed for seed.
+    ASSERT_TRUE(gpu_render(test::with_spot(point, 1.5, 2.0), settings(16, 2, 5), s, why)) << why;
+    EXPECT_GT(test::image_mean(p.mean), 0.0);
+    EXPECT_EQ(s.mean.rgb, p.mean.rgb);
+    ASSERT_TRUE(gpu_render(test::with_spot(point, 0.25, 0.5, true), settings(16, 2, 6), away, why)) << why;
+    EXPECT_EQ(test::image_mean(away.mean), 0.0);
+}
+
+} // namespace snell
