@@ -58,6 +58,7 @@ snell_add_shaders(snell_shaders SOURCES
     probe_trivial.comp
     probe_layout.comp
     parity_solver.comp
+    parity_bvh.comp
     render.comp
     present.comp
 )

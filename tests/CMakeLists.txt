@@ -111,9 +111,10 @@ snell_add_test(snell_parity_tests LABEL parity TIMEOUT 900
         parity/solver_parity_test.cpp
         parity/optics_rng_parity_test.cpp
         parity/connect_parity_test.cpp
+        parity/bvh_parity_test.cpp
         parity/validation_test.cpp
         support/validation_check.cpp
-    LIBS snell::gpu snell::shaders snell::shader_layouts)
+    LIBS snell::gpu snell::cpu snell::shaders snell::shader_layouts)
 
 snell_add_test(snell_gpu_render_tests LABEL render TIMEOUT 1500
     SOURCES
