@@ -113,7 +113,8 @@ std::unique_ptr<SceneSetup> load_setup(const std::string& name) {
     auto s = std::make_unique<SceneSetup>();
     s->scene = load_scene(std::string(SNELL_SOURCE_DIR) + "/assets/" + name + ".glb");
     std::vector<solver::BoundaryMesh> meshes;
-    for (uint32_t b = 0; b < s->scene.boundaries.size(); ++b) meshes.push_back(solver::build_boundary_mesh(s->scene, b));
+    for (uint32_t b = 0; b < s->scene.boundaries.size(); ++b)
+        meshes.push_back(solver::build_boundary_mesh(s->scene, b));
     s->data = gpu::build_gpu_scene(s->scene, meshes);
     s->embree = std::make_unique<cpu::EmbreeScene>(s->scene);
     s->eps = 1e-5 * s->data.scale;  // gpu_renderer.cpp and cpu_renderer.cpp
@@ -149,8 +150,9 @@ std::vector<Ray> closest_hit_rays(const SceneSetup& s) {
     const Scene& sc = s.scene;
     const size_t boundaries = std::max<size_t>(1, sc.boundaries.size());
     for (size_t b = 0; b < boundaries; ++b) {
-        Bounds3 box = sc.boundaries.empty() ? triangle_bounds(sc, 0, uint32_t(sc.triangles.size()))
-                                            : triangle_bounds(sc, sc.boundaries[b].first_triangle, sc.boundaries[b].triangle_count);
+        const uint32_t first = sc.boundaries.empty() ? 0 : sc.boundaries[b].first_triangle;
+        const uint32_t count = sc.boundaries.empty() ? uint32_t(sc.triangles.size()) : sc.boundaries[b].triangle_count;
+        Bounds3 box = triangle_bounds(sc, first, count);
         for (size_t k = 0; k < 2048 / boundaries; ++k) {
             glm::dvec3 o = uniform_in(rng, box);
             rays.push_back(make_ray(o, unit_vector(rng), s.eps, 1e30));
@@ -226,15 +228,15 @@ double f32_scale(const Ray& r, double t) { return 5.96e-8 * (glm::length(glm::dv
 //    in contact, where which one wins is decided by f32 rounding; the distances then agree as well;
 //  * an edge pass: one side hits a triangle that the ray crosses within k_tie units of its border (or within k_tie
 //    units of an end of the ray's range, where the two compare differently rounded distances), and the other side
-//    misses or hits something farther (beyond the distance rule): it passed through that edge. The GPU's Möller–Trumbore test is not
-//    watertight (a ray through the diagonal of a quad can fail both triangles' half-open tests in f32), Embree's
-//    is; the passes are counted per side and bounded, since on a closed boundary each one is a crack;
+//    misses or hits something farther (beyond the distance rule): it passed through that edge. The GPU's
+//    Möller–Trumbore test is not watertight (a ray through the diagonal of a quad can fail both triangles' tests
+//    in f32); the passes are counted per side and bounded, since on a closed boundary each one is a crack;
 //  * the distance on the same triangle (or a tie): |t_gpu − t_embree| ≤ k_distance units / |cos θ|, θ the angle
 //    between the ray and the triangle's normal: each side places the hit point within a few units of the plane, and
 //    along the ray that error grows as 1/|cos θ| (grazing rays; |cos θ| floored at 1e-3).
 // Measured on the 20 committed scenes (163,840 rays): the largest distance error on the same triangle is 16.3 units
-// (glass_tile's random rays; 9.5 for primary rays), so 64 leaves a factor 4; the ties and edge passes all lie within
-// a unit or two of an edge, and 64 units is still ~4e-6 of |o| + t, far below any geometric feature of the scenes
+// (glass_tile's random rays; 9.5 for primary rays), so 64 leaves a factor 4; the 4 ties and 4 edge passes (all on flat_slab
+// and its twin) lie 0.10–0.33 units from an edge, and 64 units is still ~4e-6 of |o| + t, far below any geometric feature of the scenes
 // (the controls below show that a wrong id or a 1e-4 shift is not excused).
 constexpr double k_tie = 64.0;
 constexpr double k_distance = 64.0;
@@ -249,7 +251,8 @@ struct Tally {
     double max_distance_units = 0;  ///< largest |Δt|·|cos θ| / f32_scale over hits on the same triangle
     double max_distance_rel = 0;    ///< the same as |Δt| / t
     void add(const Tally& o) {
-        rays += o.rays, hit_both += o.hit_both, miss_both += o.miss_both, gpu_pass += o.gpu_pass, embree_pass += o.embree_pass;
+        rays += o.rays, hit_both += o.hit_both, miss_both += o.miss_both;
+        gpu_pass += o.gpu_pass, embree_pass += o.embree_pass;
         hit_miss_unexplained += o.hit_miss_unexplained, id_equal += o.id_equal, id_tie += o.id_tie;
         id_unexplained += o.id_unexplained, distance_unexplained += o.distance_unexplained;
         max_distance_units = std::max(max_distance_units, o.max_distance_units);
@@ -298,7 +301,8 @@ Tally compare_closest(const SceneSetup& s, const std::vector<Ray>& rays, const s
                 const bool gpu_nearer = double(g.t) < e.t;
                 if (near_area(cg) && near_area(ce) && std::abs(cg.t - ce.t) <= k_tie * unit) {
                     ++a.id_tie;
-                    if (dt * std::max(ce.cos, 1e-3) > k_distance * unit) ++a.distance_unexplained, why = "unexplained distance at a tie";
+                    if (dt * std::max(ce.cos, 1e-3) > k_distance * unit)
+                        ++a.distance_unexplained, why = "unexplained distance at a tie";
                 } else if (dt * std::max(ce.cos, 1e-3) > k_distance * unit &&
                            edge_hit(s.scene, gpu_nearer ? g.id : e.triangle, r)) {
                     ++(gpu_nearer ? a.embree_pass : a.gpu_pass);
@@ -313,7 +317,8 @@ Tally compare_closest(const SceneSetup& s, const std::vector<Ray>& rays, const s
         if (why && verbose && printed++ < 5)
             std::printf("    %s: o (%.8g, %.8g, %.8g) d (%.8g, %.8g, %.8g) [%g, %g]: GPU %s t %.9g id %u, Embree %s t "
                         "%.9g id %u\n",
-                        why, r.o.x, r.o.y, r.o.z, r.d.x, r.d.y, r.d.z, r.t_min, r.t_max, g.hit ? "hit" : "miss", g.t, g.id,
+                        why, r.o.x, r.o.y, r.o.z, r.d.x, r.d.y, r.d.z, r.t_min, r.t_max, g.hit ? "hit" : "miss", g.t,
+                        g.id,
                         e.hit ? "hit" : "miss", e.t, e.triangle);
     }
     return a;
@@ -331,7 +336,8 @@ Tally compare_any(const SceneSetup& s, const std::vector<Ray>& rays, const std::
             continue;
         }
         // The triangle the hitting side found: the GPU reports its any hit; for Embree, its closest hit on the range.
-        uint32_t tri = gpu[i].hit ? gpu[i].id : s.embree->intersect(glm::dvec3(r.o), glm::dvec3(r.d), r.t_min, r.t_max).triangle;
+        uint32_t tri = gpu[i].hit ? gpu[i].id
+                                  : s.embree->intersect(glm::dvec3(r.o), glm::dvec3(r.d), r.t_min, r.t_max).triangle;
         if (tri < s.scene.triangles.size() && edge_hit(s.scene, tri, r)) ++(gpu[i].hit ? a.embree_pass : a.gpu_pass);
         else ++a.hit_miss_unexplained;
     }
@@ -341,7 +347,8 @@ Tally compare_any(const SceneSetup& s, const std::vector<Ray>& rays, const std::
 void print_tally(const char* what, const Tally& a) {
     std::printf("    %-9s %5d rays: both hit %5d, both miss %5d, edge passes GPU %d Embree %d, hit/miss unexplained %d; ids "
                 "equal %d, ties %d, unexplained %d; distance unexplained %d, max |dt| %.1f f32 units (%.2e relative)\n",
-                what, a.rays, a.hit_both, a.miss_both, a.gpu_pass, a.embree_pass, a.hit_miss_unexplained, a.id_equal, a.id_tie,
+                what, a.rays, a.hit_both, a.miss_both, a.gpu_pass, a.embree_pass, a.hit_miss_unexplained, a.id_equal,
+                a.id_tie,
                 a.id_unexplained, a.distance_unexplained, a.max_distance_units, a.max_distance_rel);
 }
 
