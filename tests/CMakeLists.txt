@@ -122,8 +122,14 @@ snell_add_test(snell_gpu_render_tests LABEL render TIMEOUT 1500
         render/gpu_sampler_test.cpp
         render/gpu_integrate_test.cpp
         render/gpu_timeout_test.cpp
+        render/gpu_baseline_test.cpp
         support/validation_check.cpp
     LIBS snell::gpu snell::cpu)
+# The stored baselines of render/gpu_baseline_test.cpp (tests/baselines/<backend class>/), rendered at high sample
+# counts on this machine's Vulkan device; only this target writes them.
+add_custom_target(regenerate-baselines
+    COMMAND ${CMAKE_COMMAND} -E env SNELL_REGENERATE_BASELINES=1 $<TARGET_FILE:snell_gpu_render_tests> --gtest_filter=StoredBaselines/*
+    DEPENDS snell_gpu_render_tests USES_TERMINAL)
 # The Vulkan tests once more under VK_LAYER_KHRONOS_validation: each binary fails on any validation message, those
 # emitted when its devices and instances are destroyed included (support/validation_check.cpp).
 # Under the asan preset LeakSanitizer reports 128 bytes per compute pipeline realloc'ed from lavapipe's JIT-compiled

@@ -1,8 +1,8 @@
 // The Vulkan renderer against the CPU reference (testing.md layers 5c, 5d, 7): every committed scene agrees
 // per pixel (Šidák-corrected z-test) and in the image mean, with no NaN/Inf; no invocation reaches lavapipe's
-// loop budget; the accumulation API restarts cleanly; stored baselines per backend class. Skipped only on a
-// machine with no Vulkan at all, and failed there too under SNELL_REQUIRE_VULKAN=1
-// (tests/support/vulkan_gate.h).
+// loop budget; the accumulation API restarts cleanly. Stored baselines per backend class (5d) are in
+// gpu_baseline_test.cpp. Skipped only on a machine with no Vulkan at all, and failed there too under
+// SNELL_REQUIRE_VULKAN=1 (tests/support/vulkan_gate.h).
 #include "core/error.h"
 #include "core/image_compare.h"
 #include "cpu/cpu_renderer.h"
