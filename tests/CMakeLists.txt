@@ -114,9 +114,10 @@ snell_add_test(snell_parity_tests LABEL parity TIMEOUT 900
         parity/solver_parity_test.cpp
         parity/optics_rng_parity_test.cpp
         parity/connect_parity_test.cpp
+        parity/bvh_parity_test.cpp
         parity/validation_test.cpp
         support/validation_check.cpp
-    LIBS snell::gpu snell::shaders snell::shader_layouts)
+    LIBS snell::gpu snell::cpu snell::shaders snell::shader_layouts)
 
 snell_add_test(snell_gpu_render_tests LABEL render TIMEOUT 1500
     SOURCES
@@ -125,8 +126,14 @@ snell_add_test(snell_gpu_render_tests LABEL render TIMEOUT 1500
         render/gpu_integrate_test.cpp
         render/gpu_timeout_test.cpp
         render/gpu_light_kinds_test.cpp
+        render/gpu_baseline_test.cpp
         support/validation_check.cpp
     LIBS snell::gpu snell::cpu)
+# The stored baselines of render/gpu_baseline_test.cpp (tests/baselines/<backend class>/), rendered at high sample
+# counts on this machine's Vulkan device; only this target writes them.
+add_custom_target(regenerate-baselines
+    COMMAND ${CMAKE_COMMAND} -E env SNELL_REGENERATE_BASELINES=1 $<TARGET_FILE:snell_gpu_render_tests> --gtest_filter=StoredBaselines/*
+    DEPENDS snell_gpu_render_tests USES_TERMINAL)
 # The Vulkan tests once more under VK_LAYER_KHRONOS_validation: each binary fails on any validation message, those
 # emitted when its devices and instances are destroyed included (support/validation_check.cpp).
 # Under the asan preset LeakSanitizer reports 128 bytes per compute pipeline realloc'ed from lavapipe's JIT-compiled
