@@ -366,8 +366,8 @@ void expect_traversal_complete(BvhRunner& runner, const char* scene) {
 const char* const k_scenes[] = {
     "amber", "bumpy_sphere", "bumpy_sphere_sphere_light", "cuboctahedron", "cuboctahedron_sphere_light", "flat_slab",
     "flat_slab_sphere_light", "glass_mosaic", "glass_tile", "glass_tile_sphere_light", "index_matched_box",
-    "index_matched_box_sphere_light", "pool", "pool_sphere_light", "sphere_1280", "sphere_1280_sphere_light",
-    "sphere_20480", "sphere_80", "teapot", "teapot_sphere_light",
+    "index_matched_box_sphere_light", "pool", "pool_sphere_light", "pool_sun", "sphere_1280",
+    "sphere_1280_sphere_light", "sphere_20480", "sphere_80", "teapot", "teapot_sphere_light",
 };
 
 class BvhParity : public ::testing::TestWithParam<const char*> {};
