@@ -326,6 +326,15 @@ dvec3 integrate_segment(const TransportContext& c, uint32_t medium, const dvec3&
                         x.nodes.insert(x.nodes.end(), half.nodes.begin() + 1, half.nodes.end());
                     }
                 }
+                if (!mesh.triangles[root.triangle].flat && std::abs(mesh.eta - 1.0) >= solver::tol::index_matched &&
+                    x.t_max - x.t_min < gpu_layout::SNELL_TRACE_SHORT_PIECE * (line.t_hi - line.t_lo)) {
+                    // A short piece: its point value at this anchor, and it is not kept in `found`, so every anchor
+                    // that lands on it adds its own (layouts.h, SNELL_TRACE_SHORT_PIECE).
+                    ++stats.solver.pieces_short;
+                    r.position = line.at(s);
+                    sum += exp3(-sigma_t * s) * m.sigma_s * connection_radiance(c, medium, r, lp, root, stats) / (pdf.pdf(s) * n);
+                    continue;
+                }
                 // P(at least one anchor lands on [t_min, t_max]): anchor j is uniform on its stratum of the CDF.
                 const double u0 = pdf.cdf(x.t_min), u1 = pdf.cdf(x.t_max);
                 double miss = 1.0;

@@ -328,11 +328,23 @@ vec3 integrate_segment(uint medium, vec3 origin, vec3 d, float s_out, uint pixel
                 if (!solver_loop_tick(k_loop_sites_integrate_root)) break;
                 Connection c = g_connections[r];
                 vec3 value0 = piece_node_value(s, c);
+                // A short shading piece is credited by its point value at every anchor on it (layouts.h,
+                // SNELL_TRACE_SHORT_PIECE), so one that reaches the previous anchor is followed to its end to learn
+                // its length when the two anchors are closer than the threshold.
+                bool shading_piece = !line.index_matched && !solver_triangle_from_gpu(solver_tris[c.triangle]).is_flat;
+                float short_len = SNELL_TRACE_SHORT_PIECE * (line.t_hi - line.t_lo);
                 HalfPiece lo = trace_half_piece(line, s, c, value0, -1, s_prev);
-                if (lo.passed_stop || lo.t_end <= s_prev) continue;  // an earlier anchor's piece
+                bool earlier = lo.passed_stop || lo.t_end <= s_prev;  // an earlier anchor's piece, if long
+                if (earlier && (!shading_piece || s - s_prev >= short_len)) continue;
+                if (earlier) lo = trace_half_piece(line, s, c, value0, -1, -1e30);
                 vec3 piece = integrate_half_piece_corrected(lo.t_end, lo.end, sigma_t);
                 HalfPiece hi = trace_half_piece(line, s, c, value0, 1, -1e30);
                 piece += integrate_half_piece_corrected(hi.t_end, hi.end, sigma_t);
+                if (shading_piece && hi.t_end - lo.t_end < short_len) {
+                    sum += value0 / (distance_pdf(pdf, s) * float(K));
+                    continue;
+                }
+                if (earlier) continue;
                 // P(at least one anchor lands on [t_min, t_max]): anchor j is uniform on its stratum of the CDF.
                 float u0 = distance_cdf(pdf, lo.t_end), u1 = distance_cdf(pdf, hi.t_end), miss = 1.0;
                 for (uint j = 0u; j < K; ++j) {

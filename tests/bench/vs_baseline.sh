@@ -5,7 +5,7 @@
 # SIZE (default 48), SPP (default 16) and BACKEND (default cpu; vulkan compares the two builds' Vulkan renders) set
 # the rest.
 root="$(cd "$(dirname "$0")/../.." && pwd)"
-B="$1"; shift; N="$root/build/release/app/snell"; A="$root/assets"
+B="$1"; shift; N="${CANDIDATE:-$root/build/release/app/snell}"; A="$root/assets"
 SIZE="${SIZE:-48}"; SPP="${SPP:-16}"; BACKEND="${BACKEND:-cpu}"
 T="$(mktemp -d)"; trap 'rm -rf "$T"' EXIT
 for sc in "$@"; do
