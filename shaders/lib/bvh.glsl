@@ -21,11 +21,16 @@ bool intersect_triangle(vec3 o, vec3 d, GpuTriangle tr, float t_min, inout float
     if (abs(det) < 1e-20) return false;
     float inv = 1.0 / det;
     vec3 tv = o - tr.p0.xyz;
+    // The edges are widened by k_edge_slack (barycentric units): in f32 the two triangles of a shared edge can both
+    // round a ray through that edge to outside (a crack: tests/parity/bvh_parity_test.cpp found primary rays
+    // through flat_slab's top-quad diagonal reaching the bottom face). A ray on an edge then hits both sides at the
+    // same t, which closest-hit and any-hit queries accept alike; 1e-6 is ~10 f32 ulps of a barycentric near 1.
+    const float k_edge_slack = 1e-6;
     float u = dot(tv, pv) * inv;
-    if (u < 0.0 || u > 1.0) return false;
+    if (u < -k_edge_slack || u > 1.0 + k_edge_slack) return false;
     vec3 qv = cross(tv, e1);
     float v = dot(d, qv) * inv;
-    if (v < 0.0 || u + v > 1.0) return false;
+    if (v < -k_edge_slack || u + v > 1.0 + k_edge_slack) return false;
     float t = dot(e2, qv) * inv;
     if (t <= t_min || t >= t_max) return false;
     t_max = t;

@@ -228,9 +228,10 @@ double f32_scale(const Ray& r, double t) { return 5.96e-8 * (glm::length(glm::dv
 //    in contact, where which one wins is decided by f32 rounding; the distances then agree as well;
 //  * an edge pass: one side hits a triangle that the ray crosses within k_tie units of its border (or within k_tie
 //    units of an end of the ray's range, where the two compare differently rounded distances), and the other side
-//    misses or hits something farther (beyond the distance rule): it passed through that edge. The GPU's
-//    Möller–Trumbore test is not watertight (a ray through the diagonal of a quad can fail both triangles' tests
-//    in f32); the passes are counted per side and bounded, since on a closed boundary each one is a crack;
+//    misses or hits something farther (beyond the distance rule): it passed through that edge. The GPU's f32
+//    Möller–Trumbore test was not watertight (a ray through the diagonal of a quad failed both triangles' tests)
+//    until its edges were widened by 1e-6 (shaders/lib/bvh.glsl); the passes are counted per side and bounded,
+//    since on a closed boundary each one is a crack;
 //  * the distance on the same triangle (or a tie): |t_gpu − t_embree| ≤ k_distance units / |cos θ|, θ the angle
 //    between the ray and the triangle's normal: each side places the hit point within a few units of the plane, and
 //    along the ray that error grows as 1/|cos θ| (grazing rays; |cos θ| floored at 1e-3).
@@ -402,10 +403,12 @@ TEST_P(BvhParity, GpuTraversalMatchesEmbree) {
     EXPECT_EQ(all.hit_miss_unexplained, 0) << GetParam();
     EXPECT_EQ(all.id_unexplained, 0) << GetParam();
     EXPECT_EQ(all.distance_unexplained, 0) << GetParam();
-    // The explained exceptions stay rare (measured: on flat_slab and its sphere-light twin, 2 ties and 2 GPU edge
-    // passes among the primary rays, which the symmetric camera sends exactly through the top quad's diagonal: the
-    // GPU misses both triangles there — a crack of its non-watertight test — and hits the bottom face; none on the
-    // other scenes). A bound of 1 in 500 rays keeps a growing number of cracks from hiding behind the rule.
+    // The explained exceptions stay rare. Measured: on flat_slab and its sphere-light twin the symmetric camera sends
+    // primary rays exactly through the top quad's diagonal; the GPU's test, before its edges were widened, missed
+    // both triangles there (2 GPU edge passes each: a crack, the ray reached the bottom face); now both triangles
+    // are hit at the same t (4 ties), and no scene has a GPU edge pass, so one is a crack come back. A bound of 1
+    // in 500 rays keeps the rest from hiding behind the rules.
+    EXPECT_EQ(all.gpu_pass, 0) << GetParam() << ": a ray passed through an edge of the GPU's triangles";
     EXPECT_LE(all.gpu_pass + all.embree_pass + all.id_tie, all.rays / 500 + 2) << GetParam();
     // Not vacuous: the camera sees the object, and the random rays hit something.
     EXPECT_GE(p.hit_both, 400) << GetParam() << ": under 10% of the primary rays hit the scene";
