@@ -102,9 +102,8 @@ uint32_t locate(const BoundaryMesh& mesh, uint32_t from, const glm::dvec3& p, gl
 void trace_half_piece(const BoundaryMesh& mesh, const ReceiverLine& line, const glm::dvec3& l, double t0,
                       const Connection& start, int direction, const SolverOptions& o, const TraceOptions& to,
                       HalfPiece& out, SolverStats& stats) {
-    const bool index_matched = std::abs(mesh.eta - 1.0) < tol::index_matched;
     uint32_t tri_index = start.triangle;
-    const bool shading = !mesh.triangles[tri_index].flat && !index_matched;
+    const bool shading = follows_shading_normals(mesh, tri_index);
     const double len = std::max(line.t_hi - line.t_lo, 0.0);
     const double bound = direction > 0 ? line.t_hi : line.t_lo;
     out.nodes.clear();
@@ -215,9 +214,13 @@ void trace_half_piece(const BoundaryMesh& mesh, const ReceiverLine& line, const 
     ++stats.piece_ends[uint32_t(out.end)];
 }
 
+bool follows_shading_normals(const BoundaryMesh& mesh, uint32_t triangle) {
+    return !mesh.triangles[triangle].flat && std::abs(mesh.eta - 1.0) >= tol::index_matched;
+}
+
 int branch_sign(const BoundaryMesh& mesh, const Connection& root, const glm::dvec3& v, const glm::dvec3& l, bool l_at_infinity) {
+    if (!follows_shading_normals(mesh, root.triangle)) return 0;
     const SolverTriangle& t = mesh.triangles[root.triangle];
-    if (t.flat || std::abs(mesh.eta - 1.0) < tol::index_matched) return 0;
     return det_sign(t, make_query(mesh, t, v, l, l_at_infinity), root.uv);
 }
 

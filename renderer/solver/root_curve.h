@@ -69,6 +69,10 @@ struct TracedPiece {
     std::vector<PieceNode> nodes;
 };
 
+/// Whether a root on `triangle` is followed as a shading-normal root (Gauss–Newton across neighbours, branch signs,
+/// short-piece rule) rather than a flat one: a triangle with shading normals in a medium that is not index-matched.
+bool follows_shading_normals(const BoundaryMesh& mesh, uint32_t triangle);
+
 /// The branch of a root: the sign of det(BᵀJ) at it for shading-normal triangles (the two roots born at a fold
 /// have opposite signs), 0 for flat and index-matched ones.
 int branch_sign(const BoundaryMesh& mesh, const Connection& root, const glm::dvec3& v, const glm::dvec3& l,
