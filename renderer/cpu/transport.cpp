@@ -296,11 +296,6 @@ dvec3 integrate_segment(const TransportContext& c, uint32_t medium, const dvec3&
             stats.connections += scratch.connections.size();
             const std::vector<solver::Connection> roots = scratch.connections;  // tracing reuses the scratch
             for (const solver::Connection& root : roots) {
-                // The `sample` term of this root at this anchor (short pieces, and pieces narrower than rounding).
-                auto point_estimate = [&] {
-                    r.position = line.at(s);
-                    return exp3(-sigma_t * s) * m.sigma_s * connection_radiance(c, medium, r, lp, root, stats) / (pdf.pdf(s) * n);
-                };
                 const int sign = solver::branch_sign(mesh, root, r.position, lp.y, lp.at_infinity);
                 bool known = false;
                 for (const solver::TracedPiece& x : found) known = known || solver::on_piece(mesh, x, s, root, sign);
@@ -331,14 +326,6 @@ dvec3 integrate_segment(const TransportContext& c, uint32_t medium, const dvec3&
                         x.nodes.insert(x.nodes.end(), half.nodes.begin() + 1, half.nodes.end());
                     }
                 }
-                if (solver::follows_shading_normals(mesh, root.triangle) &&
-                    x.t_max - x.t_min < gpu_layout::SNELL_TRACE_SHORT_PIECE * (line.t_hi - line.t_lo)) {
-                    // A short piece: its point value at this anchor, and it is not kept in `found`, so every anchor
-                    // that lands on it adds its own (layouts.h, SNELL_TRACE_SHORT_PIECE).
-                    ++stats.solver.pieces_short;
-                    sum += point_estimate();
-                    continue;
-                }
                 // P(at least one anchor lands on [t_min, t_max]): anchor j is uniform on its stratum of the CDF.
                 const double u0 = pdf.cdf(x.t_min), u1 = pdf.cdf(x.t_max);
                 double miss = 1.0;
@@ -355,7 +342,8 @@ dvec3 integrate_segment(const TransportContext& c, uint32_t medium, const dvec3&
                     sum += piece / p_found;
                 } else {
                     // A piece narrower than rounding: the point estimate, which is what the piece integral tends to.
-                    sum += point_estimate();
+                    r.position = line.at(s);
+                    sum += exp3(-sigma_t * s) * m.sigma_s * connection_radiance(c, medium, r, lp, root, stats) / (pdf.pdf(s) * n);
                 }
                 found.push_back(std::move(x));
             }

@@ -363,7 +363,6 @@ void SolverStats::merge(const SolverStats& o) {
     piece_nodes += o.piece_nodes;
     piece_crossings += o.piece_crossings;
     pieces_shared += o.pieces_shared;
-    pieces_short += o.pieces_short;
     for (int i = 0; i < 4; ++i) piece_ends[i] += o.piece_ends[i];
 }
 

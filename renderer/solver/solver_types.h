@@ -75,7 +75,6 @@ struct SolverStats {
     uint64_t pieces_traced = 0;               ///< half pieces followed along an eye segment (root_curve.h)
     uint64_t piece_nodes = 0;                 ///< nodes beyond the anchors on those half pieces
     uint64_t pieces_shared = 0;               ///< roots found at an anchor on a piece already followed
-    uint64_t pieces_short = 0;                ///< shading pieces credited by point values (SNELL_TRACE_SHORT_PIECE)
     uint64_t piece_crossings = 0;             ///< times a followed root went on into a neighbouring triangle
     uint64_t piece_ends[4] = {0, 0, 0, 0};    ///< by PieceEnd: segment, edge, vanished, budget
 

@@ -329,8 +329,8 @@ vec3 integrate_segment(uint medium, vec3 origin, vec3 d, float s_out, uint pixel
                 Connection c = g_connections[r];
                 vec3 value0 = piece_node_value(s, c);
                 // A short shading piece is credited by its point value at every anchor on it (layouts.h,
-                // SNELL_TRACE_SHORT_PIECE), so one that reaches the previous anchor is followed to its end to learn
-                // its length when the two anchors are closer than the threshold.
+                // SNELL_TRACE_SHORT_PIECE: a rule of this twin only, against f32 ghost roots), so one that reaches
+                // the previous anchor is followed to its end to learn its length when the anchors are that close.
                 bool shading_piece = !line.index_matched && !solver_triangle_from_gpu(solver_tris[c.triangle]).is_flat;
                 float short_len = SNELL_TRACE_SHORT_PIECE * (line.t_hi - line.t_lo);
                 HalfPiece lo = trace_half_piece(line, s, c, value0, -1, s_prev);

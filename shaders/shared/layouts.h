@@ -177,11 +177,13 @@ SNELL_CONST(float, SNELL_TRACE_FIRST_STEP_FLAT, 0.125f)    ///< flat: the same (
 SNELL_CONST(float, SNELL_TRACE_MAX_STEP, 0.25f)            ///< shading: largest step (exp(−σ_t t) and phase vary)
 SNELL_CONST(float, SNELL_TRACE_MAX_STEP_FLAT, 0.125f)
 SNELL_CONST(float, SNELL_TRACE_VANISH_RESOLUTION, 1e-5f)   ///< a vanishing root's end is bracketed to this
-/// A shading-normal piece shorter than this fraction of its segment is credited by its point value at every anchor
-/// that finds it (the `sample` term) instead of by ∫/P(found): P ∝ its length, so a piece whose trace ends right
-/// after its anchor — a short "bubble" between two folds, or on the GPU a root its f32 probes cannot follow —
-/// would otherwise weigh up to 10⁴× a point value (measured: single-sample spikes of 75 against pixels of 0.03 on
-/// sphere_1280 on Vulkan). Both estimates are unbiased; which one a piece gets depends only on its length.
+/// Vulkan only: a shading-normal piece shorter than this fraction of its segment is credited by its point value at
+/// every anchor that finds it (the `sample` term) instead of by ∫/P(found). P ∝ its length, so a piece whose trace
+/// ends right after its anchor — on the GPU often a ghost root its f32 solver accepted and cannot follow — would
+/// weigh up to 10⁴× a point value. Both estimates are unbiased. Measured at 48², 16 spp, seeds 1 and 2 against the
+/// round-1 build (docs/benchmarks.md §5.1): on Vulkan sphere_1280's noise 18.4% → 9.5%; on the CPU, which has no
+/// ghosts, the same rule raised it 2.8% → 3.9% (bumpy sphere 6.6% → 10.6%: point values near folds are worse than
+/// the integrals there), so the CPU twin keeps the Horvitz–Thompson weight for every piece.
 SNELL_CONST(float, SNELL_TRACE_SHORT_PIECE, 0.03125f)
 /// Nodes one half piece may hold on the GPU (they are kept for the end-matched quadrature; the CPU keeps 1 024).
 /// A half piece cut here is counted in SNELL_COUNTER_PIECE_CUT: the bumpy sphere's average is 44 (docs/benchmarks.md).
