@@ -116,6 +116,7 @@ std::string stats_json(const RenderSettings& s, const RenderResult& r, const std
     kv("piece_nodes", std::to_string(v.piece_nodes));
     kv("piece_crossings", std::to_string(v.piece_crossings));
     kv("pieces_shared", std::to_string(v.pieces_shared));
+    kv("fold_partners", std::to_string(v.fold_partners));
     kv("piece_ends", "{\"segment\": " + std::to_string(v.piece_ends[0]) + ", \"edge\": " + std::to_string(v.piece_ends[1]) +
                          ", \"vanished\": " + std::to_string(v.piece_ends[2]) + ", \"budget\": " + std::to_string(v.piece_ends[3]) + "}");
     kv("quadrature_relative_error", num(r.stats.piece_integral > 0 ? r.stats.piece_error / r.stats.piece_integral : 0));
@@ -123,6 +124,8 @@ std::string stats_json(const RenderSettings& s, const RenderResult& r, const std
     kv("gpu_max_loop_iterations", std::to_string(r.gpu_max_loop));
     kv("gpu_loop_budget_hits", std::to_string(r.gpu_budget_hits));
     kv("gpu_truncated_invocations", std::to_string(r.gpu_truncated));
+    kv("gpu_f64_root_confirmation", r.gpu_f64_confirmation ? "true" : "false");
+    kv("gpu_ghost_roots_rejected", std::to_string(r.gpu_ghost_roots));
     kv("shading_kills", std::to_string(r.stats.shading_kills), true);
     o << "}\n";
     return o.str();

@@ -2,29 +2,49 @@
 # rebuild) and embeds the SPIR-V as generated headers in the build tree. No .spv is ever committed.
 find_program(SNELL_GLSLC glslc REQUIRED)
 
-# snell_add_shaders(<target> SOURCES a.comp b.comp ...)
+# snell_add_shaders(<target> SOURCES a.comp b.comp ... [VARIANTS name=src.comp:MACRO ...])
 # Makes a static library <target> whose include directory holds, for each a.comp, the header
-# "spirv/a.h" defining `snell::spirv::a` (a span-like {data, word count}).
+# "spirv/a.h" defining `snell::spirv::a` (a span-like {data, word count}). A variant compiles src.comp again with
+# -DMACRO=1 into `snell::spirv::name` (e.g. the render pipeline with f64 root confirmation).
 function(snell_add_shaders target)
-    cmake_parse_arguments(ARG "" "" "SOURCES" ${ARGN})
+    cmake_parse_arguments(ARG "" "" "SOURCES;VARIANTS" ${ARGN})
     set(gen_dir ${CMAKE_CURRENT_BINARY_DIR}/generated)
     file(MAKE_DIRECTORY ${gen_dir}/spirv)
     set(outputs)
     set(registry_includes "")
+    set(entries)
     foreach(src IN LISTS ARG_SOURCES)
         get_filename_component(name ${src} NAME_WE)
+        list(APPEND entries "${name}|${src}|")
+    endforeach()
+    foreach(variant IN LISTS ARG_VARIANTS)
+        string(REGEX MATCH "^([A-Za-z0-9_]+)=([^:]+):([A-Z0-9_]+)$" matched "${variant}")
+        if(NOT matched)
+            message(FATAL_ERROR "shader variant '${variant}' is not name=src.comp:MACRO")
+        endif()
+        list(APPEND entries "${CMAKE_MATCH_1}|${CMAKE_MATCH_2}|-D${CMAKE_MATCH_3}=1")
+    endforeach()
+    foreach(entry IN LISTS entries)
+        string(REPLACE "|" ";" fields "${entry}")
+        list(GET fields 0 name)
+        list(GET fields 1 src)
+        list(LENGTH fields n_fields)
+        set(defines)
+        if(n_fields GREATER 2)
+            list(GET fields 2 defines)
+        endif()
         set(inc ${gen_dir}/spirv/${name}.spv.inc)
         set(dep ${gen_dir}/spirv/${name}.spv.d)
         add_custom_command(
             OUTPUT ${inc}
             # No -O: Debian's spirv-opt (SPIRV-Tools 2023.1) segfaults on render.comp; every driver optimises
             # the SPIR-V itself (lavapipe through LLVM), so only the module size grows.
-            COMMAND ${SNELL_GLSLC} --target-env=vulkan1.2 -Werror
+            COMMAND ${SNELL_GLSLC} --target-env=vulkan1.2 -Werror ${defines}
                     -I${CMAKE_CURRENT_SOURCE_DIR} -MD -MF ${dep} -MT ${inc}
                     -mfmt=c -o ${inc} ${CMAKE_CURRENT_SOURCE_DIR}/${src}
             DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${src}
             DEPFILE ${dep}
-            COMMENT "glslc ${src}"
+            COMMENT "glslc ${name}"
             VERBATIM)
         set(header ${gen_dir}/spirv/${name}.h)
         file(GENERATE OUTPUT ${header} CONTENT
@@ -61,6 +81,7 @@ snell_add_shaders(snell_shaders SOURCES
     parity_bvh.comp
     render.comp
     present.comp
+    VARIANTS render_f64=render.comp:SNELL_F64 parity_solver_f64=parity_solver.comp:SNELL_F64
 )
 add_library(snell::shaders ALIAS snell_shaders)
 

@@ -84,4 +84,5 @@ void main() {
     if (g_pieces > 0u) atomicAdd(counters[SNELL_COUNTER_PIECES], g_pieces);
     if (g_piece_node_count > 0u) atomicAdd(counters[SNELL_COUNTER_PIECE_NODES], g_piece_node_count);
     if (g_pieces_cut > 0u) atomicAdd(counters[SNELL_COUNTER_PIECE_CUT], g_pieces_cut);
+    if (g_solver_ghosts > 0u) atomicAdd(counters[SNELL_COUNTER_GHOSTS], g_solver_ghosts);
 }

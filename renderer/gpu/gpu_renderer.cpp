@@ -7,11 +7,14 @@
 #include "gpu/vk_resources.h"
 #include "scene/scene_analysis.h"
 #include "spirv/render.h"
+#include "spirv/render_f64.h"
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <numeric>
+#include <string>
 
 namespace snell::gpu {
 
@@ -62,6 +65,12 @@ struct GpuRenderer::Impl {
         frame.upload(&f, sizeof f);
     }
 
+    /// Roots are confirmed in f64: the device has shaderFloat64 and SNELL_GPU_F64 is not 0 (the f32-only ablation).
+    bool f64_confirmation() const {
+        const char* env = std::getenv("SNELL_GPU_F64");
+        return ctx->float64_enabled() && !(env && std::string(env) == "0");
+    }
+
     /// walter's `integrate` inside media (anchors and their pieces) rather than point samples.
     bool integrating() const {
         return settings.method == Method::walter && settings.volume_estimator == VolumeEstimator::integrate;
@@ -90,8 +99,12 @@ struct GpuRenderer::Impl {
         spec.push_back({SNELL_SPEC_SPHERE_LIGHTS, sphere ? 1u : 0u});
         spec.push_back({SNELL_SPEC_OPAQUE_OUTSIDE, a.opaque_outside ? 1u : 0u});
         spec.push_back({SNELL_SPEC_OPAQUE_INSIDE, a.opaque_inside ? 1u : 0u});
-        pipeline = std::make_unique<ComputePipeline>(*ctx, spirv::render.data, spirv::render.size, SNELL_BINDING_COUNT,
-                                                     uint32_t(sizeof(GpuDispatch)), spec);
+        // render_f64 confirms every f32 root in f64 (triangle_solve.glsl's confirm_root: no ghost roots past folds);
+        // a device without shaderFloat64 gets the f32-only render pipeline.
+        const bool f64 = f64_confirmation();
+        const uint32_t* code = f64 ? spirv::render_f64.data : spirv::render.data;
+        const size_t words = f64 ? spirv::render_f64.size : spirv::render.size;
+        pipeline = std::make_unique<ComputePipeline>(*ctx, code, words, SNELL_BINDING_COUNT, uint32_t(sizeof(GpuDispatch)), spec);
         pipeline->bind({&frame, &bvh, &tris, &normals, &materials, &media, &lights, &pn, &solver_tris, &mean, &m2, &partial, &counters});
         warm_up();
     }
@@ -330,6 +343,7 @@ GpuCounters GpuRenderer::read_counters() {
     c.pieces = raw[SNELL_COUNTER_PIECES];
     c.piece_nodes = raw[SNELL_COUNTER_PIECE_NODES];
     c.pieces_cut = raw[SNELL_COUNTER_PIECE_CUT];
+    c.ghost_roots = raw[SNELL_COUNTER_GHOSTS];
     return c;
 }
 
@@ -376,6 +390,8 @@ RenderResult GpuRenderer::render(const ProgressFn& progress, const std::atomic<b
     r.gpu_max_loop = c.max_loop;
     r.gpu_budget_hits = c.budget_hits;
     r.gpu_truncated = c.truncated;
+    r.gpu_ghost_roots = c.ghost_roots;
+    r.gpu_f64_confirmation = m.f64_confirmation();
     return r;
 }
 

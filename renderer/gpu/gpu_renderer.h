@@ -26,6 +26,7 @@ struct GpuCounters {
     uint64_t pieces = 0;          ///< integrate: half pieces traced
     uint64_t piece_nodes = 0;     ///< integrate: nodes on them beyond the anchors
     uint64_t pieces_cut = 0;      ///< integrate: half pieces cut by the node cap or the loop budget (a small loss)
+    uint64_t ghost_roots = 0;     ///< f32 roots the f64 confirmation rejected (triangle_solve.glsl's confirm_root)
 };
 
 class GpuRenderer {

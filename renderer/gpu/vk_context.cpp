@@ -237,7 +237,15 @@ void Context::init(const ContextOptions& options) {
     qi.queueFamilyIndex = m_queue_family;
     qi.queueCount = 1;
     qi.pQueuePriorities = &priority;
+    // shaderFloat64 where the device has it: the render pipeline's f64 root confirmation (triangle_solve.glsl's
+    // confirm_root_f64) needs it; without it the f32-only pipeline is used (gpu_renderer.cpp).
+    VkPhysicalDeviceFeatures available{};
+    vkGetPhysicalDeviceFeatures(m_physical, &available);
+    VkPhysicalDeviceFeatures enabled{};
+    enabled.shaderFloat64 = available.shaderFloat64;
+    m_float64 = available.shaderFloat64 == VK_TRUE;
     VkDeviceCreateInfo di{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO};
+    di.pEnabledFeatures = &enabled;
     di.queueCreateInfoCount = 1;
     di.pQueueCreateInfos = &qi;
     di.enabledExtensionCount = uint32_t(options.device_extensions.size());

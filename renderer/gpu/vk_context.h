@@ -99,6 +99,8 @@ public:
     std::shared_ptr<ValidationLog> validation_log() const { return m_log; }
     bool validation_enabled() const { return m_validation; }
     bool sync_validation_enabled() const { return m_sync_validation; }
+    /// shaderFloat64 is enabled on this device (it has the feature).
+    bool float64_enabled() const { return m_float64; }
 
 private:
     void init(const ContextOptions& options);
@@ -117,6 +119,7 @@ private:
     VkPhysicalDeviceProperties m_properties{};
     bool m_validation = false;
     bool m_sync_validation = false;
+    bool m_float64 = false;
     uint64_t m_timeout_ns = 0;
     /// Destroyed after the instance (members outlive the destructor's body): the messenger's user data.
     std::shared_ptr<ValidationLog> m_log = std::make_shared<ValidationLog>();

@@ -362,6 +362,7 @@ void SolverStats::merge(const SolverStats& o) {
     pieces_traced += o.pieces_traced;
     piece_nodes += o.piece_nodes;
     piece_crossings += o.piece_crossings;
+    fold_partners += o.fold_partners;
     pieces_shared += o.pieces_shared;
     for (int i = 0; i < 4; ++i) piece_ends[i] += o.piece_ends[i];
 }

@@ -52,6 +52,7 @@ struct RenderSettings {
     Method method = Method::walter;
     uint32_t volume_samples = 1;      ///< distance samples per medium segment per eye sample (stratified)
     uint32_t anchors = 4;             ///< integrate: stratified anchors per medium segment (pieces shared among them)
+    bool fold_chains = true;          ///< CPU integrate: a piece ending at a fold chains to the other root born there
     VolumeEstimator volume_estimator = VolumeEstimator::sample;  ///< walter only; naive/pathtrace always sample
     VolumeEstimatorChoice volume_choice;  ///< set when volume_estimator was resolved from `automatic`
     uint32_t max_specular_depth = 8;  ///< reflect/refract events on the eye chain before the path ends
@@ -92,6 +93,8 @@ struct RenderResult {
     uint32_t gpu_max_loop = 0;     ///< Vulkan: largest per-invocation loop count (lavapipe budget 65 535)
     uint32_t gpu_budget_hits = 0;  ///< Vulkan: invocations that stopped at their loop budget (roots lost; reported)
     uint32_t gpu_truncated = 0;    ///< Vulkan: invocations lavapipe cut short (must be 0)
+    uint64_t gpu_ghost_roots = 0;  ///< Vulkan: f32 roots the f64 confirmation rejected (0 without shaderFloat64)
+    bool gpu_f64_confirmation = false;  ///< Vulkan: roots confirmed in f64 (the device has shaderFloat64)
 };
 
 /// Called after each completed pass: (fraction of the requested work done, samples per pixel done).

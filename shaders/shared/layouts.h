@@ -133,7 +133,8 @@ SNELL_CONST(uint, SNELL_COUNTER_TRUNCATED, 12u)      ///< invocations whose end 
 SNELL_CONST(uint, SNELL_COUNTER_PIECES, 13u)        ///< integrate: half pieces traced
 SNELL_CONST(uint, SNELL_COUNTER_PIECE_NODES, 14u)   ///< integrate: nodes accepted on them
 SNELL_CONST(uint, SNELL_COUNTER_PIECE_CUT, 15u)     ///< integrate: half pieces cut by the node cap or the loop budget
-SNELL_CONST(uint, SNELL_COUNTER_COUNT, 16u)
+SNELL_CONST(uint, SNELL_COUNTER_GHOSTS, 16u)        ///< f32 roots the f64 confirmation rejected (render_f64 only)
+SNELL_CONST(uint, SNELL_COUNTER_COUNT, 17u)
 
 /// Binding numbers of the render pipeline (set 0).
 SNELL_CONST(uint, SNELL_BINDING_FRAME, 0u)

@@ -421,6 +421,62 @@ TEST(ConnectParity, CommittedMeshesAgreePerReceiver) {
     EXPECT_LT(total.max_consumed, 65535u);
 }
 
+/// The GPU's connections of one receiver on `runner` (the connect mode), as (P, triangle).
+std::vector<std::pair<glm::dvec3, uint32_t>> gpu_roots_of(test::ParityRunner& runner, uint32_t medium, const glm::dvec3& v,
+                                                          const glm::dvec3& l) {
+    ParityCases cases;
+    size_t c = cases.add();
+    cases.f(c, 0, glm::vec4(glm::vec3(v), 0.0f));
+    cases.u(c, 0, glm::uvec4(cases.words()[0].x, cases.words()[0].y, cases.words()[0].z, medium));
+    cases.f(c, 1, glm::vec4(glm::vec3(l), 0.0f));
+    test::ParityResults res = runner.run(ParityMode::connect, cases, k_connect_stride, 1, false);
+    std::vector<std::pair<glm::dvec3, uint32_t>> out;
+    for (uint32_t k = 0; k < std::min(res.u(0, 0).x, 8u); ++k)
+        out.emplace_back(glm::dvec3(glm::vec3(res.f(0, 1 + 4 * int(k)))), res.u(0, 4 + 4 * int(k)).y);
+    return out;
+}
+
+TEST(ConnectParity, F64ConfirmationRejectsGhostRoots) {
+    SNELL_PARITY_REQUIRE_VULKAN();
+    if (!test::parity_context()->float64_enabled()) GTEST_SKIP() << "this Vulkan device has no shaderFloat64";
+    // The Vulkan twin's ghost root (docs/benchmarks.md §5.1): for this receiver of sphere_1280 (the eye sample of
+    // pixel (8, 30) of `snell render assets/sphere_1280.glb --spp 9 --size 48x48 --seed 4 --anchors 8`) the f32
+    // Gauss-Newton accepts a minimum of |F| = 4.1e-6 < τ_F on triangle 260, past the fold where the two real roots
+    // (triangles 261 and 262, the CPU's) meet. The f64 confirmation must reject it and keep the two; the f32-only
+    // shader must still show it, or this test no longer exercises the fault.
+    Scene scene = load_scene(std::string(SNELL_SOURCE_DIR) + "/assets/sphere_1280.glb");
+    std::vector<solver::BoundaryMesh> meshes{solver::build_boundary_mesh(scene, 0)};
+    gpu::SolverData data = gpu::build_solver_data(scene, meshes);
+    const glm::dvec3 v(round_f32(-0.60464436), round_f32(-0.20893833), round_f32(-0.20152664));
+    const glm::dvec3 l = glm::dvec3(glm::vec3(scene.lights.at(0).position));
+    const uint32_t medium = scene.boundaries[0].medium;
+    std::vector<solver::Connection> cpu;
+    solver::SolverStats stats;
+    solver::find_connections(meshes[0], v, l, solver::SolverOptions{}, cpu, stats, false);
+    ASSERT_EQ(cpu.size(), 2u);
+    auto run = [&](test::ParityRunner& r) {
+        r.set_solver_data(data.nodes, data.triangles, data.media);
+        return gpu_roots_of(r, medium, v, l);
+    };
+    const auto f32 = run(*test::parity_runner_serial_f32());
+    const auto f64 = run(*test::parity_runner_serial());
+    ASSERT_TRUE(test::parity_runner_serial()->f64());
+    // The match radius of compare_receiver: 1e-4·S.
+    const double tol = 1e-4 * meshes[0].scale;
+    auto unmatched = [&](const std::vector<std::pair<glm::dvec3, uint32_t>>& gpu) {
+        int n = 0;
+        for (const auto& [p, tri] : gpu) {
+            bool matched = false;
+            for (const solver::Connection& c : cpu) matched |= glm::length(p - c.p) < tol;
+            n += !matched;
+        }
+        return n;
+    };
+    EXPECT_GE(unmatched(f32), 1) << "the f32 shader no longer finds the ghost root: this test has lost its fault";
+    EXPECT_EQ(unmatched(f64), 0);
+    EXPECT_EQ(f64.size(), cpu.size());
+}
+
 TEST(ConnectParity, SimdGroupsShareTheLoopLimit) {
     SNELL_PARITY_REQUIRE_VULKAN();
     // lavapipe runs 8 invocations per SIMD group and counts the GROUP's loop iterations against one limit of 65 535;

@@ -3,6 +3,7 @@
 
 #include "core/error.h"
 #include "spirv/parity_solver.h"
+#include "spirv/parity_solver_f64.h"
 #include "tests/support/validation_check.h"
 
 #include <algorithm>
@@ -20,7 +21,7 @@ struct ContextHolder {
     std::unique_ptr<gpu::Context> ctx;
     std::string why;
     bool tried = false;
-    std::unique_ptr<ParityRunner> runner, serial;
+    std::unique_ptr<ParityRunner> runner, serial, serial_f32;
 };
 
 ContextHolder& holder() {
@@ -49,7 +50,7 @@ gpu::Context* parity_context(std::string* why) {
         // first) before the binary's final check (validation_check.h), so leaks reported at vkDestroyDevice count.
         before_validation_check([] {
             ContextHolder& held = holder();
-            held.serial.reset(), held.runner.reset(), held.ctx.reset();
+            held.serial_f32.reset(), held.serial.reset(), held.runner.reset(), held.ctx.reset();
         });
     }
     if (why) *why = h.why;
@@ -65,14 +66,16 @@ glm::vec4 ParityResults::f(size_t c, int slot) const {
     return v;
 }
 
-ParityRunner::ParityRunner(gpu::Context& ctx, uint32_t local_size)
-    : m_ctx(ctx), m_local_size(local_size), m_dummy(ctx, 16), m_nodes(ctx, sizeof(GpuPnNode)), m_triangles(ctx, sizeof(GpuSolverTriangle)),
+ParityRunner::ParityRunner(gpu::Context& ctx, uint32_t local_size, bool f64)
+    : m_ctx(ctx), m_local_size(local_size), m_f64(f64), m_dummy(ctx, 16), m_nodes(ctx, sizeof(GpuPnNode)), m_triangles(ctx, sizeof(GpuSolverTriangle)),
       m_media(ctx, sizeof(GpuMedium)), m_counters(ctx, SNELL_COUNTER_COUNT * sizeof(uint32_t)) {
     // Every solver feature on: the parity shader exercises all code paths.
     std::vector<gpu::SpecConstant> spec = {{SNELL_SPEC_SHADING, 1u}, {SNELL_SPEC_FLAT, 1u}, {SNELL_SPEC_INDEX_MATCHED, 1u},
                                            {100u, local_size}};
-    m_pipeline = std::make_unique<gpu::ComputePipeline>(ctx, spirv::parity_solver.data, spirv::parity_solver.size,
-                                                        SNELL_BINDING_COUNT, uint32_t(sizeof(glm::uvec4)), spec);
+    if (f64 && !ctx.float64_enabled()) throw Error("parity_solver_f64 needs shaderFloat64, which this device lacks");
+    const uint32_t* code = f64 ? spirv::parity_solver_f64.data : spirv::parity_solver.data;
+    const size_t words = f64 ? spirv::parity_solver_f64.size : spirv::parity_solver.size;
+    m_pipeline = std::make_unique<gpu::ComputePipeline>(ctx, code, words, SNELL_BINDING_COUNT, uint32_t(sizeof(glm::uvec4)), spec);
     m_dummy.fill_zero();
     m_counters.fill_zero();
 }
@@ -128,7 +131,7 @@ ParityRunner* parity_runner() {
     gpu::Context* ctx = parity_context();
     if (!ctx) return nullptr;
     ContextHolder& h = holder();
-    if (!h.runner) h.runner = std::make_unique<ParityRunner>(*ctx, 64u);
+    if (!h.runner) h.runner = std::make_unique<ParityRunner>(*ctx, 64u, ctx->float64_enabled());
     return h.runner.get();
 }
 
@@ -136,8 +139,16 @@ ParityRunner* parity_runner_serial() {
     gpu::Context* ctx = parity_context();
     if (!ctx) return nullptr;
     ContextHolder& h = holder();
-    if (!h.serial) h.serial = std::make_unique<ParityRunner>(*ctx, 1u);
+    if (!h.serial) h.serial = std::make_unique<ParityRunner>(*ctx, 1u, ctx->float64_enabled());
     return h.serial.get();
+}
+
+ParityRunner* parity_runner_serial_f32() {
+    gpu::Context* ctx = parity_context();
+    if (!ctx) return nullptr;
+    ContextHolder& h = holder();
+    if (!h.serial_f32) h.serial_f32 = std::make_unique<ParityRunner>(*ctx, 1u, false);
+    return h.serial_f32.get();
 }
 
 solver::SolverTriangle cpu_triangle(const GpuSolverTriangle& g) {

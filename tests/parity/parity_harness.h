@@ -62,8 +62,10 @@ struct ParityResults {
 /// parity_solver.comp with its solver buffers (media, PN nodes, solver triangles, counters).
 class ParityRunner {
 public:
-    /// `local_size` invocations per workgroup (64, or 1: one invocation per lavapipe SIMD group).
-    ParityRunner(gpu::Context& ctx, uint32_t local_size);
+    /// `local_size` invocations per workgroup (64, or 1: one invocation per lavapipe SIMD group). `f64`: the shader's
+    /// f64 root confirmation (parity_solver_f64, as the renderer uses it where the device has shaderFloat64).
+    ParityRunner(gpu::Context& ctx, uint32_t local_size, bool f64);
+    bool f64() const { return m_f64; }
     /// Uploads the solver arrays (the parity cases refer to triangles by their index in `triangles`).
     void set_solver_data(const std::vector<gpu_layout::GpuPnNode>& nodes,
                          const std::vector<gpu_layout::GpuSolverTriangle>& triangles,
@@ -78,15 +80,19 @@ public:
 private:
     gpu::Context& m_ctx;
     uint32_t m_local_size;
+    bool m_f64;
     std::unique_ptr<gpu::ComputePipeline> m_pipeline;
     gpu::Buffer m_dummy, m_nodes, m_triangles, m_media, m_counters;
 };
 
 /// The runners of the parity binary, created on first use (nullptr without Vulkan; a pipeline that does not
 /// build throws, which fails the test): 64 invocations per workgroup, and one (`serial`), whose lavapipe loop
-/// limit applies to the invocation alone.
+/// limit applies to the invocation alone. Both run the shader the renderer runs on this device: with the f64 root
+/// confirmation where it has shaderFloat64. `serial_f32` is the f32-only shader (the renderer's without
+/// shaderFloat64), serial.
 ParityRunner* parity_runner();
 ParityRunner* parity_runner_serial();
+ParityRunner* parity_runner_serial_f32();
 
 /// The C++ solver's view of a GPU triangle, bit for bit (the f32 values widened to f64).
 solver::SolverTriangle cpu_triangle(const gpu_layout::GpuSolverTriangle& g);

@@ -84,7 +84,7 @@ Probe probe(SolverTriangle t, TraceLine line, vec3 v, vec2 predicted) {
         if (!k_shading) return pr;
         // Gauss–Newton from the prediction with the step clamp of a quarter triangle: it should find the root the
         // prediction is near, not wander to another (the caller checks the distance and the sign as well).
-        if (!gauss_newton(t, q, pr.uv, 0.25) || !accept_root(t, q, pr.uv)) return pr;
+        if (!gauss_newton(t, q, pr.uv, 0.25) || !confirm_root(t, q, pr.uv) || !accept_root(t, q, pr.uv)) return pr;
         pr.p = t.p0 + point_offset_at(t, pr.uv);
         pr.sign = det_sign(t, q, pr.uv);
     }

@@ -85,6 +85,7 @@ uint g_solver_newton = 0u;         ///< 1-D Newton plus Gauss–Newton iteration
 uint g_solver_stack_overflows = 0u;
 uint g_solver_root_overflows = 0u;
 uint g_solver_clamped = 0u;
+uint g_solver_ghosts = 0u;          ///< f32 roots the f64 confirmation rejected (triangle_solve.glsl)
 bool g_solver_budget_hit = false;  ///< this invocation already counted its budget hit
 
 // Loop accounting. lavapipe (Mesa 22.3.6) runs 8 invocations as one SIMD instruction stream with masks, and its limit

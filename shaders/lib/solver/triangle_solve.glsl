@@ -357,6 +357,119 @@ bool gauss_newton(SolverTriangle t, TriangleQuery q, inout vec2 uv, float scale)
     return polishing || res < residual_tolerance(q, r);
 }
 
+#if SNELL_F64
+// f64 root confirmation (the render_f64 pipeline; devices with shaderFloat64). f32 Gauss–Newton accepts |F| < τ_F =
+// 1e-5, the f32 noise floor, and near a fold the system has near-zero minima of |F| that are not roots: past the
+// fold a minimum of |F| ≈ 4e-6 (sphere_1280, docs/benchmarks.md §5.1 "ghost roots") passes that test, and a ghost
+// connection there carries the |t − t_f|^(−1/2) of the fold it is near, the Vulkan twin's spikes. The same residual
+// in f64, polished by up to four Gauss–Newton steps from the f32 root, separates them: a root converges
+// quadratically to the CPU's τ_F = 1e-10, a ghost stays at its minimum. The inputs are the f32 triangle and
+// receiver, converted exactly; only the arithmetic is f64, so no loop and no new data.
+
+/// The residual of evaluate_residual in f64 (no offset: its floor is the f64 one of residual_tolerance_f64).
+struct Residual64 {
+    dvec3 f, w_v, w_l, h, n_s;
+    double d_v, d_l, h_len, n_len, offset_max;
+    bool valid;
+};
+
+/// τ_F of the C++ twin (solver_types.h's tol::gauss_newton): the f64 residual of a root is below it.
+const double tol_gauss_newton_f64 = 1e-10lf;
+
+Residual64 evaluate_residual_f64(SolverTriangle t, TriangleQuery q, dvec2 uv) {
+    Residual64 r;
+    r.f = dvec3(0.0lf), r.w_v = dvec3(0.0lf), r.w_l = dvec3(0.0lf), r.h = dvec3(0.0lf), r.n_s = dvec3(0.0lf);
+    r.d_v = 0.0lf, r.d_l = 0.0lf, r.h_len = 0.0lf, r.n_len = 0.0lf, r.valid = false;
+    dvec3 p0 = dvec3(t.p0), e1 = dvec3(t.p1) - p0, e2 = dvec3(t.p2) - p0;
+    dvec3 offset = uv.x * e1 + uv.y * e2;
+    dvec3 a = abs(offset);
+    r.offset_max = max(a.x, max(a.y, a.z));
+    dvec3 to_v = (dvec3(q.v) - p0) - offset;
+    r.d_v = length(to_v);
+    if (!(r.d_v > double(q.eps_len))) return r;
+    r.w_v = to_v / r.d_v;
+    if (q.l_at_infinity) {
+        r.d_l = double(k_infinite_distance);
+        r.w_l = normalize(dvec3(q.l));
+    } else {
+        dvec3 to_l = (dvec3(q.l) - p0) - offset;
+        r.d_l = length(to_l);
+        if (!(r.d_l > double(q.eps_len))) return r;
+        r.w_l = to_l / r.d_l;
+    }
+    dvec3 h_tilde = double(q.eta) * r.w_v + r.w_l;
+    r.h_len = length(h_tilde);
+    dvec3 n_tilde = (1.0lf - uv.x - uv.y) * dvec3(t.n0) + uv.x * dvec3(t.n1) + uv.y * dvec3(t.n2);
+    r.n_len = length(n_tilde);
+    if (!(r.h_len > double(tol_small_vector)) || !(r.n_len > double(tol_small_vector))) return r;
+    r.h = h_tilde / r.h_len;
+    r.n_s = n_tilde / r.n_len;
+    r.f = r.h + double(q.sigma) * r.n_s;
+    r.valid = true;
+    return r;
+}
+
+/// residual_jacobian_column in f64.
+dvec3 residual_jacobian_column_f64(TriangleQuery q, Residual64 r, dvec3 e_s, dvec3 n_s) {
+    dvec3 dwv = -(e_s - r.w_v * dot(r.w_v, e_s)) / r.d_v;
+    dvec3 dwl = q.l_at_infinity ? dvec3(0.0lf) : -(e_s - r.w_l * dot(r.w_l, e_s)) / r.d_l;
+    dvec3 dht = double(q.eta) * dwv + dwl;
+    dvec3 dh = (dht - r.h * dot(r.h, dht)) / r.h_len;
+    dvec3 dn = (n_s - r.n_s * dot(r.n_s, n_s)) / r.n_len;
+    return dh + double(q.sigma) * dn;
+}
+
+/// |F| below which an f64 residual is a root: τ_F of the CPU, or the f64 rounding floor (residual_tolerance's
+/// formula with ε_64) where a leg is short.
+double residual_tolerance_f64(TriangleQuery q, Residual64 r) {
+    const double eps = 2.220446049250313e-16lf;
+    double floor_f = 16.0lf * eps * (r.offset_max * (double(q.eta) / r.d_v + 1.0lf / r.d_l) + double(q.eta) + 1.0lf) / r.h_len;
+    return max(tol_gauss_newton_f64, floor_f);
+}
+
+/// One f64 Gauss–Newton step from x (residual r): the full step, else its half, kept only when |F| drops.
+void gauss_newton_step_f64(SolverTriangle t, TriangleQuery q, inout dvec2 x, inout Residual64 r) {
+    if (!r.valid) return;
+    dvec3 p0 = dvec3(t.p0);
+    dvec3 ju = residual_jacobian_column_f64(q, r, dvec3(t.p1) - p0, dvec3(t.n1) - dvec3(t.n0));
+    dvec3 jv = residual_jacobian_column_f64(q, r, dvec3(t.p2) - p0, dvec3(t.n2) - dvec3(t.n0));
+    double a = dot(ju, ju), b = dot(ju, jv), c = dot(jv, jv);
+    double det = a * c - b * b;
+    if (!(det > 1e-24lf * (a + c) * (a + c))) return;  // singular to f64 (ε_det of the C++ twin)
+    double g1 = dot(ju, r.f), g2 = dot(jv, r.f);
+    dvec2 delta = dvec2(-(c * g1 - b * g2) / det, -(a * g2 - b * g1) / det);
+    double res = length(r.f);
+    Residual64 full = evaluate_residual_f64(t, q, x + delta);
+    if (full.valid && length(full.f) < res) {
+        x += delta, r = full;
+        return;
+    }
+    Residual64 halved = evaluate_residual_f64(t, q, x + 0.5lf * delta);
+    if (halved.valid && length(halved.f) < res) x += 0.5lf * delta, r = halved;
+}
+
+/// True when the f32 root `uv` is a root of the f64 residual, which it is then polished to; false for a ghost.
+/// Four steps written out: lavapipe counts every loop against its budget (solver_types.glsl).
+bool confirm_root(SolverTriangle t, TriangleQuery q, inout vec2 uv) {
+    dvec2 x = dvec2(uv);
+    Residual64 r = evaluate_residual_f64(t, q, x);
+    if (!r.valid) return false;
+    gauss_newton_step_f64(t, q, x, r);
+    gauss_newton_step_f64(t, q, x, r);
+    gauss_newton_step_f64(t, q, x, r);
+    gauss_newton_step_f64(t, q, x, r);
+    if (!(length(r.f) < residual_tolerance_f64(q, r))) {
+        ++g_solver_ghosts;
+        return false;
+    }
+    uv = vec2(x);
+    return true;
+}
+#else
+/// Without shaderFloat64 (the render pipeline): every f32 root is kept, ghosts included (README limits).
+bool confirm_root(SolverTriangle t, TriangleQuery q, inout vec2 uv) { return true; }
+#endif
+
 /// The §4.7 acceptance tests 1–3 (residual, mirror root, S1–S5) at a converged (u, v).
 bool accept_root(SolverTriangle t, TriangleQuery q, vec2 uv) {
     Residual r = evaluate_residual(t, q, uv);
@@ -560,7 +673,7 @@ void solve_triangle(SolverTriangle t, uint index, TriangleQuery query) {
             if (!solver_loop_tick(k_loop_sites_seed_body)) break;
             vec2 uv = seeds[k];
             if (!gauss_newton(t, q, uv, size)) continue;
-            if (!accept_root(t, q, uv)) continue;
+            if (!confirm_root(t, q, uv) || !accept_root(t, q, uv)) continue;
             vec3 p = t.p0 + point_offset_at(t, uv);
             float beta = band_width(q, p);
             if (inside_owned(t, uv, beta)) push_unique(Root(p, uv, index), beta);
