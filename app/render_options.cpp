@@ -19,6 +19,7 @@ std::vector<OptionSpec> render_option_specs() {
         {"--oracle", "NAME", "subdivision oracle for shading normals: heuristic (default) | guaranteed (Krawczyk, CPU only)"},
         {"--volume-estimator", "NAME", "walter inside media: auto (default: integrate where a small pilot render finds its pieces ending at folds, else sample; docs/volume_estimator.md) | integrate (follow each root found at the anchors along the eye ray and integrate its piece) | sample (round 1: the point value at each distance sample)"},
         {"--anchors", "K", "integrate: stratified anchors per medium segment whose roots' pieces are followed (default 4, at most 64)"},
+        {"--no-fold-chains", "", "ablation (CPU integrate): do not follow a piece through a fold to the other root born there"},
         {"--volume-samples", "K", "distance samples per medium segment per eye sample (default 1)"},
         {"--split-depth", "N", "follow both the reflected and the transmitted branch (Fresnel weighted) at the first N boundary events instead of choosing one (default 1; Vulkan: at most 3)"},
         {"--max-depth", "N", "specular events on the eye chain (default 8)"},
@@ -62,6 +63,7 @@ RenderSettings parse_render_settings(const Command& cmd, Scene& scene) {
                                                                                                        : solver::Oracle::heuristic;
     s.volume_samples = uint32_t(cmd.get_int("--volume-samples", 1, 1, 4096));
     s.anchors = uint32_t(cmd.get_int("--anchors", 4, 1, 64));
+    s.fold_chains = !cmd.has("--no-fold-chains");
     s.volume_estimator = parse_volume_estimator(cmd.get_choice("--volume-estimator", "auto", {"auto", "sample", "integrate"}));
     s.max_specular_depth = uint32_t(cmd.get_int("--max-depth", 8, 0, 64));
     s.split_depth = uint32_t(cmd.get_int("--split-depth", 1, 0, 8));

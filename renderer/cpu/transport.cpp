@@ -261,6 +261,9 @@ struct DistancePdf {
 
 double luminance(const dvec3& v) { return (v.x + v.y + v.z) / 3.0; }
 
+/// Pieces one chain may hold (the anchor's piece and those reached through folds from it).
+constexpr size_t k_max_chain = 8;
+
 /// integrate (docs/volume_estimator.md): `anchors` stratified anchors per segment share one light point per
 /// light; every root found at an anchor is followed along the segment to the ends of its piece, unless it lies on
 /// a piece already followed, and each distinct piece X adds its ∫ Tr·σ_s·c dt over P(some anchor lands on X)
@@ -303,31 +306,59 @@ dvec3 integrate_segment(const TransportContext& c, uint32_t medium, const dvec3&
                     ++stats.solver.pieces_shared;
                     continue;
                 }
-                solver::TracedPiece x;
-                x.sign = sign;
+                // The root's chain: its piece and, through every fold where a piece of the chain vanishes, the piece of
+                // the other root born there (solver::find_fold_partner), up to k_max_chain pieces. The chain is found
+                // when an anchor lands anywhere on its t-range, so a short piece between two folds (the middle branch
+                // near a cusp) is credited with the chain's probability, not its own ∝ its length.
+                struct Pending {
+                    double t;
+                    solver::Connection root;
+                    int sign;
+                };
+                std::vector<Pending> chain{{s, root, sign}};
                 dvec3 piece(0.0), error(0.0);
-                for (int direction : {-1, 1}) {
-                    solver::HalfPiece& half = scratch.half;
-                    solver::trace_half_piece(mesh, line, lp.y, s, root, direction, c.settings.solver, scratch.trace, half, stats.solver);
-                    scratch.t.clear(), scratch.value.clear();
-                    for (const solver::PieceNode& node : half.nodes) {
-                        r.position = line.at(node.t);
-                        scratch.t.push_back(node.t);
-                        scratch.value.push_back(exp3(-sigma_t * node.t) * m.sigma_s * connection_radiance(c, medium, r, lp, node.c, stats));
+                double t_min = 1e300, t_max = -1e300;
+                for (size_t w = 0; w < chain.size(); ++w) {
+                    const Pending cur = chain[w];
+                    if (w > 0) {
+                        bool dup = false;
+                        for (const solver::TracedPiece& x : found) dup = dup || solver::on_piece(mesh, x, cur.t, cur.root, cur.sign);
+                        if (dup) continue;
                     }
-                    dvec3 e(0.0);
-                    piece += solver::integrate_half_piece_corrected(scratch.t, scratch.value, half.t_end, half.end, &e, sigma_t);
-                    error += e;
-                    if (direction < 0) {
-                        x.t_min = half.t_end;
-                        x.nodes.assign(half.nodes.rbegin(), half.nodes.rend());
-                    } else {
-                        x.t_max = half.t_end;
-                        x.nodes.insert(x.nodes.end(), half.nodes.begin() + 1, half.nodes.end());
+                    solver::TracedPiece x;
+                    x.sign = cur.sign;
+                    for (int direction : {-1, 1}) {
+                        solver::HalfPiece& half = scratch.half;
+                        solver::trace_half_piece(mesh, line, lp.y, cur.t, cur.root, direction, c.settings.solver, scratch.trace, half,
+                                                 stats.solver);
+                        scratch.t.clear(), scratch.value.clear();
+                        for (const solver::PieceNode& node : half.nodes) {
+                            r.position = line.at(node.t);
+                            scratch.t.push_back(node.t);
+                            scratch.value.push_back(exp3(-sigma_t * node.t) * m.sigma_s * connection_radiance(c, medium, r, lp, node.c, stats));
+                        }
+                        dvec3 e(0.0);
+                        piece += solver::integrate_half_piece_corrected(scratch.t, scratch.value, half.t_end, half.end, &e, sigma_t);
+                        error += e;
+                        if (direction < 0) {
+                            x.t_min = half.t_end;
+                            x.nodes.assign(half.nodes.rbegin(), half.nodes.rend());
+                        } else {
+                            x.t_max = half.t_end;
+                            x.nodes.insert(x.nodes.end(), half.nodes.begin() + 1, half.nodes.end());
+                        }
+                        Pending next;
+                        if (c.settings.fold_chains && chain.size() < k_max_chain && cur.sign != 0 &&
+                            solver::find_fold_partner(mesh, line, lp.y, half, cur.sign, c.settings.solver, next.t, next.root, stats.solver)) {
+                            next.sign = -cur.sign;
+                            chain.push_back(next);
+                        }
                     }
+                    t_min = std::min(t_min, x.t_min), t_max = std::max(t_max, x.t_max);
+                    found.push_back(std::move(x));
                 }
                 // P(at least one anchor lands on [t_min, t_max]): anchor j is uniform on its stratum of the CDF.
-                const double u0 = pdf.cdf(x.t_min), u1 = pdf.cdf(x.t_max);
+                const double u0 = pdf.cdf(t_min), u1 = pdf.cdf(t_max);
                 double miss = 1.0;
                 for (uint32_t j = 0; j < n; ++j) {
                     double lo = std::max(u0, double(j) / n), hi = std::min(u1, double(j + 1) / n);
@@ -345,7 +376,6 @@ dvec3 integrate_segment(const TransportContext& c, uint32_t medium, const dvec3&
                     r.position = line.at(s);
                     sum += exp3(-sigma_t * s) * m.sigma_s * connection_radiance(c, medium, r, lp, root, stats) / (pdf.pdf(s) * n);
                 }
-                found.push_back(std::move(x));
             }
         }
     }

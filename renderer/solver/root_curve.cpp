@@ -214,6 +214,61 @@ void trace_half_piece(const BoundaryMesh& mesh, const ReceiverLine& line, const 
     ++stats.piece_ends[uint32_t(out.end)];
 }
 
+bool find_fold_partner(const BoundaryMesh& mesh, const ReceiverLine& line, const glm::dvec3& l, const HalfPiece& h, int sign,
+                       const SolverOptions& o, double& t_partner, Connection& partner, SolverStats& stats) {
+    const size_t n = h.nodes.size();
+    if (h.end != PieceEnd::vanished || n < 3 || sign == 0 || !follows_shading_normals(mesh, h.nodes.back().c.triangle)) return false;
+    // σ of node i from the fold; the half's σ-extent is the first node's.
+    auto sigma_of = [&](size_t i) { return std::sqrt(std::abs(h.t_end - h.nodes[i].t)); };
+    const double extent = sigma_of(0);
+    // The node (from the fold end) whose σ first reaches `target`.
+    auto node_at = [&](double target) {
+        size_t i = n - 1;
+        while (i > 0 && sigma_of(i) < target) --i;
+        return i;
+    };
+    // Seeds at σ ≈ ½, ¼, ⅛ of the extent: far enough from the fold that the two roots are distinct and the partner's
+    // own piece has room to be traced back to the fold (seeded within ~1e-4 of the fold, the partner's value there was
+    // off by orders of magnitude and its piece one node long), near enough for the quadratic in σ to hold.
+    for (double fraction : {0.5, 0.25, 0.125}) {
+        const size_t ib = node_at(fraction * extent), im = node_at(0.5 * fraction * extent), il = n - 1;
+        if (!(ib < im && im < il)) continue;
+        const size_t id[3] = {ib, im, il};
+        double s[3];
+        glm::dvec3 p[3];
+        for (int i = 0; i < 3; ++i) s[i] = sigma_of(id[i]), p[i] = h.nodes[id[i]].c.p;
+        if (!(s[0] > s[1] && s[1] > s[2])) continue;
+        // Lagrange's quadratic through (s_i, P_i), evaluated at the other branch's σ = −s_b.
+        glm::dvec3 seed(0.0);
+        for (int i = 0; i < 3; ++i) {
+            double w = 1.0;
+            for (int j = 0; j < 3; ++j)
+                if (j != i) w *= (-s[0] - s[j]) / (s[i] - s[j]);
+            seed += w * p[i];
+        }
+        const PieceNode& node = h.nodes[ib];
+        glm::dvec2 uv;
+        uint32_t tri = locate(mesh, node.c.triangle, seed, uv);
+        const glm::dvec3 v = line.at(node.t);
+        Probe pr = probe(mesh, mesh.triangles[tri], v, l, line.l_at_infinity, uv, stats);
+        if (pr.converged && !pr.inside) {
+            glm::dvec2 uv2;
+            uint32_t t2 = locate(mesh, tri, pr.p, uv2);
+            if (t2 != tri) {
+                Probe p2 = probe(mesh, mesh.triangles[t2], v, l, line.l_at_infinity, uv2, stats);
+                if (p2.converged) pr = p2, tri = t2;
+            }
+        }
+        // The other branch: the opposite det sign, and not the node's own root.
+        if (!pr.converged || !pr.inside || pr.sign != -sign || !(glm::length(pr.p - node.c.p) > 0)) continue;
+        if (!build_connection(mesh, tri, Root{pr.p, pr.uv, true}, v, l, o, partner, stats, line.l_at_infinity)) continue;
+        t_partner = node.t;
+        ++stats.fold_partners;
+        return true;
+    }
+    return false;
+}
+
 bool follows_shading_normals(const BoundaryMesh& mesh, uint32_t triangle) {
     return !mesh.triangles[triangle].flat && std::abs(mesh.eta - 1.0) >= tol::index_matched;
 }

@@ -89,6 +89,14 @@ void trace_half_piece(const BoundaryMesh& mesh, const ReceiverLine& line, const 
                       const Connection& start, int direction, const SolverOptions& o, const TraceOptions& to,
                       HalfPiece& out, SolverStats& stats);
 
+/// At the fold where half piece `h` of a shading-normal root on branch `sign` vanished, the other root born there
+/// (branch −sign): near a fold t_f the two roots are one smooth curve P(σ) in σ = ±√|t_f − t|, so the partner at a
+/// node's t is P(−σ) of the quadratic through three of its nodes, polished by Gauss–Newton. Tried at nodes with σ
+/// about ½, ¼ and ⅛ of the half's σ-extent (near the fold the two roots are too close to tell apart). True with the node's t and the
+/// partner's connection; false when no root of the other branch is found there.
+bool find_fold_partner(const BoundaryMesh& mesh, const ReceiverLine& line, const glm::dvec3& l, const HalfPiece& h, int sign,
+                       const SolverOptions& o, double& t_partner, Connection& partner, SolverStats& stats);
+
 /// The weights of one exponentially fitted trapezoid: ∫ over a panel of length h of E(s)·g(s), with E exponential
 /// and g linear between the panel's ends, is h·(f_a·A(x) + f_b·B(x)), where f = E·g at the two ends and
 /// x = ln(E_a/E_b) (for the transmittance e^{−σ t}: x = σ·(t_b − t_a)). B(x) = (eˣ − 1 − x)/x² and A(x) = B(−x);

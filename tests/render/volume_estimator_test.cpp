@@ -15,13 +15,20 @@ namespace snell {
 
 namespace {
 
+/// What integrate is compared with.
+enum class Reference {
+    sample,      ///< round-1 `sample`, 4× the samples
+    one_anchor,  ///< integrate with one anchor and no split
+    no_chains,   ///< integrate as under test but without fold chains (--no-fold-chains)
+};
+
 struct Case {
     const char* scene;
     int size;
     uint32_t spp;
     double bias;        ///< a render scaled by 1 + bias must fail the mean test (the power floor)
     bool block_test;    ///< also 8×8 blocks (off where heavy tails make the per-block variances unreliable)
-    bool against_integrate;  ///< the reference is integrate with 1 anchor and no split instead of sample
+    Reference reference;
 };
 
 /// The render under test: integrate as the bench runs it (4 anchors sharing pieces, both Fresnel branches at the
@@ -38,12 +45,24 @@ RenderResult render_integrate(const Scene& scene, const Case& c, uint32_t seed) 
 
 /// The reference: `sample` exactly as round 1 ran it, with four times the samples (it is cheaper per sample and
 /// heavier-tailed, its variance image the less reliable); or, where sample's tail makes even that unreliable,
-/// integrate with one anchor and no split (what the 4 anchors' shared pieces and the split must reproduce).
+/// integrate with one anchor and no split (what the 4 anchors' shared pieces and the split must reproduce); or
+/// integrate without fold chains (what chaining a piece to its fold partner, and crediting the chain with the
+/// probability of its whole t-range, must reproduce).
 RenderResult render_reference(const Scene& scene, const Case& c, uint32_t seed) {
+    if (c.reference == Reference::no_chains) {
+        RenderSettings s;
+        s.width = s.height = c.size;
+        s.spp = c.spp;
+        s.seed = seed;
+        s.volume_estimator = VolumeEstimator::integrate;
+        s.anchors = 4, s.split_depth = 1;
+        s.fold_chains = false;
+        return cpu::CpuRenderer(scene, s).render();
+    }
     RenderSettings s;
     s.width = s.height = c.size;
     s.seed = seed;
-    if (c.against_integrate) {
+    if (c.reference == Reference::one_anchor) {
         s.spp = c.spp;
         s.volume_estimator = VolumeEstimator::integrate;
         s.anchors = 1;
@@ -63,6 +82,10 @@ TEST_P(VolumeEstimators, IntegrateAndSampleAgree) {
     RenderResult s = render_reference(scene, c, 31);
     RenderResult i = render_integrate(scene, c, 32);
     ASSERT_GT(i.stats.solver.pieces_traced, 0u);
+    if (c.reference == Reference::no_chains) {
+        ASSERT_GT(i.stats.solver.fold_partners, 0u) << "no chain was followed: the comparison tests nothing";
+        ASSERT_EQ(s.stats.solver.fold_partners, 0u);
+    }
     EXPECT_EQ(i.stats.solver.piece_ends[3], 0u) << "pieces cut by the node budget depend on their anchor (bias)";
     const double z = test::mean_z(i.mean, i.variance, s.mean, s.variance);
     const double z_biased = test::mean_z(i.mean, i.variance, s.mean, s.variance, 1.0 + c.bias);
@@ -88,10 +111,14 @@ TEST_P(VolumeEstimators, IntegrateAndSampleAgree) {
 // heavy-tailed that its finite-sample mean sits low (measured at 24²: two sample renders of 1 024 spp 0.45% apart,
 // 2.2 of their variance images' σ) and its variance image under-reports: the reference there is integrate with one
 // anchor and no split (the estimator itself is checked against brute force through folds in
-// tests/solver/root_curve_test.cpp), and a 1.5% bias must fail.
+// tests/solver/root_curve_test.cpp), and a 1.5% bias must fail. sphere_1280 (1 280 shading-normal triangles, a
+// caustic inside) with and without fold chains: the same estimator but for the chains, and a 1% bias must fail
+// (measured at 256 spp: z 1.07, a 2% bias z −21; the first chain seeding, within 10⁻⁴ of the fold, moved the bumpy
+// sphere's mean by +27%).
 INSTANTIATE_TEST_SUITE_P(Scenes, VolumeEstimators,
-                         ::testing::Values(Case{"cuboctahedron", 48, 160, 0.01, true, false},
-                                           Case{"bumpy_sphere", 24, 256, 0.015, false, true}),
+                         ::testing::Values(Case{"cuboctahedron", 48, 160, 0.01, true, Reference::sample},
+                                           Case{"bumpy_sphere", 24, 256, 0.015, false, Reference::one_anchor},
+                                           Case{"sphere_1280", 24, 192, 0.01, false, Reference::no_chains}),
                          [](const ::testing::TestParamInfo<Case>& p) { return std::string(p.param.scene); });
 
 } // namespace snell

@@ -211,4 +211,64 @@ TEST(RootCurve, IntegratingEstimatorMatchesBruteForceThroughFolds) {
     EXPECT_EQ(lines_with_folds, 2) << "no eye line met enough folds: the test lost its power";
 }
 
+TEST(RootCurve, FoldPartnerIsTheOtherRootBornAtTheFold) {
+    // The smooth sphere's eye lines through its caustic (as above). At every vanished half piece of a root found at
+    // an anchor, find_fold_partner must return a root of the receiver at its t (a connection the full solver finds
+    // there too), of the opposite branch, whose own half piece towards the fold vanishes at the same fold: the
+    // piece the integrate estimator chains to.
+    Scene scene = test::geodesic_sphere_scene(8, 1.5, true);
+    solver::BoundaryMesh mesh = solver::build_boundary_mesh(scene, 0);
+    const glm::dvec3 l(0.0, 0.0, 4.0);
+    Rng rng(11, 0, 2026);
+    int folds = 0, partners = 0;
+    for (int attempt = 0; attempt < 40 && folds < 60; ++attempt) {
+        ReceiverLine line;
+        glm::dvec3 a, b;
+        for (glm::dvec3* e : {&a, &b}) {
+            const double z = -0.3 - 0.5 * rng.next_double(), y = 2 * rng.next_double() - 1, x = 2 * rng.next_double() - 1;
+            *e = glm::dvec3(x, y, z);
+        }
+        a *= 0.8 / std::max(1.0, glm::length(a)), b *= 0.8 / std::max(1.0, glm::length(b));
+        line.origin = a, line.dir = glm::normalize(b - a), line.t_lo = 0, line.t_hi = glm::length(b - a);
+        if (line.t_hi < 0.3) continue;
+        solver::SolverStats stats;
+        for (int k = 0; k < 16; ++k) {
+            const double t0 = (k + rng.next_double()) / 16 * line.t_hi;
+            for (const Connection& c : test::connect(mesh, line.at(t0), l)) {
+                const int sign = solver::branch_sign(mesh, c, line.at(t0), l);
+                if (sign == 0) continue;
+                for (int direction : {-1, 1}) {
+                    HalfPiece half;
+                    solver::trace_half_piece(mesh, line, l, t0, c, direction, {}, {}, half, stats);
+                    if (half.end != PieceEnd::vanished || half.nodes.size() < 3) continue;
+                    ++folds;
+                    double t_p = 0;
+                    Connection partner;
+                    if (!solver::find_fold_partner(mesh, line, l, half, sign, {}, t_p, partner, stats)) continue;
+                    ++partners;
+                    EXPECT_EQ(solver::branch_sign(mesh, partner, line.at(t_p), l), -sign);
+                    // A root the solver finds there: 1e-6 of the sphere's radius is ~10⁴ f64 ulps, far below the
+                    // distance between the two roots at the partner's σ (they meet only at the fold).
+                    double nearest = 1e300;
+                    for (const Connection& d : test::connect(mesh, line.at(t_p), l)) nearest = std::min(nearest, glm::length(d.p - partner.p));
+                    EXPECT_LT(nearest, 1e-6);
+                    EXPECT_GT(glm::length(partner.p - half.nodes.front().c.p), 0.0);
+                    // Its half towards the fold ends there: the fold's t is found to the trace's vanish resolution
+                    // (a step that halves below it), 1e-3 of the line's length being far looser than that.
+                    HalfPiece back;
+                    solver::trace_half_piece(mesh, line, l, t_p, partner, direction, {}, {}, back, stats);
+                    EXPECT_EQ(back.end, PieceEnd::vanished);
+                    EXPECT_NEAR(back.t_end, half.t_end, 1e-3 * line.t_hi);
+                }
+            }
+        }
+    }
+    std::printf("%d fold ends, %d partners found\n", folds, partners);
+    EXPECT_GE(folds, 20) << "the lines met too few folds: the test lost its power";
+    // Measured 12 partners at 66 vanished ends. At most of the others Gauss–Newton diverged from the quadratic's
+    // seed (the end is not a fold of the σ-quadratic kind: the root leaves through an acceptance test) or fell back
+    // into the node's own root; 10 keeps the checks above from passing on nothing.
+    EXPECT_GE(partners, 10);
+}
+
 } // namespace snell
