@@ -332,7 +332,14 @@ vec3 integrate_segment(uint medium, vec3 origin, vec3 d, float s_out, uint pixel
                 // SNELL_TRACE_SHORT_PIECE: a rule of this twin only, against f32 ghost roots), so one that reaches
                 // the previous anchor is followed to its end to learn its length when the anchors are that close.
                 bool shading_piece = !line.index_matched && !solver_triangle_from_gpu(solver_tris[c.triangle]).is_flat;
+#if SNELL_F64
+                // The f64 pipeline rejects ghost roots (triangle_solve.glsl, confirm_root), which is what the rule
+                // guards against: every piece gets ∫/P(found), as on the CPU. sphere_1280, 48², 16 spp, seeds 1–4:
+                // two-seed noise 2.94% with the rule, 2.55% without, 5% less CPU time (docs/benchmarks.md §5.1).
+                float short_len = 0.0;
+#else
                 float short_len = SNELL_TRACE_SHORT_PIECE * (line.t_hi - line.t_lo);
+#endif
                 HalfPiece lo = trace_half_piece(line, s, c, value0, -1, s_prev);
                 bool earlier = lo.passed_stop || lo.t_end <= s_prev;  // an earlier anchor's piece, if long
                 if (earlier && (!shading_piece || s - s_prev >= short_len)) continue;

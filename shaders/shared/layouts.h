@@ -184,7 +184,8 @@ SNELL_CONST(float, SNELL_TRACE_VANISH_RESOLUTION, 1e-5f)   ///< a vanishing root
 /// weigh up to 10⁴× a point value. Both estimates are unbiased. Measured at 48², 16 spp, seeds 1 and 2 against the
 /// round-1 build (docs/benchmarks.md §5.1): on Vulkan sphere_1280's noise 18.4% → 9.5%; on the CPU, which has no
 /// ghosts, the same rule raised it 2.8% → 3.9% (bumpy sphere 6.6% → 10.6%: point values near folds are worse than
-/// the integrals there), so the CPU twin keeps the Horvitz–Thompson weight for every piece.
+/// the integrals there), so the CPU twin keeps the Horvitz–Thompson weight for every piece. The f64 pipeline
+/// (render_f64: shaderFloat64), which rejects ghosts, does not use the rule either (lib/transport.glsl).
 SNELL_CONST(float, SNELL_TRACE_SHORT_PIECE, 0.03125f)
 /// Nodes one half piece may hold on the GPU (they are kept for the end-matched quadrature; the CPU keeps 1 024).
 /// A half piece cut here is counted in SNELL_COUNTER_PIECE_CUT: the bumpy sphere's average is 44 (docs/benchmarks.md).

@@ -7,6 +7,12 @@
 #ifndef SNELL_SOLVER_TYPES_GLSL
 #define SNELL_SOLVER_TYPES_GLSL
 
+/// 1 in the pipelines compiled with f64 root confirmation (shaders/CMakeLists.txt VARIANTS: render_f64,
+/// parity_solver_f64), 0 otherwise; GLSL gives an undefined macro no value in #if.
+#ifndef SNELL_F64
+#define SNELL_F64 0
+#endif
+
 /// Connections kept per query (the CPU keeps 16; at most 3 occur per receiver on the bumpy sphere, method.md §4.7).
 /// More are counted in counters[SNELL_COUNTER_ROOT_OVERFLOW].
 #ifndef SNELL_MAX_CONNECTIONS
