@@ -32,8 +32,8 @@ int run_info(int argc, char** argv, int first) {
     const SceneAnalysis a = analyze_scene(s);
 
     std::printf("scene: %s\n", s.source.c_str());
-    std::printf("triangles: %u (boundary %u; opaque %u inside media, %u outside)\n", a.triangles, a.boundary_triangles,
-                a.opaque_inside, a.opaque_outside);
+    std::printf("triangles: %u (boundary %u; opaque %u inside media, %u outside; thin pane %u)\n", a.triangles,
+                a.boundary_triangles, a.opaque_inside, a.opaque_outside, a.pane_triangles);
     std::printf("vertices: %zu\n", s.positions.size());
     Bounds3 b = triangle_bounds(s, 0, uint32_t(s.triangles.size()));
     if (!b.empty()) std::printf("bounds: %s .. %s (diagonal %.6g)\n", v3(b.lo).c_str(), v3(b.hi).c_str(), b.diagonal());
@@ -55,6 +55,14 @@ int run_info(int argc, char** argv, int first) {
     for (const Material& mat : s.materials)
         if (mat.kind == SurfaceKind::opaque)
             std::printf("  '%s' albedo %s\n", mat.name.c_str(), v3(glm::dvec3(mat.albedo)).c_str());
+    size_t panes = 0;
+    for (const Material& mat : s.materials) panes += mat.kind == SurfaceKind::pane;
+    std::printf("thin panes (transmission without a volume): %zu\n", panes);
+    for (const Material& mat : s.materials)
+        if (mat.kind == SurfaceKind::pane)
+            std::printf("  '%s' thin pane: transmission %.6g, ior %.6g, albedo %s (mirror F, pass-through t(1 - F), "
+                        "diffuse (1 - t)(1 - F))\n",
+                        mat.name.c_str(), mat.transmission, mat.ior, v3(glm::dvec3(mat.albedo)).c_str());
     std::printf("lights: %zu\n", s.lights.size());
     for (const Light& l : s.lights) {
         if (l.type == LightType::directional)

@@ -37,7 +37,7 @@ void main() {
     PROBE_U(solver_tris, neighbor)
     PROBE_F(media, sigma_s_g) PROBE_F(media, sigma_a_eta) PROBE_F(media, bound) PROBE_U(media, range)
     PROBE_F(media, scale)
-    PROBE_F(materials, albedo_kind)
+    PROBE_F(materials, albedo_kind) PROBE_F(materials, pane)
     PROBE_F(lights, position_radius) PROBE_F(lights, intensity) PROBE_F(lights, direction_kind) PROBE_F(lights, spot_cone)
     PROBE_F(frames, camera_position) PROBE_F(frames, camera_forward) PROBE_F(frames, camera_right)
     PROBE_F(frames, camera_up) PROBE_U(frames, size) PROBE_U(frames, params) PROBE_F(frames, solver)

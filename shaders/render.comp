@@ -15,6 +15,7 @@ layout(constant_id = SNELL_SPEC_INNER_VISIBILITY) const bool k_inner_visibility 
 layout(constant_id = SNELL_SPEC_SPHERE_LIGHTS) const bool k_sphere_lights = true;
 layout(constant_id = SNELL_SPEC_OPAQUE_OUTSIDE) const bool k_opaque_outside = true;
 layout(constant_id = SNELL_SPEC_OPAQUE_INSIDE) const bool k_opaque_inside = true;
+layout(constant_id = SNELL_SPEC_THIN_PANES) const bool k_thin_panes = true;
 
 layout(std430, binding = SNELL_BINDING_FRAME) readonly buffer FrameBuffer { GpuFrame frame; };
 layout(std430, binding = SNELL_BINDING_BVH) readonly buffer BvhBuffer { GpuBvhNode bvh_nodes[]; };

@@ -48,6 +48,7 @@ snell_add_test(snell_unit_tests LABEL unit
         unit/image_compare_test.cpp
         unit/mesh_topology_test.cpp
         unit/loader_test.cpp
+        unit/thin_pane_loader_test.cpp
         unit/assets_test.cpp
         unit/pn_tree_test.cpp
         unit/error_curve_test.cpp
@@ -96,6 +97,7 @@ snell_add_test(snell_render_tests LABEL render TIMEOUT 1500
         render/small_render_test.cpp
         render/sanitizer_controls_test.cpp
         render/light_kinds_test.cpp
+        render/thin_pane_test.cpp
     LIBS snell::cpu)
 
 snell_add_test(snell_app_tests LABEL app TIMEOUT 600
@@ -126,6 +128,7 @@ snell_add_test(snell_gpu_render_tests LABEL render TIMEOUT 1500
         render/gpu_integrate_test.cpp
         render/gpu_timeout_test.cpp
         render/gpu_light_kinds_test.cpp
+        render/gpu_thin_pane_test.cpp
         render/gpu_baseline_test.cpp
         support/validation_check.cpp
     LIBS snell::gpu snell::cpu)

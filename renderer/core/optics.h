@@ -45,6 +45,22 @@ inline T fresnel_transmittance_connection(T cos_l, T cos_v, T eta) {
     return T(1) - T(0.5) * (rs * rs + rp * rp);
 }
 
+/// How a thin pane (thin-walled KHR_materials_transmission: docs/scene_format.md) divides light arriving at an angle
+/// whose cosine to the pane's normal is ±cos_i (either side): F, the unpolarised Fresnel reflectance from air into
+/// glass of index `ior`, is mirrored; t·(1 − F) passes straight through (no offset, no medium), t the
+/// transmissionFactor; (1 − t)(1 − F) is left to the pane's diffuse base (a Lambertian surface of its albedo).
+template <typename T>
+struct PaneSplit {
+    T reflect, pass, diffuse;
+};
+
+template <typename T>
+inline PaneSplit<T> pane_split(T cos_i, T ior, T transmission) {
+    T unused;
+    const T F = fresnel_dielectric(std::abs(cos_i), T(1), ior, unused);
+    return {F, transmission * (T(1) - F), (T(1) - transmission) * (T(1) - F)};
+}
+
 /// Mirror reflection of the propagation direction d about the unit normal n (either orientation).
 template <typename V>
 inline V reflect_direction(const V& d, const V& n) {

@@ -2,6 +2,8 @@
 add_library(snell_cpu STATIC
     embree_scene.cpp
     transport.cpp
+    thin_pane.cpp
+    light_paths.cpp
     cpu_renderer.cpp
     volume_choice.cpp
 )

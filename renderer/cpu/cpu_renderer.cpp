@@ -34,6 +34,7 @@ CpuRenderer::CpuRenderer(const Scene& scene, const RenderSettings& settings) : m
     // clear self-intersection in Embree's single precision and far below any feature of the assets.
     c.ray_eps = 1e-5 * std::max(b.diagonal(), 1e-12);
     c.embree = std::make_unique<EmbreeScene>(scene);
+    c.panes = c.analysis.pane_triangles > 0;
     c.geometric_normal.resize(scene.triangles.size());
     for (uint32_t t = 0; t < scene.triangles.size(); ++t) c.geometric_normal[t] = triangle_geometric_normal(scene, t);
     for (uint32_t i = 0; i < scene.boundaries.size(); ++i) {

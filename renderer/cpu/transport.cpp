@@ -1,11 +1,14 @@
-// One eye sample of transport.md on the CPU. The file reads top to bottom as the path: light points, receivers
-// (the three methods), medium segments, opaque surfaces, and the eye chain that ties them together.
+// One eye sample of transport.md on the CPU. The file reads top to bottom as the path: receivers (the three
+// methods), medium segments, and the eye chain that ties them together, with its thin panes; the light end (light
+// points, visibility, direct light outside media) is light_paths.h.
 #include "cpu/transport.h"
 
 #include "core/math.h"
 #include "core/optics.h"
 #include "core/phase.h"
 #include "core/sampling.h"
+#include "cpu/light_paths.h"
+#include "cpu/thin_pane.h"
 
 #include <algorithm>
 #include <cmath>
@@ -17,95 +20,6 @@ namespace {
 using glm::dvec3;
 
 dvec3 exp3(const dvec3& v) { return {std::exp(v.x), std::exp(v.y), std::exp(v.z)}; }
-
-// --- lights ---------------------------------------------------------------------------------------------------
-
-/// A point chosen on a light for one receiver query.
-struct LightPoint {
-    dvec3 y{0.0};        ///< the point (the light's centre for point lights); for a light at infinity the unit ω_L
-                         ///< towards it (−direction of travel)
-    dvec3 n{0.0};        ///< outward sphere normal at y (sphere lights)
-    dvec3 weight{0.0};   ///< point, spot: I; sphere: L_e / pdf_A (multiply by max(0, n·unit(P − y)) per root);
-                         ///< directional: the beam's irradiance E
-    bool sphere = false;
-    bool at_infinity = false;
-    const Light* spot = nullptr;  ///< a spot light: its falloff applies to the direction P − y of each root
-};
-
-dvec3 sphere_radiance(const Light& l) { return l.intensity / (k_pi * l.radius * l.radius); }
-
-/// §9.7: for a sphere light, a point uniform in area over the cap visible from the bounding sphere (B, R_B) of the
-/// receiver's medium; points outside it face away from every possible boundary point.
-LightPoint sample_light(const Light& l, const dvec3& bound_center, double bound_radius, Rng& rng) {
-    LightPoint p;
-    double u0 = rng.next_double(), u1 = rng.next_double();
-    if (l.at_infinity()) {
-        p.y = -l.direction;
-        p.weight = l.intensity;
-        p.at_infinity = true;
-        return p;
-    }
-    if (!(l.radius > 0)) {
-        p.y = l.position;
-        p.weight = l.intensity;
-        if (l.type == LightType::spot) p.spot = &l;
-        return p;
-    }
-    dvec3 to_b = bound_center - l.position;
-    double b = glm::length(to_b);
-    double c0 = b > 0 ? std::max(-1.0, (l.radius - bound_radius) / b) : -1.0;
-    dvec3 axis = b > 0 ? to_b / b : dvec3(0, 0, 1);
-    p.n = sample_uniform_cap(axis, c0, u0, u1);
-    p.y = l.position + l.radius * p.n;
-    double pdf_area = 1.0 / (2.0 * k_pi * l.radius * l.radius * (1.0 - c0));
-    p.weight = sphere_radiance(l) / pdf_area;
-    p.sphere = true;
-    return p;
-}
-
-/// Intensity towards the boundary point P of one root (§9.7: the cosine faces P, not V); a spot light's falloff
-/// likewise applies to the direction in which the light leaves towards P (the path bends there).
-dvec3 intensity_towards(const LightPoint& lp, const dvec3& p) {
-    if (lp.spot) return lp.weight * spot_falloff(*lp.spot, glm::normalize(p - lp.y));
-    if (!lp.sphere) return lp.weight;
-    return lp.weight * std::max(0.0, glm::dot(lp.n, glm::normalize(p - lp.y)));
-}
-
-/// Nothing on the ray from a towards a light at infinity (unit direction w).
-bool ray_clear(const TransportContext& c, const dvec3& a, const dvec3& w) { return !c.embree->occluded(a, w, c.ray_eps, 1e30); }
-
-/// Nothing between a and the light point: the segment to y, or the ray along ω_L = y for a light at infinity.
-bool light_clear(const TransportContext& c, const dvec3& a, const LightPoint& lp);
-
-bool segment_clear(const TransportContext& c, const dvec3& a, const dvec3& b) {
-    dvec3 d = b - a;
-    double len = glm::length(d);
-    if (len <= 2 * c.ray_eps) return true;
-    return !c.embree->occluded(a, d / len, c.ray_eps, len - c.ray_eps);
-}
-
-bool light_clear(const TransportContext& c, const dvec3& a, const LightPoint& lp) {
-    return lp.at_infinity ? ray_clear(c, a, lp.y) : segment_clear(c, a, lp.y);
-}
-
-/// First intersection t > 0 of the ray with a sphere, or −1.
-double ray_sphere(const dvec3& o, const dvec3& d, const dvec3& center, double radius) {
-    dvec3 oc = o - center;
-    double b = glm::dot(oc, d), cc = glm::dot(oc, oc) - radius * radius;
-    double disc = b * b - cc;
-    if (disc < 0) return -1;
-    double s = std::sqrt(disc);
-    double t = -b - s;
-    if (t > 0) return t;
-    t = -b + s;
-    return t > 0 ? t : -1;
-}
-
-dvec3 interpolated_normal(const Scene& s, uint32_t tri, double u, double v, const dvec3& fallback) {
-    const glm::uvec3& t = s.triangles[tri];
-    dvec3 n = (1 - u - v) * dvec3(s.normals[t.x]) + u * dvec3(s.normals[t.y]) + v * dvec3(s.normals[t.z]);
-    return safe_normalize(n, fallback);
-}
 
 // --- receivers inside a medium --------------------------------------------------------------------------------
 
@@ -133,10 +47,11 @@ dvec3 connection_radiance(const TransportContext& c, uint32_t medium, const Rece
     dvec3 f = r.response(k.w_v);
     if (f.x == 0 && f.y == 0 && f.z == 0) return dvec3(0.0);
     if (c.inner_visibility[medium] && !segment_clear(c, r.position, k.p)) return dvec3(0.0);
-    if (!light_clear(c, k.p + c.ray_eps * k.n_g, lp)) return dvec3(0.0);
+    const double outer = light_visibility(c, k.p + c.ray_eps * k.n_g, lp);  // the panes' t·(1 − F) on P→L
+    if (outer == 0.0) return dvec3(0.0);
     ++stats.connections_visible;
     const double eta = m.eta();
-    dvec3 irradiance = k.transmittance * eta * eta * intensity_towards(lp, k.p) / k.D;
+    dvec3 irradiance = outer * k.transmittance * eta * eta * intensity_towards(lp, k.p) / k.D;
     return f * irradiance * exp3(-m.sigma_t() * k.d_v);
 }
 
@@ -167,23 +82,30 @@ dvec3 receive_naive(const TransportContext& c, uint32_t medium, const Receiver& 
         dvec3 to_l = lp.y - r.position;
         double dist = lp.at_infinity ? 1e30 : glm::length(to_l);
         dvec3 dir = lp.at_infinity ? lp.y : to_l / dist;
-        // Walk the segment: opaque hits block; the first boundary crossing ends the in-medium part.
-        double t = c.ray_eps, inside_len = -1;
+        // Walk the segment: opaque hits block, a thin pane passes t·(1 − F); the first boundary crossing ends the
+        // in-medium part.
+        double t = c.ray_eps, inside_len = -1, passed = 1.0;
         bool blocked = false;
         for (int guard = 0; guard < 64; ++guard) {
             Hit h = c.embree->intersect(r.position, dir, t, dist - c.ray_eps);
             if (!h.hit) break;
-            if (!c.scene->is_boundary(h.triangle)) {
+            if (c.scene->is_pane(h.triangle)) {
+                const Material& pane = c.scene->materials[c.scene->triangle_material[h.triangle]];
+                const dvec3& ng = c.geometric_normal[h.triangle];
+                passed *= pane_split(glm::dot(dir, interpolated_normal(*c.scene, h.triangle, h.u, h.v, ng)), pane.ior,
+                                     pane.transmission).pass;
+            } else if (!c.scene->is_boundary(h.triangle)) {
                 blocked = true;
                 break;
+            } else if (inside_len < 0) {
+                inside_len = h.t;
             }
-            if (inside_len < 0) inside_len = h.t;
             t = h.t + c.ray_eps;
         }
-        if (blocked) continue;
+        if (blocked || passed == 0.0) continue;
         if (inside_len < 0) inside_len = dist;
         double eta = m.eta();
-        dvec3 f = r.response(-dir);
+        dvec3 f = passed * r.response(-dir);
         if (lp.at_infinity) sum += f * eta * eta * intensity_towards(lp, r.position) * exp3(-m.sigma_t() * inside_len);
         else sum += f * eta * eta * intensity_towards(lp, r.position) / (dist * dist) * exp3(-m.sigma_t() * inside_len);
     }
@@ -226,8 +148,10 @@ dvec3 receive_pathtrace(const TransportContext& c, uint32_t medium, const Receiv
             double t = ray_sphere(origin, out, l.position, l.radius);
             if (t > 0 && t < best) best = t, hit_light = &l;
         }
-    if (!hit_light || c.embree->occluded(origin, out, c.ray_eps, best)) return dvec3(0.0);
-    return weight * (1.0 - F) * eta * eta * sphere_radiance(*hit_light) * exp3(-m.sigma_t() * h.t);
+    if (!hit_light) return dvec3(0.0);
+    const double outer = visibility(c, origin, out, c.ray_eps, best);  // the panes' t·(1 − F) on the way to the light
+    if (outer == 0.0) return dvec3(0.0);
+    return outer * weight * (1.0 - F) * eta * eta * sphere_radiance(*hit_light) * exp3(-m.sigma_t() * h.t);
 }
 
 dvec3 receive(const TransportContext& c, uint32_t medium, const Receiver& r, Rng& rng, Scratch& scratch, RenderStats& stats) {
@@ -380,41 +304,6 @@ dvec3 medium_segment(const TransportContext& c, uint32_t medium, const dvec3& or
     return sum;
 }
 
-// --- opaque surfaces outside media: ordinary direct light ------------------------------------------------------
-
-dvec3 direct_outside(const TransportContext& c, const dvec3& x, const dvec3& n, const dvec3& albedo, Rng& rng) {
-    dvec3 sum(0.0);
-    for (const Light& l : c.scene->lights) {
-        double u0 = rng.next_double(), u1 = rng.next_double();
-        if (l.at_infinity()) {
-            const dvec3 w = -l.direction;
-            double cos = glm::dot(n, w);
-            if (cos <= 0 || !ray_clear(c, x, w)) continue;
-            sum += albedo * k_inv_pi * l.intensity * cos;
-            continue;
-        }
-        dvec3 to_c = l.position - x;
-        double dist = glm::length(to_c);
-        if (!(l.radius > 0)) {
-            dvec3 w = to_c / dist;
-            double cos = glm::dot(n, w);
-            if (cos <= 0 || !segment_clear(c, x, l.position)) continue;
-            sum += albedo * k_inv_pi * l.intensity * spot_falloff(l, -w) * cos / (dist * dist);
-            continue;
-        }
-        if (dist <= l.radius) continue;
-        // Uniform in the cone the sphere subtends: pdf 1/(2π(1 − cos_max)).
-        double cos_max = std::sqrt(std::max(0.0, 1.0 - (l.radius / dist) * (l.radius / dist)));
-        dvec3 w = sample_uniform_cap(to_c / dist, cos_max, u0, u1);
-        double cos = glm::dot(n, w);
-        if (cos <= 0) continue;
-        double t = ray_sphere(x, w, l.position, l.radius);
-        if (t <= 0 || c.embree->occluded(x, w, c.ray_eps, t)) continue;
-        sum += albedo * k_inv_pi * sphere_radiance(l) * cos * (2.0 * k_pi * (1.0 - cos_max));
-    }
-    return sum;
-}
-
 } // namespace
 
 // --- the eye chain --------------------------------------------------------------------------------------------
@@ -429,8 +318,73 @@ struct PathState {
     uint32_t depth = 0;
 };
 
-/// The eye chain from `st` on: medium segments, receivers, and at each boundary a Fresnel choice — or, while
-/// depth < split_depth, both branches weighted by F and 1 − F (no noise from that choice, at the cost of a path).
+dvec3 trace_chain(const TransportContext& c, Rng& rng, PathState st, Scratch& scratch, RenderStats& stats);
+
+/// The eye path `st` meets a thin pane at x (hit h): the pane's diffuse base, (1 − t)(1 − F) of a Lambertian surface of
+/// its albedo, is lit directly into `radiance`; then, below the maximum depth, the mirror branch (weight F) and the
+/// straight pass-through (weight t·(1 − F), no refraction, the same medium) go on — both while depth < split_depth
+/// (traced here), else one chosen with probability F / (F + t(1 − F)) and weighted by F + t(1 − F). F is taken on the
+/// shading normal, as at medium boundaries. Returns true when `st` has become the chosen branch, false when the path
+/// ends here. Panes are outside every medium (the loader refuses others), so the diffuse base has direct light only.
+bool pane_event(const TransportContext& c, Rng& rng, PathState& st, const Hit& h, Scratch& scratch, RenderStats& stats,
+                dvec3& radiance) {
+    const Scene& s = *c.scene;
+    const Material& pane = s.materials[s.triangle_material[h.triangle]];
+    const dvec3 x = st.pos + h.t * st.dir;
+    const dvec3& ng = c.geometric_normal[h.triangle];
+    const bool front = glm::dot(st.dir, ng) < 0;
+    const dvec3 ng_face = front ? ng : -ng;  // facing the incoming ray
+    dvec3 ns = interpolated_normal(s, h.triangle, h.u, h.v, ng);
+    const dvec3 n_face = front ? ns : -ns;
+    const double cos_i = -glm::dot(st.dir, n_face);
+    if (!(cos_i > 0)) {
+        ++stats.shading_kills;
+        return false;
+    }
+    const PaneSplit<double> split = pane_split(cos_i, pane.ior, pane.transmission);
+    if (split.diffuse > 0 && st.inside == k_no_medium)
+        radiance += st.throughput * split.diffuse * direct_outside(c, x + c.ray_eps * ng_face, n_face, dvec3(pane.albedo), rng);
+    if (st.depth == c.settings.max_specular_depth) return false;
+    // One branch: the mirror (false when a shading normal sends it through the pane) or the pass-through.
+    auto branch = [&](bool reflect, PathState& next) {
+        const dvec3 d = reflect ? reflect_direction(st.dir, n_face) : st.dir;
+        const double side = glm::dot(d, ng);
+        if (reflect && (front ? side <= 0 : side >= 0)) return false;
+        next = st;
+        next.dir = d;
+        next.pos = x + (side > 0 ? c.ray_eps : -c.ray_eps) * ng;
+        next.tnear = 0.0;
+        next.depth = st.depth + 1;
+        return true;
+    };
+    const double go_on = split.reflect + split.pass;
+    if (!(go_on > 0)) return false;
+    if (st.depth < c.settings.split_depth && split.reflect > 0 && split.pass > 0) {
+        for (bool reflect : {true, false}) {
+            PathState next;
+            if (!branch(reflect, next)) {
+                ++stats.shading_kills;
+                continue;
+            }
+            next.throughput *= reflect ? split.reflect : split.pass;
+            radiance += trace_chain(c, rng, next, scratch, stats);
+        }
+        return false;
+    }
+    const bool reflect = rng.next_double() * go_on < split.reflect;
+    PathState next;
+    if (!branch(reflect, next)) {
+        ++stats.shading_kills;
+        return false;
+    }
+    next.throughput *= go_on;
+    st = next;
+    return true;
+}
+
+/// The eye chain from `st` on: medium segments, receivers, at each boundary a Fresnel choice — or, while
+/// depth < split_depth, both branches weighted by F and 1 − F (no noise from that choice, at the cost of a path) —
+/// and at each thin pane its own split (pane_event).
 dvec3 trace_chain(const TransportContext& c, Rng& rng, PathState st, Scratch& scratch, RenderStats& stats) {
     const Scene& s = *c.scene;
     dvec3 radiance(0.0);
@@ -446,6 +400,11 @@ dvec3 trace_chain(const TransportContext& c, Rng& rng, PathState st, Scratch& sc
             st.throughput *= exp3(-s.media[st.inside].sigma_t() * h.t);
         }
         if (!h.hit) break;
+        if (s.is_pane(h.triangle)) {
+            if (!pane_event(c, rng, st, h, scratch, stats, radiance)) break;
+            --st.depth;  // the loop's increment
+            continue;
+        }
         dvec3 x = st.pos + h.t * st.dir;
         const dvec3& ng = c.geometric_normal[h.triangle];
         if (!s.is_boundary(h.triangle)) {

@@ -1,6 +1,7 @@
-// The CPU reference's estimator of transport.md for one eye sample: the Fresnel-chosen specular eye chain,
-// medium segments with stratified distance samples, volume and surface receivers connected to the lights by the
-// chosen method (walter, naive, pathtrace), and ordinary direct light on opaque surfaces outside media.
+// The CPU reference's estimator of transport.md for one eye sample: the Fresnel-chosen specular eye chain (medium
+// boundaries and thin panes), medium segments with stratified distance samples, volume and surface receivers
+// connected to the lights by the chosen method (walter, naive, pathtrace), and ordinary direct light on opaque
+// surfaces outside media.
 #pragma once
 
 #include "core/rng.h"
@@ -26,6 +27,7 @@ struct TransportContext {
     std::vector<bool> inner_visibility;           ///< per boundary: V→P visibility needed (§9.6)
     std::vector<glm::dvec3> geometric_normal;     ///< per scene triangle, unit, from the winding
     double ray_eps = 1e-5;                        ///< offset for spawned rays and shortened segments (scene units)
+    bool panes = false;                           ///< the scene has thin panes: visibility rays walk through them
 };
 
 /// Per-thread scratch (reused connection lists, the half piece being followed and its values).

@@ -63,8 +63,10 @@ SNELL_STD430_MEMBER(GpuMedium, bound, 2);
 SNELL_STD430_MEMBER(GpuMedium, range, 3);
 SNELL_STD430_MEMBER(GpuMedium, scale, 4);
 
-SNELL_STD430_SIZE(GpuMaterial, 1);
+SNELL_STD430_SIZE(GpuMaterial, 2);
 SNELL_STD430_MEMBER(GpuMaterial, albedo_kind, 0);
+SNELL_STD430_MEMBER(GpuMaterial, pane, 1);
+static_assert(gpu_layout::SNELL_MAX_PANE_CROSSINGS == k_max_pane_crossings, "one pane-crossing cap for both renderers");
 
 SNELL_STD430_SIZE(GpuLight, 4);
 SNELL_STD430_MEMBER(GpuLight, position_radius, 0);

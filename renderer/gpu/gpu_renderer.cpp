@@ -88,7 +88,9 @@ struct GpuRenderer::Impl {
         spec.push_back({SNELL_SPEC_VOLUME_ESTIMATOR, integrating() ? 1u : 0u});
         spec.push_back({SNELL_SPEC_INNER_VISIBILITY, a.needs_inner_visibility ? 1u : 0u});
         spec.push_back({SNELL_SPEC_SPHERE_LIGHTS, sphere ? 1u : 0u});
-        spec.push_back({SNELL_SPEC_OPAQUE_OUTSIDE, a.opaque_outside ? 1u : 0u});
+        // A pane's diffuse base is lit like an opaque surface outside media.
+        spec.push_back({SNELL_SPEC_OPAQUE_OUTSIDE, a.opaque_outside || a.pane_triangles ? 1u : 0u});
+        spec.push_back({SNELL_SPEC_THIN_PANES, a.pane_triangles ? 1u : 0u});
         spec.push_back({SNELL_SPEC_OPAQUE_INSIDE, a.opaque_inside ? 1u : 0u});
         pipeline = std::make_unique<ComputePipeline>(*ctx, spirv::render.data, spirv::render.size, SNELL_BINDING_COUNT,
                                                      uint32_t(sizeof(GpuDispatch)), spec);

@@ -44,14 +44,20 @@ GpuSceneData build_gpu_scene(const Scene& scene, const std::vector<solver::Bound
     for (uint32_t t : bvh.triangles) {
         const glm::uvec3& idx = scene.triangles[t];
         glm::vec3 p0 = scene.positions[idx.x], p1 = scene.positions[idx.y], p2 = scene.positions[idx.z];
-        bool boundary = scene.is_boundary(t);
+        const uint32_t surface = scene.is_boundary(t) ? SNELL_SURFACE_BOUNDARY
+                                 : scene.is_pane(t)   ? SNELL_SURFACE_PANE
+                                                      : SNELL_SURFACE_OPAQUE;
         d.triangles.push_back({glm::vec4(p0, 0.0f), glm::vec4(p1 - p0, 0.0f), glm::vec4(p2 - p0, 0.0f),
-                               glm::uvec4(scene.triangle_material[t], scene.triangle_medium[t], boundary ? 1u : 0u, t)});
+                               glm::uvec4(scene.triangle_material[t], scene.triangle_medium[t], surface, t)});
         d.normals.push_back({glm::vec4(scene.normals[idx.x], 0.0f), glm::vec4(scene.normals[idx.y], 0.0f),
                              glm::vec4(scene.normals[idx.z], 0.0f)});
     }
-    for (const Material& m : scene.materials)
-        d.materials.push_back({glm::vec4(m.albedo, m.kind == SurfaceKind::boundary ? 1.0f : 0.0f)});
+    for (const Material& m : scene.materials) {
+        const uint32_t surface = m.kind == SurfaceKind::boundary ? SNELL_SURFACE_BOUNDARY
+                                 : m.kind == SurfaceKind::pane   ? SNELL_SURFACE_PANE
+                                                                 : SNELL_SURFACE_OPAQUE;
+        d.materials.push_back({glm::vec4(m.albedo, float(surface)), glm::vec4(float(m.transmission), float(m.ior), 0.0f, 0.0f)});
+    }
     d.media.resize(scene.media.size());
     build_solver_data(scene, d.analysis, meshes, d.pn_nodes, d.solver_triangles, d.media);
     update_gpu_lights_and_media(scene, d);

@@ -58,7 +58,7 @@ void check_required_extensions(const Context& ctx, const tinygltf::Model& m);
 
 // --- materials and media (gltf_materials.cpp) ----------------------------------------------------------------
 
-/// A material as snell sees it: a medium boundary (with its medium) or an opaque Lambertian surface.
+/// A material as snell sees it: a medium boundary (with its medium), an opaque Lambertian surface or a thin pane.
 struct ParsedMaterial {
     Material material;
     Medium medium;  ///< valid when material.kind == boundary

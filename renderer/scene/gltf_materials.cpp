@@ -1,5 +1,6 @@
 // Materials and media: glTF's metallic-roughness base colour (textures averaged), KHR_materials_transmission,
-// _volume, _ior and the draft _volume_scatter, and SNELL_medium, read into an opaque surface or a medium boundary.
+// _volume, _ior and the draft _volume_scatter, and SNELL_medium, read into an opaque surface, a thin pane
+// (transmission without a volume) or a medium boundary.
 #include "scene/gltf_convert.h"
 #include "scene/volume_scatter.h"
 
@@ -195,14 +196,22 @@ ParsedMaterial parse_material(Context& ctx, const tinygltf::Model& m, int index)
         if (scatter)
             ctx.warn_once("scatter-opaque:" + who, who + ": KHR_materials_volume_scatter is ignored: the material is not a medium "
                                                          "boundary (it needs transmission and a volume thickness)");
-        if (transmission > 0)
-            ctx.warn_once("thin:" + who, who + ": transmission without KHR_materials_volume thickness is rendered as an opaque surface");
         if (mat.pbrMetallicRoughness.baseColorTexture.index >= 0) {
             albedo *= texture_mean(ctx, m, mat.pbrMetallicRoughness.baseColorTexture.index, who);
             ctx.warn_once("texture", "base colour textures are averaged to their mean colour (no texture lookups)");
         }
         out.material.kind = SurfaceKind::opaque;
         out.material.albedo = albedo;
+        if (transmission > 0) {
+            // Thin-walled glass (glTF's reading of transmission without a volume): a thin pane, docs/scene_format.md.
+            if (ior == 0.0) ctx.error(who, "ior 0 (a perfect mirror in KHR_materials_ior) is invalid for a thin pane");
+            out.material.kind = SurfaceKind::pane;
+            out.material.transmission = transmission;
+            out.material.ior = ior;
+            const tinygltf::Value* tr = ext_object(mat.extensions, "KHR_materials_transmission");
+            if (tr && tr->Has("transmissionTexture"))
+                ctx.warn_once("transmission-texture:" + who, who + ": transmissionTexture is not read (the factor alone is used)");
+        }
         return out;
     }
 

@@ -28,15 +28,23 @@ struct Medium {
     glm::dvec3 sigma_t() const { return sigma_s + sigma_a; }
 };
 
-/// What a triangle is: a medium boundary (a dielectric interface) or an opaque Lambertian surface.
-enum class SurfaceKind : uint32_t { boundary = 0, opaque = 1 };
+/// What a triangle is: a medium boundary (a dielectric interface), an opaque Lambertian surface, or a thin pane
+/// (KHR_materials_transmission without a volume: thin-walled glass, a window pane).
+enum class SurfaceKind : uint32_t { boundary = 0, opaque = 1, pane = 2 };
+
+/// The most panes one visibility ray passes (thin_pane.h); a ray that meets more is blocked. Also the GPU's
+/// SNELL_MAX_PANE_CROSSINGS (shaders/shared/layouts.h, checked equal in renderer/gpu/gpu_layouts.cpp).
+inline constexpr uint32_t k_max_pane_crossings = 8;
 
 /// Per-triangle surface description; triangles index into Scene::materials.
 struct Material {
     std::string name;
     SurfaceKind kind = SurfaceKind::opaque;
     uint32_t medium = k_no_medium;   ///< index into Scene::media for boundaries
-    glm::vec3 albedo{0.8f};          ///< Lambertian albedo for opaque surfaces (baseColorFactor × texture mean)
+    glm::vec3 albedo{0.8f};          ///< Lambertian albedo of opaque surfaces and of a pane's untransmitted part
+                                     ///< (baseColorFactor × texture mean)
+    double transmission = 0.0;       ///< pane: KHR_materials_transmission's transmissionFactor t
+    double ior = 1.5;                ///< pane: KHR_materials_ior's ior (the glass's index; air outside is 1)
 };
 
 /// KHR_lights_punctual's light types. The values are those of GpuLight's kind (shaders/shared/layouts.h).
@@ -96,7 +104,8 @@ struct Scene {
     std::vector<Material> materials;
     std::vector<Medium> media;
     std::vector<Boundary> boundaries;        ///< boundary triangles first, in Boundary order, then opaque ones
-    std::vector<uint32_t> triangle_medium;   ///< medium containing each OPAQUE triangle (k_no_medium: outside);
+    std::vector<uint32_t> triangle_medium;   ///< medium containing each opaque or pane triangle (k_no_medium: outside;
+                                             ///< panes are always outside, scene_validate.cpp);
                                              ///< for boundary triangles, the medium they enclose
     std::vector<Light> lights;
     Camera camera;
@@ -106,6 +115,7 @@ struct Scene {
 
     size_t triangle_count() const { return triangles.size(); }
     bool is_boundary(uint32_t tri) const { return materials[triangle_material[tri]].kind == SurfaceKind::boundary; }
+    bool is_pane(uint32_t tri) const { return materials[triangle_material[tri]].kind == SurfaceKind::pane; }
 };
 
 /// Axis-aligned bounds of a point set.

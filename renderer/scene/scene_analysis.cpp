@@ -64,7 +64,8 @@ SceneAnalysis analyze_scene(const Scene& s) {
     }
     for (uint32_t t = 0; t < s.triangles.size(); ++t) {
         if (s.is_boundary(t)) continue;
-        if (s.triangle_medium[t] == k_no_medium) ++a.opaque_outside;
+        if (s.is_pane(t)) ++a.pane_triangles;
+        else if (s.triangle_medium[t] == k_no_medium) ++a.opaque_outside;
         else {
             ++a.opaque_inside;
             ++a.boundaries[s.triangle_medium[t]].occluder_triangles;
@@ -98,6 +99,9 @@ std::vector<std::string> SceneAnalysis::machinery() const {
                                            : "no visibility test V->P (convex boundaries without occluders)");
     if (occluders_in_media) m.push_back("surface receivers on opaque surfaces inside media");
     if (opaque_outside) m.push_back("direct lighting with shadow rays on opaque surfaces outside media");
+    if (pane_triangles)
+        m.push_back("thin panes: Fresnel mirror and straight pass-through for eye rays, t(1 - F) per pane on shadow "
+                    "and connection rays, (1 - t)(1 - F) diffuse");
     if (directional_lights) m.push_back("directional lights: connections to a light at infinity (fixed w_L, collimated D)");
     if (spot_lights) m.push_back("spot lights: the glTF cone falloff on the direction leaving the light, per root");
     if (directional_lights || spot_lights) m.push_back(sphere_lights ? "spherical-light sampling" : "no sphere lights");

@@ -30,6 +30,7 @@ struct SceneAnalysis {
     uint32_t boundary_triangles = 0;
     uint32_t opaque_inside = 0;        ///< opaque triangles inside some medium (surface receivers / occluders)
     uint32_t opaque_outside = 0;       ///< opaque triangles outside every medium (ordinary direct lighting)
+    uint32_t pane_triangles = 0;       ///< thin-pane triangles (always outside media): mirror, pass-through, diffuse base
     bool shading_normals = false;      ///< some boundary needs the 2-D Gauss–Newton solver
     bool flat_boundaries = false;      ///< some boundary triangle uses the 1-D Newton solver
     bool occluders_in_media = false;   ///< V→P visibility needed

@@ -1,6 +1,6 @@
 // The geometric rules of scene-format.md on the converted scene: every medium boundary closed and outward,
-// no nested media, lights and camera outside every medium; also records which medium holds each opaque triangle
-// and frames a default camera when the file has none.
+// no nested media, lights, camera and thin panes outside every medium; also records which medium holds each opaque
+// triangle and frames a default camera when the file has none.
 #include "core/math.h"
 #include "scene/gltf_internal.h"
 #include "scene/mesh_topology.h"
@@ -83,7 +83,8 @@ void validate_scene(Context& ctx) {
                                                     ": nested media are not supported");
         }
 
-    // Which medium holds each opaque triangle (by its centroid).
+    // Which medium holds each opaque or pane triangle (by its centroid). A pane inside a medium would put a second
+    // surface on the inner leg of every connection and a pane event inside the eye's medium segments: refused.
     for (uint32_t t = 0; t < s.triangles.size(); ++t) {
         if (s.is_boundary(t)) continue;
         glm::dvec3 c = (glm::dvec3(s.positions[s.triangles[t].x]) + glm::dvec3(s.positions[s.triangles[t].y]) +
@@ -92,6 +93,10 @@ void validate_scene(Context& ctx) {
         for (size_t b = 0; b < geo.size(); ++b)
             if (inside_bounds(geo[b].bounds, c, 0.0) && point_inside_mesh(c, geo[b].positions, geo[b].triangles)) {
                 s.triangle_medium[t] = uint32_t(b);
+                if (s.is_pane(t))
+                    ctx.error("material '" + s.materials[s.triangle_material[t]].name + "'",
+                              "a thin pane (transmission without KHR_materials_volume) lies inside the medium boundary " +
+                                  s.boundaries[b].name + ": panes inside media are not supported");
                 break;
             }
     }

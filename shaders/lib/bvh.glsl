@@ -1,6 +1,6 @@
 // Scene BVH traversal for eye rays and visibility (closest hit and any hit), explicit bounded stack, every loop
-// counted against the invocation's loop budget. Needs `bvh_nodes[]`, `scene_tris[]`, `g_loop` and
-// loop_budget_left() from the including shader.
+// counted against the invocation's loop budget (visibility towards lights, through thin panes, is
+// lib/thin_pane.glsl). Needs `bvh_nodes[]`, `scene_tris[]`, `g_loop` and loop_budget_left() from the including shader.
 #ifndef SNELL_BVH_GLSL
 #define SNELL_BVH_GLSL
 
@@ -118,15 +118,6 @@ bool segment_clear(vec3 a, vec3 b, float eps) {
     float len = length(d);
     if (len <= 2.0 * eps) return true;
     return !bvh_trace(a, d / len, eps, len - eps, true).hit;
-}
-
-/// Nothing between a and the light: the segment to the point b, or with `at_infinity` the ray along the unit b.
-/// One bvh_trace call site either way (lavapipe charges every loop site, taken or not).
-bool clear_towards(vec3 a, vec3 b, bool at_infinity, float eps) {
-    vec3 d = at_infinity ? b : b - a;
-    float len = at_infinity ? 1e30 : length(d);
-    if (len <= 2.0 * eps) return true;
-    return !bvh_trace(a, at_infinity ? d : d / len, eps, len - eps, true).hit;
 }
 
 #endif

@@ -26,6 +26,14 @@ float fresnel_transmittance_connection(float cos_l, float cos_v, float eta) {
     return 1.0 - 0.5 * (rs * rs + rp * rp);
 }
 
+/// A thin pane's split of light arriving at ±cos_i to its normal (core/optics.h pane_split): x the mirrored F,
+/// y the straight pass-through t·(1 − F), z the diffuse base (1 − t)(1 − F).
+vec3 pane_split(float cos_i, float ior, float transmission) {
+    float unused;
+    float F = fresnel_dielectric(abs(cos_i), 1.0, ior, unused);
+    return vec3(F, transmission * (1.0 - F), (1.0 - transmission) * (1.0 - F));
+}
+
 vec3 reflect_direction(vec3 d, vec3 n) { return d - 2.0 * dot(d, n) * n; }
 
 vec3 refract_direction(vec3 d, vec3 n, float n_i, float n_t, float cos_t) {

@@ -1,7 +1,8 @@
 // One eye sample of transport.md on the GPU: GLSL twin of renderer/cpu/transport.cpp, in float32. Reads like the
 // CPU file: light points, receivers (walter / naive / pathtrace by specialization constant), medium segments with
 // stratified distance samples or walter's `integrate` over pieces of roots (a chunk of strata or anchors per
-// dispatch), opaque surfaces, and the eye chain.
+// dispatch), opaque surfaces, and the eye chain with its medium boundaries and thin panes (lib/thin_pane.glsl:
+// visibility rays through panes).
 // The including shader provides the buffers, g_loop, loop_budget_left(), the k_* specialization constants and
 // find_connections() (lib/solver/connect.glsl).
 #ifndef SNELL_TRANSPORT_GLSL
@@ -83,6 +84,8 @@ vec3 interpolated_normal(uint tri, float u, float v, vec3 fallback) {
     return len > 0.0 ? s / len : fallback;
 }
 
+#include "lib/thin_pane.glsl"
+
 // --- receivers inside a medium ----------------------------------------------------------------------------------
 
 struct Receiver {
@@ -115,14 +118,16 @@ vec3 connection_radiance(uint medium, Receiver r, LightPoint lp, Connection c) {
     if (k_inner_visibility && (m.range.w & SNELL_MEDIUM_INNER_VISIBILITY) != 0u &&
         !segment_clear(r.position, c.p, frame.camera_up.w))
         return vec3(0.0);
-    if (!clear_towards(c.p + frame.camera_up.w * c.n_g, lp.y, lp.at_infinity, frame.camera_up.w)) return vec3(0.0);
+    // The panes' t·(1 − F) on P→L.
+    float outer = visibility_towards(c.p + frame.camera_up.w * c.n_g, lp.y, lp.at_infinity, frame.camera_up.w);
+    if (outer == 0.0) return vec3(0.0);
     g_visible++;
-    vec3 irradiance = c.transmittance * eta * eta * intensity_towards(lp, c.p) / c.D;
+    vec3 irradiance = outer * c.transmittance * eta * eta * intensity_towards(lp, c.p) / c.D;
     return f * irradiance * exp3(-sigma_t * c.d_v);
 }
 
-/// Loop sites of connection_radiance: two segment_clear, each a bvh_trace of two loops.
-const uint k_loop_sites_connection_radiance = 4u;
+/// Loop sites of connection_radiance: segment_clear's bvh_trace (two loops) and visibility_towards.
+const uint k_loop_sites_connection_radiance = 2u + k_loop_sites_visibility;
 
 vec3 receive_walter(uint medium, Receiver r, inout Rng rng) {
     GpuMedium m = media[medium];
@@ -155,25 +160,30 @@ vec3 receive_naive(uint medium, Receiver r, inout Rng rng) {
         vec3 to_l = lp.y - r.position;
         float dist = lp.at_infinity ? 1e30 : length(to_l);
         vec3 dir = lp.at_infinity ? lp.y : to_l / dist;
-        float t = eps, inside_len = -1.0;
+        // Opaque hits block, a thin pane passes t·(1 − F); the first boundary crossing ends the in-medium part.
+        float t = eps, inside_len = -1.0, passed = 1.0;
         bool blocked = false;
         for (int guard = 0; guard < 64; ++guard) {
             if (!loop_budget_left()) break;
             g_loop++;
             Hit h = bvh_trace(r.position, dir, t, dist - eps, false);
             if (!h.hit) break;
-            if (scene_tris[h.tri].info.z != 1u) {
+            uint surface = scene_tris[h.tri].info.z;
+            if (k_thin_panes && surface == SNELL_SURFACE_PANE) {
+                passed *= pane_pass(h.tri, dir, h.u, h.v);
+            } else if (surface != SNELL_SURFACE_BOUNDARY) {
                 blocked = true;
                 break;
+            } else if (inside_len < 0.0) {
+                inside_len = h.t;
             }
-            if (inside_len < 0.0) inside_len = h.t;
             t = h.t + eps;
         }
-        if (blocked) continue;
+        if (blocked || passed == 0.0) continue;
         if (inside_len < 0.0) inside_len = dist;
-        if (lp.at_infinity) sum += receiver_response(r, -dir) * eta * eta * lp.weight * exp3(-sigma_t * inside_len);
-        else sum += receiver_response(r, -dir) * eta * eta * intensity_towards(lp, r.position) / (dist * dist) *
-                    exp3(-sigma_t * inside_len);
+        vec3 f = passed * receiver_response(r, -dir);
+        if (lp.at_infinity) sum += f * eta * eta * lp.weight * exp3(-sigma_t * inside_len);
+        else sum += f * eta * eta * intensity_towards(lp, r.position) / (dist * dist) * exp3(-sigma_t * inside_len);
     }
     return sum;
 }
@@ -192,7 +202,7 @@ vec3 receive_pathtrace(uint medium, Receiver r, inout Rng rng) {
     }
     float eps = frame.camera_up.w;
     Hit h = bvh_trace(r.position, back, eps, 1e30, false);
-    if (!h.hit || scene_tris[h.tri].info.z != 1u || scene_tris[h.tri].info.y != medium) return vec3(0.0);
+    if (!h.hit || scene_tris[h.tri].info.z != SNELL_SURFACE_BOUNDARY || scene_tris[h.tri].info.y != medium) return vec3(0.0);
     vec3 p = r.position + h.t * back;
     vec3 ng = geometric_normal(h.tri);
     vec3 ns = interpolated_normal(h.tri, h.u, h.v, ng);
@@ -214,9 +224,11 @@ vec3 receive_pathtrace(uint medium, Receiver r, inout Rng rng) {
             hit_light = int(li);
         }
     }
-    if (hit_light < 0 || bvh_trace(origin, dir_out, eps, best, true).hit) return vec3(0.0);
+    if (hit_light < 0) return vec3(0.0);
+    float outer = ray_visibility(origin, dir_out, eps, best);  // the panes' t·(1 − F) on the way to the light
+    if (outer == 0.0) return vec3(0.0);
     vec3 sigma_t = m.sigma_s_g.xyz + m.sigma_a_eta.xyz;
-    return weight * (1.0 - F) * eta * eta * sphere_radiance(lights[hit_light]) * exp3(-sigma_t * h.t);
+    return outer * weight * (1.0 - F) * eta * eta * sphere_radiance(lights[hit_light]) * exp3(-sigma_t * h.t);
 }
 
 vec3 receive(uint medium, Receiver r, inout Rng rng) {
@@ -425,12 +437,13 @@ vec3 direct_outside(vec3 x, vec3 n, vec3 albedo, inout Rng rng) {
             bool infinite = kind == SNELL_LIGHT_DIRECTIONAL;
             vec3 w = infinite ? l.position_radius.xyz : to_c / dist;
             float c = dot(n, w);
-            if (c <= 0.0 || !clear_towards(x, l.position_radius.xyz, infinite, eps)) continue;
-            if (infinite) sum += albedo / SNELL_PI * l.intensity.xyz * c;
+            float vis = c > 0.0 ? visibility_towards(x, l.position_radius.xyz, infinite, eps) : 0.0;
+            if (vis == 0.0) continue;
+            vec3 lit = vis * albedo / SNELL_PI * l.intensity.xyz * c;
+            if (infinite) sum += lit;
             else if (kind == SNELL_LIGHT_SPOT)
-                sum += albedo / SNELL_PI * l.intensity.xyz * spot_falloff(l.direction_kind.xyz, l.spot_cone.xy, -w) * c /
-                       (dist * dist);
-            else sum += albedo / SNELL_PI * l.intensity.xyz * c / (dist * dist);
+                sum += lit * spot_falloff(l.direction_kind.xyz, l.spot_cone.xy, -w) / (dist * dist);
+            else sum += lit / (dist * dist);
             continue;
         }
         if (dist <= radius) continue;
@@ -439,8 +452,9 @@ vec3 direct_outside(vec3 x, vec3 n, vec3 albedo, inout Rng rng) {
         float c = dot(n, w);
         if (c <= 0.0) continue;
         float t = ray_sphere(x, w, l.position_radius.xyz, radius);
-        if (t <= 0.0 || bvh_trace(x, w, eps, t, true).hit) continue;
-        sum += albedo / SNELL_PI * sphere_radiance(l) * c * (2.0 * SNELL_PI * (1.0 - cos_max));
+        float vis = t > 0.0 ? ray_visibility(x, w, eps, t) : 0.0;
+        if (vis == 0.0) continue;
+        sum += vis * albedo / SNELL_PI * sphere_radiance(l) * c * (2.0 * SNELL_PI * (1.0 - cos_max));
     }
     return sum;
 }
@@ -463,8 +477,8 @@ struct PathState {
 #define SNELL_PENDING_BRANCHES 3
 
 /// One eye sample of transport.md, twin of trace_chain in renderer/cpu/transport.cpp: while depth < k_split_depth a
-/// boundary event follows both branches (reflection weighted by F, transmission by 1 − F; the reflected one waits
-/// on a small stack), deeper events choose one with probability F.
+/// boundary or pane event follows both branches (reflection weighted by F, transmission by 1 − F, a pane's
+/// pass-through by t·(1 − F); the reflected one waits on a small stack), deeper events choose one.
 vec3 trace_eye_sample(uint pixel, uint sample_index) {
     uint width = frame.size.x, height = frame.size.y;
     uint px = pixel % width, py = pixel / width;
@@ -507,7 +521,55 @@ vec3 trace_eye_sample(uint pixel, uint sample_index) {
             vec3 x = st.pos + h.t * st.dir;
             vec3 ng = geometric_normal(h.tri);
             GpuTriangle tr = scene_tris[h.tri];
-            if (tr.info.z != 1u) {
+            if (k_thin_panes && tr.info.z == SNELL_SURFACE_PANE) {
+                // A thin pane (twin of pane_event in renderer/cpu/transport.cpp): its diffuse base (1 − t)(1 − F)
+                // lit directly (in the first chunk, from its own RNG stream so that every chunk follows the same
+                // path), then the mirror (F) and the straight pass-through (t·(1 − F)): both while depth <
+                // k_split_depth, else one with probability F / (F + t(1 − F)), weighted by F + t(1 − F).
+                GpuMaterial pm = materials[tr.info.x];
+                bool front = dot(st.dir, ng) < 0.0;
+                vec3 ns = interpolated_normal(h.tri, h.u, h.v, ng);
+                vec3 n_face = front ? ns : -ns;
+                float cos_i = -dot(st.dir, n_face);
+                if (!(cos_i > 0.0)) break;
+                vec3 split = pane_split(cos_i, pm.pane.y, pm.pane.x);
+                if (k_opaque_outside && first_chunk && split.z > 0.0 && st.inside == SNELL_NO_MEDIUM) {
+                    Rng drng = rng_make(pixel, sample_index, pcg4d(uvec4(st.depth, h.tri, frame.params.x, 0xd1f5u)).x);
+                    radiance += st.throughput * split.z *
+                                direct_outside(x + eps * (front ? ng : -ng), n_face, pm.albedo_kind.xyz, drng);
+                }
+                if (st.depth == max_depth) break;
+                vec3 reflected = reflect_direction(st.dir, n_face);
+                float side_r = dot(reflected, ng);
+                bool reflect_ok = front ? side_r > 0.0 : side_r < 0.0;
+                float go_on = split.x + split.y;
+                if (!(go_on > 0.0)) break;
+                bool both = st.depth < k_split_depth && split.x > 0.0 && split.y > 0.0 &&
+                            n_pending < uint(SNELL_PENDING_BRANCHES);
+                bool do_reflect = false;
+                if (both) {
+                    if (reflect_ok) {
+                        PathState r = st;
+                        r.throughput *= split.x;
+                        r.dir = reflected;
+                        r.pos = x + (side_r > 0.0 ? eps : -eps) * ng;
+                        r.t_near = 0.0;
+                        r.depth = st.depth + 1u;
+                        pending[n_pending++] = r;
+                    }
+                    st.throughput *= split.y;
+                } else {
+                    do_reflect = rng_next(rng) * go_on < split.x;
+                    if (do_reflect && !reflect_ok) break;
+                    st.throughput *= go_on;
+                }
+                float side = do_reflect ? side_r : dot(st.dir, ng);
+                st.dir = do_reflect ? reflected : st.dir;
+                st.pos = x + (side > 0.0 ? eps : -eps) * ng;
+                st.t_near = 0.0;
+                continue;
+            }
+            if (tr.info.z != SNELL_SURFACE_BOUNDARY) {
                 // Opaque Lambertian: counted once per eye sample (in the first chunk of strata).
                 if (!first_chunk) break;
                 vec3 n_face = dot(st.dir, ng) < 0.0 ? ng : -ng;

@@ -21,7 +21,8 @@ struct GpuTriangle {
     vec4 p0;     ///< xyz: vertex 0
     vec4 e1;     ///< xyz: p1 − p0
     vec4 e2;     ///< xyz: p2 − p0
-    uvec4 info;  ///< x: material index, y: medium (boundary) index or SNELL_NO_MEDIUM, z: 1 = boundary, w: scene index
+    uvec4 info;  ///< x: material index, y: medium (boundary) index or SNELL_NO_MEDIUM, z: SNELL_SURFACE_* (0 opaque,
+                 ///< 1 boundary, 2 thin pane), w: scene index
 };
 
 /// Unit outward vertex normals of a scene triangle (shading). 48 bytes.
@@ -69,9 +70,10 @@ struct GpuMedium {
                           ///< z: PN node count, w: unused
 };
 
-/// Opaque Lambertian material (boundaries have kind 1). 16 bytes.
+/// A material: opaque Lambertian, medium boundary or thin pane. 32 bytes.
 struct GpuMaterial {
-    vec4 albedo_kind;     ///< xyz: albedo, w: 0 opaque, 1 boundary
+    vec4 albedo_kind;     ///< xyz: albedo (opaque, a pane's diffuse base), w: SNELL_SURFACE_* as a float
+    vec4 pane;            ///< thin pane: x transmissionFactor t, y ior (air outside is 1); zw unused
 };
 
 /// A point light, a uniform sphere light, a directional light or a spot light. 64 bytes.
@@ -107,6 +109,12 @@ SNELL_CONST(uint, SNELL_NO_MEDIUM, 0xffffffffu)
 SNELL_CONST(uint, SNELL_NO_TRIANGLE, 0xffffffffu)
 SNELL_CONST(uint, SNELL_TRI_FLAT, 1u)
 SNELL_CONST(uint, SNELL_TRI_SLIVER, 2u)
+// GpuTriangle::info.z and GpuMaterial::albedo_kind.w: what the surface is.
+SNELL_CONST(uint, SNELL_SURFACE_OPAQUE, 0u)
+SNELL_CONST(uint, SNELL_SURFACE_BOUNDARY, 1u)
+SNELL_CONST(uint, SNELL_SURFACE_PANE, 2u)
+/// The most thin panes one visibility ray passes; a ray that meets more is blocked (the CPU's k_max_pane_crossings).
+SNELL_CONST(uint, SNELL_MAX_PANE_CROSSINGS, 8u)
 SNELL_CONST(uint, SNELL_MEDIUM_INNER_VISIBILITY, 1u)
 SNELL_CONST(uint, SNELL_MEDIUM_INDEX_MATCHED, 2u)
 SNELL_CONST(uint, SNELL_MEDIUM_HAS_SHADING, 4u)
@@ -164,6 +172,7 @@ SNELL_CONST(uint, SNELL_SPEC_SAMPLER, 8u)           ///< 0 independent, 1 sobol 
 SNELL_CONST(uint, SNELL_SPEC_SPLIT_DEPTH, 9u)       ///< boundary events that follow both Fresnel branches
 SNELL_CONST(uint, SNELL_MAX_SPLIT_DEPTH, 3u)        ///< the Vulkan eye chain's pending-branch stack holds 3
 SNELL_CONST(uint, SNELL_SPEC_VOLUME_ESTIMATOR, 10u) ///< walter inside media: 0 sample (round 1), 1 integrate
+SNELL_CONST(uint, SNELL_SPEC_THIN_PANES, 11u)       ///< thin panes: pane events and visibility walks through panes
 
 /// Root following along an eye segment (renderer/solver/root_curve.h TraceOptions, shaders/lib/solver/
 /// root_curve.glsl): the step control both back ends use. Lengths are fractions of the segment's length.

@@ -46,7 +46,7 @@ TEST(LayoutProbe, DeviceSeesTheStd430OffsetsOfCpp) {
          SNELL_MEMBER(GpuSolverTriangle, neighbor)},
         {SNELL_MEMBER(GpuMedium, sigma_s_g), SNELL_MEMBER(GpuMedium, sigma_a_eta), SNELL_MEMBER(GpuMedium, bound),
          SNELL_MEMBER(GpuMedium, range), SNELL_MEMBER(GpuMedium, scale)},
-        {SNELL_MEMBER(GpuMaterial, albedo_kind)},
+        {SNELL_MEMBER(GpuMaterial, albedo_kind), SNELL_MEMBER(GpuMaterial, pane)},
         {SNELL_MEMBER(GpuLight, position_radius), SNELL_MEMBER(GpuLight, intensity), SNELL_MEMBER(GpuLight, direction_kind),
          SNELL_MEMBER(GpuLight, spot_cone)},
         {SNELL_MEMBER(GpuFrame, camera_position), SNELL_MEMBER(GpuFrame, camera_forward), SNELL_MEMBER(GpuFrame, camera_right),

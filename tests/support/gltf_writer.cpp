@@ -141,6 +141,9 @@ std::string to_gltf_json(const TestScene& sc, std::vector<uint8_t>* bin_out) {
                  "\"SNELL_medium\":{\"sigmaS\":"
               << arr({m.sigma_s[0], m.sigma_s[1], m.sigma_s[2]}) << ",\"sigmaA\":" << arr({m.sigma_a[0], m.sigma_a[1], m.sigma_a[2]})
               << ",\"g\":" << m.g << "}}";
+        else if (m.transmission > 0)
+            j << ",\"extensions\":{\"KHR_materials_ior\":{\"ior\":" << m.ior
+              << "},\"KHR_materials_transmission\":{\"transmissionFactor\":" << m.transmission << "}}";
         j << "}";
     }
     j << "],\"cameras\":[{\"type\":\"perspective\",\"perspective\":{\"yfov\":" << sc.camera_yfov

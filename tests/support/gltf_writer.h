@@ -37,6 +37,7 @@ struct TestNode {
 struct TestMaterial {
     std::string name;
     bool medium = false;              ///< transmission + volume (+ SNELL_medium)
+    double transmission = 0.0;        ///< not a medium and > 0: a thin pane (KHR_materials_transmission + _ior, no volume)
     double ior = 1.5;
     std::array<double, 3> sigma_s{1, 1, 1};
     std::array<double, 3> sigma_a{0.1, 0.1, 0.1};
