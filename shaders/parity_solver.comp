@@ -134,6 +134,9 @@ void run_optics() {
     float cos_t;
     float fr = fresnel_dielectric(b.x, b.y, b.z, cos_t);
     out_f(0u, vec4(fresnel_transmittance_connection(a.x, a.y, a.z), fr, cos_t, hg_phase(b.w, a.w)));
+    // Slot 2: a thin pane's (signed cos_i, ior, transmission); out 1: its split (mirror, pass, diffuse).
+    vec4 p = in_f(2u);
+    out_f(1u, vec4(pane_split(p.x, p.y, p.z), 0.0));
 }
 
 void run_rng() {

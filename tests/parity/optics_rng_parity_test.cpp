@@ -1,5 +1,5 @@
 // Parity of the leaf-math twins on the Vulkan device (lavapipe here): optics (Fresnel at a connection and at a
-// dielectric) and phase (Henyey–Greenstein) against core/optics.h and core/phase.h in f64 on the same f32 inputs,
+// dielectric, a thin pane's split) and phase (Henyey–Greenstein) against core/optics.h and core/phase.h in f64 on the same f32 inputs,
 // and the rng (PCG4D, the unit float, the Sobol stream) bit for bit against core/rng.h. The solver twins are in
 // solver_parity_test.cpp; each tolerance is argued as there.
 #include "core/optics.h"
@@ -40,9 +40,11 @@ test::ParityRunner& runner_with(const std::vector<GpuSolverTriangle>& triangles)
 TEST(SolverParity, FresnelAndPhaseMatch) {
     SNELL_PARITY_REQUIRE_VULKAN();
     Rng rng(606, 0, 0);
+    Rng pane_rng(607, 0, 0);  // its own stream: the other cases' inputs stay those their tolerances were measured on
     ParityCases cases;
     struct Cpu {
         double t_conn, fr, cos_t, hg;
+        PaneSplit<double> pane;
     };
     std::vector<Cpu> cpu;
     const double etas[] = {1.5, 0.75, 2.42, 1.33, 1.0001};
@@ -54,25 +56,34 @@ TEST(SolverParity, FresnelAndPhaseMatch) {
         double cos_v = round_f32(std::sqrt(1 - sin_v * sin_v));
         double g = round_f32(uniform(rng, -0.95, 0.95)), cos_s = round_f32(uniform(rng, -1, 1));
         double cos_i = round_f32(uniform(rng, 0, 1)), n_i = round_f32(uniform(rng, 1, 2.5)), n_t = round_f32(uniform(rng, 1, 2.5));
+        // A thin pane met from either side (cos to its normal of either sign), glass up to diamond's index.
+        double pane_cos = round_f32(uniform(pane_rng, -1, 1)), pane_ior = round_f32(uniform(pane_rng, 1, 2.5));
+        double pane_t = round_f32(uniform(pane_rng, 0, 1));
         size_t k = cases.add();
         cases.f(k, 0, glm::vec4(float(cos_l), float(cos_v), float(eta), float(g)));
         cases.f(k, 1, glm::vec4(float(cos_i), float(n_i), float(n_t), float(cos_s)));
+        cases.f(k, 2, glm::vec4(float(pane_cos), float(pane_ior), float(pane_t), 0.0f));
         Cpu c;
         c.t_conn = fresnel_transmittance_connection(cos_l, cos_v, eta);
         c.fr = fresnel_dielectric(cos_i, n_i, n_t, c.cos_t);
         c.hg = hg_phase(cos_s, g);
+        c.pane = pane_split(pane_cos, pane_ior, pane_t);
         cpu.push_back(c);
     }
     test::ParityResults res = runner_with({gpu::to_gpu_triangle(test::plane_triangle(false))}).run(ParityMode::optics, cases, 8);
-    double e_t = 0, e_fr = 0, e_cos = 0, e_hg = 0;
+    double e_t = 0, e_fr = 0, e_cos = 0, e_hg = 0, e_pane = 0;
     for (size_t i = 0; i < cpu.size(); ++i) {
         glm::vec4 g = res.f(i, 0);
         e_t = std::max(e_t, std::abs(g.x - cpu[i].t_conn));
         e_fr = std::max(e_fr, std::abs(g.y - cpu[i].fr));
         e_cos = std::max(e_cos, std::abs(g.z - cpu[i].cos_t));
         e_hg = std::max(e_hg, std::abs(g.w - cpu[i].hg) / cpu[i].hg);
+        glm::vec4 p = res.f(i, 1);
+        const PaneSplit<double>& q = cpu[i].pane;
+        e_pane = std::max({e_pane, std::abs(p.x - q.reflect), std::abs(p.y - q.pass), std::abs(p.z - q.diffuse)});
     }
-    std::printf("  %zu cases: worst |ΔT| %.2e, |ΔF_r| %.2e, |Δcos_t| %.2e, relative |Δp_HG| %.2e\n", cpu.size(), e_t, e_fr, e_cos, e_hg);
+    std::printf("  %zu cases: worst |ΔT| %.2e, |ΔF_r| %.2e, |Δcos_t| %.2e, relative |Δp_HG| %.2e, pane split %.2e\n",
+                cpu.size(), e_t, e_fr, e_cos, e_hg, e_pane);
     // Fresnel terms are ratios of O(1) sums: a few ulps of 1 (measured 2e-7) at a connection, whose cosines are
     // inputs. fresnel_dielectric computes cos_t itself, and near TIR F_r has slope ~1/cos_t in it (below).
     EXPECT_LT(e_t, 1e-6);
@@ -82,6 +93,10 @@ TEST(SolverParity, FresnelAndPhaseMatch) {
     // HG: (1 − g²)/(1 + g² − 2g cos)^{3/2}; the base cancels to (1 − g)² ≈ 2.5e-3 at g = 0.95, cos = 1, which
     // amplifies the ulps of its terms 400× (measured 6e-6).
     EXPECT_LT(e_hg, 1e-4);
+    // The pane's split is F_r from air into ior ≥ 1 (never near TIR, unlike F_r above) times factors in [0, 1]; its
+    // error grows only with F_r's slope near grazing incidence (measured 3.5e-6 here and 6.2e-6 on another input
+    // stream): 3e-5 is five times the worst seen, and far below any pane effect a render test could see.
+    EXPECT_LT(e_pane, 3e-5);
 }
 
 TEST(SolverParity, Pcg4dAndUnitFloatAreBitExact) {
