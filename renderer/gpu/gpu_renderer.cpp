@@ -97,7 +97,9 @@ struct GpuRenderer::Impl {
         spec.push_back({SNELL_SPEC_VOLUME_ESTIMATOR, integrating() ? 1u : 0u});
         spec.push_back({SNELL_SPEC_INNER_VISIBILITY, a.needs_inner_visibility ? 1u : 0u});
         spec.push_back({SNELL_SPEC_SPHERE_LIGHTS, sphere ? 1u : 0u});
-        spec.push_back({SNELL_SPEC_OPAQUE_OUTSIDE, a.opaque_outside ? 1u : 0u});
+        // A pane's diffuse base is lit like an opaque surface outside media.
+        spec.push_back({SNELL_SPEC_OPAQUE_OUTSIDE, a.opaque_outside || a.pane_triangles ? 1u : 0u});
+        spec.push_back({SNELL_SPEC_THIN_PANES, a.pane_triangles ? 1u : 0u});
         spec.push_back({SNELL_SPEC_OPAQUE_INSIDE, a.opaque_inside ? 1u : 0u});
         // render_f64 confirms every f32 root in f64 (triangle_solve.glsl's confirm_root: no ghost roots past folds);
         // a device without shaderFloat64 gets the f32-only render pipeline.
