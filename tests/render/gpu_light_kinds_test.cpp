@@ -24,18 +24,6 @@ RenderSettings settings(int size, uint32_t spp, uint32_t seed, VolumeEstimator e
     return s;
 }
 
-/// A Vulkan render with the checks every GPU render test makes: no loop-budget stop, no truncation, no validation
-/// message. Null (and the test skipped or failed by REQUIRE_GPU) without Vulkan.
-bool gpu_render(const Scene& scene, const RenderSettings& s, RenderResult& out, std::string& why) {
-    auto gpu = test::make_gpu(scene, s, why);
-    if (!gpu) return false;
-    out = gpu->render();
-    gpu::GpuCounters counters = gpu->read_counters();
-    EXPECT_EQ(counters.budget_hits, 0u) << "invocations reached the loop budget";
-    EXPECT_EQ(counters.truncated, 0u) << "the driver truncated invocations";
-    EXPECT_EQ(gpu->context().validation_message_count(), 0u) << "validation-layer messages";
-    return true;
-}
 
 /// The sun against the far point light on Vulkan (`far_too`) and against the CPU reference, which takes 4× the
 /// samples (it is cheap: the comparison's noise is then mostly Vulkan's); image means resolved to `resolve`.
@@ -45,10 +33,10 @@ void sun_on_gpu(const std::string& name, int size, uint32_t spp, VolumeEstimator
     const std::string tag = name + " (" + volume_estimator_name(estimator) + ")";
     RenderResult a, b;
     std::string why;
-    bool ok = gpu_render(sun, settings(size, spp, 41, estimator), a, why);
+    bool ok = test::checked_gpu_render(sun, settings(size, spp, 41, estimator), a, why);
     REQUIRE_GPU(ok ? &a : nullptr, why);
     if (far_too) {
-        ASSERT_TRUE(gpu_render(point, settings(size, spp, 42, estimator), b, why)) << why;
+        ASSERT_TRUE(test::checked_gpu_render(point, settings(size, spp, 42, estimator), b, why)) << why;
         test::expect_same_light(a, b, tag + " sun vs far point (vulkan)", resolve, test::far_model_error(test::k_far_radii_f32));
     }
     RenderResult c = cpu::CpuRenderer(sun, settings(size, 4 * spp, 43, estimator)).render();
@@ -75,13 +63,13 @@ TEST(GpuSpotLight, ConeCoveringTheBoundaryEqualsThePointLightAndAwayIsBlack) {
     const Scene point = load_scene(k_assets + "teapot.glb");
     RenderResult p, s, away;
     std::string why;
-    bool ok = gpu_render(point, settings(16, 2, 5), p, why);
+    bool ok = test::checked_gpu_render(point, settings(16, 2, 5), p, why);
     REQUIRE_GPU(ok ? &p : nullptr, why);
     // Inside the inner cone the falloff is exactly 1: the same image, seed for seed.
-    ASSERT_TRUE(gpu_render(test::with_spot(point, 1.5, 2.0), settings(16, 2, 5), s, why)) << why;
+    ASSERT_TRUE(test::checked_gpu_render(test::with_spot(point, 1.5, 2.0), settings(16, 2, 5), s, why)) << why;
     EXPECT_GT(test::image_mean(p.mean), 0.0);
     EXPECT_EQ(s.mean.rgb, p.mean.rgb);
-    ASSERT_TRUE(gpu_render(test::with_spot(point, 0.25, 0.5, true), settings(16, 2, 6), away, why)) << why;
+    ASSERT_TRUE(test::checked_gpu_render(test::with_spot(point, 0.25, 0.5, true), settings(16, 2, 6), away, why)) << why;
     EXPECT_EQ(test::image_mean(away.mean), 0.0);
 }
 

@@ -15,7 +15,11 @@ namespace snell {
 
 namespace {
 
+using test::k_control_z;
 using test::k_pane_transmission;
+using test::swapped;
+using test::through_pane;
+using test::z_against;
 
 RenderSettings settings(uint32_t spp, uint32_t seed, Method method = Method::walter, uint32_t split_depth = 0) {
     RenderSettings s;
@@ -24,29 +28,7 @@ RenderSettings settings(uint32_t spp, uint32_t seed, Method method = Method::wal
     return s;
 }
 
-/// A Vulkan render with the checks every GPU render test makes: no loop-budget stop, no truncation, no validation
-/// message. False (and `why`) without Vulkan.
-bool gpu_render(const Scene& scene, const RenderSettings& s, RenderResult& out, std::string& why) {
-    auto gpu = test::make_gpu(scene, s, why);
-    if (!gpu) return false;
-    out = gpu->render();
-    gpu::GpuCounters counters = gpu->read_counters();
-    EXPECT_EQ(counters.budget_hits, 0u) << "invocations reached the loop budget";
-    EXPECT_EQ(counters.truncated, 0u) << "the driver truncated invocations";
-    EXPECT_EQ(gpu->context().validation_message_count(), 0u) << "validation-layer messages";
-    return true;
-}
 
-/// |z| of a's image mean against b's scaled by `scale`; a negative control must exceed k_control_z (the CPU test's
-/// argument, tests/render/thin_pane_test.cpp: 4 standard errors rejected, 2 to spare, mean_z's error overstated).
-double z_against(const RenderResult& a, const RenderResult& b, double scale = 1.0) {
-    return std::abs(test::mean_z(a, b, scale));
-}
-constexpr double k_control_z = 6.0;
-
-/// t·(1 − F), what a pane passes, and t·F, the swapped model (a negative control).
-double through_pane(double c) { return k_pane_transmission * (1.0 - test::pane_fresnel(c)); }
-double swapped(double c) { return k_pane_transmission * test::pane_fresnel(c); }
 
 } // namespace
 
@@ -54,9 +36,9 @@ TEST(GpuThinPane, InFrontOfTheMediumPassesTOneMinusFresnel) {
     const Scene with = test::front_scene(true), without = test::front_scene(false);
     RenderResult a, b;
     std::string why;
-    bool ok = gpu_render(with, settings(96, 1), a, why);
+    bool ok = test::checked_gpu_render(with, settings(96, 1), a, why);
     REQUIRE_GPU(ok ? &a : nullptr, why);
-    ASSERT_TRUE(gpu_render(without, settings(96, 2), b, why)) << why;
+    ASSERT_TRUE(test::checked_gpu_render(without, settings(96, 2), b, why)) << why;
     RenderResult expected = test::scaled_per_pixel(b, without, {0, 0, 1}, through_pane);
     test::expect_same_light(a, expected, "pane in front (vulkan)", 0.05);
     EXPECT_GT(z_against(a, b, k_pane_transmission), k_control_z);  // F ignored
@@ -72,9 +54,9 @@ TEST(GpuThinPane, BetweenTheMediumAndTheSunDarkensByTOneMinusFresnel) {
         SCOPED_TRACE(method_name(method));
         RenderResult a, b;
         std::string why;
-        bool ok = gpu_render(with, settings(32, 3, method), a, why);
+        bool ok = test::checked_gpu_render(with, settings(32, 3, method), a, why);
         REQUIRE_GPU(ok ? &a : nullptr, why);
-        ASSERT_TRUE(gpu_render(without, settings(32, 4, method), b, why)) << why;
+        ASSERT_TRUE(test::checked_gpu_render(without, settings(32, 4, method), b, why)) << why;
         RenderResult expected = test::scaled_per_pixel(b, without, {0, 1, 0}, [k](double) { return k; });
         test::expect_same_light(a, expected, std::string("pane towards the sun (vulkan, ") + method_name(method) + ")", 0.05);
         EXPECT_GT(z_against(a, b, k_pane_transmission), k_control_z);                 // F ignored
@@ -98,7 +80,7 @@ TEST(GpuThinPane, WindowAndMirrorAgreeWithTheCpu) {
         SCOPED_TRACE(c.name);
         RenderResult g;
         std::string why;
-        bool ok = gpu_render(c.scene, settings(32, 5, Method::walter, c.split), g, why);
+        bool ok = test::checked_gpu_render(c.scene, settings(32, 5, Method::walter, c.split), g, why);
         REQUIRE_GPU(ok ? &g : nullptr, why);
         RenderResult r = cpu::CpuRenderer(c.scene, settings(128, 6, Method::walter, c.split)).render();
         test::expect_same_light(g, r, std::string(c.name) + ": vulkan vs cpu", 0.05);

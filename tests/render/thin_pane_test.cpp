@@ -15,7 +15,11 @@ namespace snell {
 
 namespace {
 
+using test::k_control_z;
 using test::k_pane_transmission;
+using test::swapped;
+using test::through_pane;
+using test::z_against;
 
 RenderResult render(const Scene& scene, uint32_t spp, uint32_t seed, Method method = Method::walter,
                     uint32_t split_depth = 0) {
@@ -25,19 +29,6 @@ RenderResult render(const Scene& scene, uint32_t spp, uint32_t seed, Method meth
     return cpu::CpuRenderer(scene, s).render();
 }
 
-/// |z| of a's image mean against b's scaled by `scale` (or against b as it is). A negative control — the render
-/// against what a wrong model predicts — must give |z| > k_control_z: expect_same_light rejects a channel at 4
-/// standard errors, and mean_z divides by the sum of the channels' errors, which is at least their quadrature sum
-/// (it understates |z|), so 6 puts the wrong model outside the test's tolerance with 2 standard errors to spare.
-double z_against(const RenderResult& a, const RenderResult& b, double scale = 1.0) {
-    return std::abs(test::mean_z(a, b, scale));
-}
-constexpr double k_control_z = 6.0;
-
-/// The renders through a pane of what the camera sees behind it, with their per-pixel factor t·(1 − F).
-double through_pane(double cos_i) { return k_pane_transmission * (1.0 - test::pane_fresnel(cos_i)); }
-/// The swapped model's factor, t·F (the reflected part passed instead of the transmitted one): a negative control.
-double swapped(double cos_i) { return k_pane_transmission * test::pane_fresnel(cos_i); }
 
 } // namespace
 

@@ -33,13 +33,14 @@ struct Case {
 
 /// The render under test: integrate as the bench runs it (4 anchors sharing pieces, both Fresnel branches at the
 /// first boundary event).
-RenderResult render_integrate(const Scene& scene, const Case& c, uint32_t seed) {
+RenderResult render_integrate(const Scene& scene, const Case& c, uint32_t seed, bool fold_chains = true) {
     RenderSettings s;
     s.width = s.height = c.size;
     s.spp = c.spp;
     s.seed = seed;
     s.volume_estimator = VolumeEstimator::integrate;
     s.anchors = 4, s.split_depth = 1;
+    s.fold_chains = fold_chains;
     return cpu::CpuRenderer(scene, s).render();
 }
 
@@ -49,16 +50,7 @@ RenderResult render_integrate(const Scene& scene, const Case& c, uint32_t seed) 
 /// integrate without fold chains (what chaining a piece to its fold partner, and crediting the chain with the
 /// probability of its whole t-range, must reproduce).
 RenderResult render_reference(const Scene& scene, const Case& c, uint32_t seed) {
-    if (c.reference == Reference::no_chains) {
-        RenderSettings s;
-        s.width = s.height = c.size;
-        s.spp = c.spp;
-        s.seed = seed;
-        s.volume_estimator = VolumeEstimator::integrate;
-        s.anchors = 4, s.split_depth = 1;
-        s.fold_chains = false;
-        return cpu::CpuRenderer(scene, s).render();
-    }
+    if (c.reference == Reference::no_chains) return render_integrate(scene, c, seed, false);
     RenderSettings s;
     s.width = s.height = c.size;
     s.seed = seed;

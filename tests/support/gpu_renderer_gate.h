@@ -6,6 +6,7 @@
 #include "gpu/gpu_renderer.h"
 #include "tests/support/vulkan_gate.h"
 
+#include <gtest/gtest.h>
 #include <memory>
 #include <string>
 
@@ -19,6 +20,19 @@ inline std::unique_ptr<gpu::GpuRenderer> make_gpu(const Scene& scene, const Rend
         why = e.what();
         return nullptr;
     }
+}
+
+/// A Vulkan render with the checks every GPU render test makes: no loop-budget stop, no truncation, no validation
+/// message. False (and `why`) without Vulkan.
+inline bool checked_gpu_render(const Scene& scene, const RenderSettings& s, RenderResult& out, std::string& why) {
+    auto gpu = make_gpu(scene, s, why);
+    if (!gpu) return false;
+    out = gpu->render();
+    gpu::GpuCounters counters = gpu->read_counters();
+    EXPECT_EQ(counters.budget_hits, 0u) << "invocations reached the loop budget";
+    EXPECT_EQ(counters.truncated, 0u) << "the driver truncated invocations";
+    EXPECT_EQ(gpu->context().validation_message_count(), 0u) << "validation-layer messages";
+    return true;
 }
 
 } // namespace snell::test

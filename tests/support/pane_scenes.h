@@ -1,12 +1,14 @@
 // Test support for the thin-pane tests (CPU and Vulkan): small scenes of a lit scattering box with and without a thin
 // pane (in front of the camera, between the box and the light, as a mirror, lit from the front, all together), written
-// as glTF and loaded, and the per-pixel factor a pane seen by the camera applies (its F at each pixel's angle).
+// as glTF and loaded, the per-pixel factor a pane seen by the camera applies (its F at each pixel's angle), and the
+// negative-control threshold of the CPU and Vulkan pane tests.
 #pragma once
 
 #include "core/optics.h"
 #include "scene/gltf_loader.h"
 #include "solver/render_settings.h"
 #include "tests/support/gltf_writer.h"
+#include "tests/support/image_stats.h"
 
 #include <cmath>
 #include <functional>
@@ -195,5 +197,20 @@ inline RenderResult scaled_per_pixel(const RenderResult& r, const Scene& scene, 
         }
     return out;
 }
+
+
+/// |z| of a's image mean against b's scaled by `scale` (or against b as it is). A negative control — the render
+/// against what a wrong model predicts — must give |z| > k_control_z: expect_same_light rejects a channel at 4
+/// standard errors, and mean_z divides by the sum of the channels' errors, which is at least their quadrature sum
+/// (it understates |z|), so 6 puts the wrong model outside the test's tolerance with 2 standard errors to spare.
+inline double z_against(const RenderResult& a, const RenderResult& b, double scale = 1.0) {
+    return std::abs(mean_z(a, b, scale));
+}
+inline constexpr double k_control_z = 6.0;
+
+/// The renders through a pane of what the camera sees behind it, with their per-pixel factor t·(1 − F).
+inline double through_pane(double cos_i) { return k_pane_transmission * (1.0 - pane_fresnel(cos_i)); }
+/// The swapped model's factor, t·F (the reflected part passed instead of the transmitted one): a negative control.
+inline double swapped(double cos_i) { return k_pane_transmission * pane_fresnel(cos_i); }
 
 } // namespace snell::test
