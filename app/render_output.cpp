@@ -117,6 +117,7 @@ std::string stats_json(const RenderSettings& s, const RenderResult& r, const std
     kv("piece_crossings", std::to_string(v.piece_crossings));
     kv("pieces_shared", std::to_string(v.pieces_shared));
     kv("fold_partners", std::to_string(v.fold_partners));
+    kv("fold_chains_cut", std::to_string(v.chains_cut));
     kv("piece_ends", "{\"segment\": " + std::to_string(v.piece_ends[0]) + ", \"edge\": " + std::to_string(v.piece_ends[1]) +
                          ", \"vanished\": " + std::to_string(v.piece_ends[2]) + ", \"budget\": " + std::to_string(v.piece_ends[3]) + "}");
     kv("quadrature_relative_error", num(r.stats.piece_integral > 0 ? r.stats.piece_error / r.stats.piece_integral : 0));

@@ -185,8 +185,10 @@ struct DistancePdf {
 
 double luminance(const dvec3& v) { return (v.x + v.y + v.z) / 3.0; }
 
-/// Pieces one chain may hold (the anchor's piece and those reached through folds from it).
-constexpr size_t k_max_chain = 8;
+/// Pieces one chain may hold (the anchor's piece and those reached through folds from it). A bound only, against a
+/// cycle the de-duplication missed: at 8 the bumpy sphere (48², 16 spp) cut 1 chain in 6 648 partners, at 64 none
+/// (`fold_chains_cut` in --stats; the image was the same, the 9th partner lay on a piece already found).
+constexpr size_t k_max_chain = 64;
 
 /// integrate (docs/volume_estimator.md): `anchors` stratified anchors per segment share one light point per
 /// light; every root found at an anchor is followed along the segment to the ends of its piece, unless it lies on
@@ -272,10 +274,12 @@ dvec3 integrate_segment(const TransportContext& c, uint32_t medium, const dvec3&
                             x.nodes.insert(x.nodes.end(), half.nodes.begin() + 1, half.nodes.end());
                         }
                         Pending next;
-                        if (c.settings.fold_chains && chain.size() < k_max_chain && cur.sign != 0 &&
+                        if (c.settings.fold_chains && cur.sign != 0 &&
                             solver::find_fold_partner(mesh, line, lp.y, half, cur.sign, c.settings.solver, next.t, next.root, stats.solver)) {
                             next.sign = -cur.sign;
-                            chain.push_back(next);
+                            // A chain cut here would depend on the piece it was entered from (a bias): counted.
+                            if (chain.size() < k_max_chain) chain.push_back(next);
+                            else ++stats.solver.chains_cut;
                         }
                     }
                     t_min = std::min(t_min, x.t_min), t_max = std::max(t_max, x.t_max);

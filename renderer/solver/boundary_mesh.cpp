@@ -363,6 +363,7 @@ void SolverStats::merge(const SolverStats& o) {
     piece_nodes += o.piece_nodes;
     piece_crossings += o.piece_crossings;
     fold_partners += o.fold_partners;
+    chains_cut += o.chains_cut;
     pieces_shared += o.pieces_shared;
     for (int i = 0; i < 4; ++i) piece_ends[i] += o.piece_ends[i];
 }

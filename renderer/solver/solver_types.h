@@ -77,6 +77,7 @@ struct SolverStats {
     uint64_t pieces_shared = 0;               ///< roots found at an anchor on a piece already followed
     uint64_t piece_crossings = 0;             ///< times a followed root went on into a neighbouring triangle
     uint64_t fold_partners = 0;               ///< pieces reached through a fold from a piece that vanished there
+    uint64_t chains_cut = 0;                  ///< fold partners left out: their chain was full (must be 0, a bias)
     uint64_t piece_ends[4] = {0, 0, 0, 0};    ///< by PieceEnd: segment, edge, vanished, budget
 
     void merge(const SolverStats& o);

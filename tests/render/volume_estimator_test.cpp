@@ -76,6 +76,7 @@ TEST_P(VolumeEstimators, IntegrateAndSampleAgree) {
     ASSERT_GT(i.stats.solver.pieces_traced, 0u);
     if (c.reference == Reference::no_chains) {
         ASSERT_GT(i.stats.solver.fold_partners, 0u) << "no chain was followed: the comparison tests nothing";
+        EXPECT_EQ(i.stats.solver.chains_cut, 0u) << "chains cut at k_max_chain depend on their entry piece (bias)";
         ASSERT_EQ(s.stats.solver.fold_partners, 0u);
     }
     EXPECT_EQ(i.stats.solver.piece_ends[3], 0u) << "pieces cut by the node budget depend on their anchor (bias)";
