@@ -185,11 +185,6 @@ struct DistancePdf {
 
 double luminance(const dvec3& v) { return (v.x + v.y + v.z) / 3.0; }
 
-/// Pieces one chain may hold (the anchor's piece and those reached through folds from it). A bound only, against a
-/// cycle the de-duplication missed: at 8 the bumpy sphere (48², 16 spp) cut 1 chain in 6 648 partners, at 64 none
-/// (`fold_chains_cut` in --stats; the image was the same, the 9th partner lay on a piece already found).
-constexpr size_t k_max_chain = 64;
-
 /// integrate (docs/volume_estimator.md): `anchors` stratified anchors per segment share one light point per
 /// light; every root found at an anchor is followed along the segment to the ends of its piece, unless it lies on
 /// a piece already followed, and each distinct piece X adds its ∫ Tr·σ_s·c dt over P(some anchor lands on X)
@@ -233,58 +228,25 @@ dvec3 integrate_segment(const TransportContext& c, uint32_t medium, const dvec3&
                     continue;
                 }
                 // The root's chain: its piece and, through every fold where a piece of the chain vanishes, the piece of
-                // the other root born there (solver::find_fold_partner), up to k_max_chain pieces. The chain is found
-                // when an anchor lands anywhere on its t-range, so a short piece between two folds (the middle branch
-                // near a cusp) is credited with the chain's probability, not its own ∝ its length.
-                struct Pending {
-                    double t;
-                    solver::Connection root;
-                    int sign;
+                // the other root born there. The chain is found when an anchor lands anywhere on its t-range, so a
+                // short piece between two folds (the middle branch near a cusp) is credited with the chain's
+                // probability, not its own ∝ its length.
+                auto integrate_half = [&](const solver::HalfPiece& half) {
+                    scratch.t.clear(), scratch.value.clear();
+                    for (const solver::PieceNode& node : half.nodes) {
+                        r.position = line.at(node.t);
+                        scratch.t.push_back(node.t);
+                        scratch.value.push_back(exp3(-sigma_t * node.t) * m.sigma_s * connection_radiance(c, medium, r, lp, node.c, stats));
+                    }
+                    solver::HalfIntegral h;
+                    h.value = solver::integrate_half_piece_corrected(scratch.t, scratch.value, half.t_end, half.end, &h.error, sigma_t);
+                    return h;
                 };
-                std::vector<Pending> chain{{s, root, sign}};
-                dvec3 piece(0.0), error(0.0);
-                double t_min = 1e300, t_max = -1e300;
-                for (size_t w = 0; w < chain.size(); ++w) {
-                    const Pending cur = chain[w];
-                    if (w > 0) {
-                        bool dup = false;
-                        for (const solver::TracedPiece& x : found) dup = dup || solver::on_piece(mesh, x, cur.t, cur.root, cur.sign);
-                        if (dup) continue;
-                    }
-                    solver::TracedPiece x;
-                    x.sign = cur.sign;
-                    for (int direction : {-1, 1}) {
-                        solver::HalfPiece& half = scratch.half;
-                        solver::trace_half_piece(mesh, line, lp.y, cur.t, cur.root, direction, c.settings.solver, scratch.trace, half,
-                                                 stats.solver);
-                        scratch.t.clear(), scratch.value.clear();
-                        for (const solver::PieceNode& node : half.nodes) {
-                            r.position = line.at(node.t);
-                            scratch.t.push_back(node.t);
-                            scratch.value.push_back(exp3(-sigma_t * node.t) * m.sigma_s * connection_radiance(c, medium, r, lp, node.c, stats));
-                        }
-                        dvec3 e(0.0);
-                        piece += solver::integrate_half_piece_corrected(scratch.t, scratch.value, half.t_end, half.end, &e, sigma_t);
-                        error += e;
-                        if (direction < 0) {
-                            x.t_min = half.t_end;
-                            x.nodes.assign(half.nodes.rbegin(), half.nodes.rend());
-                        } else {
-                            x.t_max = half.t_end;
-                            x.nodes.insert(x.nodes.end(), half.nodes.begin() + 1, half.nodes.end());
-                        }
-                        Pending next;
-                        if (c.settings.fold_chains && cur.sign != 0 &&
-                            solver::find_fold_partner(mesh, line, lp.y, half, cur.sign, c.settings.solver, next.t, next.root, stats.solver)) {
-                            next.sign = -cur.sign;
-                            // A chain cut here would depend on the piece it was entered from (a bias): counted.
-                            if (chain.size() < k_max_chain) chain.push_back(next);
-                            else ++stats.solver.chains_cut;
-                        }
-                    }
-                    t_min = std::min(t_min, x.t_min), t_max = std::max(t_max, x.t_max);
-                    found.push_back(std::move(x));
-                }
+                const solver::FoldChain chain =
+                    solver::trace_fold_chain(mesh, line, lp.y, s, root, sign, c.settings.solver, scratch.trace, c.settings.fold_chains,
+                                             found, scratch.half, integrate_half, stats.solver);
+                const dvec3 piece = chain.value, error = chain.error;
+                const double t_min = chain.t_min, t_max = chain.t_max;
                 // P(at least one anchor lands on [t_min, t_max]): anchor j is uniform on its stratum of the CDF.
                 const double u0 = pdf.cdf(t_min), u1 = pdf.cdf(t_max);
                 double miss = 1.0;

@@ -293,6 +293,51 @@ bool on_piece(const BoundaryMesh& mesh, const TracedPiece& x, double t, const Co
     return glm::length(root.p - p) <= tol;
 }
 
+FoldChain trace_fold_chain(const BoundaryMesh& mesh, const ReceiverLine& line, const glm::dvec3& l, double t,
+                           const Connection& root, int sign, const SolverOptions& o, const TraceOptions& to,
+                           bool follow_folds, std::vector<TracedPiece>& found, HalfPiece& half,
+                           const std::function<HalfIntegral(const HalfPiece&)>& on_half, SolverStats& stats) {
+    struct Pending {
+        double t;
+        Connection root;
+        int sign;
+    };
+    std::vector<Pending> chain{{t, root, sign}};
+    FoldChain out;
+    for (size_t w = 0; w < chain.size(); ++w) {
+        const Pending cur = chain[w];
+        if (w > 0) {
+            bool dup = false;
+            for (const TracedPiece& x : found) dup = dup || on_piece(mesh, x, cur.t, cur.root, cur.sign);
+            if (dup) continue;
+        }
+        TracedPiece x;
+        x.sign = cur.sign;
+        for (int direction : {-1, 1}) {
+            trace_half_piece(mesh, line, l, cur.t, cur.root, direction, o, to, half, stats);
+            const HalfIntegral h = on_half(half);
+            out.value += h.value, out.error += h.error;
+            if (direction < 0) {
+                x.t_min = half.t_end;
+                x.nodes.assign(half.nodes.rbegin(), half.nodes.rend());
+            } else {
+                x.t_max = half.t_end;
+                x.nodes.insert(x.nodes.end(), half.nodes.begin() + 1, half.nodes.end());
+            }
+            Pending next;
+            if (follow_folds && cur.sign != 0 && find_fold_partner(mesh, line, l, half, cur.sign, o, next.t, next.root, stats)) {
+                next.sign = -cur.sign;
+                if (chain.size() < k_max_chain) chain.push_back(next);
+                else ++stats.chains_cut;
+            }
+        }
+        out.t_min = std::min(out.t_min, x.t_min), out.t_max = std::max(out.t_max, x.t_max);
+        ++out.pieces;
+        found.push_back(std::move(x));
+    }
+    return out;
+}
+
 double fitted_panel_weight(double x) {
     x = std::clamp(x, -40.0, 40.0);
     if (std::abs(x) < 0.5) {

@@ -14,6 +14,7 @@
 #include "shared/layouts.h"
 
 #include <cstdint>
+#include <functional>
 #include <glm/glm.hpp>
 #include <vector>
 
@@ -96,6 +97,42 @@ void trace_half_piece(const BoundaryMesh& mesh, const ReceiverLine& line, const 
 /// partner's connection; false when no root of the other branch is found there.
 bool find_fold_partner(const BoundaryMesh& mesh, const ReceiverLine& line, const glm::dvec3& l, const HalfPiece& h, int sign,
                        const SolverOptions& o, double& t_partner, Connection& partner, SolverStats& stats);
+
+/// Pieces one chain may hold (the entry piece and those reached through folds from it). A bound only, against a
+/// cycle the de-duplication missed: at 8 the bumpy sphere (48², 16 spp) cut 1 chain in 6 648 partners, at 64 none
+/// (`fold_chains_cut` in --stats; the image was the same, the 9th partner lay on a piece already found).
+inline constexpr size_t k_max_chain = 64;
+
+/// A half piece's integral and its quadrature's error estimate (integrate_half_piece_corrected), as the caller of
+/// trace_fold_chain computes them.
+struct HalfIntegral {
+    glm::dvec3 value{0.0}, error{0.0};
+};
+
+/// What trace_fold_chain followed: the chain's t-hull (the union of its pieces' ranges, connected: consecutive pieces
+/// meet at a fold), its number of new pieces and the sums of their halves' integrals.
+struct FoldChain {
+    double t_min = 1e300, t_max = -1e300;
+    size_t pieces = 0;
+    glm::dvec3 value{0.0}, error{0.0};
+};
+
+/// The chain of the root `root` of receiver line.at(t) on branch `sign`: its piece and, when `follow_folds`, through
+/// every fold where a piece of the chain vanishes, the piece of the other root born there (find_fold_partner), and so
+/// on, up to k_max_chain pieces (a partner past that is counted in stats.chains_cut: the chain would depend on its
+/// entry piece). Each half piece is handed to `on_half` as soon as it is traced (the caller integrates it); each new
+/// piece is appended to `found`, and a partner already on a piece of `found` is not followed again. The entry piece
+/// is always followed (the caller checks it against `found`).
+///
+/// The integrating estimator credits the chain with P(an anchor lands on its t-hull), unbiased only if the chain
+/// traced from any of its pieces is the same. It is not: a partner found from one piece often does not find that
+/// piece back (typically a cusp's short middle branch, too short for three nodes), which biases the bumpy sphere's
+/// mean by about +0.12% against the estimator without chains (docs/volume_estimator.md "Fold chains";
+/// RootCurve.DISABLED_FoldChainIsTheSameFromEachOfItsPieces shows it).
+FoldChain trace_fold_chain(const BoundaryMesh& mesh, const ReceiverLine& line, const glm::dvec3& l, double t,
+                           const Connection& root, int sign, const SolverOptions& o, const TraceOptions& to,
+                           bool follow_folds, std::vector<TracedPiece>& found, HalfPiece& half,
+                           const std::function<HalfIntegral(const HalfPiece&)>& on_half, SolverStats& stats);
 
 /// The weights of one exponentially fitted trapezoid: ∫ over a panel of length h of E(s)·g(s), with E exponential
 /// and g linear between the panel's ends, is h·(f_a·A(x) + f_b·B(x)), where f = E·g at the two ends and

@@ -271,4 +271,77 @@ TEST(RootCurve, FoldPartnerIsTheOtherRootBornAtTheFold) {
     EXPECT_GE(partners, 10);
 }
 
+TEST(RootCurve, DISABLED_FoldChainIsTheSameFromEachOfItsPieces) {
+    // KNOWN TO FAIL (disabled; docs/volume_estimator.md "Fold chains"): the integrating estimator credits a chain with
+    // P(an anchor lands on its t-hull), unbiased only if the chain traced from any of its pieces is the same chain.
+    // Eye lines through the bumpy sphere (its bumps make cusps, where chains of several pieces form) under the
+    // committed scene's light: every chain of two or more pieces found from an anchor is traced again from the middle
+    // node of each of its other pieces, with nothing found before, and should have the same pieces. Measured
+    // 2026-12-24: 29 of 52 re-entries find a different chain (mostly one piece: the partner search needs three nodes
+    // of a half and a cusp's middle branch is often shorter than the trace's resolution), and the chains bias the
+    // bumpy sphere's image mean by +0.12% against the estimator without them. Enable it to work on that.
+    const solver::BoundaryMesh mesh = solver::build_boundary_mesh(test::bumpy_sphere_scene(1.5), 0);
+    const glm::dvec3 l(157.0, -2.585, 90.35);
+    Rng rng(23, 0, 2026);
+    int chains = 0, entries = 0, mismatches = 0;
+    struct Ends {
+        double t_min, t_max;
+        int sign;
+    };
+    auto trace = [&](const ReceiverLine& line, double t, const Connection& c, int sign, std::vector<Ends>& pieces,
+                     std::vector<solver::TracedPiece>& found, solver::SolverStats& stats) {
+        found.clear(), pieces.clear();
+        HalfPiece half;
+        const solver::FoldChain chain = solver::trace_fold_chain(mesh, line, l, t, c, sign, {}, {}, true, found, half,
+                                                                 [](const HalfPiece&) { return solver::HalfIntegral{}; }, stats);
+        for (const solver::TracedPiece& x : found) pieces.push_back({x.t_min, x.t_max, x.sign});
+        return chain;
+    };
+    for (int attempt = 0; attempt < 400 && chains < 40; ++attempt) {
+        // A chord of the ball inside the bumps (radius 9.33 at their lowest).
+        glm::dvec3 e[2];
+        for (glm::dvec3& x : e) {
+            glm::dvec3 u(2 * rng.next_double() - 1, 2 * rng.next_double() - 1, 2 * rng.next_double() - 1);
+            x = 9.0 * u / std::max(1.0, glm::length(u));
+        }
+        ReceiverLine line;
+        line.origin = e[0], line.dir = glm::normalize(e[1] - e[0]), line.t_lo = 0, line.t_hi = glm::length(e[1] - e[0]);
+        if (line.t_hi < 4.0) continue;
+        solver::SolverStats stats;
+        std::vector<solver::TracedPiece> found, found2;
+        std::vector<Ends> pieces, again;
+        for (int k = 0; k < 8; ++k) {
+            const double t0 = (k + rng.next_double()) / 8 * line.t_hi;
+            for (const Connection& c : test::connect(mesh, line.at(t0), l)) {
+                const int sign = solver::branch_sign(mesh, c, line.at(t0), l);
+                if (sign == 0) continue;
+                const solver::FoldChain first = trace(line, t0, c, sign, pieces, found, stats);
+                if (first.pieces < 2) continue;
+                ++chains;
+                const std::vector<solver::TracedPiece> entry_pieces = found;
+                for (size_t j = 1; j < entry_pieces.size(); ++j) {
+                    const solver::PieceNode& mid = entry_pieces[j].nodes[entry_pieces[j].nodes.size() / 2];
+                    const solver::FoldChain other = trace(line, mid.t, mid.c, entry_pieces[j].sign, again, found2, stats);
+                    ++entries;
+                    // The ends are found to the trace's resolution (vanished ends bracketed to 1e-5 of the line, from
+                    // nodes that differ with the entry point): 1e-3 of the line is far looser.
+                    const double tol = 1e-3 * line.t_hi;
+                    bool same = other.pieces == first.pieces && std::abs(other.t_min - first.t_min) < tol &&
+                                std::abs(other.t_max - first.t_max) < tol;
+                    for (const Ends& a : pieces) {
+                        bool matched = false;
+                        for (const Ends& b : again)
+                            matched = matched || (a.sign == b.sign && std::abs(a.t_min - b.t_min) < tol && std::abs(a.t_max - b.t_max) < tol);
+                        same = same && matched;
+                    }
+                    mismatches += !same;
+                }
+            }
+        }
+    }
+    std::printf("%d chains of two or more pieces, traced again from %d other entries: %d differ\n", chains, entries, mismatches);
+    EXPECT_GE(chains, 20) << "the lines met too few chains: the test lost its power";
+    EXPECT_EQ(mismatches, 0);
+}
+
 } // namespace snell
