@@ -97,6 +97,36 @@ TEST(GpuIntegrateNoise, QuieterThanPointSamplesAtEqualSpp) {
     EXPECT_LT(noise[1], 0.5 * noise[0]);
 }
 
+TEST(GpuIntegrateNoise, NoNoisierThanTheCpuAtEqualSpp) {
+    // Issue 10 item 3's noise bound: at equal spp the Vulkan twin's two-seed noise within 20% of the CPU's, with the
+    // command line's sampling (Sobol, the split) on a scene where `auto` picks each estimator. Measured 2026-12-24
+    // (lavapipe, f64 root confirmation): sphere_1280 integrate at 24², 8 spp, seeds 1–2: CPU 3.41%, Vulkan 3.64%
+    // (1.07; seeds 3–4: 1.12); cuboctahedron sample at 32², 16 spp: 1.07 (1.02); at 48², 16 spp over seeds 1–4
+    // (tests/bench/vulkan_twin.sh, docs/benchmarks.md §5.1): 0.93 and 0.97. The seeds are fixed, so the test is
+    // deterministic; its bound is the issue's. Before the f64 confirmation, sphere_1280's ratio was 3.5 (ghost roots).
+    struct NoiseCase {
+        const char* scene;
+        int size;
+        uint32_t spp;
+        VolumeEstimator e;
+    };
+    for (const NoiseCase& k : {NoiseCase{"sphere_1280", 24, 8, VolumeEstimator::integrate},
+                               NoiseCase{"cuboctahedron", 32, 16, VolumeEstimator::sample}}) {
+        Scene scene = load_scene(std::string(SNELL_SOURCE_DIR) + "/assets/" + k.scene + ".glb");
+        Image g[2], c[2];
+        for (uint32_t seed : {1u, 2u}) {
+            std::string why;
+            auto gpu = make_gpu(scene, settings(k.size, k.spp, seed, k.e), why);
+            REQUIRE_GPU(gpu, why);
+            g[seed - 1] = gpu->render().mean;
+            c[seed - 1] = cpu::CpuRenderer(scene, settings(k.size, k.spp, seed, k.e)).render().mean;
+        }
+        const double ng = two_seed_noise(g[0], g[1]), nc = two_seed_noise(c[0], c[1]);
+        std::printf("%s: two-seed noise cpu %.4f, vulkan %.4f, ratio %.3f\n", k.scene, nc, ng, ng / nc);
+        EXPECT_LT(ng, 1.2 * nc) << k.scene << ": the Vulkan twin is noisier than the CPU at equal spp";
+    }
+}
+
 TEST(GpuIntegrateNoise, NoFireflyWhereAnEdgeBracketMissed) {
     // The cuboctahedron at 64², 16 spp, seed 1: before the edge bracket's secant was kept inside its bracket, a
     // root leaving through an unowned edge band ended its piece at t = −4.4 and one pixel read 154 against an image
