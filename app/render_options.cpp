@@ -29,6 +29,7 @@ std::vector<OptionSpec> render_option_specs() {
         {"--no-cull-critical", "", "ablation: disable the critical-angle culling test"},
         {"--no-cull-spindle", "", "ablation: disable the spindle culling test"},
         {"--no-cull-hcone", "", "ablation: disable the half-vector cone (interval) culling test"},
+        {"--no-cull-spot", "", "ablation: disable culling by a spot light's cone (CPU and Vulkan; the image is the same)"},
         {"--threads", "N", "CPU worker threads (default: all cores)"},
     };
 }
@@ -73,6 +74,7 @@ RenderSettings parse_render_settings(const Command& cmd, Scene& scene) {
     s.solver.cull_critical = !cmd.has("--no-cull-critical");
     s.solver.cull_spindle = !cmd.has("--no-cull-spindle");
     s.solver.cull_hcone = !cmd.has("--no-cull-hcone");
+    s.solver.cull_spot = !cmd.has("--no-cull-spot");
     s.threads = uint32_t(cmd.get_int("--threads", 0, 0, 1024));
     if (cmd.has("--light")) {
         if (scene.lights.empty()) throw UsageError("--light: the scene has no light to move");

@@ -94,6 +94,7 @@ std::string stats_json(const RenderSettings& s, const RenderResult& r, const std
     kv("triangles_culled", "{\"plane_sidedness\": " + std::to_string(v.triangles_culled[0]) + ", \"hcone\": " +
                                std::to_string(v.triangles_culled[1]) + ", \"spindle\": " + std::to_string(v.triangles_culled[2]) +
                                ", \"critical\": " + std::to_string(v.triangles_culled[3]) + "}");
+    kv("spot_culled", std::to_string(v.spot_culled));
     kv("triangles_solved", std::to_string(v.triangles_solved));
     kv("triangles_excluded", std::to_string(v.triangles_excluded));
     kv("newton_1d_iterations", std::to_string(v.newton_1d_iterations));

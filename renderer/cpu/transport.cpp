@@ -62,7 +62,11 @@ dvec3 receive_walter(const TransportContext& c, uint32_t medium, const Receiver&
     for (const Light& light : c.scene->lights) {
         LightPoint lp = sample_light(light, mesh.bound_center, mesh.bound_radius, rng);
         ++stats.receivers;
-        solver::find_connections(mesh, r.position, lp.y, c.settings.solver, scratch.connections, stats.solver, lp.at_infinity);
+        // A spot's cone culls what it cannot reach: the roots left out have falloff 0, so the sum is the same.
+        // (integrate_segment cannot: its roots are followed along the segment, on into the cone.)
+        const solver::SpotCone cone{light.direction, light.outer_cone};
+        solver::find_connections(mesh, r.position, lp.y, c.settings.solver, scratch.connections, stats.solver, lp.at_infinity,
+                                 lp.spot && c.settings.solver.cull_spot ? &cone : nullptr);
         stats.connections += scratch.connections.size();
         for (const solver::Connection& k : scratch.connections) sum += connection_radiance(c, medium, r, lp, k, stats);
     }

@@ -61,7 +61,7 @@ struct GpuRenderer::Impl {
                               uint32_t(scene->triangles.size()));
         f.solver = glm::vec4(float(1e-5 * data.scale), float(settings.solver.d_eff_min), float(settings.solver.heuristic_kappa),
                              float(settings.solver.heuristic_depth));
-        f.scales = glm::vec4(float(data.scale), 0, 0, 0);
+        f.scales = glm::vec4(float(data.scale), settings.solver.cull_spot ? 1.0f : 0.0f, 0, 0);
         frame.upload(&f, sizeof f);
     }
 
@@ -341,6 +341,8 @@ GpuCounters GpuRenderer::read_counters() {
     c.visible = raw[SNELL_COUNTER_VISIBLE];
     c.leaks = raw[SNELL_COUNTER_LEAKS];
     c.stack_overflows = raw[SNELL_COUNTER_STACK_OVERFLOW];
+    c.nodes = raw[SNELL_COUNTER_NODES];
+    c.triangles = raw[SNELL_COUNTER_TRIANGLES];
     c.root_overflows = raw[SNELL_COUNTER_ROOT_OVERFLOW];
     c.pieces = raw[SNELL_COUNTER_PIECES];
     c.piece_nodes = raw[SNELL_COUNTER_PIECE_NODES];
@@ -385,6 +387,8 @@ RenderResult GpuRenderer::render(const ProgressFn& progress, const std::atomic<b
     r.stats.connections_visible = c.visible;
     r.stats.path_leaks = c.leaks;
     r.stats.solver.stack_overflows = c.stack_overflows;
+    r.stats.solver.nodes_visited = c.nodes;
+    r.stats.solver.triangles_tested = c.triangles;
     r.stats.solver.root_overflows = c.root_overflows;
     r.stats.solver.pieces_traced = c.pieces;
     r.stats.solver.piece_nodes = c.piece_nodes;

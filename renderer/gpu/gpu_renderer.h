@@ -22,6 +22,8 @@ struct GpuCounters {
     uint64_t visible = 0;
     uint64_t leaks = 0;
     uint64_t stack_overflows = 0;
+    uint64_t nodes = 0;           ///< position–normal tree nodes tested (SolverStats::nodes_visited)
+    uint64_t triangles = 0;       ///< boundary triangles tested (SolverStats::triangles_tested)
     uint64_t root_overflows = 0;  ///< roots a receiver's full list (SNELL_MAX_CONNECTIONS) could not take (lost, reported)
     uint64_t pieces = 0;          ///< integrate: half pieces traced
     uint64_t piece_nodes = 0;     ///< integrate: nodes on them beyond the anchors

@@ -4,6 +4,8 @@
 
 #include "gpu/solver_data.h"
 
+#include <cmath>
+
 namespace snell::gpu {
 
 namespace {
@@ -20,7 +22,9 @@ void update_gpu_lights_and_media(const Scene& scene, GpuSceneData& d) {
         if (l.at_infinity()) g.position_radius = v4(-l.direction, 0.0);  // ω_L, towards the light
         if (l.type == LightType::spot) {
             const glm::dvec2 so = spot_scale_offset(l);
-            g.spot_cone = glm::vec4(float(so.x), float(so.y), 0.0f, 0.0f);
+            // zw: the spot-cone cull's limit θ_outer + slack as cosine and sine, in f64 (lib/solver/cull.glsl).
+            const double limit = std::min(l.outer_cone + double(gpu_layout::SNELL_SPOT_CULL_SLACK), 3.141592653589793);
+            g.spot_cone = glm::vec4(float(so.x), float(so.y), float(std::cos(limit)), float(std::sin(limit)));
         }
         d.lights.push_back(g);
     }

@@ -343,6 +343,7 @@ void SolverStats::merge(const SolverStats& o) {
     nodes_visited += o.nodes_visited;
     for (int i = 0; i < 4; ++i) nodes_culled[i] += o.nodes_culled[i], triangles_culled[i] += o.triangles_culled[i];
     stack_overflows += o.stack_overflows;
+    spot_culled += o.spot_culled;
     triangles_tested += o.triangles_tested;
     triangles_solved += o.triangles_solved;
     triangles_excluded += o.triangles_excluded;

@@ -30,10 +30,15 @@ struct Query {
     FusedCull fused;
 };
 
-/// Per-triangle culls (fused_cull.h): plane sidedness, critical-angle cone, H-cone, exact spindle.
-bool triangle_survives(Query& q, const SolverTriangle& t) {
-    ++q.stats.triangles_tested;
-    if (t.sliver) return false;
+/// The spot-cone cull (cull.h), after the refraction culls: counted in SolverStats::spot_culled.
+bool spot_culls(Query& q, const glm::dvec3& center, double radius) {
+    if (!q.frame.spot || !cull_spot_cone(q.frame, center, radius)) return false;
+    ++q.stats.spot_culled;
+    return true;
+}
+
+/// Per-triangle culls (fused_cull.h): plane sidedness, critical-angle cone, H-cone, exact spindle; then the spot cone.
+bool refraction_culls_pass(Query& q, const SolverTriangle& t) {
     if (q.index_matched) {
         if (q.o.cull_sidedness && cull_plane_sidedness(q.frame, t)) return ++q.stats.triangles_culled[0], false;
         return true;
@@ -57,6 +62,12 @@ bool triangle_survives(Query& q, const SolverTriangle& t) {
     return false;
 }
 
+bool triangle_survives(Query& q, const SolverTriangle& t) {
+    ++q.stats.triangles_tested;
+    if (t.sliver) return false;
+    return refraction_culls_pass(q, t) && !spot_culls(q, t.center, t.radius);
+}
+
 /// One node test in the counters: visited, and culled by which test.
 void count_node(SolverStats& stats, Culled c) {
     ++stats.nodes_visited;
@@ -70,9 +81,8 @@ void count_node(SolverStats& stats, Culled c) {
 }
 
 /// Node culls (fused_cull.h): the spindle's capsule, the slab, cone sidedness, critical angle, the spindle's cone,
-/// H-cone. The traversal below runs the same tests two nodes at a time (cull_node_fused2).
-bool node_survives(Query& q, const PnNode& n) {
-    ++q.stats.nodes_visited;
+/// H-cone; then the spot cone. The traversal below runs the same tests two nodes at a time (cull_node_fused2).
+bool node_passes_culls(Query& q, const PnNode& n) {
     if (q.index_matched) {
         SphereView sv = view_sphere(q.frame, n.center, n.radius);
         if (q.o.cull_sidedness && cull_cone_sidedness(sv, n.cone)) return ++q.stats.nodes_culled[0], false;
@@ -99,6 +109,11 @@ bool node_survives(Query& q, const PnNode& n) {
     default: ++q.stats.nodes_culled[3]; break;
     }
     return false;
+}
+
+bool node_survives(Query& q, const PnNode& n) {
+    ++q.stats.nodes_visited;
+    return node_passes_culls(q, n) && !spot_culls(q, n.center, n.radius);
 }
 
 /// Solves triangle `index`, which has passed the culls.
@@ -140,7 +155,9 @@ void solve_leaf(Query& q, const PnNode& n) {
         ++q.stats.triangles_tested;
         if (lanes[i]->sliver) continue;
         switch (verdict[i]) {
-        case Culled::none: solve_survivor(q, n.first + i); break;
+        case Culled::none:
+            if (!spot_culls(q, lanes[i]->center, lanes[i]->radius)) solve_survivor(q, n.first + i);
+            break;
         case Culled::plane: ++q.stats.triangles_culled[0]; break;
         case Culled::hcone: ++q.stats.triangles_culled[1]; break;
         case Culled::spindle: ++q.stats.triangles_culled[2]; break;
@@ -212,7 +229,7 @@ bool build_connection(const BoundaryMesh& mesh, uint32_t triangle, const Root& r
 }
 
 void find_connections(const BoundaryMesh& mesh, const glm::dvec3& v, const glm::dvec3& l, const SolverOptions& o,
-                      std::vector<Connection>& out, SolverStats& stats, bool l_at_infinity) {
+                      std::vector<Connection>& out, SolverStats& stats, bool l_at_infinity, const SpotCone* spot) {
     out.clear();
     ++stats.queries;
     if (mesh.triangles.empty()) return;
@@ -227,6 +244,7 @@ void find_connections(const BoundaryMesh& mesh, const glm::dvec3& v, const glm::
     q.tq.l_at_infinity = l_at_infinity;
     q.tq.sigma = mesh.eta > 1 ? 1.0 : -1.0;
     q.tq.eps_len = tol::length_rel * mesh.scale;
+    if (spot && !l_at_infinity) set_spot_cone(q.frame, *spot, q.tq.eps_len);
     if (!l_at_infinity && glm::length(l - v) < q.tq.eps_len) return;
 
     if (!o.use_tree) {
@@ -271,7 +289,10 @@ void find_connections(const BoundaryMesh& mesh, const glm::dvec3& v, const glm::
                 cull_node_fused4(q.fused, lanes, verdict);
                 if (count == 3) cull_node_fused2(q.fused, *lanes[4], *lanes[5], verdict + 4);
                 if (count == 4) cull_node_fused4(q.fused, lanes + 4, verdict + 4);
-                for (int i = 0; i < 2 * count; ++i) count_node(stats, verdict[i]);
+                for (int i = 0; i < 2 * count; ++i) {
+                    count_node(stats, verdict[i]);
+                    if (verdict[i] == Culled::none && spot_culls(q, lanes[i]->center, lanes[i]->radius)) verdict[i] = Culled::spot;
+                }
                 for (int i = 2 * count - 1; i >= 0; --i)
                     if (verdict[i] == Culled::none) stack[sp++] = ids[i];
                 continue;
@@ -280,6 +301,10 @@ void find_connections(const BoundaryMesh& mesh, const glm::dvec3& v, const glm::
             cull_node_fused2(q.fused, mesh.nodes[n.left], mesh.nodes[n.right], verdict);
             count_node(stats, verdict[0]);
             count_node(stats, verdict[1]);
+            for (int i = 0; i < 2; ++i) {
+                const PnNode& child = mesh.nodes[i == 0 ? n.left : n.right];
+                if (verdict[i] == Culled::none && spot_culls(q, child.center, child.radius)) verdict[i] = Culled::spot;
+            }
             if (verdict[1] == Culled::none) stack[sp++] = n.right;
             if (verdict[0] == Culled::none) stack[sp++] = n.left;
         }

@@ -2,6 +2,7 @@
 #include "solver/cull.h"
 
 #include "core/math.h"
+#include "shared/layouts.h"
 #include "solver/solver_types.h"
 
 #include <algorithm>
@@ -85,6 +86,19 @@ CullFrame make_cull_frame(const glm::dvec3& v, const glm::dvec3& l, double eta, 
         f.spindle_r = f.spindle_c = f.rho_max = std::numeric_limits<double>::infinity();
     }
     return f;
+}
+
+void set_spot_cone(CullFrame& f, const SpotCone& s, double eps_len) {
+    f.spot = true;
+    f.spot_axis = s.axis;
+    // The slack is an angle added to θ_outer (not only ε_ang on its cosine): a root culled here is then more than the
+    // slack beyond the cone, where the falloff's argument cos θ·scale + offset is below 0 by far more than either
+    // twin's rounding of it (shared/layouts.h).
+    const double limit = s.outer + double(gpu_layout::SNELL_SPOT_CULL_SLACK);
+    f.spot_cos = std::cos(limit), f.spot_sin = std::sin(limit);
+    if (limit >= k_pi) f.spot_cos = -1, f.spot_sin = 0;  // a cone past π: nothing lies outside it
+    f.band_abs = eps_len;
+    f.band_rel = 10.0 * tol::gauss_newton;  // band_width() of triangle_solve.cpp
 }
 
 SphereView view_sphere(const CullFrame& f, const glm::dvec3& center, double radius) {
@@ -197,6 +211,22 @@ bool cull_half_vector_cone(const CullFrame& f, const SphereView& s, const Normal
 bool cull_plane_sidedness(const CullFrame& f, const SolverTriangle& t) {
     const glm::dvec3 to_l = f.l_at_infinity ? f.l : f.l - t.p0;  // L above the plane, or ω_L pointing out of it
     return !(glm::dot(to_l, t.ng) > 0 && glm::dot(f.v - t.p0, t.ng) < 0);
+}
+
+bool cull_spot_cone(const CullFrame& f, const glm::dvec3& center, double radius) {
+    if (!f.spot || f.spot_cos <= -1) return false;
+    // A root of a triangle in the sphere lies within its ownership band β of the triangle, and a root it merged with
+    // (de-duplication, 2β) within 3β of that: 4β, with β taken at the sphere's far side, holds both (β grows with
+    // |V − P| by band_rel ≤ 1e-4, so the band's own growth over 4β is far inside the fourth β).
+    const double beta = std::max(f.band_abs, f.band_rel * (glm::length(f.v - center) + radius));
+    const double r = radius + 4 * beta;
+    const glm::dvec3 d = center - f.l;
+    const double dist = glm::length(d);
+    if (dist <= r) return false;  // L inside the widened sphere: directions towards it cover the whole sphere
+    // Every P in the sphere is seen from L within θ_s = asin(r/|C − L|) of the centre's direction.
+    const double sin_s = r / dist;
+    const Angle sphere = angle_cs(std::sqrt(std::max(0.0, 1 - sin_s * sin_s)), sin_s);
+    return angle_exceeds(d / dist, f.spot_axis, angle_cs(f.spot_cos, f.spot_sin) + sphere);
 }
 
 } // namespace snell::solver

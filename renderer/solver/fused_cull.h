@@ -36,7 +36,7 @@ inline CosSin operator+(const CosSin& a, const CosSin& b) {
 inline bool angle_exceeds(double dot, const CosSin& limit) { return !limit.full && dot < limit.c - tol::angle; }
 
 /// Which test culled (the order the fused tests run in; connect.cpp maps them onto SolverStats' counters).
-enum class Culled { none = 0, sidedness, critical, spindle, hcone, plane };
+enum class Culled { none = 0, sidedness, critical, spindle, hcone, plane, spot };  ///< spot: connect.cpp's spot cone
 
 /// Per-query constants of the fused tests.
 struct FusedCull {

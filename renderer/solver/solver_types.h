@@ -39,6 +39,7 @@ struct SolverOptions {
     bool cull_critical = true;        ///< critical-angle cone, §6.3
     bool cull_spindle = true;         ///< spindle capsule / exact sphere test, §6.4
     bool cull_hcone = true;           ///< half-vector cone ("interval") test, §6.5
+    bool cull_spot = true;            ///< a spot light's outer cone (cull_spot_cone; both back ends, images identical)
     Oracle oracle = Oracle::heuristic;
     int heuristic_depth = 3;          ///< D_H: the spec's 4 tuned to 3 (recall 100% on every test set, half the
                                       ///< cost on coarse curved meshes, within the GPU loop budget)
@@ -57,6 +58,7 @@ struct SolverStats {
     uint64_t stack_overflows = 0;
     uint64_t triangles_tested = 0;            ///< triangles reaching the per-triangle tests
     uint64_t triangles_culled[4] = {0, 0, 0, 0}; ///< by plane sidedness, hcone, spindle, critical
+    uint64_t spot_culled = 0;                 ///< nodes and triangles outside a spot light's cone (cull_spot_cone)
     uint64_t triangles_solved = 0;
     uint64_t triangles_excluded = 0;          ///< of those solved, proven root-free before any oracle (root_exclusion.h)
     uint64_t newton_1d_iterations = 0;

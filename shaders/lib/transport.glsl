@@ -19,6 +19,7 @@ struct LightPoint {
     bool spot;        ///< the spot falloff applies to the direction P − y of each root
     vec3 spot_axis;   ///< spot: unit direction of travel
     vec2 spot_cone;   ///< spot: the falloff's scale and offset (GpuLight::spot_cone)
+    vec2 spot_limit;  ///< spot: cos and sin of the cone cull's limit θ_outer + slack (GpuLight::spot_cone.zw)
 };
 
 /// KHR_lights_punctual's spot falloff for the unit direction w in which light leaves the light (snell::spot_falloff).
@@ -42,6 +43,7 @@ LightPoint sample_light(GpuLight l, vec4 bound, inout Rng rng) {
     p.spot = kind == SNELL_LIGHT_SPOT;
     p.spot_axis = l.direction_kind.xyz;
     p.spot_cone = l.spot_cone.xy;
+    p.spot_limit = l.spot_cone.zw;
     float radius = l.position_radius.w;
     if (!k_sphere_lights || !(radius > 0.0)) return p;
     vec3 to_b = bound.xyz - p.y;
@@ -137,7 +139,10 @@ vec3 receive_walter(uint medium, Receiver r, inout Rng rng) {
         g_loop += 1u + k_loop_sites_find_connections;
         LightPoint lp = sample_light(lights[li], m.bound, rng);
         g_receivers++;
-        uint n = find_connections(medium, r.position, lp.y, frame.solver.y, lp.at_infinity);
+        // A spot's cone culls what it cannot reach: the roots left out have falloff 0, so the sum is the same
+        // (integrate_segment cannot: its roots are followed along the segment, on into the cone).
+        SpotCone cone = SpotCone(lp.spot && frame.scales.y > 0.5, lp.spot_axis, lp.spot_limit.x, lp.spot_limit.y);
+        uint n = find_connections(medium, r.position, lp.y, frame.solver.y, lp.at_infinity, cone);
         for (uint k = 0u; k < n; ++k) {
             g_loop++;
             sum += connection_radiance(medium, r, lp, g_connections[k]);
@@ -242,7 +247,7 @@ vec3 receive(uint medium, Receiver r, inout Rng rng) {
 /// The medium segment that `integrate` is following roots along (piece_node_value's context).
 uint g_piece_medium = 0u;
 vec3 g_piece_origin = vec3(0.0), g_piece_dir = vec3(0.0, 0.0, 1.0);
-LightPoint g_piece_light = LightPoint(vec3(0.0), vec3(0.0), vec3(0.0), false, false, false, vec3(0.0), vec2(0.0));
+LightPoint g_piece_light = LightPoint(vec3(0.0), vec3(0.0), vec3(0.0), false, false, false, vec3(0.0), vec2(0.0), vec2(0.0));
 
 /// The integrand of a piece at its node (t, c): Tr(0, t)·σ_s·(what c carries to the volume receiver at t).
 vec3 piece_node_value(float t, Connection c) {

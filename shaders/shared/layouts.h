@@ -82,7 +82,8 @@ struct GpuLight {
                           ///< the unit ω_L towards the light (minus its direction of travel), w 0
     vec4 intensity;       ///< xyz: radiant intensity I (W/sr), or a directional light's irradiance E (W/m²); w: 0
     vec4 direction_kind;  ///< xyz: spot, directional: unit world direction of travel; w: SNELL_LIGHT_* as a float
-    vec4 spot_cone;       ///< spot: x, y the glTF falloff's scale and offset, clamp(cos θ·x + y, 0, 1)²; zw: 0
+    vec4 spot_cone;       ///< spot: x, y the glTF falloff's scale and offset, clamp(cos θ·x + y, 0, 1)²; z, w the cosine
+                          ///< and sine of θ_outer + SNELL_SPOT_CULL_SLACK (the spot-cone cull's limit)
 };
 
 /// Per-render constants. 128 bytes.
@@ -94,7 +95,7 @@ struct GpuFrame {
     uvec4 size;           ///< x: width, y: height, z: light count, w: medium count
     uvec4 params;         ///< x: seed, y: max specular depth, z: volume samples per eye sample, w: triangle count
     vec4 solver;          ///< x: eps_len (1e-5·S of the largest boundary... per medium scale below), y: d_eff_min, z: κ_H, w: D_H
-    vec4 scales;          ///< x: scene scale S, yzw: unused
+    vec4 scales;          ///< x: scene scale S, y: 1 = cull by spot cones (SolverOptions::cull_spot), zw: unused
 };
 
 /// Per-dispatch constants (push constants). 32 bytes.
@@ -113,6 +114,17 @@ SNELL_CONST(uint, SNELL_TRI_SLIVER, 2u)
 SNELL_CONST(uint, SNELL_SURFACE_OPAQUE, 0u)
 SNELL_CONST(uint, SNELL_SURFACE_BOUNDARY, 1u)
 SNELL_CONST(uint, SNELL_SURFACE_PANE, 2u)
+/// Connections one receiver's query keeps, on both back ends (renderer/solver/connect.h k_max_connections, the
+/// GLSL solver's g_roots[] and g_connections[]); more are counted (SolverStats::root_overflows,
+/// SNELL_COUNTER_ROOT_OVERFLOW). Under a sun the bumpy sphere's bumps focus the beam onto up to 12 roots per receiver
+/// (tests/parity/connect_parity_test.cpp); 8, the Vulkan list's size until issue 14, lost the roots past it.
+SNELL_CONST(uint, SNELL_MAX_CONNECTIONS, 16u)
+/// The spot-cone cull's slack (radians, added to the outer cone's half-angle θ_outer; renderer/solver/cull.h
+/// cull_spot_cone and lib/solver/cull.glsl): a node or triangle is culled only when every root it can hold is this far
+/// outside the cone, where cos θ ≤ cos(θ_outer + 1e-3) lies ≥ 1e-3·sin θ_outer + 5e-7 below cos θ_outer — beyond the
+/// f32 rounding of the falloff's argument (~3e-7: the dot of two rounded unit vectors and the f32 scale and offset)
+/// for any θ_outer, so a culled root's falloff is exactly 0 on both back ends. It costs 0.06° of the cone.
+SNELL_CONST(float, SNELL_SPOT_CULL_SLACK, 1e-3f)
 /// The most thin panes one visibility ray passes; a ray that meets more is blocked (the CPU's k_max_pane_crossings).
 SNELL_CONST(uint, SNELL_MAX_PANE_CROSSINGS, 8u)
 SNELL_CONST(uint, SNELL_MEDIUM_INNER_VISIBILITY, 1u)

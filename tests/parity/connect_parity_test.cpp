@@ -82,6 +82,8 @@ struct Agreement {
     int receivers = 0, agree = 0, grazing = 0, edge = 0, fold = 0, close = 0, overflow = 0, unexplained = 0, nan = 0;
     uint32_t root_overflows = 0;  ///< the shader's count of roots its full list could not take
     int cpu_roots = 0, gpu_roots = 0;
+    size_t most_cpu_roots = 0, most_gpu_roots = 0;  ///< the most roots one receiver had
+    uint64_t cpu_root_overflows = 0;                ///< roots the CPU's full list (k_max_connections) could not take
     double worst_p = 0, worst_d = 0, worst_t = 0;
     uint32_t max_loop = 0, budget_hits = 0;
     uint32_t max_consumed = 0;    ///< largest share of lavapipe's limit measured by the probe (serial runs)
@@ -91,7 +93,10 @@ struct Agreement {
     std::vector<std::vector<glm::dvec3>> roots;  ///< the f32 roots per receiver (to compare runs)
 };
 
-constexpr uint32_t k_connect_stride = 1 + 4 * 8 + 1;  // header, 8 connections of 4 slots, the probe slot
+/// The shader's list: SNELL_MAX_CONNECTIONS connections per receiver (the CPU's k_max_connections, the same constant).
+constexpr uint32_t k_gpu_max_connections = gpu_layout::SNELL_MAX_CONNECTIONS;
+static_assert(k_gpu_max_connections == solver::k_max_connections, "one root cap for both back ends");
+constexpr uint32_t k_connect_stride = 1 + 4 * k_gpu_max_connections + 1;  // header, the connections' 4 slots each, the probe slot
 
 /// lavapipe's limit consumed by the parity shader around a case that runs no loop (the rng mode): the masked passes
 /// through every other mode's loop sites. A case's consumption is bounded by its g_loop plus this.
@@ -177,7 +182,7 @@ void compare_receiver(const Query& q, const solver::BoundaryMesh& mesh, const te
         a.accounting_violations += probe.y > probe.x + base;
     }
     std::vector<GpuConnection> gpu;
-    uint32_t n = std::min(res.u(i, 0).x, 8u);
+    uint32_t n = std::min(res.u(i, 0).x, k_gpu_max_connections);
     for (uint32_t k = 0; k < n; ++k) {
         glm::vec4 pd = res.f(i, 1 + 4 * int(k)), nt = res.f(i, 2 + 4 * int(k)), legs = res.f(i, 3 + 4 * int(k));
         GpuConnection g{glm::dvec3(glm::vec3(pd)), pd.w, nt.w, legs.x, legs.z, res.u(i, 4 + 4 * int(k)).y};
@@ -189,6 +194,8 @@ void compare_receiver(const Query& q, const solver::BoundaryMesh& mesh, const te
     for (const GpuConnection& g : gpu) a.roots.back().push_back(g.p);
     ++a.receivers;
     a.cpu_roots += int(cpu.size()), a.gpu_roots += int(gpu.size());
+    a.most_cpu_roots = std::max(a.most_cpu_roots, cpu.size()), a.most_gpu_roots = std::max(a.most_gpu_roots, gpu.size());
+    a.cpu_root_overflows += stats.root_overflows;
     // A match: within 1e-4·S. The f32 Gauss–Newton stops at |F| ≲ 1e-5, which pins P to ~1e-5·d_V/σ (σ the
     // curvature-and-distance factor of J, O(1) on these meshes), and P's coordinates carry ~1e-7·|P|.
     const double tol = 1e-4 * mesh.scale;
@@ -221,9 +228,10 @@ void compare_receiver(const Query& q, const solver::BoundaryMesh& mesh, const te
     //  * fold: two roots of the receiver (either list) within 2% of S, where roots merge at a caustic (det J → 0)
     //    and neither precision resolves them reliably;
     //  * receiver close to the boundary (d_V < 1e-2·S: the sub-triangle and ε_len regime of §10);
-    //  * root overflow: f64 found more than the shader's list holds (SNELL_MAX_CONNECTIONS = 8; the CPU keeps 16) and
-    //    f32 kept a full list, the rest counted in SNELL_COUNTER_ROOT_OVERFLOW (checked in compare_scene). Seen only
-    //    under a sun on the bumpy sphere, whose bumps focus a collimated beam onto up to 12 roots per receiver.
+    //  * root overflow: f64 found more than the shader's list holds (SNELL_MAX_CONNECTIONS = 16, the CPU's cap too)
+    //    and f32 kept a full list, the rest counted in SNELL_COUNTER_ROOT_OVERFLOW (checked in compare_scene). At 8
+    //    it was seen under a sun on the bumpy sphere, whose bumps focus a collimated beam onto up to 12 roots per
+    //    receiver; at 16 the test requires that it never happens.
     bool grazing = false, edge = false, fold = false, close = false;
     auto classify = [&](const glm::dvec3& p, double cos_l, double d_v, uint32_t tri, bool gpu_tri) {
         grazing |= cos_l < 0.05;
@@ -244,7 +252,7 @@ void compare_receiver(const Query& q, const solver::BoundaryMesh& mesh, const te
         for (size_t y = x + 1; y < cpu.size(); ++y) fold |= glm::length(cpu[x].p - cpu[y].p) < 0.02 * mesh.scale;
     for (size_t x = 0; x < gpu.size(); ++x)
         for (size_t y = x + 1; y < gpu.size(); ++y) fold |= glm::length(gpu[x].p - gpu[y].p) < 0.02 * mesh.scale;
-    const bool overflow = gpu.size() == 8 && cpu.size() > 8;
+    const bool overflow = gpu.size() == k_gpu_max_connections && cpu.size() > k_gpu_max_connections;
     if (overflow) ++a.overflow;
     else if (grazing) ++a.grazing;
     else if (edge) ++a.edge;
@@ -269,8 +277,9 @@ void summarize(const SceneCase& sc, bool serial, uint32_t base, Agreement& a) {
                 a.receivers, a.agree,
                 100.0 * a.agree / std::max(1, a.receivers), a.grazing, a.edge, a.fold, a.close, a.overflow, a.root_overflows,
                 a.unexplained);
-    std::printf("  %-28s roots f64 %d, f32 %d; worst matched |ΔP|/S %.2e, |ΔD|/D %.2e, |ΔT| %.2e; max g_loop %u, budget hits %u",
-                "", a.cpu_roots, a.gpu_roots, a.worst_p, a.worst_d, a.worst_t, a.max_loop, a.budget_hits);
+    std::printf("  %-28s roots f64 %d, f32 %d (at most %zu and %zu per receiver); worst matched |ΔP|/S %.2e, |ΔD|/D %.2e, |ΔT| %.2e; max g_loop %u, budget hits %u",
+                "", a.cpu_roots, a.gpu_roots, a.most_cpu_roots, a.most_gpu_roots, a.worst_p, a.worst_d, a.worst_t, a.max_loop,
+                a.budget_hits);
     if (serial) std::printf("; lavapipe limit consumed at most %u (harness %u), accounting violations %d", a.max_consumed, base,
                             a.accounting_violations);
     std::printf("\n");
@@ -399,8 +408,11 @@ TEST(ConnectParity, CommittedMeshesAgreePerReceiver) {
         // 99.5% of receivers have the same roots; the rest are the explained hard cases listed above.
         EXPECT_GE(a.agree, int(std::ceil(0.995 * a.receivers))) << sc.file;
         EXPECT_EQ(a.unexplained, 0) << sc.file;
-        // A root lost to the shader's full list is counted, never silent.
+        // A root lost to the shader's full list is counted, never silent; and with 16 none is lost, on either back
+        // end (the sun on the bumpy sphere reaches 12 roots at one receiver, past the 8 the shader kept before).
         EXPECT_GE(a.root_overflows, uint32_t(a.overflow)) << sc.file;
+        EXPECT_EQ(a.root_overflows, 0u) << sc.file << ": the shader lost roots to its full list";
+        EXPECT_EQ(a.cpu_root_overflows, 0u) << sc.file << ": the CPU lost roots to its full list";
         EXPECT_EQ(a.budget_hits, 0u) << sc.file << ": an invocation ran out of its loop budget";
         // g_loop (plus the harness's own masked loops) bounds what lavapipe really counted, so no loop was cut short
         // without the shader knowing.
@@ -431,7 +443,7 @@ std::vector<std::pair<glm::dvec3, uint32_t>> gpu_roots_of(test::ParityRunner& ru
     cases.f(c, 1, glm::vec4(glm::vec3(l), 0.0f));
     test::ParityResults res = runner.run(ParityMode::connect, cases, k_connect_stride, 1, false);
     std::vector<std::pair<glm::dvec3, uint32_t>> out;
-    for (uint32_t k = 0; k < std::min(res.u(0, 0).x, 8u); ++k)
+    for (uint32_t k = 0; k < std::min(res.u(0, 0).x, k_gpu_max_connections); ++k)
         out.emplace_back(glm::dvec3(glm::vec3(res.f(0, 1 + 4 * int(k)))), res.u(0, 4 + 4 * int(k)).y);
     return out;
 }

@@ -9,6 +9,7 @@
 
 #include <cstdio>
 #include <gtest/gtest.h>
+#include <tuple>
 
 namespace snell {
 
@@ -71,6 +72,37 @@ TEST(GpuSpotLight, ConeCoveringTheBoundaryEqualsThePointLightAndAwayIsBlack) {
     EXPECT_EQ(s.mean.rgb, p.mean.rgb);
     ASSERT_TRUE(test::checked_gpu_render(test::with_spot(point, 0.25, 0.5, true), settings(16, 2, 6), away, why)) << why;
     EXPECT_EQ(test::image_mean(away.mean), 0.0);
+}
+
+TEST(GpuSpotLight, ConeCullLeavesTheImageUnchangedAndCulls) {
+    // lib/solver/cull.glsl's cull_spot_cone leaves out only roots whose f32 falloff is exactly 0: the same image bit for
+    // bit with and without it (SolverOptions::cull_spot, GpuFrame::scales.y); the narrow spot culls (fewer nodes and
+    // triangles tested on the device), the covering one culls nothing.
+    const Scene point = load_scene(k_assets + "teapot.glb");
+    for (const auto& [inner, outer, culls] : {std::tuple{0.25, 0.5, true}, std::tuple{1.5, 2.0, false}}) {
+        const Scene spot = test::with_spot(point, inner, outer);
+        RenderSettings s = settings(16, 2, 12);
+        RenderResult on, off;
+        std::string why;
+        bool ok = test::checked_gpu_render(spot, s, on, why);
+        REQUIRE_GPU(ok ? &on : nullptr, why);
+        s.solver.cull_spot = false;
+        ASSERT_TRUE(test::checked_gpu_render(spot, s, off, why)) << why;
+        const solver::SolverStats& a = on.stats.solver;
+        const solver::SolverStats& b = off.stats.solver;
+        std::printf("teapot spot outer %.2f on Vulkan: nodes %llu -> %llu, triangles tested %llu -> %llu\n", outer,
+                    (unsigned long long)b.nodes_visited, (unsigned long long)a.nodes_visited,
+                    (unsigned long long)b.triangles_tested, (unsigned long long)a.triangles_tested);
+        EXPECT_GT(test::image_mean(on.mean), 0.0);
+        EXPECT_EQ(on.mean.rgb, off.mean.rgb) << "outer " << outer;
+        if (culls) {
+            EXPECT_LT(a.nodes_visited, b.nodes_visited);
+            EXPECT_LT(a.triangles_tested, b.triangles_tested);
+        } else {
+            EXPECT_EQ(a.nodes_visited, b.nodes_visited);
+            EXPECT_EQ(a.triangles_tested, b.triangles_tested);
+        }
+    }
 }
 
 } // namespace snell

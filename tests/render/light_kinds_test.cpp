@@ -9,6 +9,7 @@
 
 #include <cstdio>
 #include <gtest/gtest.h>
+#include <tuple>
 
 namespace snell {
 
@@ -95,6 +96,39 @@ TEST(SpotLight, NarrowConeDarkensWhatItLeavesOut) {
     const Scene away = test::with_spot(point, 0.25, 0.5, true);
     for (Method m : {Method::walter, Method::naive})
         EXPECT_EQ(test::image_mean(render(away, 16, 2, 9, VolumeEstimator::sample, m).mean), 0.0) << method_name(m);
+}
+
+TEST(SpotLight, ConeCullLeavesTheImageUnchangedAndCulls) {
+    // The spot-cone cull (solver::cull_spot_cone) leaves out only roots whose falloff is exactly 0, so the image is the
+    // same bit for bit with and without it; for the narrow spot it culls (fewer nodes visited and triangles tested), for
+    // the cone covering the boundary it culls nothing.
+    const Scene point = load_scene(k_assets + "teapot.glb");
+    for (const auto& [inner, outer, culls] : {std::tuple{0.25, 0.5, true}, std::tuple{1.5, 2.0, false}}) {
+        const Scene spot = test::with_spot(point, inner, outer);
+        RenderSettings s;
+        s.width = s.height = 16, s.spp = 4, s.seed = 11, s.volume_estimator = VolumeEstimator::sample;
+        RenderResult on = cpu::CpuRenderer(spot, s).render();
+        s.solver.cull_spot = false;
+        RenderResult off = cpu::CpuRenderer(spot, s).render();
+        const solver::SolverStats& a = on.stats.solver;
+        const solver::SolverStats& b = off.stats.solver;
+        std::printf("teapot spot outer %.2f: nodes %llu -> %llu, triangles tested %llu -> %llu, spot culled %llu\n", outer,
+                    (unsigned long long)b.nodes_visited, (unsigned long long)a.nodes_visited,
+                    (unsigned long long)b.triangles_tested, (unsigned long long)a.triangles_tested,
+                    (unsigned long long)a.spot_culled);
+        EXPECT_GT(test::image_mean(on.mean), 0.0);
+        EXPECT_EQ(on.mean.rgb, off.mean.rgb) << "outer " << outer;
+        EXPECT_EQ(b.spot_culled, 0u);
+        if (culls) {
+            EXPECT_GT(a.spot_culled, 0u);
+            EXPECT_LT(a.nodes_visited, b.nodes_visited);
+            EXPECT_LT(a.triangles_tested, b.triangles_tested);
+        } else {
+            EXPECT_EQ(a.spot_culled, 0u);
+            EXPECT_EQ(a.nodes_visited, b.nodes_visited);
+            EXPECT_EQ(a.triangles_tested, b.triangles_tested);
+        }
+    }
 }
 
 } // namespace snell

@@ -9,6 +9,7 @@
 //   uint n = find_connections(medium, v, l);          // results in g_connections[0 .. n-1]
 //   uint n = find_connections(medium, v, l, d_eff_min);  // with the effective-distance clamp of §8.6 (counted)
 //   uint n = find_connections(medium, v, w_l, d_eff_min, true);  // a light at infinity in the unit direction w_l
+//   uint n = find_connections(medium, v, l, d_eff_min, false, spot);  // culling what a spot's cone cannot reach
 //
 // Every loop here stops when loop_budget_left() turns false (counted once per invocation in
 // counters[SNELL_COUNTER_BUDGET_HITS]); g_loop then bounds lavapipe's count for the invocation when the caller's
@@ -48,20 +49,21 @@ bool segment_hits_plane(SolverTriangle t, vec3 v, vec3 l, bool l_at_infinity, ou
     return true;
 }
 
-/// Per-triangle culls in the order of §6.6: plane sidedness, H-cone, exact spindle, critical-angle cone.
+/// Per-triangle culls in the order of §6.6: plane sidedness, H-cone, exact spindle, critical-angle cone; then a spot
+/// light's cone.
 bool triangle_survives(CullFrame frame, SolverTriangle t, bool index_matched) {
     ++g_solver_triangles;
     if (t.sliver) return false;
     if (cull_plane_sidedness(frame, t)) return false;
-    if (index_matched) return true;
+    if (index_matched) return !cull_spot_cone(frame, t.center, t.radius);
     SphereView sv = view_sphere(frame, t.center, t.radius);
     if (cull_half_vector_cone(frame, sv, t.cone)) return false;
     if (cull_spindle_exact(frame, t.center, t.radius)) return false;
     if (cull_critical_angle(frame, sv, t.cone)) return false;
-    return true;
+    return !cull_spot_cone(frame, t.center, t.radius);
 }
 
-/// Node culls in the order of §6.6: cone sidedness, critical angle, spindle, H-cone.
+/// Node culls in the order of §6.6: cone sidedness, critical angle, spindle, H-cone; then a spot light's cone.
 bool node_survives(CullFrame frame, GpuPnNode n, bool index_matched) {
     ++g_solver_nodes;
     vec3 center = pn_node_center(n);
@@ -75,12 +77,13 @@ bool node_survives(CullFrame frame, GpuPnNode n, bool index_matched) {
         float reach = 2.0 * (length(center - frame.v) + radius);
         vec3 far_end = frame.l_at_infinity ? frame.v + reach * frame.l : frame.l;
         float slack = tol_angle * (frame.l_at_infinity ? reach : frame.ell);
-        return !(point_segment_distance(center, frame.v, far_end) > radius * (1.0 + 1e-5) + slack);
+        if (point_segment_distance(center, frame.v, far_end) > radius * (1.0 + 1e-5) + slack) return false;
+        return !cull_spot_cone(frame, center, radius);
     }
     if (cull_critical_angle(frame, sv, cone)) return false;
     if (cull_spindle_node(frame, sv, center, radius)) return false;
     if (cull_half_vector_cone(frame, sv, cone)) return false;
-    return true;
+    return !cull_spot_cone(frame, center, radius);
 }
 
 /// Solves triangle `index` (global into solver_tris[]), appending to g_roots. The C++ solve() also runs the culls;
@@ -169,8 +172,10 @@ bool build_connection(SolverTriangle t, Root r, vec3 v, vec3 l, bool l_at_infini
 
 /// Finds the connections from receiver `v` (inside medium `medium`) to light point `l` (outside), or with
 /// `l_at_infinity` to a light at infinity in the unit direction `l`, into g_connections and returns their number.
-/// D below η²·d_eff_min² is clamped to it and counted (§8.6; 0 = off; point lights only).
-uint find_connections(uint medium, vec3 v, vec3 l, float d_eff_min, bool l_at_infinity) {
+/// D below η²·d_eff_min² is clamped to it and counted (§8.6; 0 = off; point lights only). An active `spot` (a spot
+/// light at l) culls what its cone cannot reach: only roots whose falloff is exactly 0 are left out (not for roots
+/// that are followed beyond their receiver: integrate's pieces run on into the cone).
+uint find_connections(uint medium, vec3 v, vec3 l, float d_eff_min, bool l_at_infinity, SpotCone spot) {
     solver_loop_sites(k_loop_sites_find_connections);
     g_root_count = 0u;
     GpuMedium m = media[medium];
@@ -179,6 +184,7 @@ uint find_connections(uint medium, vec3 v, vec3 l, float d_eff_min, bool l_at_in
     bool index_matched = k_index_matched && (m.range.w & SNELL_MEDIUM_INDEX_MATCHED) != 0u;
     CullFrame frame = make_cull_frame(v, l, eta, l_at_infinity);
     TriangleQuery tq = TriangleQuery(v, l, eta, eta > 1.0 ? 1.0 : -1.0, m.scale.y, l_at_infinity);
+    set_spot_cone(frame, spot, tq.eps_len);
     if (!l_at_infinity && length(l - v) < tq.eps_len) return 0u;
 
     // Two phases per batch, in the CPU's order: the traversal culls nodes and triangles and collects the survivors,
@@ -229,6 +235,9 @@ uint find_connections(uint medium, vec3 v, vec3 l, float d_eff_min, bool l_at_in
     return count;
 }
 
+uint find_connections(uint medium, vec3 v, vec3 l, float d_eff_min, bool l_at_infinity) {
+    return find_connections(medium, v, l, d_eff_min, l_at_infinity, k_no_spot);
+}
 uint find_connections(uint medium, vec3 v, vec3 l, float d_eff_min) { return find_connections(medium, v, l, d_eff_min, false); }
 uint find_connections(uint medium, vec3 v, vec3 l) { return find_connections(medium, v, l, 0.0, false); }
 

@@ -1,6 +1,6 @@
 // Conservative culling tests for tree nodes and triangles (method.md §6), GLSL twin of renderer/solver/cull.cpp:
-// sidedness, critical-angle cone, spindle and half-vector cone. Each returns true when NO valid path V–P–L can
-// have P inside the bounded set; every threshold carries the slack ε_ang (tol_angle), so f32 rounding never
+// sidedness, critical-angle cone, spindle and half-vector cone, and a spot light's outer cone. Each returns true when
+// NO valid path V–P–L can have P inside the bounded set (the spot cone's: none that carries light); every threshold carries the slack ε_ang (tol_angle), so f32 rounding never
 // culls a real root. Angles are held as cosine and sine (no trigonometry per test), as on the CPU.
 #ifndef SNELL_SOLVER_CULL_GLSL
 #define SNELL_SOLVER_CULL_GLSL
@@ -27,7 +27,20 @@ struct CullFrame {
     float ell;          ///< |L − V| (0 for a light at infinity: the spindle tests use the cone from V instead)
     vec3 axis;          ///< (L − V)/ℓ
     vec3 mid;           ///< (V + L)/2
+    // A spot light's outer cone (set_spot_cone; `spot` false for every other light).
+    bool spot;
+    vec3 spot_axis;     ///< unit direction of travel of the spot's light
+    float spot_cos, spot_sin;  ///< cos and sin of θ_outer + SNELL_SPOT_CULL_SLACK (f64 on the host, GpuLight::spot_cone.zw)
+    float band_abs, band_rel;  ///< a root's ownership band β = max(band_abs, band_rel·|V − P|) (triangle_solve.glsl)
 };
+
+/// A spot light's outer cone as the culls see it (C++ solver::SpotCone, here with its limit's cosine and sine).
+struct SpotCone {
+    bool on;            ///< false: no spot-cone cull (another kind of light, or SolverOptions::cull_spot off)
+    vec3 axis;          ///< unit direction of travel
+    float cos_limit, sin_limit;  ///< θ_outer + SNELL_SPOT_CULL_SLACK
+};
+const SpotCone k_no_spot = SpotCone(false, vec3(0.0, 0.0, -1.0), -1.0, 0.0);
 
 /// Angles of a bounding sphere seen from V and L (method.md §6.1).
 struct SphereView {
@@ -87,7 +100,17 @@ CullFrame make_cull_frame(vec3 v, vec3 l, float eta, bool l_at_infinity) {
         f.ell = 0.0, f.axis = l, f.mid = v;
         f.spindle_r = f.spindle_c = f.rho_max = 3.0e38;
     }
+    f.spot = false, f.spot_axis = vec3(0.0, 0.0, -1.0), f.spot_cos = -1.0, f.spot_sin = 0.0;
+    f.band_abs = 0.0, f.band_rel = 0.0;
     return f;
+}
+
+/// Arms the spot-cone cull of frame f (whose L is the spot's position); eps_len is the query's ε_len (the band's floor).
+void set_spot_cone(inout CullFrame f, SpotCone s, float eps_len) {
+    f.spot = s.on && !f.l_at_infinity;
+    f.spot_axis = s.axis, f.spot_cos = s.cos_limit, f.spot_sin = s.sin_limit;
+    f.band_abs = eps_len;
+    f.band_rel = 10.0 * tol_gauss_newton;  // band_width() of triangle_solve.glsl
 }
 
 CullFrame make_cull_frame(vec3 v, vec3 l, float eta) { return make_cull_frame(v, l, eta, false); }
@@ -201,6 +224,22 @@ bool cull_half_vector_cone(CullFrame f, SphereView s, NormalCone cone) {
 bool cull_plane_sidedness(CullFrame f, SolverTriangle t) {
     vec3 to_l = f.l_at_infinity ? f.l : f.l - t.p0;  // L above the plane, or ω_L pointing out of it
     return !(dot(to_l, t.ng) > 0.0 && dot(f.v - t.p0, t.ng) < 0.0);
+}
+
+/// Spot cone (issue 14 item 2, the C++ cull_spot_cone): the sphere widened by 4β (a root's ownership band and the
+/// de-duplication radius, β at the sphere's far side) lies beyond θ_outer + SNELL_SPOT_CULL_SLACK of the spot's axis
+/// seen from L, so every root it holds has a spot falloff of exactly 0. The slack (shared/layouts.h) is an angle,
+/// far above the f32 rounding of this test and of the falloff; the sine is rounded up as in view_sphere.
+bool cull_spot_cone(CullFrame f, vec3 center, float radius) {
+    if (!f.spot || f.spot_cos <= -1.0) return false;
+    float beta = max(f.band_abs, f.band_rel * (length(f.v - center) + radius));
+    float r = radius + 4.0 * beta;
+    vec3 d = center - f.l;
+    float dist = length(d);
+    if (dist <= r) return false;
+    float sin_s = min(1.0, r / dist * (1.0 + 4.0 * k_float_epsilon));
+    Angle sphere = angle_cs(sqrt((1.0 - sin_s) * (1.0 + sin_s)), sin_s);
+    return angle_exceeds(d / dist, f.spot_axis, angle_add(angle_cs(f.spot_cos, f.spot_sin), sphere));
 }
 
 #endif

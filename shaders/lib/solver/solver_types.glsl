@@ -13,11 +13,8 @@
 #define SNELL_F64 0
 #endif
 
-/// Connections kept per query (the CPU keeps 16; at most 3 occur per receiver on the bumpy sphere, method.md §4.7).
-/// More are counted in counters[SNELL_COUNTER_ROOT_OVERFLOW].
-#ifndef SNELL_MAX_CONNECTIONS
-#define SNELL_MAX_CONNECTIONS 8
-#endif
+// Connections kept per query: SNELL_MAX_CONNECTIONS of shared/layouts.h (16, as on the CPU: one constant for both).
+// More are counted in counters[SNELL_COUNTER_ROOT_OVERFLOW].
 
 /// One valid refraction path V–P–L through one boundary triangle (twin of solver::Connection).
 struct Connection {
