@@ -78,7 +78,8 @@ TEST(GpuSpotLight, ConeCullLeavesTheImageUnchangedAndCulls) {
     // lib/solver/cull.glsl's cull_spot_cone leaves out only roots whose f32 falloff is exactly 0: the same image bit for
     // bit with and without it (SolverOptions::cull_spot, GpuFrame::scales.y); the narrow spot culls (fewer nodes and
     // triangles tested on the device), the covering one culls nothing.
-    const Scene point = load_scene(k_assets + "teapot.glb");
+    // sphere_1280: small triangles, so a narrow cone leaves whole subtrees out (the teapot's 12-triangle box has none).
+    const Scene point = load_scene(k_assets + "sphere_1280.glb");
     for (const auto& [inner, outer, culls] : {std::tuple{0.25, 0.5, true}, std::tuple{1.5, 2.0, false}}) {
         const Scene spot = test::with_spot(point, inner, outer);
         RenderSettings s = settings(16, 2, 12);
@@ -90,7 +91,7 @@ TEST(GpuSpotLight, ConeCullLeavesTheImageUnchangedAndCulls) {
         ASSERT_TRUE(test::checked_gpu_render(spot, s, off, why)) << why;
         const solver::SolverStats& a = on.stats.solver;
         const solver::SolverStats& b = off.stats.solver;
-        std::printf("teapot spot outer %.2f on Vulkan: nodes %llu -> %llu, triangles tested %llu -> %llu\n", outer,
+        std::printf("sphere_1280 spot outer %.2f on Vulkan: nodes %llu -> %llu, triangles tested %llu -> %llu\n", outer,
                     (unsigned long long)b.nodes_visited, (unsigned long long)a.nodes_visited,
                     (unsigned long long)b.triangles_tested, (unsigned long long)a.triangles_tested);
         EXPECT_GT(test::image_mean(on.mean), 0.0);

@@ -102,7 +102,8 @@ TEST(SpotLight, ConeCullLeavesTheImageUnchangedAndCulls) {
     // The spot-cone cull (solver::cull_spot_cone) leaves out only roots whose falloff is exactly 0, so the image is the
     // same bit for bit with and without it; for the narrow spot it culls (fewer nodes visited and triangles tested), for
     // the cone covering the boundary it culls nothing.
-    const Scene point = load_scene(k_assets + "teapot.glb");
+    // sphere_1280: small triangles, so a narrow cone leaves whole subtrees out (the teapot's 12-triangle box has none).
+    const Scene point = load_scene(k_assets + "sphere_1280.glb");
     for (const auto& [inner, outer, culls] : {std::tuple{0.25, 0.5, true}, std::tuple{1.5, 2.0, false}}) {
         const Scene spot = test::with_spot(point, inner, outer);
         RenderSettings s;
@@ -112,7 +113,7 @@ TEST(SpotLight, ConeCullLeavesTheImageUnchangedAndCulls) {
         RenderResult off = cpu::CpuRenderer(spot, s).render();
         const solver::SolverStats& a = on.stats.solver;
         const solver::SolverStats& b = off.stats.solver;
-        std::printf("teapot spot outer %.2f: nodes %llu -> %llu, triangles tested %llu -> %llu, spot culled %llu\n", outer,
+        std::printf("sphere_1280 spot outer %.2f: nodes %llu -> %llu, triangles tested %llu -> %llu, spot culled %llu\n", outer,
                     (unsigned long long)b.nodes_visited, (unsigned long long)a.nodes_visited,
                     (unsigned long long)b.triangles_tested, (unsigned long long)a.triangles_tested,
                     (unsigned long long)a.spot_culled);
