@@ -79,8 +79,12 @@ TEST(GpuSpotLight, ConeCullLeavesTheImageUnchangedAndCulls) {
     // bit with and without it (SolverOptions::cull_spot, GpuFrame::scales.y); the narrow spot culls (fewer nodes and
     // triangles tested on the device), the covering one culls nothing.
     // sphere_1280: small triangles, so a narrow cone leaves whole subtrees out (the teapot's 12-triangle box has none).
+    // Narrow: 0.25 of the angle with_spot's bounding sphere subtends (its radius is the box's half-diagonal, √3 times
+    // the sphere's), 0.107 rad from 4.2 away, so the cone lights a disc of about half the sphere's radius. At 0.5 the
+    // cone (0.215 rad) left out only a ring 0.027 rad wide inside the sphere's 0.243: triangles (0.021 rad) fit in it,
+    // leaves of four (0.031 rad and more) never did, so no node could be culled.
     const Scene point = load_scene(k_assets + "sphere_1280.glb");
-    for (const auto& [inner, outer, culls] : {std::tuple{0.25, 0.5, true}, std::tuple{1.5, 2.0, false}}) {
+    for (const auto& [inner, outer, culls] : {std::tuple{0.1, 0.25, true}, std::tuple{1.5, 2.0, false}}) {
         const Scene spot = test::with_spot(point, inner, outer);
         RenderSettings s = settings(16, 2, 12);
         RenderResult on, off;
