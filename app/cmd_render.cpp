@@ -10,6 +10,7 @@
 #include "cpu/volume_choice.h"
 #include "gpu/gpu_renderer.h"
 #include "scene/gltf_loader.h"
+#include "solver/connect.h"
 
 #include <cstdio>
 #include <filesystem>
@@ -96,6 +97,11 @@ int run_render(int argc, char** argv, int first) {
         settings = renderer.settings();
         result = renderer.render(report, interrupted);
     }
+    // Both backends keep SNELL_MAX_CONNECTIONS (16) roots per receiver query; a root past them is lost (never seen on
+    // the committed scenes: the bumpy sphere reaches 12).
+    if (result.stats.solver.root_overflows)
+        std::fprintf(stderr, "snell render: warning: %llu roots were lost to a receiver's full list of %u (root_overflows)\n",
+                     (unsigned long long)result.stats.solver.root_overflows, unsigned(solver::k_max_connections));
 
     if (result.spp == 0) {
         std::fprintf(stderr, "snell render: interrupted before the first pass completed; nothing written\n");
