@@ -9,6 +9,7 @@
 
 #include <cstdio>
 #include <gtest/gtest.h>
+#include <tuple>
 
 namespace snell {
 
@@ -71,6 +72,42 @@ TEST(GpuSpotLight, ConeCoveringTheBoundaryEqualsThePointLightAndAwayIsBlack) {
     EXPECT_EQ(s.mean.rgb, p.mean.rgb);
     ASSERT_TRUE(test::checked_gpu_render(test::with_spot(point, 0.25, 0.5, true), settings(16, 2, 6), away, why)) << why;
     EXPECT_EQ(test::image_mean(away.mean), 0.0);
+}
+
+TEST(GpuSpotLight, ConeCullLeavesTheImageUnchangedAndCulls) {
+    // lib/solver/cull.glsl's cull_spot_cone leaves out only roots whose f32 falloff is exactly 0: the same image bit for
+    // bit with and without it (SolverOptions::cull_spot, GpuFrame::scales.y); the narrow spot culls (fewer nodes and
+    // triangles tested on the device), the covering one culls nothing.
+    // sphere_1280: small triangles, so a narrow cone leaves whole subtrees out (the teapot's 12-triangle box has none).
+    // Narrow: 0.25 of the angle with_spot's bounding sphere subtends (its radius is the box's half-diagonal, √3 times
+    // the sphere's), 0.107 rad from 4.2 away, so the cone lights a disc of about half the sphere's radius. At 0.5 the
+    // cone (0.215 rad) left out only a ring 0.027 rad wide inside the sphere's 0.243: triangles (0.021 rad) fit in it,
+    // leaves of four (0.031 rad and more) never did, so no node could be culled.
+    const Scene point = load_scene(k_assets + "sphere_1280.glb");
+    for (const auto& [inner, outer, culls] : {std::tuple{0.1, 0.25, true}, std::tuple{1.5, 2.0, false}}) {
+        const Scene spot = test::with_spot(point, inner, outer);
+        RenderSettings s = settings(16, 2, 12);
+        RenderResult on, off;
+        std::string why;
+        bool ok = test::checked_gpu_render(spot, s, on, why);
+        REQUIRE_GPU(ok ? &on : nullptr, why);
+        s.solver.cull_spot = false;
+        ASSERT_TRUE(test::checked_gpu_render(spot, s, off, why)) << why;
+        const solver::SolverStats& a = on.stats.solver;
+        const solver::SolverStats& b = off.stats.solver;
+        std::printf("sphere_1280 spot outer %.2f on Vulkan: nodes %llu -> %llu, triangles tested %llu -> %llu\n", outer,
+                    (unsigned long long)b.nodes_visited, (unsigned long long)a.nodes_visited,
+                    (unsigned long long)b.triangles_tested, (unsigned long long)a.triangles_tested);
+        EXPECT_GT(test::image_mean(on.mean), 0.0);
+        EXPECT_EQ(on.mean.rgb, off.mean.rgb) << "outer " << outer;
+        if (culls) {
+            EXPECT_LT(a.nodes_visited, b.nodes_visited);
+            EXPECT_LT(a.triangles_tested, b.triangles_tested);
+        } else {
+            EXPECT_EQ(a.nodes_visited, b.nodes_visited);
+            EXPECT_EQ(a.triangles_tested, b.triangles_tested);
+        }
+    }
 }
 
 } // namespace snell
