@@ -164,6 +164,36 @@ inline Culled cull_node_fused(const FusedCull& k, const PnNode& n) {
     return Culled::none;
 }
 
+#if defined(__SSE2__)
+/// cull_node_fused2's last step: each lane's verdict from the masks of its tests (all ones where a test culls),
+/// combined in cull_node_fused's order and each test only where cull_node_fused runs it: the capsule and the slab
+/// everywhere, the cone tests on lanes whose sphere contains neither V nor L (`contains`), and those that need a
+/// normal cone (sidedness, critical, H-cone) only where that cone is narrower than the whole sphere (angle < π).
+inline void fused2_verdicts(const FusedCull& k, const PnNode& a, const PnNode& b, __m128d contains, __m128d capsule,
+                            __m128d slab, __m128d side, __m128d crit, __m128d spin, __m128d hc, Culled out[2]) {
+    const __m128d zero = _mm_setzero_pd();
+    const __m128d any_normal = _mm_cmpge_pd(_mm_set_pd(b.cone.angle, a.cone.angle), _mm_set1_pd(k_pi));
+    const __m128d cones = _mm_andnot_pd(contains, _mm_cmpeq_pd(zero, zero));  // lanes whose cone tests may cull
+    const __m128d with_normal = _mm_andnot_pd(any_normal, cones);
+    const int m_capsule = k.spindle ? _mm_movemask_pd(capsule) : 0;
+    const int m_slab = k.sidedness ? _mm_movemask_pd(slab) : 0;
+    const int m_side = k.sidedness ? _mm_movemask_pd(_mm_and_pd(side, with_normal)) : 0;
+    const int m_crit = k.critical ? _mm_movemask_pd(_mm_and_pd(crit, with_normal)) : 0;
+    const int m_spin = k.spindle ? _mm_movemask_pd(_mm_and_pd(spin, cones)) : 0;
+    const int m_hc = k.hcone ? _mm_movemask_pd(_mm_and_pd(hc, with_normal)) : 0;
+    for (int i = 0; i < 2; ++i) {
+        const int bit = 1 << i;
+        out[i] = (m_capsule & bit)  ? Culled::spindle
+                 : (m_slab & bit)   ? Culled::sidedness
+                 : (m_side & bit)   ? Culled::sidedness
+                 : (m_crit & bit)   ? Culled::critical
+                 : (m_spin & bit)   ? Culled::spindle
+                 : (m_hc & bit)     ? Culled::hcone
+                                    : Culled::none;
+    }
+}
+#endif
+
 /// cull_node_fused on two nodes at once, one per SSE2 lane (x86-64 always has SSE2; elsewhere the scalar test per
 /// node). Every lane runs every test, without branches (they would mispredict on culling decisions anyway), and
 /// combines them in cull_node_fused's order. The operations are the scalar ones in the same order, IEEE-rounded
@@ -253,26 +283,7 @@ inline void cull_node_fused2(const FusedCull& k, const PnNode& a, const PnNode& 
     const __m128d hdot = _mm_mul_pd(_mm_set1_pd(-k.sigma), dot3(chx, chy, chz, ax, ay, az));
     const __m128d hc = _mm_andnot_pd(past_pi, _mm_and_pd(_mm_cmpgt_pd(len2, r_h2),
                                                          _mm_cmplt_pd(hdot, _mm_sub_pd(limit, _mm_set1_pd(tol::angle * (k.eta + 1))))));
-    // Combined in cull_node_fused's order.
-    const __m128d any_normal = _mm_cmpge_pd(pair(a.cone.angle, b.cone.angle), _mm_set1_pd(k_pi));
-    const __m128d cones = _mm_andnot_pd(contains, _mm_cmpeq_pd(zero, zero));  // lanes whose cone tests may cull
-    const __m128d with_normal = _mm_andnot_pd(any_normal, cones);
-    const int m_capsule = k.spindle ? _mm_movemask_pd(capsule) : 0;
-    const int m_slab = k.sidedness ? _mm_movemask_pd(slab) : 0;
-    const int m_side = k.sidedness ? _mm_movemask_pd(_mm_and_pd(side, with_normal)) : 0;
-    const int m_crit = k.critical ? _mm_movemask_pd(_mm_and_pd(crit, with_normal)) : 0;
-    const int m_spin = k.spindle ? _mm_movemask_pd(_mm_and_pd(spin, cones)) : 0;
-    const int m_hc = k.hcone ? _mm_movemask_pd(_mm_and_pd(hc, with_normal)) : 0;
-    for (int i = 0; i < 2; ++i) {
-        const int bit = 1 << i;
-        out[i] = (m_capsule & bit)  ? Culled::spindle
-                 : (m_slab & bit)   ? Culled::sidedness
-                 : (m_side & bit)   ? Culled::sidedness
-                 : (m_crit & bit)   ? Culled::critical
-                 : (m_spin & bit)   ? Culled::spindle
-                 : (m_hc & bit)     ? Culled::hcone
-                                    : Culled::none;
-    }
+    fused2_verdicts(k, a, b, contains, capsule, slab, side, crit, spin, hc, out);
 #else
     out[0] = cull_node_fused(k, a), out[1] = cull_node_fused(k, b);
 #endif
