@@ -19,6 +19,8 @@ packages=(
     # sanitizers and libFuzzer: the asan and tsan presets build with clang; libclang-rt-14-dev holds the ASan, UBSan,
     # TSan and libFuzzer runtimes
     clang libclang-rt-14-dev
+    # formatting: tests/style/format.sh (run by tests/ci.sh) checks the C++ against .clang-format with version 14
+    clang-format
 )
 
 missing=()

@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# The whole test suite, exactly as CI runs it (after ./setup.sh): the release build with every test layer, then
+# The whole test suite, exactly as CI runs it (after ./setup.sh): the C++ formatting check (first, so that a
+# formatting slip fails in seconds), the release build with every test layer, then
 # under ASan + UBSan (clang) the unit and robustness layers (the bounded libFuzzer runs, the parity and GPU renderer
 # tests under the validation layer) and reduced solver and render layers, then the multi-threaded CPU renderer
 # under ThreadSanitizer. Each stage prints its wall time.
@@ -11,6 +12,9 @@ jobs=$(nproc)
 export SNELL_REQUIRE_VULKAN=1
 start=$SECONDS
 stage() { echo "== [$((SECONDS - start)) s] $*"; }
+
+stage "formatting: every tracked C++ file clang-formatted (fix: tests/style/format.sh --fix)"
+tests/style/format.sh --check
 
 stage "release build and full suite"
 cmake --preset release
