@@ -19,7 +19,8 @@ Command::Command(std::string name, std::string synopsis, std::string description
 bool Command::parse(int argc, char** argv, int first) {
     for (int i = first; i < argc; ++i) {
         std::string arg = argv[i];
-        if (arg.size() > 1 && arg[0] == '-' && !(arg.size() > 1 && (std::isdigit((unsigned char)arg[1]) || arg[1] == '.'))) {
+        if (arg.size() > 1 && arg[0] == '-' &&
+            !(arg.size() > 1 && (std::isdigit((unsigned char)arg[1]) || arg[1] == '.'))) {
             std::string key = arg, value;
             bool inline_value = false;
             auto eq = arg.find('=');
@@ -27,7 +28,9 @@ bool Command::parse(int argc, char** argv, int first) {
             const OptionSpec* spec = nullptr;
             for (const OptionSpec& o : m_options)
                 if (o.name == key) spec = &o;
-            if (!spec) throw UsageError("unknown option '" + key + "' for 'snell " + m_name + "' (see snell " + m_name + " --help)");
+            if (!spec)
+                throw UsageError("unknown option '" + key + "' for 'snell " + m_name + "' (see snell " + m_name +
+                                 " --help)");
             if (key == "--help") {
                 std::fputs(help().c_str(), stdout);
                 return false;
@@ -49,8 +52,8 @@ bool Command::parse(int argc, char** argv, int first) {
     if (m_positionals.size() < m_min_pos || m_positionals.size() > m_max_pos) {
         std::string expected;
         for (const auto& p : m_positional_names) expected += " " + p;
-        throw UsageError("'snell " + m_name + "' expects" + (expected.empty() ? " no arguments" : expected) +
-                         " (got " + std::to_string(m_positionals.size()) + " arguments)");
+        throw UsageError("'snell " + m_name + "' expects" + (expected.empty() ? " no arguments" : expected) + " (got " +
+                         std::to_string(m_positionals.size()) + " arguments)");
     }
     return true;
 }
@@ -119,7 +122,8 @@ std::pair<int, int> parse_size(const std::string& option, const std::string& tex
     long h = std::strtol(text.c_str() + x + 1, &end, 10);
     ok = ok && *end == '\0';
     if (!ok || w < 1 || h < 1 || w > max_side || h > max_side)
-        throw UsageError(option + " must be WxH with 1 <= W, H <= " + std::to_string(max_side) + ", got '" + text + "'");
+        throw UsageError(option + " must be WxH with 1 <= W, H <= " + std::to_string(max_side) + ", got '" + text +
+                         "'");
     return {int(w), int(h)};
 }
 
@@ -138,4 +142,4 @@ std::vector<double> parse_vec3(const std::string& option, const std::string& tex
     return v;
 }
 
-} // namespace snell::app
+}  // namespace snell::app

@@ -58,4 +58,4 @@ std::pair<int, int> parse_size(const std::string& option, const std::string& tex
 /// Parses "X,Y,Z".
 std::vector<double> parse_vec3(const std::string& option, const std::string& text);
 
-} // namespace snell::app
+}  // namespace snell::app

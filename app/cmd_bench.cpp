@@ -18,33 +18,37 @@ std::vector<std::string> split_list(const std::string& s) {
     return out;
 }
 
-} // namespace
+}  // namespace
 
 int run_bench(int argc, char** argv, int first) {
-    Command cmd("bench", "[options]",
-                "Speed against error. For each scene: a converged CPU walter reference (cached under OUT/cache with its\n"
-                "settings and the scene's hash), then for each backend and method a sweep of sample counts recording wall\n"
-                "time, samples/s, relative RMSE and 1 - SSIM against it, and the component ablations of the paper (no\n"
-                "hierarchy, each culling test off, the guaranteed oracle). Writes OUT/bench.csv, OUT/SCENE.svg (+ .png when\n"
-                "ImageMagick is installed) and OUT/summary.md with time-to-1% and time-to-5% and each method's ratio to\n"
-                "walter. The seven paper analogues by default; --quick finishes in under two minutes.",
-                {
-                    {"--scenes", "LIST", "comma-separated asset names or paths (default: the seven W09 analogues and their sphere-light variants)"},
-                    {"--out", "DIR", "output folder (default ./snell-bench)"},
-                    {"--quick", "", "a smoke run: two small scenes at 32x32, few samples (CI)"},
-                    {"--backends", "LIST", "vulkan,cpu (default both; vulkan is skipped with a note when no device exists)"},
-                    {"--methods", "LIST", "walter,naive,pathtrace (default all; pathtrace only where the scene has a sphere light)"},
-                    {"--size", "WxH", "image size (default 128x128)"},
-                    {"--reference-spp", "N", "samples per pixel of the reference (default 1024)"},
-                    {"--max-spp", "N", "largest sample count of a sweep (powers of two; default 256)"},
-                    {"--curve-seconds", "S", "time budget of each curve (default 120)"},
-                    {"--ablation-spp", "N", "samples per pixel of each ablation render (default 8)"},
-                    {"--no-ablations", "", "skip the component ablations"},
-                    {"--volume-samples", "K", "distance samples per medium segment (default 1)"},
-                    {"--configs", "LIST", "walter's settings side by side: round1 (sample, independent; the baseline build's) and converging (the defaults now: Sobol, split depth 1 and the auto volume estimator); default both"},
-                    {"--device", "NAME|INDEX", "Vulkan device"},
-                },
-                {}, 0, 0);
+    Command cmd(
+        "bench", "[options]",
+        "Speed against error. For each scene: a converged CPU walter reference (cached under OUT/cache with its\n"
+        "settings and the scene's hash), then for each backend and method a sweep of sample counts recording wall\n"
+        "time, samples/s, relative RMSE and 1 - SSIM against it, and the component ablations of the paper (no\n"
+        "hierarchy, each culling test off, the guaranteed oracle). Writes OUT/bench.csv, OUT/SCENE.svg (+ .png when\n"
+        "ImageMagick is installed) and OUT/summary.md with time-to-1% and time-to-5% and each method's ratio to\n"
+        "walter. The seven paper analogues by default; --quick finishes in under two minutes.",
+        {
+            {"--scenes", "LIST",
+             "comma-separated asset names or paths (default: the seven W09 analogues and their sphere-light variants)"},
+            {"--out", "DIR", "output folder (default ./snell-bench)"},
+            {"--quick", "", "a smoke run: two small scenes at 32x32, few samples (CI)"},
+            {"--backends", "LIST", "vulkan,cpu (default both; vulkan is skipped with a note when no device exists)"},
+            {"--methods", "LIST",
+             "walter,naive,pathtrace (default all; pathtrace only where the scene has a sphere light)"},
+            {"--size", "WxH", "image size (default 128x128)"},
+            {"--reference-spp", "N", "samples per pixel of the reference (default 1024)"},
+            {"--max-spp", "N", "largest sample count of a sweep (powers of two; default 256)"},
+            {"--curve-seconds", "S", "time budget of each curve (default 120)"},
+            {"--ablation-spp", "N", "samples per pixel of each ablation render (default 8)"},
+            {"--no-ablations", "", "skip the component ablations"},
+            {"--volume-samples", "K", "distance samples per medium segment (default 1)"},
+            {"--configs", "LIST",
+             "walter's settings side by side: round1 (sample, independent; the baseline build's) and converging (the defaults now: Sobol, split depth 1 and the auto volume estimator); default both"},
+            {"--device", "NAME|INDEX", "Vulkan device"},
+        },
+        {}, 0, 0);
     if (!cmd.parse(argc, argv, first)) return k_exit_ok;
     BenchOptions o;
     o.assets_dir = std::string(SNELL_ASSETS_DIR);
@@ -57,8 +61,17 @@ int run_bench(int argc, char** argv, int first) {
         o.curve_seconds = 10;
         o.ablation_spp = 2;
     } else {
-        o.scenes = {"teapot", "cuboctahedron", "amber", "glass_tile", "glass_mosaic", "pool", "bumpy_sphere",
-                    "cuboctahedron_sphere_light", "glass_tile_sphere_light", "pool_sphere_light", "bumpy_sphere_sphere_light",
+        o.scenes = {"teapot",
+                    "cuboctahedron",
+                    "amber",
+                    "glass_tile",
+                    "glass_mosaic",
+                    "pool",
+                    "bumpy_sphere",
+                    "cuboctahedron_sphere_light",
+                    "glass_tile_sphere_light",
+                    "pool_sphere_light",
+                    "bumpy_sphere_sphere_light",
                     "pool_sun"};
     }
     if (cmd.has("--scenes")) o.scenes = split_list(cmd.get("--scenes"));
@@ -72,7 +85,8 @@ int run_bench(int argc, char** argv, int first) {
     if (cmd.has("--methods")) {
         o.methods.clear();
         for (const auto& m : split_list(cmd.get("--methods"))) {
-            if (m != "walter" && m != "naive" && m != "pathtrace") throw UsageError("--methods: unknown method '" + m + "'");
+            if (m != "walter" && m != "naive" && m != "pathtrace")
+                throw UsageError("--methods: unknown method '" + m + "'");
             o.methods.push_back(parse_method(m));
         }
     }
@@ -96,4 +110,4 @@ int run_bench(int argc, char** argv, int first) {
     return run_benchmark(o);
 }
 
-} // namespace snell::app
+}  // namespace snell::app

@@ -53,7 +53,8 @@ int run_diff(int argc, char** argv, int first) {
     if (cmd.has("--var-b")) var_b = read_image(cmd.get("--var-b")), o.var_b = &var_b;
     if (a.width != b.width || a.height != b.height)
         throw Error(cmd.positionals()[0] + ": size " + std::to_string(a.width) + "x" + std::to_string(a.height) +
-                    " differs from " + cmd.positionals()[1] + " (" + std::to_string(b.width) + "x" + std::to_string(b.height) + ")");
+                    " differs from " + cmd.positionals()[1] + " (" + std::to_string(b.width) + "x" +
+                    std::to_string(b.height) + ")");
     for (auto [img, name] : {std::pair{&var_a, "--var-a"}, std::pair{&var_b, "--var-b"}})
         if (img->width && (img->width != a.width || img->height != a.height))
             throw Error(cmd.get(name) + ": variance image size differs from the images");
@@ -64,4 +65,4 @@ int run_diff(int argc, char** argv, int first) {
     return r.match ? k_exit_ok : k_exit_failure;
 }
 
-} // namespace snell::app
+}  // namespace snell::app

@@ -19,7 +19,7 @@ std::string v3(const glm::dvec3& v) {
     return buf;
 }
 
-} // namespace
+}  // namespace
 
 int run_info(int argc, char** argv, int first) {
     Command cmd("info", "SCENE",
@@ -44,10 +44,11 @@ int run_info(int argc, char** argv, int first) {
         const BoundaryAnalysis& ba = a.boundaries[i];
         std::printf("  [%zu] '%s' %s: %u triangles (%u flat, %u with shading normals), %u shell%s, %s\n", i,
                     m.name.c_str(), bd.name.c_str(), ba.triangles, ba.triangles - ba.shading_triangles,
-                    ba.shading_triangles, bd.components, bd.components == 1 ? "" : "s", ba.convex ? "convex" : "non-convex");
-        std::printf("      eta %.6g (int_ior %.6g / ext_ior %.6g), sigma_s %s, sigma_a %s /unit, g %.3g, occluders inside %u\n",
-                    m.eta(), m.int_ior, m.ext_ior, v3(m.sigma_s).c_str(), v3(m.sigma_a).c_str(), m.g,
-                    ba.occluder_triangles);
+                    ba.shading_triangles, bd.components, bd.components == 1 ? "" : "s",
+                    ba.convex ? "convex" : "non-convex");
+        std::printf(
+            "      eta %.6g (int_ior %.6g / ext_ior %.6g), sigma_s %s, sigma_a %s /unit, g %.3g, occluders inside %u\n",
+            m.eta(), m.int_ior, m.ext_ior, v3(m.sigma_s).c_str(), v3(m.sigma_a).c_str(), m.g, ba.occluder_triangles);
     }
     size_t opaque = 0;
     for (const Material& mat : s.materials) opaque += mat.kind == SurfaceKind::opaque;
@@ -80,7 +81,8 @@ int run_info(int argc, char** argv, int first) {
             std::printf("  '%s' %s at %s, intensity %s W/sr\n", l.name.c_str(), light_kind(l).c_str(),
                         v3(l.position).c_str(), v3(l.intensity).c_str());
         if (l.is_default)
-            std::printf("      the file has no light: placed relative to the camera (f3d's key light); --no-default-light removes it\n");
+            std::printf(
+                "      the file has no light: placed relative to the camera (f3d's key light); --no-default-light removes it\n");
     }
     const Camera& c = s.camera;
     std::printf("camera: %s, position %s, forward %s, up %s, yfov %.4g deg, aspect %.4g\n",
@@ -95,4 +97,4 @@ int run_info(int argc, char** argv, int first) {
     return k_exit_ok;
 }
 
-} // namespace snell::app
+}  // namespace snell::app

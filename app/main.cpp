@@ -28,7 +28,7 @@ const char* k_overview =
     "docs/scene-format.md. Exit codes: 0 success, 1 failure (diff: images differ), 2 bad arguments or\n"
     "bad input, 130 interrupted.\n";
 
-} // namespace
+}  // namespace
 
 int main(int argc, char** argv) {
     using namespace snell::app;

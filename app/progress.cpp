@@ -24,7 +24,7 @@ std::string format_seconds(double s) {
     return buf;
 }
 
-} // namespace
+}  // namespace
 
 const std::atomic<bool>* install_interrupt_handler() {
     g_interrupted.store(false);
@@ -33,7 +33,8 @@ const std::atomic<bool>* install_interrupt_handler() {
 }
 
 Progress::Progress(std::string label, bool quiet)
-    : m_label(std::move(label)), m_quiet(quiet), m_tty(::isatty(STDERR_FILENO) != 0), m_start(std::chrono::steady_clock::now()) {}
+    : m_label(std::move(label)), m_quiet(quiet), m_tty(::isatty(STDERR_FILENO) != 0),
+      m_start(std::chrono::steady_clock::now()) {}
 
 void Progress::update(double fraction, const std::string& detail) {
     if (m_quiet) return;
@@ -44,8 +45,8 @@ void Progress::update(double fraction, const std::string& detail) {
         int filled = int(std::lround(fraction * width));
         std::string bar(size_t(filled), '#');
         bar.resize(width, '.');
-        std::fprintf(stderr, "\r%s [%s] %5.1f%% %s  elapsed %s  eta %s   ", m_label.c_str(), bar.c_str(), 100 * fraction,
-                     detail.c_str(), format_seconds(elapsed).c_str(), format_seconds(eta).c_str());
+        std::fprintf(stderr, "\r%s [%s] %5.1f%% %s  elapsed %s  eta %s   ", m_label.c_str(), bar.c_str(),
+                     100 * fraction, detail.c_str(), format_seconds(elapsed).c_str(), format_seconds(eta).c_str());
         std::fflush(stderr);
     } else {
         int decile = int(std::floor(fraction * 10 + 1e-9));
@@ -62,4 +63,4 @@ void Progress::finish(const std::string& summary) {
     std::fprintf(stderr, "%s: %s\n", m_label.c_str(), summary.c_str());
 }
 
-} // namespace snell::app
+}  // namespace snell::app

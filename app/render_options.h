@@ -26,4 +26,4 @@ LoadOptions parse_load_options(const Command& cmd);
 /// path through cpu::resolve_volume_estimator (docs/volume_estimator.md).
 RenderSettings parse_render_settings(const Command& cmd, Scene& scene);
 
-} // namespace snell::app
+}  // namespace snell::app

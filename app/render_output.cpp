@@ -27,10 +27,10 @@ std::string json_string(const std::string& s) {
     return out + "\"";
 }
 
-} // namespace
+}  // namespace
 
-std::map<std::string, std::string> render_metadata(const RenderSettings& s, const RenderResult& r, const std::string& scene,
-                                                   const std::string& backend) {
+std::map<std::string, std::string> render_metadata(const RenderSettings& s, const RenderResult& r,
+                                                   const std::string& scene, const std::string& backend) {
     std::map<std::string, std::string> m;
     m["snell.scene"] = scene;
     m["snell.spp"] = std::to_string(r.spp);
@@ -57,21 +57,25 @@ std::map<std::string, std::string> render_metadata(const RenderSettings& s, cons
     return m;
 }
 
-std::string stats_json(const RenderSettings& s, const RenderResult& r, const std::string& scene, const std::string& backend) {
+std::string stats_json(const RenderSettings& s, const RenderResult& r, const std::string& scene,
+                       const std::string& backend) {
     const solver::SolverStats& v = r.stats.solver;
     double samples = double(r.spp) * s.width * s.height;
     std::ostringstream o;
     o << "{\n";
-    auto kv = [&](const char* k, const std::string& val, bool last = false) { o << "  " << json_string(k) << ": " << val << (last ? "\n" : ",\n"); };
+    auto kv = [&](const char* k, const std::string& val, bool last = false) {
+        o << "  " << json_string(k) << ": " << val << (last ? "\n" : ",\n");
+    };
     kv("scene", json_string(scene));
     kv("backend", json_string(backend));
     kv("device", json_string(r.device));
     kv("method", json_string(method_name(s.method)));
     kv("volume_estimator", json_string(volume_estimator_name(s.volume_estimator)));
     if (s.volume_choice.automatic)
-        kv("volume_estimator_choice", "{\"requested\": \"auto\", \"pilot_piece_ends\": " + std::to_string(s.volume_choice.piece_ends) +
-                                          ", \"pilot_fold_ends\": " + std::to_string(s.volume_choice.fold_ends) +
-                                          ", \"pilot_seconds\": " + num(s.volume_choice.seconds) + "}");
+        kv("volume_estimator_choice",
+           "{\"requested\": \"auto\", \"pilot_piece_ends\": " + std::to_string(s.volume_choice.piece_ends) +
+               ", \"pilot_fold_ends\": " + std::to_string(s.volume_choice.fold_ends) +
+               ", \"pilot_seconds\": " + num(s.volume_choice.seconds) + "}");
     kv("oracle", json_string(s.solver.oracle == solver::Oracle::guaranteed ? "guaranteed" : "heuristic"));
     kv("width", std::to_string(s.width));
     kv("height", std::to_string(s.height));
@@ -88,11 +92,13 @@ std::string stats_json(const RenderSettings& s, const RenderResult& r, const std
     kv("connections_visible", std::to_string(r.stats.connections_visible));
     kv("roots_per_receiver", num(r.stats.receivers ? double(r.stats.connections) / double(r.stats.receivers) : 0));
     kv("tree_nodes_visited", std::to_string(v.nodes_visited));
-    kv("nodes_culled", "{\"sidedness\": " + std::to_string(v.nodes_culled[0]) + ", \"critical\": " + std::to_string(v.nodes_culled[1]) +
-                           ", \"spindle\": " + std::to_string(v.nodes_culled[2]) + ", \"hcone\": " + std::to_string(v.nodes_culled[3]) + "}");
+    kv("nodes_culled", "{\"sidedness\": " + std::to_string(v.nodes_culled[0]) + ", \"critical\": " +
+                           std::to_string(v.nodes_culled[1]) + ", \"spindle\": " + std::to_string(v.nodes_culled[2]) +
+                           ", \"hcone\": " + std::to_string(v.nodes_culled[3]) + "}");
     kv("triangles_tested", std::to_string(v.triangles_tested));
-    kv("triangles_culled", "{\"plane_sidedness\": " + std::to_string(v.triangles_culled[0]) + ", \"hcone\": " +
-                               std::to_string(v.triangles_culled[1]) + ", \"spindle\": " + std::to_string(v.triangles_culled[2]) +
+    kv("triangles_culled", "{\"plane_sidedness\": " + std::to_string(v.triangles_culled[0]) +
+                               ", \"hcone\": " + std::to_string(v.triangles_culled[1]) +
+                               ", \"spindle\": " + std::to_string(v.triangles_culled[2]) +
                                ", \"critical\": " + std::to_string(v.triangles_culled[3]) + "}");
     kv("spot_culled", std::to_string(v.spot_culled));
     kv("triangles_solved", std::to_string(v.triangles_solved));
@@ -119,8 +125,9 @@ std::string stats_json(const RenderSettings& s, const RenderResult& r, const std
     kv("pieces_shared", std::to_string(v.pieces_shared));
     kv("fold_partners", std::to_string(v.fold_partners));
     kv("fold_chains_cut", std::to_string(v.chains_cut));
-    kv("piece_ends", "{\"segment\": " + std::to_string(v.piece_ends[0]) + ", \"edge\": " + std::to_string(v.piece_ends[1]) +
-                         ", \"vanished\": " + std::to_string(v.piece_ends[2]) + ", \"budget\": " + std::to_string(v.piece_ends[3]) + "}");
+    kv("piece_ends", "{\"segment\": " + std::to_string(v.piece_ends[0]) + ", \"edge\": " +
+                         std::to_string(v.piece_ends[1]) + ", \"vanished\": " + std::to_string(v.piece_ends[2]) +
+                         ", \"budget\": " + std::to_string(v.piece_ends[3]) + "}");
     kv("quadrature_relative_error", num(r.stats.piece_integral > 0 ? r.stats.piece_error / r.stats.piece_integral : 0));
     kv("path_leaks", std::to_string(r.stats.path_leaks));
     kv("gpu_max_loop_iterations", std::to_string(r.gpu_max_loop));
@@ -133,4 +140,4 @@ std::string stats_json(const RenderSettings& s, const RenderResult& r, const std
     return o.str();
 }
 
-} // namespace snell::app
+}  // namespace snell::app

@@ -17,4 +17,4 @@ std::map<std::string, std::string> render_metadata(const RenderSettings& setting
 std::string stats_json(const RenderSettings& settings, const RenderResult& result, const std::string& scene_path,
                        const std::string& backend);
 
-} // namespace snell::app
+}  // namespace snell::app

@@ -68,7 +68,7 @@ struct Curve {
     Method method;
     std::string label;  ///< "vulkan walter", or an ablation name
     std::vector<Point> points;
-    std::string note;   ///< e.g. why it is missing
+    std::string note;               ///< e.g. why it is missing
     std::string config = "round1";  ///< walter's settings: round1 or converging (apply_config)
 };
 
@@ -126,7 +126,8 @@ struct Reference {
 Reference reference_image(const BenchOptions& o, const Scene& scene, const std::string& path, const std::string& stem,
                           const RenderSettings& ref_settings) {
     std::string key = hex(fnv1a(slurp(path) + "|" + std::to_string(o.width) + "x" + std::to_string(o.height) + "|" +
-                                std::to_string(o.reference_spp) + "|" + std::to_string(o.volume_samples) + "|v3-fitted-quadrature"));  // v3: integrate lost its +1% e^{−σt} bias
+                                std::to_string(o.reference_spp) + "|" + std::to_string(o.volume_samples) +
+                                "|v3-fitted-quadrature"));  // v3: integrate lost its +1% e^{−σt} bias
     fs::path cache = fs::path(o.out) / "cache" / (stem + "-" + key + ".exr");
     fs::path cache_var = fs::path(o.out) / "cache" / (stem + "-" + key + "-variance.exr");
     Image reference, reference_var;
@@ -139,8 +140,9 @@ Reference reference_image(const BenchOptions& o, const Scene& scene, const std::
         auto t0 = std::chrono::steady_clock::now();
         // A bar with ETA on a terminal, a line every ~10% in a log (the reference is the long part of a run).
         Progress progress("  " + stem + " reference", false);
-        RenderResult r = cpu::CpuRenderer(scene, ref_settings).render(
-            [&](double f, uint32_t spp) { progress.update(f, std::to_string(spp) + "/" + std::to_string(o.reference_spp) + " spp"); });
+        RenderResult r = cpu::CpuRenderer(scene, ref_settings).render([&](double f, uint32_t spp) {
+            progress.update(f, std::to_string(spp) + "/" + std::to_string(o.reference_spp) + " spp");
+        });
         progress.finish(std::to_string(r.spp) + " spp in " +
                         fmt(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()) + " s");
         reference = r.mean;
@@ -168,58 +170,62 @@ std::vector<Curve> run_sweeps(const BenchOptions& o, const Scene& scene, const s
     std::vector<Curve> curves;
     for (const std::string& backend : o.backends)
         for (Method m : o.methods)
-        for (const std::string& config : m == Method::walter ? o.configs : std::vector<std::string>{"round1"}) {
-            std::string label = backend + " " + method_name(m) + (config == "round1" ? "" : " (" + config + ")");
-            Curve c{backend, m, label, {}, "", config};
-            if (m == Method::pathtrace && !sphere) continue;  // pathtrace needs a sphere light
-            RenderSettings s = ref_settings;
-            apply_config(s, config);
-            s.spp = o.max_spp;
-            s.seed = 7;
-            s.method = m;
-            s.time_limit = o.curve_seconds;
-            s.snapshots = sweep(o.max_spp);
-            RenderResult r;
-            try {
-                if (backend == "vulkan") {
-                    gpu::ContextOptions co;
-                    co.device = o.device;
-                    gpu::GpuRenderer g(scene, cpu::resolve_volume_estimator(scene, s), co);
-                    r = g.render();
-                    if (c.note.empty()) c.note = g.device_name();
-                } else {
-                    r = cpu::CpuRenderer(scene, s).render();
-                    c.note = r.device;
+            for (const std::string& config : m == Method::walter ? o.configs : std::vector<std::string>{"round1"}) {
+                std::string label = backend + " " + method_name(m) + (config == "round1" ? "" : " (" + config + ")");
+                Curve c{backend, m, label, {}, "", config};
+                if (m == Method::pathtrace && !sphere) continue;  // pathtrace needs a sphere light
+                RenderSettings s = ref_settings;
+                apply_config(s, config);
+                s.spp = o.max_spp;
+                s.seed = 7;
+                s.method = m;
+                s.time_limit = o.curve_seconds;
+                s.snapshots = sweep(o.max_spp);
+                RenderResult r;
+                try {
+                    if (backend == "vulkan") {
+                        gpu::ContextOptions co;
+                        co.device = o.device;
+                        gpu::GpuRenderer g(scene, cpu::resolve_volume_estimator(scene, s), co);
+                        r = g.render();
+                        if (c.note.empty()) c.note = g.device_name();
+                    } else {
+                        r = cpu::CpuRenderer(scene, s).render();
+                        c.note = r.device;
+                    }
+                } catch (const Error& e) {
+                    c.note = std::string("not run: ") + e.what();
+                    curves.push_back(c);
+                    std::fprintf(stderr, "  %s: %s\n", c.label.c_str(), c.note.c_str());
+                    continue;
                 }
-            } catch (const Error& e) {
-                c.note = std::string("not run: ") + e.what();
+                // The powers-of-two snapshots, then the final image when the time limit stopped between two of them
+                // (otherwise up to half of each curve's time would go unrecorded).
+                std::vector<std::pair<uint32_t, double>> at;
+                for (size_t i = 0; i < r.snapshot_spp.size(); ++i)
+                    at.emplace_back(r.snapshot_spp[i], r.snapshot_seconds[i]);
+                const bool final_point = r.spp > 0 && (at.empty() || r.spp > at.back().first);
+                if (final_point) at.emplace_back(r.spp, r.seconds);
+                for (size_t i = 0; i < at.size(); ++i) {
+                    const Image& mean = i < r.snapshot_means.size() ? r.snapshot_means[i] : r.mean;
+                    Point p;
+                    p.spp = at[i].first;
+                    p.seconds = at[i].second;
+                    p.samples_per_second = p.seconds > 0 ? double(p.spp) * o.width * o.height / p.seconds : 0;
+                    CompareResult cr = compare_images(mean, reference);
+                    p.rel_rmse = cr.rel_rmse;
+                    p.dssim = 1.0 - mean_ssim(mean, reference);
+                    c.points.push_back(p);
+                    csv << stem << "," << backend << "," << method_name(m) << ","
+                        << (config == "round1" ? "sweep" : "sweep-" + config) << "," << p.spp << ","
+                        << fmt(p.seconds, k_precise) << "," << fmt(p.samples_per_second, k_precise) << ","
+                        << fmt(p.rel_rmse, k_precise) << "," << fmt(p.dssim, k_precise) << "\n";
+                }
+                std::fprintf(stderr, "  %s: %zu points, last %.3g s rel RMSE %.3g\n", c.label.c_str(), c.points.size(),
+                             c.points.empty() ? 0.0 : c.points.back().seconds,
+                             c.points.empty() ? 0.0 : c.points.back().rel_rmse);
                 curves.push_back(c);
-                std::fprintf(stderr, "  %s: %s\n", c.label.c_str(), c.note.c_str());
-                continue;
             }
-            // The powers-of-two snapshots, then the final image when the time limit stopped between two of them
-            // (otherwise up to half of each curve's time would go unrecorded).
-            std::vector<std::pair<uint32_t, double>> at;
-            for (size_t i = 0; i < r.snapshot_spp.size(); ++i) at.emplace_back(r.snapshot_spp[i], r.snapshot_seconds[i]);
-            const bool final_point = r.spp > 0 && (at.empty() || r.spp > at.back().first);
-            if (final_point) at.emplace_back(r.spp, r.seconds);
-            for (size_t i = 0; i < at.size(); ++i) {
-                const Image& mean = i < r.snapshot_means.size() ? r.snapshot_means[i] : r.mean;
-                Point p;
-                p.spp = at[i].first;
-                p.seconds = at[i].second;
-                p.samples_per_second = p.seconds > 0 ? double(p.spp) * o.width * o.height / p.seconds : 0;
-                CompareResult cr = compare_images(mean, reference);
-                p.rel_rmse = cr.rel_rmse;
-                p.dssim = 1.0 - mean_ssim(mean, reference);
-                c.points.push_back(p);
-                csv << stem << "," << backend << "," << method_name(m) << "," << (config == "round1" ? "sweep" : "sweep-" + config) << "," << p.spp << "," << fmt(p.seconds, k_precise) << ","
-                    << fmt(p.samples_per_second, k_precise) << "," << fmt(p.rel_rmse, k_precise) << "," << fmt(p.dssim, k_precise) << "\n";
-            }
-            std::fprintf(stderr, "  %s: %zu points, last %.3g s rel RMSE %.3g\n", c.label.c_str(), c.points.size(),
-                         c.points.empty() ? 0.0 : c.points.back().seconds, c.points.empty() ? 0.0 : c.points.back().rel_rmse);
-            curves.push_back(c);
-        }
     return curves;
 }
 
@@ -254,8 +260,9 @@ std::vector<std::pair<std::string, Point>> run_ablations(const BenchOptions& o, 
             Point p{r.spp, r.seconds, r.seconds > 0 ? double(r.spp) * o.width * o.height / r.seconds : 0,
                     compare_images(r.mean, reference).rel_rmse, 1.0 - mean_ssim(r.mean, reference)};
             ablation.emplace_back(v.name, p);
-            csv << stem << ",cpu,walter," << v.name << "," << p.spp << "," << fmt(p.seconds, k_precise) << "," << fmt(p.samples_per_second, k_precise)
-                << "," << fmt(p.rel_rmse, k_precise) << "," << fmt(p.dssim, k_precise) << "\n";
+            csv << stem << ",cpu,walter," << v.name << "," << p.spp << "," << fmt(p.seconds, k_precise) << ","
+                << fmt(p.samples_per_second, k_precise) << "," << fmt(p.rel_rmse, k_precise) << ","
+                << fmt(p.dssim, k_precise) << "\n";
             std::fprintf(stderr, "  ablation %s: %.3g s for %u spp\n", v.name, p.seconds, p.spp);
         }
     }
@@ -273,9 +280,9 @@ bool write_plot(const BenchOptions& o, const std::string& stem, const std::vecto
         plot.push_back(pc);
     }
     std::string svg = (fs::path(o.out) / (stem + ".svg")).string(), png = (fs::path(o.out) / (stem + ".png")).string();
-    bool have_plot = write_loglog_svg(svg, stem + ": relative RMSE against time (" + std::to_string(o.width) + "x" +
-                                               std::to_string(o.height) + ")",
-                                      "wall time (s)", "relative RMSE", plot, {0.01, 0.05}, ref_noise);
+    bool have_plot = write_loglog_svg(
+        svg, stem + ": relative RMSE against time (" + std::to_string(o.width) + "x" + std::to_string(o.height) + ")",
+        "wall time (s)", "relative RMSE", plot, {0.01, 0.05}, ref_noise);
     have_png = have_plot && svg_to_png(svg, png);
     return have_plot;
 }
@@ -315,7 +322,8 @@ void write_summary(const BenchOptions& o, std::ostringstream& md, const std::str
         }
     for (const Curve& c : curves) {
         if (c.points.empty()) {
-            md << "| " << c.backend << " | " << method_label(c) << " | – | – | – | – | – | – | – | " << c.note << " |\n";
+            md << "| " << c.backend << " | " << method_label(c) << " | – | – | – | – | – | – | – | " << c.note
+               << " |\n";
             continue;
         }
         CurveReach r5, r1;
@@ -334,14 +342,14 @@ void write_summary(const BenchOptions& o, std::ostringstream& md, const std::str
         double base = ablation[0].second.seconds / std::max(1u, ablation[0].second.spp);
         for (const auto& [variant, p] : ablation) {
             double per = p.seconds / std::max(1u, p.spp);
-            md << "| " << variant << " | " << fmt(p.seconds) << " s | " << fmt(base > 0 ? per / base : 0, k_fixed) << " | " << p.spp
-               << " | " << fmt(p.rel_rmse) << " |\n";
+            md << "| " << variant << " | " << fmt(p.seconds) << " s | " << fmt(base > 0 ? per / base : 0, k_fixed)
+               << " | " << p.spp << " | " << fmt(p.rel_rmse) << " |\n";
         }
     }
     md << "\n";
 }
 
-} // namespace
+}  // namespace
 
 int run_benchmark(const BenchOptions& o) {
     fs::create_directories(o.out);
@@ -378,8 +386,9 @@ int run_benchmark(const BenchOptions& o) {
     }
     write_file_atomic((fs::path(o.out) / "bench.csv").string(), csv.str());
     write_file_atomic((fs::path(o.out) / "summary.md").string(), md.str());
-    std::fprintf(stderr, "bench: wrote %s/bench.csv, %s/summary.md and one plot per scene\n", o.out.c_str(), o.out.c_str());
+    std::fprintf(stderr, "bench: wrote %s/bench.csv, %s/summary.md and one plot per scene\n", o.out.c_str(),
+                 o.out.c_str());
     return 0;
 }
 
-} // namespace snell::app
+}  // namespace snell::app

@@ -12,7 +12,7 @@
 namespace snell::app {
 
 struct BenchOptions {
-    std::vector<std::string> scenes;                       ///< asset names (assets/NAME.glb) or paths
+    std::vector<std::string> scenes;  ///< asset names (assets/NAME.glb) or paths
     std::string out = "snell-bench";
     bool quick = false;
     std::vector<std::string> backends = {"vulkan", "cpu"};
@@ -21,15 +21,15 @@ struct BenchOptions {
     int width = 128, height = 128;
     uint32_t reference_spp = 1024;
     uint32_t max_spp = 256;
-    double curve_seconds = 120;                            ///< time budget of each backend/method curve
+    double curve_seconds = 120;  ///< time budget of each backend/method curve
     uint32_t volume_samples = 1;
     bool ablations = true;
     uint32_t ablation_spp = 8;
     std::string device;
-    std::string assets_dir;                                ///< where scene names resolve
+    std::string assets_dir;  ///< where scene names resolve
 };
 
 /// Runs the benchmark; returns the exit code.
 int run_benchmark(const BenchOptions& options);
 
-} // namespace snell::app
+}  // namespace snell::app

@@ -38,4 +38,4 @@ double time_to_error(const std::vector<double>& t, const std::vector<double>& e,
     return t.back() * r * r;
 }
 
-} // namespace snell::app
+}  // namespace snell::app

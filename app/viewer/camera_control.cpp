@@ -94,4 +94,4 @@ bool CameraControl::project(const glm::dvec3& p, int width, int height, glm::dve
     return true;
 }
 
-} // namespace snell::app
+}  // namespace snell::app

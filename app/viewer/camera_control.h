@@ -1,6 +1,7 @@
 // Interactive camera and light manipulation with f3d's conventions: left-drag orbits around the focal point,
 // middle or Shift-drag pans, the wheel zooms, Enter resets; Ctrl-drag moves the light in the view plane (turns a
-// directional light) and Ctrl-wheel along the view axis. Pure math on snell::Camera (no GLFW here), so scripts and tests drive it too.
+// directional light) and Ctrl-wheel along the view axis. Pure math on snell::Camera (no GLFW here), so scripts and
+// tests drive it too.
 #pragma once
 
 #include "core/camera.h"
@@ -50,4 +51,4 @@ private:
     double m_scene_size;
 };
 
-} // namespace snell::app
+}  // namespace snell::app

@@ -29,4 +29,4 @@ std::vector<uint32_t> nearest_finished_rows(const std::vector<uint32_t>& finishe
     return out;
 }
 
-} // namespace snell::app
+}  // namespace snell::app

@@ -16,4 +16,4 @@ namespace snell::app {
 /// Empty when `finished` is: there is nothing to show yet. Rows of `finished` at or past `height` are ignored.
 std::vector<uint32_t> nearest_finished_rows(const std::vector<uint32_t>& finished, uint32_t height);
 
-} // namespace snell::app
+}  // namespace snell::app

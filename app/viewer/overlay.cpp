@@ -17,7 +17,7 @@ namespace {
 
 void check_imgui(VkResult r) { gpu::vk_check(r, "Dear ImGui Vulkan backend"); }
 
-} // namespace
+}  // namespace
 
 Overlay::Overlay(gpu::Context& ctx, VulkanWindow& vw, GLFWwindow* window) : m_device(ctx.device()) {
     IMGUI_CHECKVERSION();
@@ -65,7 +65,8 @@ void Overlay::build(ViewerState& s, const std::string& scene_name, gpu::GpuRende
         ImGui::SetNextWindowPos(ImVec2(8, 8), ImGuiCond_FirstUseEver);
         ImGui::Begin("snell", nullptr, ImGuiWindowFlags_AlwaysAutoResize);
         ImGui::Text("%s", scene_name.c_str());
-        ImGui::Text("%zu triangles, %zu media, %zu lights", s.scene.triangles.size(), s.scene.media.size(), s.scene.lights.size());
+        ImGui::Text("%zu triangles, %zu media, %zu lights", s.scene.triangles.size(), s.scene.media.size(),
+                    s.scene.lights.size());
         for (const std::string& line : light_overlay_lines(s.scene)) ImGui::TextUnformatted(line.c_str());
         ImGui::Text("%s", device.c_str());
         ImGui::Separator();
@@ -73,7 +74,8 @@ void Overlay::build(ViewerState& s, const std::string& scene_name, gpu::GpuRende
         ImGui::Text("%u spp   %.1f ms/frame   %.3g samples/s", shown.samples(), frame_ms, samples_per_second);
         ImGui::Text("roots per receiver %.2f   uncertified 0 (heuristic oracle)",
                     counters.receivers ? double(counters.visible) / double(counters.receivers) : 0.0);
-        if (counters.budget_hits) ImGui::TextColored(ImVec4(1, 0.3f, 0.3f, 1), "%u invocations hit the loop budget", counters.budget_hits);
+        if (counters.budget_hits)
+            ImGui::TextColored(ImVec4(1, 0.3f, 0.3f, 1), "%u invocations hit the loop budget", counters.budget_hits);
         ImGui::Separator();
         int method = int(s.method);
         if (ImGui::Combo("method", &method, "walter\0naive\0pathtrace\0")) {
@@ -133,4 +135,4 @@ void Overlay::build(ViewerState& s, const std::string& scene_name, gpu::GpuRende
 
 void Overlay::record(VkCommandBuffer cb) { ImGui_ImplVulkan_RenderDrawData(ImGui::GetDrawData(), cb); }
 
-} // namespace snell::app
+}  // namespace snell::app

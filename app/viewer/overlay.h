@@ -36,4 +36,4 @@ private:
     VkDescriptorPool m_pool = VK_NULL_HANDLE;
 };
 
-} // namespace snell::app
+}  // namespace snell::app

@@ -19,7 +19,8 @@ std::vector<std::string> light_overlay_lines(const Scene& scene) {
             line += buf;
         }
         if (l.type == LightType::spot) {
-            std::snprintf(buf, sizeof buf, ", cone %.3g-%.3g deg", l.inner_cone * 180 / k_pi, l.outer_cone * 180 / k_pi);
+            std::snprintf(buf, sizeof buf, ", cone %.3g-%.3g deg", l.inner_cone * 180 / k_pi,
+                          l.outer_cone * 180 / k_pi);
             line += buf;
         }
         if (l.type != LightType::point) {  // directional and spot lights shine along a direction
@@ -34,4 +35,4 @@ std::vector<std::string> light_overlay_lines(const Scene& scene) {
     return lines;
 }
 
-} // namespace snell::app
+}  // namespace snell::app

@@ -14,4 +14,4 @@ namespace snell::app {
 /// moves, and its line says so when there are several, or that Ctrl-drag turns it when it is directional.
 std::vector<std::string> light_overlay_lines(const Scene& scene);
 
-} // namespace snell::app
+}  // namespace snell::app

@@ -15,7 +15,8 @@ Presenter::Presenter(gpu::Context& ctx, VulkanWindow& vw)
 
 void Presenter::ensure_pixels() {
     size_t bytes = size_t(m_vw.extent().width) * m_vw.extent().height * 4;
-    if (!m_pixels || m_pixels->size() < bytes) m_pixels = std::make_unique<gpu::Buffer>(m_ctx, std::max<size_t>(bytes, 16));
+    if (!m_pixels || m_pixels->size() < bytes)
+        m_pixels = std::make_unique<gpu::Buffer>(m_ctx, std::max<size_t>(bytes, 16));
     size_t row_bytes = size_t(m_vw.extent().height) * 4;
     if (!m_rows_a || m_rows_a->size() < row_bytes) {
         m_rows_a = std::make_unique<gpu::Buffer>(m_ctx, std::max<size_t>(row_bytes, 16));
@@ -41,7 +42,10 @@ void Presenter::prepare(const gpu::GpuRenderer& left, const gpu::GpuRenderer& ri
     VkExtent2D ext = m_vw.extent();
     m_present.bind({&left.mean_buffer(), &right.mean_buffer(), m_pixels.get(), m_rows_a.get(), m_rows_b.get()});
     uint32_t split = split_screen ? ext.width / 2 : ext.width;
-    m_push.size = glm::uvec4(ext.width, ext.height, split, uint32_t(s.mapper == ToneMapper::pbr_neutral ? 0 : s.mapper == ToneMapper::aces ? 1 : 2));
+    m_push.size = glm::uvec4(ext.width, ext.height, split,
+                             uint32_t(s.mapper == ToneMapper::pbr_neutral ? 0
+                                      : s.mapper == ToneMapper::aces      ? 1
+                                                                          : 2));
     glm::dvec2 marker(-1.0);
     if (!s.scene.lights.empty()) {
         // A light at infinity is marked in its direction from the focal point (CameraControl::light_marker).
@@ -71,4 +75,4 @@ void Presenter::write_png(const std::string& path) const {
     write_png8(path, int(m_vw.extent().width), int(m_vw.extent().height), rgb);
 }
 
-} // namespace snell::app
+}  // namespace snell::app

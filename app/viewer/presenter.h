@@ -44,4 +44,4 @@ private:
     } m_push{};
 };
 
-} // namespace snell::app
+}  // namespace snell::app

@@ -78,4 +78,4 @@ void ScreenImages::work_minimized() {
     if (naive_on_screen() && m_naive) m_naive->work_for(0.01);
 }
 
-} // namespace snell::app
+}  // namespace snell::app

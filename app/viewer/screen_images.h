@@ -54,4 +54,4 @@ private:
     std::unique_ptr<gpu::GpuRenderer> m_naive;  // created when a comparison is first asked for
 };
 
-} // namespace snell::app
+}  // namespace snell::app

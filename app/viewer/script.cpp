@@ -14,16 +14,16 @@ namespace snell::app {
 namespace {
 
 struct Signature {
-    size_t numbers;   ///< leading numeric arguments
-    size_t words;     ///< then word arguments
+    size_t numbers;  ///< leading numeric arguments
+    size_t words;    ///< then word arguments
 };
 
 const std::map<std::string, Signature>& signatures() {
     static const std::map<std::string, Signature> s = {
-        {"frames", {1, 0}}, {"spp", {1, 0}}, {"orbit", {2, 0}}, {"pan", {2, 0}}, {"zoom", {1, 0}}, {"reset", {0, 0}},
-        {"light", {3, 0}}, {"light-drag", {2, 0}}, {"light-push", {1, 0}}, {"method", {0, 1}}, {"compare", {0, 1}},
-        {"exposure", {1, 0}}, {"tonemap", {0, 1}}, {"resize", {2, 0}}, {"minimize", {0, 0}}, {"restore", {0, 0}},
-        {"overlay", {0, 1}}, {"screenshot", {0, 1}},
+        {"frames", {1, 0}},  {"spp", {1, 0}},      {"orbit", {2, 0}},      {"pan", {2, 0}},        {"zoom", {1, 0}},
+        {"reset", {0, 0}},   {"light", {3, 0}},    {"light-drag", {2, 0}}, {"light-push", {1, 0}}, {"method", {0, 1}},
+        {"compare", {0, 1}}, {"exposure", {1, 0}}, {"tonemap", {0, 1}},    {"resize", {2, 0}},     {"minimize", {0, 0}},
+        {"restore", {0, 0}}, {"overlay", {0, 1}},  {"screenshot", {0, 1}},
     };
     return s;
 }
@@ -34,7 +34,7 @@ bool is_number(const std::string& s) {
     return end != s.c_str() && *end == '\0' && std::isfinite(v);
 }
 
-} // namespace
+}  // namespace
 
 std::vector<ScriptCommand> parse_script(const std::string& path) {
     std::ifstream f(path);
@@ -61,7 +61,8 @@ std::vector<ScriptCommand> parse_script_text(const std::string& text, const std:
         auto it = signatures().find(c.name);
         if (it == signatures().end()) fail(path, where, "unknown command '" + c.name + "'");
         if (c.args.size() != it->second.numbers + it->second.words)
-            fail(path, where, "'" + c.name + "' takes " + std::to_string(it->second.numbers + it->second.words) + " arguments");
+            fail(path, where,
+                 "'" + c.name + "' takes " + std::to_string(it->second.numbers + it->second.words) + " arguments");
         for (size_t i = 0; i < it->second.numbers; ++i)
             if (!is_number(c.args[i])) fail(path, where, "'" + c.args[i] + "' is not a number");
         // The viewer converts these to 32-bit integers: frames and spp up to 2^24 (the render command's own spp
@@ -78,4 +79,4 @@ std::vector<ScriptCommand> parse_script_text(const std::string& text, const std:
 
 double script_number(const ScriptCommand& c, size_t i) { return std::atof(c.args.at(i).c_str()); }
 
-} // namespace snell::app
+}  // namespace snell::app

@@ -32,4 +32,4 @@ std::vector<ScriptCommand> parse_script_text(const std::string& text, const std:
 /// Numeric argument i of a command (validated by parse_script).
 double script_number(const ScriptCommand& c, size_t i);
 
-} // namespace snell::app
+}  // namespace snell::app

@@ -15,7 +15,8 @@ namespace {
 
 /// Applies one script command; returns the number of frames to run before the next one ("spp N" instead sets the
 /// sample count the shown accumulation must reach first).
-int apply_script(const ScriptCommand& c, ViewerState& s, GLFWwindow* window, std::string& screenshot_out, uint32_t& spp_out) {
+int apply_script(const ScriptCommand& c, ViewerState& s, GLFWwindow* window, std::string& screenshot_out,
+                 uint32_t& spp_out) {
     auto num = [&](size_t i) { return script_number(c, i); };
     const std::string& n = c.name;
     if (n == "frames") return int(num(0));
@@ -43,7 +44,7 @@ int apply_script(const ScriptCommand& c, ViewerState& s, GLFWwindow* window, std
     return 0;
 }
 
-} // namespace
+}  // namespace
 
 ScriptPlayer::ScriptPlayer(const std::string& path)
     : m_script(path.empty() ? std::vector<ScriptCommand>{} : parse_script(path)) {}
@@ -71,4 +72,4 @@ bool ScriptPlayer::done() const {
     return m_pos >= m_script.size() && m_wait == 0 && m_wait_spp == 0 && m_screenshot.empty();
 }
 
-} // namespace snell::app
+}  // namespace snell::app

@@ -38,4 +38,4 @@ private:
     std::string m_screenshot;
 };
 
-} // namespace snell::app
+}  // namespace snell::app

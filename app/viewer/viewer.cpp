@@ -98,13 +98,14 @@ void print_session(const FrameTimes& t, const ScreenImages& images, VkExtent2D e
     const int frames = t.frames;
     double seconds = std::chrono::duration<double>(clock_type::now() - t.loop_start).count();
     double per = frames > 0 ? 1000.0 / frames : 0.0;
-    std::fprintf(stderr, "snell view: %d frames in %.2f s (%.1f fps), %u spp at %ux%u; per frame %.1f ms rendering, "
-                 "%.1f ms waiting for the swapchain, %.1f ms the rest\n", frames, seconds,
-                 seconds > 0 ? frames / seconds : 0.0, images.main().samples(), ext.width, ext.height,
+    std::fprintf(stderr,
+                 "snell view: %d frames in %.2f s (%.1f fps), %u spp at %ux%u; per frame %.1f ms rendering, "
+                 "%.1f ms waiting for the swapchain, %.1f ms the rest\n",
+                 frames, seconds, seconds > 0 ? frames / seconds : 0.0, images.main().samples(), ext.width, ext.height,
                  t.work_seconds * per, t.acquire_seconds * per, (seconds - t.work_seconds - t.acquire_seconds) * per);
 }
 
-} // namespace
+}  // namespace
 
 bool display_available() {
     const char* d = std::getenv("DISPLAY");
@@ -161,7 +162,8 @@ int run_viewer(const ViewerOptions& options, Scene scene_in) {
         script.step(s, window, images);
 
         // Resize: new swapchain and accumulation buffers.
-        if (!vw.minimized() && (uint32_t(s.fb_width) != vw.extent().width || uint32_t(s.fb_height) != vw.extent().height))
+        if (!vw.minimized() &&
+            (uint32_t(s.fb_width) != vw.extent().width || uint32_t(s.fb_height) != vw.extent().height))
             vw.invalidate();
         images.apply_edits(s);
 
@@ -212,8 +214,9 @@ int run_viewer(const ViewerOptions& options, Scene scene_in) {
         // screenshot included) stops it too.
         if (options.frames >= 0 && t.frames >= options.frames) {
             if (!script.done())
-                std::fprintf(stderr, "snell view: stopped after %d frames (--frames) before the script's end (at its line %d)\n",
-                             t.frames, script.line());
+                std::fprintf(
+                    stderr, "snell view: stopped after %d frames (--frames) before the script's end (at its line %d)\n",
+                    t.frames, script.line());
             break;
         }
         if (!options.script.empty() && script.done()) break;
@@ -222,11 +225,12 @@ int run_viewer(const ViewerOptions& options, Scene scene_in) {
     print_session(t, images, vw.extent());
     if (!options.screenshot.empty()) write_screenshot(options.screenshot, presenter, images, s, options);
     if (ctx.validation_enabled() && ctx.validation_message_count()) {
-        for (const std::string& m : ctx.validation_messages()) std::fprintf(stderr, "snell view: validation: %s\n", m.c_str());
+        for (const std::string& m : ctx.validation_messages())
+            std::fprintf(stderr, "snell view: validation: %s\n", m.c_str());
         return 1;
     }
     install_input(window, nullptr);
     return 0;
 }
 
-} // namespace snell::app
+}  // namespace snell::app

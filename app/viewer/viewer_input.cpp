@@ -19,7 +19,7 @@ ViewerState* g_state = nullptr;  // GLFW callbacks reach the state through here 
 bool imgui_wants_mouse() { return ImGui::GetCurrentContext() && ImGui::GetIO().WantCaptureMouse; }
 bool imgui_wants_keyboard() { return ImGui::GetCurrentContext() && ImGui::GetIO().WantCaptureKeyboard; }
 
-} // namespace
+}  // namespace
 
 void move_light(ViewerState& s, const glm::dvec3& p) {
     if (s.scene.lights.empty() || s.scene.lights[0].at_infinity()) return;  // a light at infinity has no position
@@ -75,7 +75,8 @@ void on_cursor(GLFWwindow* w, double x, double y) {
     double dx = x - s.last_x, dy = y - s.last_y;
     s.last_x = x, s.last_y = y;
     if (!s.left && !s.middle) return;
-    bool ctrl = glfwGetKey(w, GLFW_KEY_LEFT_CONTROL) == GLFW_PRESS || glfwGetKey(w, GLFW_KEY_RIGHT_CONTROL) == GLFW_PRESS;
+    bool ctrl =
+        glfwGetKey(w, GLFW_KEY_LEFT_CONTROL) == GLFW_PRESS || glfwGetKey(w, GLFW_KEY_RIGHT_CONTROL) == GLFW_PRESS;
     bool shift = glfwGetKey(w, GLFW_KEY_LEFT_SHIFT) == GLFW_PRESS || glfwGetKey(w, GLFW_KEY_RIGHT_SHIFT) == GLFW_PRESS;
     if (ctrl && s.left && !s.scene.lights.empty()) {
         drag_light(s, dx, dy);
@@ -92,7 +93,8 @@ void on_scroll(GLFWwindow* w, double xoff, double yoff) {
     ImGui_ImplGlfw_ScrollCallback(w, xoff, yoff);
     ViewerState& s = *g_state;
     if (imgui_wants_mouse()) return;
-    bool ctrl = glfwGetKey(w, GLFW_KEY_LEFT_CONTROL) == GLFW_PRESS || glfwGetKey(w, GLFW_KEY_RIGHT_CONTROL) == GLFW_PRESS;
+    bool ctrl =
+        glfwGetKey(w, GLFW_KEY_LEFT_CONTROL) == GLFW_PRESS || glfwGetKey(w, GLFW_KEY_RIGHT_CONTROL) == GLFW_PRESS;
     if (ctrl && !s.scene.lights.empty()) push_light(s, yoff);
     else {
         s.control->zoom(yoff);
@@ -105,7 +107,10 @@ void on_key(GLFWwindow* w, int key, int scancode, int action, int mods) {
     ViewerState& s = *g_state;
     if (action == GLFW_RELEASE || imgui_wants_keyboard()) return;
     switch (key) {
-    case GLFW_KEY_ENTER: s.control->reset(); s.scene_dirty = true; break;
+    case GLFW_KEY_ENTER:
+        s.control->reset();
+        s.scene_dirty = true;
+        break;
     case GLFW_KEY_F12: s.screenshot_requested = true; break;
     case GLFW_KEY_ESCAPE: glfwSetWindowShouldClose(w, 1); break;
     case GLFW_KEY_H: s.overlay = !s.overlay; break;
@@ -125,11 +130,9 @@ void on_key(GLFWwindow* w, int key, int scancode, int action, int mods) {
     }
 }
 
-void on_framebuffer_size(GLFWwindow*, int w, int h) {
-    g_state->fb_width = w, g_state->fb_height = h;
-}
+void on_framebuffer_size(GLFWwindow*, int w, int h) { g_state->fb_width = w, g_state->fb_height = h; }
 
-} // namespace
+}  // namespace
 
 std::unique_ptr<CameraControl> make_camera_control(const Scene& scene) {
     // Focal point: the point of the view axis nearest the scene's centre.
@@ -151,4 +154,4 @@ void install_input(GLFWwindow* window, ViewerState* s) {
     glfwSetFramebufferSizeCallback(window, on_framebuffer_size);
 }
 
-} // namespace snell::app
+}  // namespace snell::app

@@ -30,4 +30,4 @@ void push_light(ViewerState& s, double steps);
 /// it); one viewer per process. null: events reach no state any more.
 void install_input(GLFWwindow* window, ViewerState* s);
 
-} // namespace snell::app
+}  // namespace snell::app

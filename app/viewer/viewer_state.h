@@ -19,11 +19,11 @@ struct ViewerState {
     std::unique_ptr<CameraControl> control;
     Method method = Method::walter;
     Compare compare = Compare::off;
-    bool show_naive = false;        ///< toggle mode: showing the naive image
+    bool show_naive = false;  ///< toggle mode: showing the naive image
     bool overlay = true;
     ToneMapper mapper = ToneMapper::pbr_neutral;
     float exposure = 0.0f;
-    bool scene_dirty = false;       ///< camera, light or medium changed: restart the accumulation
+    bool scene_dirty = false;  ///< camera, light or medium changed: restart the accumulation
     bool method_dirty = false;
     bool screenshot_requested = false;
     int screenshots = 0;
@@ -33,4 +33,4 @@ struct ViewerState {
     int fb_width = 0, fb_height = 0;
 };
 
-} // namespace snell::app
+}  // namespace snell::app

@@ -26,8 +26,7 @@ public:
     bool begin_frame(VkCommandBuffer& cb, uint32_t& image);
     /// Copies `pixels` (packed 8-bit, extent-sized) into the image, runs `overlay` inside the render pass, submits
     /// and presents.
-    template <typename F>
-    void end_frame(VkCommandBuffer cb, uint32_t image, VkBuffer pixels, F&& overlay) {
+    template <typename F> void end_frame(VkCommandBuffer cb, uint32_t image, VkBuffer pixels, F&& overlay) {
         record_copy(cb, image, pixels);
         begin_pass(cb, image);
         overlay(cb);
@@ -66,4 +65,4 @@ private:
     bool m_stale = false;
 };
 
-} // namespace snell::app
+}  // namespace snell::app

@@ -28,4 +28,4 @@ struct Camera {
     }
 };
 
-} // namespace snell
+}  // namespace snell

@@ -25,4 +25,4 @@ inline std::string error_message(const std::string& file, const std::string& ele
     throw Error(error_message(file, element, message));
 }
 
-} // namespace snell
+}  // namespace snell

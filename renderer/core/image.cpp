@@ -185,8 +185,7 @@ void write_pfm(const std::string& tmp, const std::string& path, const Image& ima
     }
 }
 
-void write_png(const std::string& tmp, const std::string& path, const Image& image, ToneMapper mapper,
-               float exposure) {
+void write_png(const std::string& tmp, const std::string& path, const Image& image, ToneMapper mapper, float exposure) {
     std::vector<unsigned char> px(3 * image.pixel_count());
     for (size_t i = 0; i < image.pixel_count(); ++i) {
         glm::vec3 c(image.rgb[3 * i], image.rgb[3 * i + 1], image.rgb[3 * i + 2]);
@@ -211,8 +210,8 @@ std::string one_line(std::string message) {
 /// Refuses a header's dimensions outside `limits` (before anything is allocated for them).
 void check_dimensions(const std::string& name, const char* format, long long w, long long h,
                       const ImageReadLimits& limits) {
-    const bool ok = w >= 1 && h >= 1 && w <= limits.max_side && h <= limits.max_side &&
-                    size_t(w) * size_t(h) <= limits.max_pixels;
+    const bool ok =
+        w >= 1 && h >= 1 && w <= limits.max_side && h <= limits.max_side && size_t(w) * size_t(h) <= limits.max_pixels;
     if (!ok)
         throw Error(name + ": " + format + " header claims " + std::to_string(w) + "x" + std::to_string(h) +
                     " pixels (read: 1 to " + std::to_string(limits.max_side) + " per side, at most " +
@@ -247,11 +246,13 @@ std::string exr_bad_part_type(const unsigned char* data, size_t size) {
         };
         std::string attr, type;
         if (!cstr(attr) || !cstr(type) || size - at < 4) return "";
-        uint32_t len = uint32_t(data[at]) | uint32_t(data[at + 1]) << 8 | uint32_t(data[at + 2]) << 16 | uint32_t(data[at + 3]) << 24;
+        uint32_t len = uint32_t(data[at]) | uint32_t(data[at + 1]) << 8 | uint32_t(data[at + 2]) << 16 |
+                       uint32_t(data[at + 3]) << 24;
         at += 4;
         if (len > size - at) return "";
         if (attr == "type" && len > 0 && data[at] != 0) {  // tinyexr skips an empty value
-            std::string value(reinterpret_cast<const char*>(data + at), strnlen(reinterpret_cast<const char*>(data + at), len));
+            std::string value(reinterpret_cast<const char*>(data + at),
+                              strnlen(reinterpret_cast<const char*>(data + at), len));
             if (value != "scanlineimage") return value;
         }
         at += len;
@@ -302,9 +303,8 @@ Image read_exr(const unsigned char* data, size_t size, const std::string& name, 
     const size_t k_max_expansion = 2048;
     const size_t expansion = header.compression_type == TINYEXR_COMPRESSIONTYPE_NONE ? 1 : k_max_expansion;
     if (size * expansion < pixels * bytes_per_pixel)
-        throw Error(name + ": truncated EXR data (" + std::to_string(size) + " bytes cannot hold " +
-                    std::to_string(w) + "x" + std::to_string(h) + " pixels of " + std::to_string(bytes_per_pixel) +
-                    " bytes)");
+        throw Error(name + ": truncated EXR data (" + std::to_string(size) + " bytes cannot hold " + std::to_string(w) +
+                    "x" + std::to_string(h) + " pixels of " + std::to_string(bytes_per_pixel) + " bytes)");
     for (int c = 0; c < header.num_channels; ++c)
         if (header.pixel_types[c] == TINYEXR_PIXELTYPE_HALF) header.requested_pixel_types[c] = TINYEXR_PIXELTYPE_FLOAT;
     EXRImage exr;
@@ -338,7 +338,8 @@ Image read_exr(const unsigned char* data, size_t size, const std::string& name, 
     if (!ok) throw Error(name + k_layout);
     Image image{int(w), int(h)};
     for (size_t i = 0; i < image.pixel_count(); ++i)
-        for (int k = 0; k < 3; ++k) image.rgb[3 * i + size_t(k)] = reinterpret_cast<const float*>(exr.images[idx[k]])[i];
+        for (int k = 0; k < 3; ++k)
+            image.rgb[3 * i + size_t(k)] = reinterpret_cast<const float*>(exr.images[idx[k]])[i];
     for (int a = 0; a < header.num_custom_attributes; ++a) {
         const EXRAttribute& at = header.custom_attributes[a];
         if (std::string(at.type) == "string" && at.value && at.size >= 0)
@@ -395,7 +396,8 @@ Image read_pfm(const unsigned char* data, size_t size, const std::string& name, 
 /// any pixel data is refused too: stb_image copies it from a null buffer (undefined behaviour UBSan reports).
 void check_png_chunks(const unsigned char* data, size_t size, const std::string& name) {
     auto be32 = [&](size_t at) {
-        return (uint32_t(data[at]) << 24) | (uint32_t(data[at + 1]) << 16) | (uint32_t(data[at + 2]) << 8) | data[at + 3];
+        return (uint32_t(data[at]) << 24) | (uint32_t(data[at + 1]) << 16) | (uint32_t(data[at + 2]) << 8) |
+               data[at + 3];
     };
     bool seen_data = false;
     for (size_t pos = 8; size - pos >= 12;) {  // each chunk: length, type, data, CRC
@@ -421,7 +423,8 @@ Image read_png(const unsigned char* data, size_t size, const std::string& name, 
     if (size < 33 || std::memcmp(data + 8, "\0\0\0\x0dIHDR", 8) != 0)
         throw Error(name + ": not a readable PNG (no IHDR chunk first)");
     auto be32 = [&](size_t at) {
-        return (uint32_t(data[at]) << 24) | (uint32_t(data[at + 1]) << 16) | (uint32_t(data[at + 2]) << 8) | data[at + 3];
+        return (uint32_t(data[at]) << 24) | (uint32_t(data[at + 1]) << 16) | (uint32_t(data[at + 2]) << 8) |
+               data[at + 3];
     };
     const long long w = be32(16), h = be32(20);
     check_dimensions(name, "PNG", w, h, limits);
@@ -459,7 +462,7 @@ std::string read_file_bounded(const std::string& path, size_t max_bytes) {
     return bytes;
 }
 
-} // namespace
+}  // namespace
 
 void write_file_atomic(const std::string& path, const std::string& bytes) {
     std::string tmp = temp_path_for(path);
@@ -520,4 +523,4 @@ Image read_image(const std::string& path, const ImageReadLimits& limits) {
                                   limits);
 }
 
-} // namespace snell
+}  // namespace snell

@@ -87,4 +87,4 @@ void write_png8(const std::string& path, int width, int height, const std::vecto
 /// Writes `bytes` to `path` atomically (temporary file + rename). Throws snell::Error naming the file.
 void write_file_atomic(const std::string& path, const std::string& bytes);
 
-} // namespace snell
+}  // namespace snell

@@ -89,7 +89,7 @@ void block_test(const Image& a, const Image& b, const CompareOptions& o, Compare
     r.block_pass = (1.0 - r.block_fail_fraction) >= o.min_pass_fraction;
 }
 
-} // namespace
+}  // namespace
 
 size_t count_nonfinite(const Image& image) {
     size_t n = 0;
@@ -137,8 +137,7 @@ CompareResult compare_images(const Image& a, const Image& b, const CompareOption
     r.rel_rmse = mean_ref > 0 ? std::sqrt(sum_sq / double(n)) / mean_ref : (sum_sq > 0 ? INFINITY : 0.0);
     r.fail_fraction = n ? double(r.failing) / double(n) : 0.0;
     bool finite = r.nonfinite_a == 0 && r.nonfinite_b == 0;
-    r.pixel_pass = z ? (1.0 - r.fail_fraction) >= o.min_pass_fraction
-                     : r.fail_fraction <= o.max_fail_fraction;
+    r.pixel_pass = z ? (1.0 - r.fail_fraction) >= o.min_pass_fraction : r.fail_fraction <= o.max_fail_fraction;
     if (z) image_mean_test(a, b, o, r);
     if (z && o.block > 0) block_test(a, b, o, r);
     r.match = finite && r.pixel_pass && r.mean_pass && r.block_pass;
@@ -163,29 +162,26 @@ std::string CompareResult::report() const {
     const char* outcome[2] = {"FAIL", "pass"};
     if (used_z_test)
         std::snprintf(buf, sizeof buf,
-                      "z-test: |z| limit %.3f (Sidak), failing %zu of %zu pixel-channels (%.4f%%): %s\n",
-                      z_threshold, failing, tested, 100.0 * fail_fraction, outcome[pixel_pass]);
-    else
-        std::snprintf(buf, sizeof buf, "tolerance test: failing %zu of %zu pixel-channels (%.4f%%): %s\n",
+                      "z-test: |z| limit %.3f (Sidak), failing %zu of %zu pixel-channels (%.4f%%): %s\n", z_threshold,
                       failing, tested, 100.0 * fail_fraction, outcome[pixel_pass]);
+    else
+        std::snprintf(buf, sizeof buf, "tolerance test: failing %zu of %zu pixel-channels (%.4f%%): %s\n", failing,
+                      tested, 100.0 * fail_fraction, outcome[pixel_pass]);
     s << buf;
     if (used_z_test) {
-        std::snprintf(buf, sizeof buf,
-                      "image-mean test: z %.3f %.3f %.3f, |z| limit %.3f (Sidak, 3 channels): %s\n",
+        std::snprintf(buf, sizeof buf, "image-mean test: z %.3f %.3f %.3f, |z| limit %.3f (Sidak, 3 channels): %s\n",
                       mean_z.x, mean_z.y, mean_z.z, mean_z_threshold, outcome[mean_pass]);
         s << buf;
     }
     if (used_z_test && block > 0) {
         if (blocks_tested == 0)
-            std::snprintf(buf, sizeof buf, "block z-test (%dx%d): the image is smaller than one block\n",
-                          block, block);
+            std::snprintf(buf, sizeof buf, "block z-test (%dx%d): the image is smaller than one block\n", block, block);
         else
             std::snprintf(buf, sizeof buf,
                           "block z-test (%dx%d): |z| limit %.3f (Sidak), failing %zu of %zu block-channels "
                           "(%.4f%%), worst |z| %.3f at block (%d, %d) channel %c: %s\n",
-                          block, block, block_z_threshold, blocks_failing, blocks_tested,
-                          100.0 * block_fail_fraction, worst_block_z, worst_block_x, worst_block_y,
-                          "RGB"[worst_block_channel], outcome[block_pass]);
+                          block, block, block_z_threshold, blocks_failing, blocks_tested, 100.0 * block_fail_fraction,
+                          worst_block_z, worst_block_x, worst_block_y, "RGB"[worst_block_channel], outcome[block_pass]);
         s << buf;
     }
     if (nonfinite_a || nonfinite_b) s << "non-finite values: A " << nonfinite_a << ", B " << nonfinite_b << "\n";
@@ -198,7 +194,8 @@ double mean_ssim(const Image& a, const Image& b) {
     auto luminance = [](const Image& img) {
         std::vector<double> y(img.pixel_count());
         for (size_t i = 0; i < y.size(); ++i) {
-            glm::vec3 t = tone_map(glm::vec3(img.rgb[3 * i], img.rgb[3 * i + 1], img.rgb[3 * i + 2]), ToneMapper::pbr_neutral, 0.0f);
+            glm::vec3 t = tone_map(glm::vec3(img.rgb[3 * i], img.rgb[3 * i + 1], img.rgb[3 * i + 2]),
+                                   ToneMapper::pbr_neutral, 0.0f);
             y[i] = 0.2126 * srgb_encode(t.r) + 0.7152 * srgb_encode(t.g) + 0.0722 * srgb_encode(t.b);
         }
         return y;
@@ -213,11 +210,14 @@ double mean_ssim(const Image& a, const Image& b) {
             double ma = 0, mb = 0, va = 0, vb = 0, cov = 0;
             const double n = double(win * win);
             for (int y = y0; y < y0 + win; ++y)
-                for (int x = x0; x < x0 + win; ++x) ma += ya[size_t(y) * size_t(a.width) + size_t(x)], mb += yb[size_t(y) * size_t(a.width) + size_t(x)];
+                for (int x = x0; x < x0 + win; ++x)
+                    ma += ya[size_t(y) * size_t(a.width) + size_t(x)],
+                        mb += yb[size_t(y) * size_t(a.width) + size_t(x)];
             ma /= n, mb /= n;
             for (int y = y0; y < y0 + win; ++y)
                 for (int x = x0; x < x0 + win; ++x) {
-                    double da = ya[size_t(y) * size_t(a.width) + size_t(x)] - ma, db = yb[size_t(y) * size_t(a.width) + size_t(x)] - mb;
+                    double da = ya[size_t(y) * size_t(a.width) + size_t(x)] - ma,
+                           db = yb[size_t(y) * size_t(a.width) + size_t(x)] - mb;
                     va += da * da, vb += db * db, cov += da * db;
                 }
             va /= n - 1, vb /= n - 1, cov /= n - 1;
@@ -253,4 +253,4 @@ Image block_mean_variances(const Image& variance, int block) {
     return out;
 }
 
-} // namespace snell
+}  // namespace snell

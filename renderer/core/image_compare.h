@@ -15,8 +15,8 @@
 namespace snell {
 
 struct CompareOptions {
-    const Image* var_a = nullptr;     ///< variance of each pixel's estimate of A (sample variance / samples)
-    const Image* var_b = nullptr;     ///< same for B; with both absent the tolerance test is used
+    const Image* var_a = nullptr;  ///< variance of each pixel's estimate of A (sample variance / samples)
+    const Image* var_b = nullptr;  ///< same for B; with both absent the tolerance test is used
     /// z-tests: family-wise false-failure rate of each of the three tests, Šidák-corrected over its own tests
     /// (pixel-channels, the 3 channels of the mean, block-channels); a correct pair fails one with at most
     /// ~3α.
@@ -45,13 +45,13 @@ struct CompareResult {
     double mean_abs_error = 0;
     double max_abs_error = 0;
     int worst_x = 0, worst_y = 0, worst_channel = 0;
-    double rel_rmse = 0;           ///< RMSE over pixel-channels divided by the mean of |B|
-    size_t tested = 0;             ///< pixel-channels compared
+    double rel_rmse = 0;  ///< RMSE over pixel-channels divided by the mean of |B|
+    size_t tested = 0;    ///< pixel-channels compared
     size_t failing = 0;
     double fail_fraction = 0;
-    double z_threshold = 0;        ///< the Šidák-corrected two-sided |z| limit (z-test only)
+    double z_threshold = 0;  ///< the Šidák-corrected two-sided |z| limit (z-test only)
     size_t nonfinite_a = 0, nonfinite_b = 0;
-    bool pixel_pass = true;        ///< the per-pixel test (z or tolerance) passed
+    bool pixel_pass = true;  ///< the per-pixel test (z or tolerance) passed
 
     // The image-mean test (z-test only): z of each channel's mean difference, its variance Σ(var_a +
     // var_b)/n² from the variance images (independent pixels), against the Šidák limit over the 3 channels.
@@ -60,8 +60,8 @@ struct CompareResult {
     bool mean_pass = true;
 
     // The block z-test (z-test only, options.block > 0): z of each block-channel's mean difference.
-    int block = 0;                 ///< block side used (0: not run)
-    size_t blocks_tested = 0;      ///< block-channels compared
+    int block = 0;             ///< block side used (0: not run)
+    size_t blocks_tested = 0;  ///< block-channels compared
     size_t blocks_failing = 0;
     double block_fail_fraction = 0;
     double block_z_threshold = 0;  ///< the Šidák-corrected limit over all block-channels
@@ -97,4 +97,4 @@ double mean_ssim(const Image& a, const Image& b);
 /// Counts NaN/Inf values.
 size_t count_nonfinite(const Image& image);
 
-} // namespace snell
+}  // namespace snell

@@ -13,15 +13,13 @@
 namespace snell {
 
 /// HG phase function value (1/sr), normalised over the sphere.
-template <typename T>
-inline T hg_phase(T cos_theta, T g) {
+template <typename T> inline T hg_phase(T cos_theta, T g) {
     T denom = T(1) + g * g - T(2) * g * cos_theta;
     return (T(1) - g * g) / (T(4 * k_pi) * denom * std::sqrt(denom));
 }
 
 /// Samples cos_theta of HG from a uniform xi in [0,1) (inverse CDF; isotropic when |g| < 1e-3).
-template <typename T>
-inline T hg_sample_cos(T xi, T g) {
+template <typename T> inline T hg_sample_cos(T xi, T g) {
     if (std::abs(g) < T(1e-3)) return T(1) - T(2) * xi;
     T s = (T(1) - g * g) / (T(1) - g + T(2) * g * xi);
     T c = (T(1) + g * g - s * s) / (T(2) * g);
@@ -29,8 +27,7 @@ inline T hg_sample_cos(T xi, T g) {
 }
 
 /// Samples a propagation direction w_out scattered from the propagation direction w_in; pdf = hg_phase(dot).
-template <typename T>
-inline glm::vec<3, T> hg_sample(const glm::vec<3, T>& w_in, T g, T xi0, T xi1) {
+template <typename T> inline glm::vec<3, T> hg_sample(const glm::vec<3, T>& w_in, T g, T xi0, T xi1) {
     T cos_t = hg_sample_cos(xi0, g);
     T sin_t = std::sqrt(std::max(T(0), T(1) - cos_t * cos_t));
     T phi = T(2 * k_pi) * xi1;
@@ -39,4 +36,4 @@ inline glm::vec<3, T> hg_sample(const glm::vec<3, T>& w_in, T g, T xi0, T xi1) {
     return glm::normalize(sin_t * std::cos(phi) * t + sin_t * std::sin(phi) * b + cos_t * w_in);
 }
 
-} // namespace snell
+}  // namespace snell

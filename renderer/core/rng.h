@@ -118,4 +118,4 @@ struct Rng {
     double next_double() { return u32_to_unit_double(next_u32()); }
 };
 
-} // namespace snell
+}  // namespace snell

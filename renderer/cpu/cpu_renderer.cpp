@@ -58,7 +58,8 @@ void CpuRenderer::resolve_volume_estimator_by_pilot() {
         // A small render of the same view with the integrating estimator, to count how its pieces end.
         rs.volume_estimator = VolumeEstimator::integrate;
         rs.width = k_volume_pilot_width;
-        rs.height = std::max(1, int(std::lround(double(k_volume_pilot_width) * given.height / std::max(1, given.width))));
+        rs.height =
+            std::max(1, int(std::lround(double(k_volume_pilot_width) * given.height / std::max(1, given.width))));
         rs.spp = 1;
         rs.seed = k_volume_pilot_seed;
         rs.sampler = Sampler::sobol;
@@ -150,12 +151,15 @@ RenderResult CpuRenderer::render(const ProgressFn& progress, const std::atomic<b
     for (size_t i = 0; i < n && done > 0; ++i) {
         glm::dvec3 mean = sum[i] / double(done);
         // Variance of the mean: the unbiased sample variance over samples, divided by the sample count.
-        glm::dvec3 var = done > 1 ? glm::max(glm::dvec3(0.0), (sum_sq[i] - double(done) * mean * mean) / double(done - 1)) / double(done)
-                                  : glm::dvec3(0.0);
-        for (int k = 0; k < 3; ++k) result.mean.rgb[3 * i + size_t(k)] = float(mean[k]), result.variance.rgb[3 * i + size_t(k)] = float(var[k]);
+        glm::dvec3 var =
+            done > 1
+                ? glm::max(glm::dvec3(0.0), (sum_sq[i] - double(done) * mean * mean) / double(done - 1)) / double(done)
+                : glm::dvec3(0.0);
+        for (int k = 0; k < 3; ++k)
+            result.mean.rgb[3 * i + size_t(k)] = float(mean[k]), result.variance.rgb[3 * i + size_t(k)] = float(var[k]);
     }
     for (const RenderStats& st : thread_stats) result.stats.merge(st);
     return result;
 }
 
-} // namespace snell::cpu
+}  // namespace snell::cpu

@@ -15,7 +15,8 @@ struct EmbreeScene::Impl {
 
 EmbreeScene::EmbreeScene(const Scene& s) : m_impl(std::make_unique<Impl>()) {
     m_impl->device = rtcNewDevice("verbose=0");
-    if (!m_impl->device) throw Error("Embree: cannot create a device (error " + std::to_string(int(rtcGetDeviceError(nullptr))) + ")");
+    if (!m_impl->device)
+        throw Error("Embree: cannot create a device (error " + std::to_string(int(rtcGetDeviceError(nullptr))) + ")");
     m_impl->scene = rtcNewScene(m_impl->device);
     rtcSetSceneBuildQuality(m_impl->scene, RTC_BUILD_QUALITY_HIGH);
     if (!s.triangles.empty()) {
@@ -23,11 +24,13 @@ EmbreeScene::EmbreeScene(const Scene& s) : m_impl(std::make_unique<Impl>()) {
         auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
                                                                      3 * sizeof(float), s.positions.size()));
         for (size_t i = 0; i < s.positions.size(); ++i)
-            vertices[3 * i] = s.positions[i].x, vertices[3 * i + 1] = s.positions[i].y, vertices[3 * i + 2] = s.positions[i].z;
+            vertices[3 * i] = s.positions[i].x, vertices[3 * i + 1] = s.positions[i].y,
+                         vertices[3 * i + 2] = s.positions[i].z;
         auto* indices = static_cast<unsigned*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
-                                                                      3 * sizeof(unsigned), s.triangles.size()));
+                                                                       3 * sizeof(unsigned), s.triangles.size()));
         for (size_t i = 0; i < s.triangles.size(); ++i)
-            indices[3 * i] = s.triangles[i].x, indices[3 * i + 1] = s.triangles[i].y, indices[3 * i + 2] = s.triangles[i].z;
+            indices[3 * i] = s.triangles[i].x, indices[3 * i + 1] = s.triangles[i].y,
+                        indices[3 * i + 2] = s.triangles[i].z;
         rtcCommitGeometry(geom);
         rtcAttachGeometry(m_impl->scene, geom);
         rtcReleaseGeometry(geom);
@@ -48,7 +51,8 @@ Hit EmbreeScene::intersect(const glm::dvec3& o, const glm::dvec3& d, double tnea
     rh.ray.org_x = float(o.x), rh.ray.org_y = float(o.y), rh.ray.org_z = float(o.z);
     rh.ray.dir_x = float(d.x), rh.ray.dir_y = float(d.y), rh.ray.dir_z = float(d.z);
     rh.ray.tnear = float(tnear);
-    rh.ray.tfar = tfar >= double(std::numeric_limits<float>::max()) ? std::numeric_limits<float>::infinity() : float(tfar);
+    rh.ray.tfar =
+        tfar >= double(std::numeric_limits<float>::max()) ? std::numeric_limits<float>::infinity() : float(tfar);
     rh.ray.mask = ~0u;
     rh.ray.flags = 0;
     rh.ray.time = 0;
@@ -80,4 +84,4 @@ bool EmbreeScene::occluded(const glm::dvec3& o, const glm::dvec3& d, double tnea
     return ray.tfar < 0;  // Embree sets tfar to −inf on a hit
 }
 
-} // namespace snell::cpu
+}  // namespace snell::cpu

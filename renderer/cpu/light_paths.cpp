@@ -53,7 +53,9 @@ double visibility(const TransportContext& c, const dvec3& origin, const dvec3& w
     return pane_visibility(*c.embree, *c.scene, origin, w, tnear, tfar, c.ray_eps);
 }
 
-double ray_visibility(const TransportContext& c, const dvec3& a, const dvec3& w) { return visibility(c, a, w, c.ray_eps, 1e30); }
+double ray_visibility(const TransportContext& c, const dvec3& a, const dvec3& w) {
+    return visibility(c, a, w, c.ray_eps, 1e30);
+}
 
 double segment_visibility(const TransportContext& c, const dvec3& a, const dvec3& b) {
     dvec3 d = b - a;
@@ -121,4 +123,4 @@ dvec3 direct_outside(const TransportContext& c, const dvec3& x, const dvec3& n, 
     return sum;
 }
 
-} // namespace snell::cpu
+}  // namespace snell::cpu

@@ -58,4 +58,4 @@ double ray_sphere(const glm::dvec3& o, const glm::dvec3& d, const glm::dvec3& ce
 glm::dvec3 direct_outside(const TransportContext& c, const glm::dvec3& x, const glm::dvec3& n, const glm::dvec3& albedo,
                           Rng& rng);
 
-} // namespace snell::cpu
+}  // namespace snell::cpu

@@ -9,7 +9,8 @@ namespace snell::cpu {
 
 glm::dvec3 interpolated_normal(const Scene& s, uint32_t tri, double u, double v, const glm::dvec3& fallback) {
     const glm::uvec3& t = s.triangles[tri];
-    glm::dvec3 n = (1 - u - v) * glm::dvec3(s.normals[t.x]) + u * glm::dvec3(s.normals[t.y]) + v * glm::dvec3(s.normals[t.z]);
+    glm::dvec3 n =
+        (1 - u - v) * glm::dvec3(s.normals[t.x]) + u * glm::dvec3(s.normals[t.y]) + v * glm::dvec3(s.normals[t.z]);
     return safe_normalize(n, fallback);
 }
 
@@ -31,4 +32,4 @@ double pane_visibility(const EmbreeScene& embree, const Scene& scene, const glm:
     return 0.0;
 }
 
-} // namespace snell::cpu
+}  // namespace snell::cpu

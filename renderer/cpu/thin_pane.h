@@ -20,4 +20,4 @@ glm::dvec3 interpolated_normal(const Scene& s, uint32_t tri, double u, double v,
 double pane_visibility(const EmbreeScene& embree, const Scene& scene, const glm::dvec3& origin, const glm::dvec3& dir,
                        double tnear, double tfar, double eps);
 
-} // namespace snell::cpu
+}  // namespace snell::cpu

@@ -56,7 +56,8 @@ dvec3 connection_radiance(const TransportContext& c, uint32_t medium, const Rece
 }
 
 /// walter: every refraction connection to each light (the solver), with both visibility tests.
-dvec3 receive_walter(const TransportContext& c, uint32_t medium, const Receiver& r, Rng& rng, Scratch& scratch, RenderStats& stats) {
+dvec3 receive_walter(const TransportContext& c, uint32_t medium, const Receiver& r, Rng& rng, Scratch& scratch,
+                     RenderStats& stats) {
     const solver::BoundaryMesh& mesh = c.meshes[medium];
     dvec3 sum(0.0);
     for (const Light& light : c.scene->lights) {
@@ -65,8 +66,8 @@ dvec3 receive_walter(const TransportContext& c, uint32_t medium, const Receiver&
         // A spot's cone culls what it cannot reach: the roots left out have falloff 0, so the sum is the same.
         // (integrate_segment cannot: its roots are followed along the segment, on into the cone.)
         const solver::SpotCone cone{light.direction, light.outer_cone};
-        solver::find_connections(mesh, r.position, lp.y, c.settings.solver, scratch.connections, stats.solver, lp.at_infinity,
-                                 lp.spot && c.settings.solver.cull_spot ? &cone : nullptr);
+        solver::find_connections(mesh, r.position, lp.y, c.settings.solver, scratch.connections, stats.solver,
+                                 lp.at_infinity, lp.spot && c.settings.solver.cull_spot ? &cone : nullptr);
         stats.connections += scratch.connections.size();
         for (const solver::Connection& k : scratch.connections) sum += connection_radiance(c, medium, r, lp, k, stats);
     }
@@ -97,7 +98,8 @@ dvec3 receive_naive(const TransportContext& c, uint32_t medium, const Receiver& 
                 const Material& pane = c.scene->materials[c.scene->triangle_material[h.triangle]];
                 const dvec3& ng = c.geometric_normal[h.triangle];
                 passed *= pane_split(glm::dot(dir, interpolated_normal(*c.scene, h.triangle, h.u, h.v, ng)), pane.ior,
-                                     pane.transmission).pass;
+                                     pane.transmission)
+                              .pass;
             } else if (!c.scene->is_boundary(h.triangle)) {
                 blocked = true;
                 break;
@@ -123,8 +125,8 @@ dvec3 receive_pathtrace(const TransportContext& c, uint32_t medium, const Receiv
     const Medium& m = c.scene->media[medium];
     ++stats.receivers;
     double u0 = rng.next_double(), u1 = rng.next_double();
-    dvec3 back;     // from the receiver towards where the light comes from
-    dvec3 weight;   // response / pdf
+    dvec3 back;    // from the receiver towards where the light comes from
+    dvec3 weight;  // response / pdf
     if (r.surface) {
         back = sample_cosine_hemisphere(r.normal, u0, u1);
         weight = r.albedo;  // (ρ/π)·cos / (cos/π)
@@ -133,7 +135,8 @@ dvec3 receive_pathtrace(const TransportContext& c, uint32_t medium, const Receiv
         weight = dvec3(1.0);                               // phase / pdf
     }
     Hit h = c.embree->intersect(r.position, back, c.ray_eps, 1e30);
-    if (!h.hit || !c.scene->is_boundary(h.triangle) || c.scene->triangle_medium[h.triangle] != medium) return dvec3(0.0);
+    if (!h.hit || !c.scene->is_boundary(h.triangle) || c.scene->triangle_medium[h.triangle] != medium)
+        return dvec3(0.0);
     dvec3 p = r.position + h.t * back;
     const dvec3& ng = c.geometric_normal[h.triangle];
     dvec3 ns = interpolated_normal(*c.scene, h.triangle, h.u, h.v, ng);
@@ -158,7 +161,8 @@ dvec3 receive_pathtrace(const TransportContext& c, uint32_t medium, const Receiv
     return outer * weight * (1.0 - F) * eta * eta * sphere_radiance(*hit_light) * exp3(-m.sigma_t() * h.t);
 }
 
-dvec3 receive(const TransportContext& c, uint32_t medium, const Receiver& r, Rng& rng, Scratch& scratch, RenderStats& stats) {
+dvec3 receive(const TransportContext& c, uint32_t medium, const Receiver& r, Rng& rng, Scratch& scratch,
+              RenderStats& stats) {
     switch (c.settings.method) {
     case Method::walter: return receive_walter(c, medium, r, rng, scratch, stats);
     case Method::naive: return receive_naive(c, medium, r, rng, stats);
@@ -220,7 +224,8 @@ dvec3 integrate_segment(const TransportContext& c, uint32_t medium, const dvec3&
             const double s = anchor[k];
             ++stats.receivers;
             r.position = line.at(s);
-            solver::find_connections(mesh, r.position, lp.y, c.settings.solver, scratch.connections, stats.solver, lp.at_infinity);
+            solver::find_connections(mesh, r.position, lp.y, c.settings.solver, scratch.connections, stats.solver,
+                                     lp.at_infinity);
             stats.connections += scratch.connections.size();
             const std::vector<solver::Connection> roots = scratch.connections;  // tracing reuses the scratch
             for (const solver::Connection& root : roots) {
@@ -240,15 +245,17 @@ dvec3 integrate_segment(const TransportContext& c, uint32_t medium, const dvec3&
                     for (const solver::PieceNode& node : half.nodes) {
                         r.position = line.at(node.t);
                         scratch.t.push_back(node.t);
-                        scratch.value.push_back(exp3(-sigma_t * node.t) * m.sigma_s * connection_radiance(c, medium, r, lp, node.c, stats));
+                        scratch.value.push_back(exp3(-sigma_t * node.t) * m.sigma_s *
+                                                connection_radiance(c, medium, r, lp, node.c, stats));
                     }
                     solver::HalfIntegral h;
-                    h.value = solver::integrate_half_piece_corrected(scratch.t, scratch.value, half.t_end, half.end, &h.error, sigma_t);
+                    h.value = solver::integrate_half_piece_corrected(scratch.t, scratch.value, half.t_end, half.end,
+                                                                     &h.error, sigma_t);
                     return h;
                 };
                 const solver::FoldChain chain =
-                    solver::trace_fold_chain(mesh, line, lp.y, s, root, sign, c.settings.solver, scratch.trace, c.settings.fold_chains,
-                                             found, scratch.half, integrate_half, stats.solver);
+                    solver::trace_fold_chain(mesh, line, lp.y, s, root, sign, c.settings.solver, scratch.trace,
+                                             c.settings.fold_chains, found, scratch.half, integrate_half, stats.solver);
                 const dvec3 piece = chain.value, error = chain.error;
                 const double t_min = chain.t_min, t_max = chain.t_max;
                 // P(at least one anchor lands on [t_min, t_max]): anchor j is uniform on its stratum of the CDF.
@@ -268,7 +275,8 @@ dvec3 integrate_segment(const TransportContext& c, uint32_t medium, const dvec3&
                 } else {
                     // A piece narrower than rounding: the point estimate, which is what the piece integral tends to.
                     r.position = line.at(s);
-                    sum += exp3(-sigma_t * s) * m.sigma_s * connection_radiance(c, medium, r, lp, root, stats) / (pdf.pdf(s) * n);
+                    sum += exp3(-sigma_t * s) * m.sigma_s * connection_radiance(c, medium, r, lp, root, stats) /
+                           (pdf.pdf(s) * n);
                 }
             }
         }
@@ -279,8 +287,8 @@ dvec3 integrate_segment(const TransportContext& c, uint32_t medium, const dvec3&
 /// ∫₀^s_out Tr(0,s)·σ_s·L_ss(V(s), −d) ds: walter's `integrate` follows the pieces of `anchors` anchors
 /// (integrate_segment); otherwise (walter's `sample`, naive, pathtrace) `volume_samples` stratified samples
 /// distributed by DistancePdf, each anchor's value divided by its pdf.
-dvec3 medium_segment(const TransportContext& c, uint32_t medium, const dvec3& origin, const dvec3& d, double s_out, Rng& rng,
-                     Scratch& scratch, RenderStats& stats) {
+dvec3 medium_segment(const TransportContext& c, uint32_t medium, const dvec3& origin, const dvec3& d, double s_out,
+                     Rng& rng, Scratch& scratch, RenderStats& stats) {
     const Medium& m = c.scene->media[medium];
     if (m.sigma_s.x <= 0 && m.sigma_s.y <= 0 && m.sigma_s.z <= 0) return dvec3(0.0);
     const dvec3 sigma_t = m.sigma_t();
@@ -304,7 +312,7 @@ dvec3 medium_segment(const TransportContext& c, uint32_t medium, const dvec3& or
     return sum;
 }
 
-} // namespace
+}  // namespace
 
 // --- the eye chain --------------------------------------------------------------------------------------------
 
@@ -343,7 +351,8 @@ bool pane_event(const TransportContext& c, Rng& rng, PathState& st, const Hit& h
     }
     const PaneSplit<double> split = pane_split(cos_i, pane.ior, pane.transmission);
     if (split.diffuse > 0 && st.inside == k_no_medium)
-        radiance += st.throughput * split.diffuse * direct_outside(c, x + c.ray_eps * ng_face, n_face, dvec3(pane.albedo), rng);
+        radiance +=
+            st.throughput * split.diffuse * direct_outside(c, x + c.ray_eps * ng_face, n_face, dvec3(pane.albedo), rng);
     if (st.depth == c.settings.max_specular_depth) return false;
     // One branch: the mirror (false when a shading normal sends it through the pane) or the pass-through.
     auto branch = [&](bool reflect, PathState& next) {
@@ -488,7 +497,7 @@ dvec3 trace_chain(const TransportContext& c, Rng& rng, PathState st, Scratch& sc
     return radiance;
 }
 
-} // namespace
+}  // namespace
 
 dvec3 trace_eye_sample(const TransportContext& c, Rng& rng, double fx, double fy, double aspect, Scratch& scratch,
                        RenderStats& stats) {
@@ -501,4 +510,4 @@ dvec3 trace_eye_sample(const TransportContext& c, Rng& rng, double fx, double fy
     return trace_chain(c, rng, st, scratch, stats);
 }
 
-} // namespace snell::cpu
+}  // namespace snell::cpu

@@ -23,11 +23,11 @@ struct TransportContext {
     RenderSettings settings;
     SceneAnalysis analysis;
     std::unique_ptr<EmbreeScene> embree;
-    std::vector<solver::BoundaryMesh> meshes;     ///< one per boundary (index = medium index)
-    std::vector<bool> inner_visibility;           ///< per boundary: V→P visibility needed (§9.6)
-    std::vector<glm::dvec3> geometric_normal;     ///< per scene triangle, unit, from the winding
-    double ray_eps = 1e-5;                        ///< offset for spawned rays and shortened segments (scene units)
-    bool panes = false;                           ///< the scene has thin panes: visibility rays walk through them
+    std::vector<solver::BoundaryMesh> meshes;  ///< one per boundary (index = medium index)
+    std::vector<bool> inner_visibility;        ///< per boundary: V→P visibility needed (§9.6)
+    std::vector<glm::dvec3> geometric_normal;  ///< per scene triangle, unit, from the winding
+    double ray_eps = 1e-5;                     ///< offset for spawned rays and shortened segments (scene units)
+    bool panes = false;                        ///< the scene has thin panes: visibility rays walk through them
 };
 
 /// Per-thread scratch (reused connection lists, the half piece being followed and its values).
@@ -44,4 +44,4 @@ struct Scratch {
 glm::dvec3 trace_eye_sample(const TransportContext& c, Rng& rng, double fx, double fy, double aspect, Scratch& scratch,
                             RenderStats& stats);
 
-} // namespace snell::cpu
+}  // namespace snell::cpu

@@ -16,4 +16,4 @@ RenderSettings resolve_volume_estimator(const Scene& scene, const RenderSettings
     return CpuRenderer(scene, settings).settings();
 }
 
-} // namespace snell::cpu
+}  // namespace snell::cpu

@@ -25,4 +25,4 @@ VolumeEstimator volume_estimator_for(const VolumeEstimatorChoice& pilot);
 /// path; the CPU renderer resolves its own without building the scene twice). Other settings are returned as is.
 RenderSettings resolve_volume_estimator(const Scene& scene, const RenderSettings& settings);
 
-} // namespace snell::cpu
+}  // namespace snell::cpu

@@ -14,9 +14,9 @@ static_assert(sizeof(vec4) == 16 && sizeof(uvec4) == 16, "vec4 and uvec4 must be
 
 #define SNELL_STD430_MEMBER(type, member, index) \
     static_assert(offsetof(type, member) == 16 * (index), #type "::" #member " is not at its std430 offset")
-#define SNELL_STD430_SIZE(type, members)                                                              \
-    static_assert(std::is_standard_layout_v<type>, #type " must be standard layout (offsetof)");      \
-    static_assert(sizeof(type) == 16 * (members), #type " is not the std430 size of its members");    \
+#define SNELL_STD430_SIZE(type, members)                                                           \
+    static_assert(std::is_standard_layout_v<type>, #type " must be standard layout (offsetof)");   \
+    static_assert(sizeof(type) == 16 * (members), #type " is not the std430 size of its members"); \
     static_assert(alignof(type) <= 16, #type " must not be over-aligned")
 
 SNELL_STD430_SIZE(GpuBvhNode, 3);
@@ -74,8 +74,9 @@ SNELL_STD430_MEMBER(GpuLight, intensity, 1);
 SNELL_STD430_MEMBER(GpuLight, direction_kind, 2);
 SNELL_STD430_MEMBER(GpuLight, spot_cone, 3);
 static_assert(gpu_layout::SNELL_LIGHT_POINT == uint32_t(LightType::point) &&
-              gpu_layout::SNELL_LIGHT_DIRECTIONAL == uint32_t(LightType::directional) &&
-              gpu_layout::SNELL_LIGHT_SPOT == uint32_t(LightType::spot), "GpuLight kinds are snell::LightType's values");
+                  gpu_layout::SNELL_LIGHT_DIRECTIONAL == uint32_t(LightType::directional) &&
+                  gpu_layout::SNELL_LIGHT_SPOT == uint32_t(LightType::spot),
+              "GpuLight kinds are snell::LightType's values");
 
 SNELL_STD430_SIZE(GpuFrame, 8);
 SNELL_STD430_MEMBER(GpuFrame, camera_position, 0);
@@ -97,4 +98,4 @@ static_assert(sizeof(GpuDispatch) <= 128, "GpuDispatch exceeds the guaranteed pu
 #undef SNELL_STD430_MEMBER
 #undef SNELL_STD430_SIZE
 
-} // namespace snell::gpu_layout
+}  // namespace snell::gpu_layout

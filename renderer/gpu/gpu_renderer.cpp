@@ -20,14 +20,13 @@ namespace snell::gpu {
 
 namespace {
 
-template <typename T>
-Buffer make_buffer(Context& ctx, const std::vector<T>& v) {
+template <typename T> Buffer make_buffer(Context& ctx, const std::vector<T>& v) {
     Buffer b(ctx, std::max<size_t>(v.size() * sizeof(T), 16));
     b.upload(v);
     return b;
 }
 
-} // namespace
+}  // namespace
 
 struct GpuRenderer::Impl {
     const Scene* scene = nullptr;
@@ -40,9 +39,9 @@ struct GpuRenderer::Impl {
     std::unique_ptr<ComputePipeline> pipeline;
     uint32_t samples = 0;
     uint32_t pixels_per_dispatch = 4096;  ///< pixels of the last step before the end of the pass cut it short
-    double seconds_per_pixel = 0;          ///< the last step's wall time per pixel, all strata (0: not measured)
-    bool fresh = true;  ///< the next pass resets the accumulators
-    uint32_t pass_first = 0;  ///< next pixel of the pass in progress (work_for)
+    double seconds_per_pixel = 0;         ///< the last step's wall time per pixel, all strata (0: not measured)
+    bool fresh = true;                    ///< the next pass resets the accumulators
+    uint32_t pass_first = 0;              ///< next pixel of the pass in progress (work_for)
 
     uint32_t pixel_count() const { return uint32_t(settings.width) * uint32_t(settings.height); }
 
@@ -59,8 +58,8 @@ struct GpuRenderer::Impl {
                             uint32_t(scene->media.size()));
         f.params = glm::uvec4(settings.seed, settings.max_specular_depth, strata_per_sample(),
                               uint32_t(scene->triangles.size()));
-        f.solver = glm::vec4(float(1e-5 * data.scale), float(settings.solver.d_eff_min), float(settings.solver.heuristic_kappa),
-                             float(settings.solver.heuristic_depth));
+        f.solver = glm::vec4(float(1e-5 * data.scale), float(settings.solver.d_eff_min),
+                             float(settings.solver.heuristic_kappa), float(settings.solver.heuristic_depth));
         f.scales = glm::vec4(float(data.scale), settings.solver.cull_spot ? 1.0f : 0.0f, 0, 0);
         frame.upload(&f, sizeof f);
     }
@@ -82,7 +81,9 @@ struct GpuRenderer::Impl {
         return false;
     }
     /// K of GpuFrame::params.z: the anchors per segment (integrate) or the distance samples (otherwise).
-    uint32_t strata_per_sample() const { return std::max(1u, integrating() ? settings.anchors : settings.volume_samples); }
+    uint32_t strata_per_sample() const {
+        return std::max(1u, integrating() ? settings.anchors : settings.volume_samples);
+    }
 
     void build_pipeline() {
         const SceneAnalysis& a = data.analysis;
@@ -106,8 +107,10 @@ struct GpuRenderer::Impl {
         const bool f64 = f64_confirmation();
         const uint32_t* code = f64 ? spirv::render_f64.data : spirv::render.data;
         const size_t words = f64 ? spirv::render_f64.size : spirv::render.size;
-        pipeline = std::make_unique<ComputePipeline>(*ctx, code, words, SNELL_BINDING_COUNT, uint32_t(sizeof(GpuDispatch)), spec);
-        pipeline->bind({&frame, &bvh, &tris, &normals, &materials, &media, &lights, &pn, &solver_tris, &mean, &m2, &partial, &counters});
+        pipeline = std::make_unique<ComputePipeline>(*ctx, code, words, SNELL_BINDING_COUNT,
+                                                     uint32_t(sizeof(GpuDispatch)), spec);
+        pipeline->bind({&frame, &bvh, &tris, &normals, &materials, &media, &lights, &pn, &solver_tris, &mean, &m2,
+                        &partial, &counters});
         warm_up();
     }
 
@@ -131,7 +134,8 @@ struct GpuRenderer::Impl {
     }
 
     /// One dispatch; returns its wall time in seconds.
-    double dispatch(uint32_t sample, uint32_t first, uint32_t count, uint32_t stratum_first, uint32_t strata, bool last, bool reset) {
+    double dispatch(uint32_t sample, uint32_t first, uint32_t count, uint32_t stratum_first, uint32_t strata, bool last,
+                    bool reset) {
         GpuDispatch d{};
         d.work = glm::uvec4(sample, first, count, reset ? 1u : 0u);
         d.strata = glm::uvec4(stratum_first, strata, last ? 1u : 0u, row_stride(uint32_t(settings.height)));
@@ -157,7 +161,8 @@ struct GpuRenderer::Impl {
         // step measured, growing at most 2x per step: the cost per pixel differs by 100x between empty rows and the
         // medium (the row stride of the pass order spreads each step over the image, the cap guards what is left).
         if (seconds_per_pixel > 0)
-            pixels_per_dispatch = uint32_t(std::clamp(target / seconds_per_pixel, 64.0, std::max(64.0, 2.0 * pixels_per_dispatch)));
+            pixels_per_dispatch =
+                uint32_t(std::clamp(target / seconds_per_pixel, 64.0, std::max(64.0, 2.0 * pixels_per_dispatch)));
         pixels_per_dispatch = std::min(std::max(64u, (pixels_per_dispatch + 63) / 64 * 64), n);
         uint32_t count = std::min(pixels_per_dispatch, n - pass_first);
         double seconds = 0;
@@ -195,7 +200,8 @@ struct GpuRenderer::Impl {
         scene = &s;
         settings = rs;
         if (rs.solver.oracle == solver::Oracle::guaranteed)
-            throw Error("the guaranteed (Krawczyk) oracle runs on the CPU only: use --backend cpu or --oracle heuristic");
+            throw Error(
+                "the guaranteed (Krawczyk) oracle runs on the CPU only: use --backend cpu or --oracle heuristic");
         if (rs.split_depth > SNELL_MAX_SPLIT_DEPTH)
             throw Error("--split-depth above " + std::to_string(SNELL_MAX_SPLIT_DEPTH) +
                         " runs on the CPU only (the Vulkan eye chain keeps that many pending branches)");
@@ -207,8 +213,10 @@ struct GpuRenderer::Impl {
         if (rs.method == Method::pathtrace) {
             bool sphere = false;
             for (const Light& l : s.lights) sphere |= l.radius > 0;
-            if (std::string why = pathtrace_directional_problem(s); !why.empty()) throw Error(why);  // before the sphere
-            if (!sphere) throw Error(s.source + ": method pathtrace needs a sphere light (SNELL_light_sphere radius > 0)");
+            if (std::string why = pathtrace_directional_problem(s); !why.empty())
+                throw Error(why);  // before the sphere
+            if (!sphere)
+                throw Error(s.source + ": method pathtrace needs a sphere light (SNELL_light_sphere radius > 0)");
         }
         if (!rs.solver.use_tree || !rs.solver.cull_sidedness || !rs.solver.cull_critical || !rs.solver.cull_spindle ||
             !rs.solver.cull_hcone)
@@ -289,8 +297,8 @@ void GpuRenderer::resize(int width, int height) {
     m.settings.height = std::max(1, height);
     vkDeviceWaitIdle(m.ctx->device());
     m.allocate_images();
-    m.pipeline->bind({&m.frame, &m.bvh, &m.tris, &m.normals, &m.materials, &m.media, &m.lights, &m.pn, &m.solver_tris, &m.mean,
-                      &m.m2, &m.partial, &m.counters});
+    m.pipeline->bind({&m.frame, &m.bvh, &m.tris, &m.normals, &m.materials, &m.media, &m.lights, &m.pn, &m.solver_tris,
+                      &m.mean, &m.m2, &m.partial, &m.counters});
     m.upload_frame();
     reset();
 }
@@ -312,7 +320,9 @@ Image GpuRenderer::read_mean() {
     std::vector<glm::vec4> v(m.pixel_count());
     m.mean.download(v.data(), v.size() * sizeof(glm::vec4));
     Image img(m.settings.width, m.settings.height);
-    for (size_t i = 0; i < v.size(); ++i) img.set(int(i % size_t(m.settings.width)), int(i / size_t(m.settings.width)), m.samples ? glm::vec3(v[i]) : glm::vec3(0.0f));
+    for (size_t i = 0; i < v.size(); ++i)
+        img.set(int(i % size_t(m.settings.width)), int(i / size_t(m.settings.width)),
+                m.samples ? glm::vec3(v[i]) : glm::vec3(0.0f));
     return img;
 }
 
@@ -364,12 +374,14 @@ RenderResult GpuRenderer::render(const ProgressFn& progress, const std::atomic<b
             break;
         }
         double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() - excluded;
-        if (std::find(m.settings.snapshots.begin(), m.settings.snapshots.end(), m.samples) != m.settings.snapshots.end()) {
+        if (std::find(m.settings.snapshots.begin(), m.settings.snapshots.end(), m.samples) !=
+            m.settings.snapshots.end()) {
             auto t0 = std::chrono::steady_clock::now();
             r.snapshot_spp.push_back(m.samples);
             r.snapshot_seconds.push_back(elapsed);
             r.snapshot_means.push_back(read_mean());
-            excluded += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();  // readback is not rendering
+            excluded += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0)
+                            .count();  // readback is not rendering
         }
         if (progress) progress(double(m.samples) / m.settings.spp, m.samples);
         if (m.settings.time_limit > 0 && elapsed >= m.settings.time_limit && m.samples < m.settings.spp) {
@@ -411,7 +423,8 @@ void GpuRenderer::update_scene(const Scene& scene) {
     bool rebuild = sphere_lights(scene) != sphere_lights(*m.scene);
     m.scene = &scene;
     // η changes the solver's data (index matching, the culls' limits), σ and g only the media.
-    for (size_t i = 0; i < m.meshes.size() && i < scene.media.size(); ++i) m.meshes[i].eta = scene.media[m.meshes[i].boundary].eta();
+    for (size_t i = 0; i < m.meshes.size() && i < scene.media.size(); ++i)
+        m.meshes[i].eta = scene.media[m.meshes[i].boundary].eta();
     build_solver_data(scene, m.data.analysis, m.meshes, m.data.pn_nodes, m.data.solver_triangles, m.data.media);
     update_gpu_lights_and_media(scene, m.data);
     m.lights.upload(m.data.lights);
@@ -436,4 +449,4 @@ std::string GpuRenderer::device_name() const {
     return "vulkan: " + d.name + (d.software() ? " (software)" : "");
 }
 
-} // namespace snell::gpu
+}  // namespace snell::gpu

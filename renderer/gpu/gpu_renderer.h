@@ -15,20 +15,21 @@ namespace snell::gpu {
 
 /// GPU counters of the samples accumulated since the last reset.
 struct GpuCounters {
-    uint32_t max_loop = 0;        ///< largest loop count of any invocation (lavapipe's budget is 65 535)
-    uint32_t budget_hits = 0;     ///< invocations that stopped themselves at SNELL_LOOP_BUDGET (roots lost, reported)
-    uint32_t truncated = 0;       ///< invocations lavapipe cut short silently (the end probe failed; must be 0)
+    uint32_t max_loop = 0;     ///< largest loop count of any invocation (lavapipe's budget is 65 535)
+    uint32_t budget_hits = 0;  ///< invocations that stopped themselves at SNELL_LOOP_BUDGET (roots lost, reported)
+    uint32_t truncated = 0;    ///< invocations lavapipe cut short silently (the end probe failed; must be 0)
     uint64_t receivers = 0;
     uint64_t visible = 0;
     uint64_t leaks = 0;
     uint64_t stack_overflows = 0;
-    uint64_t nodes = 0;           ///< position–normal tree nodes tested (SolverStats::nodes_visited)
-    uint64_t triangles = 0;       ///< boundary triangles tested (SolverStats::triangles_tested)
-    uint64_t root_overflows = 0;  ///< roots a receiver's full list (SNELL_MAX_CONNECTIONS) could not take (lost, reported)
-    uint64_t pieces = 0;          ///< integrate: half pieces traced
-    uint64_t piece_nodes = 0;     ///< integrate: nodes on them beyond the anchors
-    uint64_t pieces_cut = 0;      ///< integrate: half pieces cut by the node cap or the loop budget (a small loss)
-    uint64_t ghost_roots = 0;     ///< f32 roots the f64 confirmation rejected (triangle_solve.glsl's confirm_root)
+    uint64_t nodes = 0;      ///< position–normal tree nodes tested (SolverStats::nodes_visited)
+    uint64_t triangles = 0;  ///< boundary triangles tested (SolverStats::triangles_tested)
+    uint64_t root_overflows =
+        0;                     ///< roots a receiver's full list (SNELL_MAX_CONNECTIONS) could not take (lost, reported)
+    uint64_t pieces = 0;       ///< integrate: half pieces traced
+    uint64_t piece_nodes = 0;  ///< integrate: nodes on them beyond the anchors
+    uint64_t pieces_cut = 0;   ///< integrate: half pieces cut by the node cap or the loop budget (a small loss)
+    uint64_t ghost_roots = 0;  ///< f32 roots the f64 confirmation rejected (triangle_solve.glsl's confirm_root)
 };
 
 class GpuRenderer {
@@ -79,4 +80,4 @@ private:
     std::unique_ptr<Impl> m_impl;
 };
 
-} // namespace snell::gpu
+}  // namespace snell::gpu

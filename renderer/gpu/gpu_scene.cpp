@@ -12,12 +12,13 @@ namespace {
 
 glm::vec4 v4(const glm::dvec3& v, double w = 0.0) { return glm::vec4(float(v.x), float(v.y), float(v.z), float(w)); }
 
-} // namespace
+}  // namespace
 
 void update_gpu_lights_and_media(const Scene& scene, GpuSceneData& d) {
     d.lights.clear();
     for (const Light& l : scene.lights) {
-        GpuLight g{v4(l.position, l.radius), v4(l.intensity), v4(glm::dvec3(0.0), double(uint32_t(l.type))), v4(glm::dvec3(0.0))};
+        GpuLight g{v4(l.position, l.radius), v4(l.intensity), v4(glm::dvec3(0.0), double(uint32_t(l.type))),
+                   v4(glm::dvec3(0.0))};
         if (l.type != LightType::point) g.direction_kind = v4(l.direction, double(uint32_t(l.type)));
         if (l.at_infinity()) g.position_radius = v4(-l.direction, 0.0);  // ω_L, towards the light
         if (l.type == LightType::spot) {
@@ -60,7 +61,8 @@ GpuSceneData build_gpu_scene(const Scene& scene, const std::vector<solver::Bound
         const uint32_t surface = m.kind == SurfaceKind::boundary ? SNELL_SURFACE_BOUNDARY
                                  : m.kind == SurfaceKind::pane   ? SNELL_SURFACE_PANE
                                                                  : SNELL_SURFACE_OPAQUE;
-        d.materials.push_back({glm::vec4(m.albedo, float(surface)), glm::vec4(float(m.transmission), float(m.ior), 0.0f, 0.0f)});
+        d.materials.push_back(
+            {glm::vec4(m.albedo, float(surface)), glm::vec4(float(m.transmission), float(m.ior), 0.0f, 0.0f)});
     }
     d.media.resize(scene.media.size());
     build_solver_data(scene, d.analysis, meshes, d.pn_nodes, d.solver_triangles, d.media);
@@ -68,4 +70,4 @@ GpuSceneData build_gpu_scene(const Scene& scene, const std::vector<solver::Bound
     return d;
 }
 
-} // namespace snell::gpu
+}  // namespace snell::gpu

@@ -16,15 +16,15 @@ using namespace snell::gpu_layout;
 
 struct GpuSceneData {
     std::vector<GpuBvhNode> bvh;
-    std::vector<GpuTriangle> triangles;          ///< in BVH leaf order
-    std::vector<GpuTriangleNormals> normals;     ///< same order
+    std::vector<GpuTriangle> triangles;       ///< in BVH leaf order
+    std::vector<GpuTriangleNormals> normals;  ///< same order
     std::vector<GpuMaterial> materials;
     std::vector<GpuMedium> media;
     std::vector<GpuLight> lights;
     std::vector<GpuPnNode> pn_nodes;
     std::vector<GpuSolverTriangle> solver_triangles;
     SceneAnalysis analysis;
-    double scale = 1.0;                          ///< scene bounding-box diagonal
+    double scale = 1.0;  ///< scene bounding-box diagonal
     uint32_t bvh_depth = 0;
 };
 
@@ -33,4 +33,4 @@ GpuSceneData build_gpu_scene(const Scene& scene, const std::vector<solver::Bound
 /// Refreshes the light and medium entries after an edit (the viewer's light drag and medium sliders).
 void update_gpu_lights_and_media(const Scene& scene, GpuSceneData& data);
 
-} // namespace snell::gpu
+}  // namespace snell::gpu

@@ -32,7 +32,7 @@ bool f32_sliver(const solver::SolverTriangle& t) {
     return glm::length(glm::cross(e1, e2)) < 1e-7 * (glm::dot(e1, e1) + glm::dot(e2, e2));
 }
 
-} // namespace
+}  // namespace
 
 GpuSolverTriangle to_gpu_triangle(const solver::SolverTriangle& t) {
     GpuSolverTriangle g{};
@@ -60,8 +60,9 @@ GpuPnNode to_gpu_node(const solver::PnNode& n, uint32_t node_offset, uint32_t tr
     return g;
 }
 
-void build_solver_data(const Scene& scene, const SceneAnalysis& analysis, const std::vector<solver::BoundaryMesh>& meshes,
-                       std::vector<GpuPnNode>& nodes, std::vector<GpuSolverTriangle>& triangles, std::vector<GpuMedium>& media) {
+void build_solver_data(const Scene& scene, const SceneAnalysis& analysis,
+                       const std::vector<solver::BoundaryMesh>& meshes, std::vector<GpuPnNode>& nodes,
+                       std::vector<GpuSolverTriangle>& triangles, std::vector<GpuMedium>& media) {
     nodes.clear();
     triangles.clear();
     if (media.size() < scene.media.size()) media.resize(scene.media.size());
@@ -124,4 +125,4 @@ std::vector<SpecConstant> solver_spec_constants(const SolverData& data) {
             {SNELL_SPEC_INDEX_MATCHED, data.any_index_matched ? 1u : 0u}};
 }
 
-} // namespace snell::gpu
+}  // namespace snell::gpu

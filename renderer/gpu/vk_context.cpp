@@ -42,7 +42,8 @@ VKAPI_ATTR VkBool32 VKAPI_CALL debug_callback(VkDebugUtilsMessageSeverityFlagBit
 /// too, where it covers vkCreateInstance and vkDestroyInstance (the messenger object does not exist then).
 VkDebugUtilsMessengerCreateInfoEXT messenger_info(ValidationLog* log) {
     VkDebugUtilsMessengerCreateInfoEXT mi{VK_STRUCTURE_TYPE_DEBUG_UTILS_MESSENGER_CREATE_INFO_EXT};
-    mi.messageSeverity = VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT | VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT;
+    mi.messageSeverity =
+        VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT | VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT;
     mi.messageType = VK_DEBUG_UTILS_MESSAGE_TYPE_GENERAL_BIT_EXT | VK_DEBUG_UTILS_MESSAGE_TYPE_VALIDATION_BIT_EXT |
                      VK_DEBUG_UTILS_MESSAGE_TYPE_PERFORMANCE_BIT_EXT;
     mi.pfnUserCallback = debug_callback;
@@ -100,7 +101,8 @@ VkInstance create_instance(ValidationLog* log, bool sync, const std::vector<cons
     if (log) {
         const char* layer = "VK_LAYER_KHRONOS_validation";
         if (!layer_available(layer))
-            throw Error("Vulkan validation requested but VK_LAYER_KHRONOS_validation is not installed (vulkan-validationlayers)");
+            throw Error(
+                "Vulkan validation requested but VK_LAYER_KHRONOS_validation is not installed (vulkan-validationlayers)");
         layers.push_back(layer);
         exts.push_back(VK_EXT_DEBUG_UTILS_EXTENSION_NAME);
         messenger = messenger_info(log);
@@ -109,7 +111,8 @@ VkInstance create_instance(ValidationLog* log, bool sync, const std::vector<cons
             // VK_EXT_validation_features is the layer's own extension (1.3.239 ships it); the struct is only valid
             // with the extension enabled, so a layer without it is an error, not a silently weaker run.
             if (!layer_extension_available(layer, VK_EXT_VALIDATION_FEATURES_EXTENSION_NAME))
-                throw Error("synchronisation validation requested but VK_LAYER_KHRONOS_validation lacks VK_EXT_validation_features");
+                throw Error(
+                    "synchronisation validation requested but VK_LAYER_KHRONOS_validation lacks VK_EXT_validation_features");
             exts.push_back(VK_EXT_VALIDATION_FEATURES_EXTENSION_NAME);
             features.enabledValidationFeatureCount = 1;
             features.pEnabledValidationFeatures = &sync_enable;
@@ -152,11 +155,12 @@ std::vector<DeviceInfo> list_devices(VkInstance inst, std::vector<VkPhysicalDevi
     return out;
 }
 
-} // namespace
+}  // namespace
 
 void vk_check(VkResult r, const char* what) {
     if (r == VK_SUCCESS) return;
-    if (r == VK_ERROR_DEVICE_LOST) throw Error(std::string("Vulkan device lost during ") + what + " (use --backend cpu)");
+    if (r == VK_ERROR_DEVICE_LOST)
+        throw Error(std::string("Vulkan device lost during ") + what + " (use --backend cpu)");
     throw Error(std::string("Vulkan error in ") + what + ": " + result_name(r) + " (use --backend cpu)");
 }
 
@@ -186,7 +190,8 @@ void Context::init(const ContextOptions& options) {
     m_validation = options.validation || m_sync_validation || mode == "1";
     m_instance = create_instance(m_validation ? m_log.get() : nullptr, m_sync_validation, options.instance_extensions);
     if (m_validation) {
-        auto create = reinterpret_cast<PFN_vkCreateDebugUtilsMessengerEXT>(vkGetInstanceProcAddr(m_instance, "vkCreateDebugUtilsMessengerEXT"));
+        auto create = reinterpret_cast<PFN_vkCreateDebugUtilsMessengerEXT>(
+            vkGetInstanceProcAddr(m_instance, "vkCreateDebugUtilsMessengerEXT"));
         if (!create) throw Error("Vulkan validation requested but vkCreateDebugUtilsMessengerEXT is missing");
         VkDebugUtilsMessengerCreateInfoEXT mi = messenger_info(m_log.get());
         vk_check(create(m_instance, &mi, nullptr, &m_messenger), "vkCreateDebugUtilsMessengerEXT");
@@ -197,10 +202,12 @@ void Context::init(const ContextOptions& options) {
     for (size_t i = 0; i < devices.size(); ++i)
         if (devices[i].has_compute && devices[i].api_version >= VK_API_VERSION_1_2) usable.push_back(i);
     if (usable.empty())
-        throw Error("no Vulkan 1.2 device with a compute queue (install mesa-vulkan-drivers for lavapipe, or use --backend cpu)");
+        throw Error(
+            "no Vulkan 1.2 device with a compute queue (install mesa-vulkan-drivers for lavapipe, or use --backend cpu)");
     size_t pick = usable[0];
     if (!options.device.empty()) {
-        bool numeric = std::all_of(options.device.begin(), options.device.end(), [](unsigned char c) { return std::isdigit(c); });
+        bool numeric =
+            std::all_of(options.device.begin(), options.device.end(), [](unsigned char c) { return std::isdigit(c); });
         bool found = false;
         for (size_t i : usable)
             if ((numeric && std::to_string(devices[i].index) == options.device) ||
@@ -210,7 +217,8 @@ void Context::init(const ContextOptions& options) {
             }
         if (!found) {
             std::string list;
-            for (size_t i : usable) list += (list.empty() ? "" : ", ") + std::to_string(devices[i].index) + ": " + devices[i].name;
+            for (size_t i : usable)
+                list += (list.empty() ? "" : ", ") + std::to_string(devices[i].index) + ": " + devices[i].name;
             throw Error("--device '" + options.device + "' matches no Vulkan device (available: " + list + ")");
         }
     } else {
@@ -278,7 +286,8 @@ void Context::release() noexcept {
         vkDestroyDevice(m_device, nullptr);
     }
     if (m_messenger) {
-        auto destroy = reinterpret_cast<PFN_vkDestroyDebugUtilsMessengerEXT>(vkGetInstanceProcAddr(m_instance, "vkDestroyDebugUtilsMessengerEXT"));
+        auto destroy = reinterpret_cast<PFN_vkDestroyDebugUtilsMessengerEXT>(
+            vkGetInstanceProcAddr(m_instance, "vkDestroyDebugUtilsMessengerEXT"));
         if (destroy) destroy(m_instance, m_messenger, nullptr);
     }
     // Instance-level leaks (a surface, a device) are reported here through the messenger chained at creation.
@@ -287,7 +296,8 @@ void Context::release() noexcept {
     m_fence = VK_NULL_HANDLE, m_pool = VK_NULL_HANDLE;
     // No message is lost: what nobody read (those emitted at destruction, or by a caller that only counts) goes to
     // stderr, where the viewer and CLI tests look for "validation:".
-    for (const std::string& m : m_log->take_unreported()) std::fprintf(stderr, "snell: Vulkan validation: %s\n", m.c_str());
+    for (const std::string& m : m_log->take_unreported())
+        std::fprintf(stderr, "snell: Vulkan validation: %s\n", m.c_str());
 }
 
 uint32_t Context::memory_type(uint32_t bits, VkMemoryPropertyFlags want, VkMemoryPropertyFlags avoid) const {
@@ -369,4 +379,4 @@ size_t Context::validation_message_count() const { return m_log->count(); }
 
 std::vector<std::string> Context::validation_messages() const { return m_log->messages(); }
 
-} // namespace snell::gpu
+}  // namespace snell::gpu

@@ -44,7 +44,7 @@ private:
 };
 
 struct ContextOptions {
-    std::string device;        ///< "" = automatic; a number = index; otherwise a case-insensitive name substring
+    std::string device;  ///< "" = automatic; a number = index; otherwise a case-insensitive name substring
     /// Enable VK_LAYER_KHRONOS_validation (also when SNELL_VK_VALIDATION is 1 or sync). For the tests' negative
     /// controls, SNELL_VK_TEST_LEAK=1 makes every context leak one fence, which the layer reports at vkDestroyDevice.
     bool validation = false;
@@ -52,8 +52,8 @@ struct ContextOptions {
     /// SNELL_VK_VALIDATION=sync).
     bool sync_validation = false;
     uint64_t timeout_ns = 30ull * 1000 * 1000 * 1000;  ///< a fence wait longer than this is an error
-    std::vector<const char*> instance_extensions;       ///< extra (the viewer adds its surface extensions)
-    std::vector<const char*> device_extensions;         ///< extra (the viewer adds the swapchain)
+    std::vector<const char*> instance_extensions;      ///< extra (the viewer adds its surface extensions)
+    std::vector<const char*> device_extensions;        ///< extra (the viewer adds the swapchain)
 };
 
 /// Throws snell::Error if Vulkan fails; the message suggests --backend cpu.
@@ -83,8 +83,7 @@ public:
 
     /// One-time command buffer: begin, record with `record`, submit, wait on a fence with the timeout
     /// (`timeout_ns`: the context's when 0; UINT64_MAX waits for as long as the work takes).
-    template <typename F>
-    void run_commands(F&& record, uint64_t timeout_ns = 0) {
+    template <typename F> void run_commands(F&& record, uint64_t timeout_ns = 0) {
         VkCommandBuffer cb = begin_commands();
         record(cb);
         submit_and_wait(cb, timeout_ns);
@@ -125,4 +124,4 @@ private:
     std::shared_ptr<ValidationLog> m_log = std::make_shared<ValidationLog>();
 };
 
-} // namespace snell::gpu
+}  // namespace snell::gpu

@@ -22,11 +22,13 @@ Buffer::Buffer(Context& ctx, size_t bytes, bool host_visible) : m_ctx(&ctx), m_s
     vkGetPhysicalDeviceMemoryProperties(ctx.physical(), &mp);
     // Prefer memory that is device-local AND host-visible (lavapipe, integrated GPUs, ReBAR): no staging needed.
     uint32_t type = UINT32_MAX;
-    const VkMemoryPropertyFlags both = VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT | VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT;
+    const VkMemoryPropertyFlags both = VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT | VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT |
+                                       VK_MEMORY_PROPERTY_HOST_COHERENT_BIT;
     for (uint32_t i = 0; i < mp.memoryTypeCount && type == UINT32_MAX; ++i)
         if ((req.memoryTypeBits & (1u << i)) && (mp.memoryTypes[i].propertyFlags & both) == both) type = i;
     if (type == UINT32_MAX)
-        type = host_visible ? ctx.memory_type(req.memoryTypeBits, VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT)
+        type = host_visible ? ctx.memory_type(req.memoryTypeBits, VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT |
+                                                                      VK_MEMORY_PROPERTY_HOST_COHERENT_BIT)
                             : ctx.memory_type(req.memoryTypeBits, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
     VkMemoryAllocateInfo ai{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
     ai.allocationSize = req.size;
@@ -94,8 +96,8 @@ void Buffer::fill_zero() {
     m_ctx->run_commands([&](VkCommandBuffer cb) { vkCmdFillBuffer(cb, m_buffer, 0, VK_WHOLE_SIZE, 0); });
 }
 
-ComputePipeline::ComputePipeline(Context& ctx, const uint32_t* spirv, size_t words, uint32_t bindings, uint32_t push_bytes,
-                                 const std::vector<SpecConstant>& constants)
+ComputePipeline::ComputePipeline(Context& ctx, const uint32_t* spirv, size_t words, uint32_t bindings,
+                                 uint32_t push_bytes, const std::vector<SpecConstant>& constants)
     : m_ctx(ctx), m_bindings(bindings), m_push_bytes(push_bytes) {
     VkDevice dev = ctx.device();
     VkShaderModuleCreateInfo mi{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
@@ -180,10 +182,12 @@ void ComputePipeline::record(VkCommandBuffer cb, const void* push, uint32_t gx, 
 void compute_barrier(VkCommandBuffer cb) {
     VkMemoryBarrier mb{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
     mb.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT;
-    mb.dstAccessMask = VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_HOST_READ_BIT | VK_ACCESS_TRANSFER_READ_BIT;
+    mb.dstAccessMask =
+        VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_HOST_READ_BIT | VK_ACCESS_TRANSFER_READ_BIT;
     vkCmdPipelineBarrier(cb, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
-                         VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_HOST_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT, 0, 1,
-                         &mb, 0, nullptr, 0, nullptr);
+                         VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_HOST_BIT |
+                             VK_PIPELINE_STAGE_TRANSFER_BIT,
+                         0, 1, &mb, 0, nullptr, 0, nullptr);
 }
 
-} // namespace snell::gpu
+}  // namespace snell::gpu

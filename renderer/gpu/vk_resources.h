@@ -25,8 +25,9 @@ public:
     void upload(const void* data, size_t bytes, size_t offset = 0);
     void download(void* data, size_t bytes, size_t offset = 0);
     void fill_zero();
-    template <typename T>
-    void upload(const std::vector<T>& v) { if (!v.empty()) upload(v.data(), v.size() * sizeof(T)); }
+    template <typename T> void upload(const std::vector<T>& v) {
+        if (!v.empty()) upload(v.data(), v.size() * sizeof(T));
+    }
 
     VkBuffer handle() const { return m_buffer; }
     size_t size() const { return m_size; }
@@ -74,4 +75,4 @@ private:
 /// A compute-to-compute and compute-to-host memory barrier.
 void compute_barrier(VkCommandBuffer cb);
 
-} // namespace snell::gpu
+}  // namespace snell::gpu

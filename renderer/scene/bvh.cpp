@@ -56,7 +56,7 @@ void* create_leaf(RTCThreadLocalAllocator alloc, const RTCBuildPrimitive* prims,
     return n;
 }
 
-} // namespace
+}  // namespace
 
 Bvh build_scene_bvh(const Scene& scene, uint32_t max_leaf) {
     Bvh out;
@@ -69,7 +69,9 @@ Bvh build_scene_bvh(const Scene& scene, uint32_t max_leaf) {
     std::vector<RTCBuildPrimitive> prims(scene.triangles.size());
     for (uint32_t t = 0; t < scene.triangles.size(); ++t) {
         glm::vec3 lo(1e30f), hi(-1e30f);
-        for (int k = 0; k < 3; ++k) lo = glm::min(lo, scene.positions[scene.triangles[t][k]]), hi = glm::max(hi, scene.positions[scene.triangles[t][k]]);
+        for (int k = 0; k < 3; ++k)
+            lo = glm::min(lo, scene.positions[scene.triangles[t][k]]),
+            hi = glm::max(hi, scene.positions[scene.triangles[t][k]]);
         prims[t] = {lo.x, lo.y, lo.z, 0u, hi.x, hi.y, hi.z, t};
     }
     RTCBVH bvh = rtcNewBVH(device);
@@ -95,21 +97,22 @@ Bvh build_scene_bvh(const Scene& scene, uint32_t max_leaf) {
         throw Error("Embree: BVH build failed");
     }
     // Flatten depth-first; a single-leaf root gets the scene bounds.
-    std::function<uint32_t(const TmpNode*, glm::vec3, glm::vec3, uint32_t)> flatten = [&](const TmpNode* n, glm::vec3 lo, glm::vec3 hi, uint32_t depth) {
-        uint32_t id = uint32_t(out.nodes.size());
-        out.nodes.push_back({lo, hi, 0, 0, n->leaf});
-        out.depth = std::max(out.depth, depth);
-        if (n->leaf) {
-            out.nodes[id].a = uint32_t(out.triangles.size());
-            out.nodes[id].b = uint32_t(n->prims->size());
-            out.triangles.insert(out.triangles.end(), n->prims->begin(), n->prims->end());
+    std::function<uint32_t(const TmpNode*, glm::vec3, glm::vec3, uint32_t)> flatten =
+        [&](const TmpNode* n, glm::vec3 lo, glm::vec3 hi, uint32_t depth) {
+            uint32_t id = uint32_t(out.nodes.size());
+            out.nodes.push_back({lo, hi, 0, 0, n->leaf});
+            out.depth = std::max(out.depth, depth);
+            if (n->leaf) {
+                out.nodes[id].a = uint32_t(out.triangles.size());
+                out.nodes[id].b = uint32_t(n->prims->size());
+                out.triangles.insert(out.triangles.end(), n->prims->begin(), n->prims->end());
+                return id;
+            }
+            uint32_t l = flatten(n->child[0], n->lo[0], n->hi[0], depth + 1);
+            uint32_t r = flatten(n->child[1], n->lo[1], n->hi[1], depth + 1);
+            out.nodes[id].a = l, out.nodes[id].b = r;
             return id;
-        }
-        uint32_t l = flatten(n->child[0], n->lo[0], n->hi[0], depth + 1);
-        uint32_t r = flatten(n->child[1], n->lo[1], n->hi[1], depth + 1);
-        out.nodes[id].a = l, out.nodes[id].b = r;
-        return id;
-    };
+        };
     Bounds3 b = triangle_bounds(scene, 0, uint32_t(scene.triangles.size()));
     flatten(root, glm::vec3(b.lo), glm::vec3(b.hi), 0);
     for (auto* v : state.leaves) delete v;
@@ -118,4 +121,4 @@ Bvh build_scene_bvh(const Scene& scene, uint32_t max_leaf) {
     return out;
 }
 
-} // namespace snell
+}  // namespace snell

@@ -55,7 +55,8 @@ bool add_default_light(Scene& scene) {
     // so that a change to the placement cannot put a light where the method may not connect it.
     if (!light_position_valid(scene, scene.lights.size() - 1, light.position)) {
         scene.lights.pop_back();
-        throw Error(scene.source + ": default light: no valid place found next to the camera (add a light to the file)");
+        throw Error(scene.source +
+                    ": default light: no valid place found next to the camera (add a light to the file)");
     }
     scene.warnings.push_back("the file has no light: added the default light (f3d's key light, " +
                              std::to_string(int(k_default_light_elevation_deg)) + " deg above and " +
@@ -64,4 +65,4 @@ bool add_default_light(Scene& scene) {
     return true;
 }
 
-} // namespace snell
+}  // namespace snell

@@ -30,4 +30,4 @@ Light default_light(const Scene& scene);
 /// in Scene::warnings saying so and returns true; otherwise leaves the scene unchanged and returns false.
 bool add_default_light(Scene& scene);
 
-} // namespace snell
+}  // namespace snell

@@ -55,10 +55,11 @@ size_t element_extent(int type, int component_type) {
     return element_size(type, component_type);
 }
 
-} // namespace
+}  // namespace
 
 /// Checks a buffer view against its buffer; returns the view.
-const tinygltf::BufferView& checked_view(const Context& ctx, const tinygltf::Model& m, int view, const std::string& who) {
+const tinygltf::BufferView& checked_view(const Context& ctx, const tinygltf::Model& m, int view,
+                                         const std::string& who) {
     if (view < 0 || size_t(view) >= m.bufferViews.size())
         ctx.error(who, "bufferView " + std::to_string(view) + " does not exist");
     const tinygltf::BufferView& bv = m.bufferViews[size_t(view)];
@@ -83,16 +84,17 @@ void check_accessor_structure(const Context& ctx, const tinygltf::Model& m, size
     if (cs == 0) ctx.error(el, "invalid componentType " + std::to_string(acc.componentType));
     if (component_count(acc.type) == 0) ctx.error(el, "invalid type");
     if (acc.count == 0) ctx.error(el, "count is 0");
-    if (acc.normalized && (acc.componentType == TINYGLTF_COMPONENT_TYPE_FLOAT ||
-                           acc.componentType == TINYGLTF_COMPONENT_TYPE_INT ||
-                           acc.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT))
+    if (acc.normalized &&
+        (acc.componentType == TINYGLTF_COMPONENT_TYPE_FLOAT || acc.componentType == TINYGLTF_COMPONENT_TYPE_INT ||
+         acc.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT))
         ctx.error(el, "normalized is only allowed for 8- and 16-bit integer components");
     size_t esize = element_size(acc.type, acc.componentType);
     if (acc.bufferView >= 0) {
         const tinygltf::BufferView& bv = checked_view(ctx, m, acc.bufferView, el);
         size_t stride = bv.byteStride ? bv.byteStride : esize;
         if (bv.byteStride && bv.byteStride < esize)
-            ctx.error(el, "bufferView byteStride " + std::to_string(bv.byteStride) + " is smaller than the element size " + std::to_string(esize));
+            ctx.error(el, "bufferView byteStride " + std::to_string(bv.byteStride) +
+                              " is smaller than the element size " + std::to_string(esize));
         if (acc.byteOffset % size_t(cs) != 0 || (bv.byteOffset + acc.byteOffset) % size_t(cs) != 0)
             ctx.error(el, "byteOffset is not aligned to the component size " + std::to_string(cs));
         if (bv.byteStride && bv.byteStride % size_t(cs) != 0)
@@ -136,13 +138,36 @@ namespace {
 
 double read_component(const uint8_t* p, int component_type, bool normalized) {
     switch (component_type) {
-    case TINYGLTF_COMPONENT_TYPE_FLOAT: { float f; std::memcpy(&f, p, 4); return double(f); }
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: { uint32_t v; std::memcpy(&v, p, 4); return double(v); }
-    case TINYGLTF_COMPONENT_TYPE_INT: { int32_t v; std::memcpy(&v, p, 4); return double(v); }
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: { uint16_t v; std::memcpy(&v, p, 2); return normalized ? v / 65535.0 : double(v); }
-    case TINYGLTF_COMPONENT_TYPE_SHORT: { int16_t v; std::memcpy(&v, p, 2); return normalized ? std::max(v / 32767.0, -1.0) : double(v); }
+    case TINYGLTF_COMPONENT_TYPE_FLOAT: {
+        float f;
+        std::memcpy(&f, p, 4);
+        return double(f);
+    }
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: {
+        uint32_t v;
+        std::memcpy(&v, p, 4);
+        return double(v);
+    }
+    case TINYGLTF_COMPONENT_TYPE_INT: {
+        int32_t v;
+        std::memcpy(&v, p, 4);
+        return double(v);
+    }
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
+        uint16_t v;
+        std::memcpy(&v, p, 2);
+        return normalized ? v / 65535.0 : double(v);
+    }
+    case TINYGLTF_COMPONENT_TYPE_SHORT: {
+        int16_t v;
+        std::memcpy(&v, p, 2);
+        return normalized ? std::max(v / 32767.0, -1.0) : double(v);
+    }
     case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return normalized ? *p / 255.0 : double(*p);
-    case TINYGLTF_COMPONENT_TYPE_BYTE: { int8_t v = int8_t(*p); return normalized ? std::max(v / 127.0, -1.0) : double(v); }
+    case TINYGLTF_COMPONENT_TYPE_BYTE: {
+        int8_t v = int8_t(*p);
+        return normalized ? std::max(v / 127.0, -1.0) : double(v);
+    }
     default: return 0.0;
     }
 }
@@ -150,12 +175,20 @@ double read_component(const uint8_t* p, int component_type, bool normalized) {
 uint32_t read_index(const uint8_t* p, int component_type) {
     switch (component_type) {
     case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return *p;
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: { uint16_t v; std::memcpy(&v, p, 2); return v; }
-    default: { uint32_t v; std::memcpy(&v, p, 4); return v; }
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
+        uint16_t v;
+        std::memcpy(&v, p, 2);
+        return v;
+    }
+    default: {
+        uint32_t v;
+        std::memcpy(&v, p, 4);
+        return v;
+    }
     }
 }
 
-} // namespace
+}  // namespace
 
 /// Reads an accessor (already structurally checked) as doubles, applying sparse substitution.
 std::vector<double> read_accessor(const Context& ctx, const tinygltf::Model& m, size_t a) {
@@ -170,13 +203,17 @@ std::vector<double> read_accessor(const Context& ctx, const tinygltf::Model& m, 
         const uint8_t* base = m.buffers[size_t(bv.buffer)].data.data() + bv.byteOffset + acc.byteOffset;
         size_t stride = bv.byteStride ? bv.byteStride : element_size(acc.type, acc.componentType);
         // Matrix columns start at 4-byte boundaries; other types are tightly packed components.
-        int rows = acc.type == TINYGLTF_TYPE_MAT2 ? 2 : acc.type == TINYGLTF_TYPE_MAT3 ? 3 : acc.type == TINYGLTF_TYPE_MAT4 ? 4 : n;
+        int rows = acc.type == TINYGLTF_TYPE_MAT2   ? 2
+                   : acc.type == TINYGLTF_TYPE_MAT3 ? 3
+                   : acc.type == TINYGLTF_TYPE_MAT4 ? 4
+                                                    : n;
         size_t column_bytes = (size_t(rows * cs) + 3) & ~size_t(3);
         if (rows == n) column_bytes = size_t(n * cs);
         for (size_t i = 0; i < acc.count; ++i)
             for (int c = 0; c < n; ++c) {
                 size_t offset = size_t(c / rows) * column_bytes + size_t((c % rows) * cs);
-                out[i * size_t(n) + size_t(c)] = read_component(base + i * stride + offset, acc.componentType, acc.normalized);
+                out[i * size_t(n) + size_t(c)] =
+                    read_component(base + i * stride + offset, acc.componentType, acc.normalized);
             }
     }
     if (acc.sparse.isSparse) {
@@ -190,12 +227,12 @@ std::vector<double> read_accessor(const Context& ctx, const tinygltf::Model& m, 
         for (int k = 0; k < sp.count; ++k) {
             uint32_t target = read_index(ib + size_t(k * ics), sp.indices.componentType);
             if (target >= acc.count || int64_t(target) <= previous)
-                ctx.error(idx("accessors", a) + ".sparse.indices", "index " + std::to_string(target) +
-                                                                       " is out of range or not strictly increasing");
+                ctx.error(idx("accessors", a) + ".sparse.indices",
+                          "index " + std::to_string(target) + " is out of range or not strictly increasing");
             previous = target;
             for (int c = 0; c < n; ++c)
-                out[size_t(target) * size_t(n) + size_t(c)] =
-                    read_component(vb + (size_t(k) * size_t(n) + size_t(c)) * size_t(cs), acc.componentType, acc.normalized);
+                out[size_t(target) * size_t(n) + size_t(c)] = read_component(
+                    vb + (size_t(k) * size_t(n) + size_t(c)) * size_t(cs), acc.componentType, acc.normalized);
         }
     }
     for (size_t i = 0; i < out.size(); ++i)
@@ -219,7 +256,8 @@ std::vector<glm::dvec3> read_vec3(const Context& ctx, const tinygltf::Model& m, 
 /// Reads triangle indices and checks each against the vertex count.
 std::vector<uint32_t> read_indices(const Context& ctx, const tinygltf::Model& m, int a, size_t vertex_count,
                                    const std::string& who) {
-    if (a < 0 || size_t(a) >= m.accessors.size()) ctx.error(who, "indices accessor " + std::to_string(a) + " does not exist");
+    if (a < 0 || size_t(a) >= m.accessors.size())
+        ctx.error(who, "indices accessor " + std::to_string(a) + " does not exist");
     const auto& acc = m.accessors[size_t(a)];
     std::string el = idx("accessors", size_t(a));
     if (acc.type != TINYGLTF_TYPE_SCALAR ||
@@ -241,4 +279,4 @@ std::vector<uint32_t> read_indices(const Context& ctx, const tinygltf::Model& m,
     return out;
 }
 
-} // namespace snell::gltf_detail
+}  // namespace snell::gltf_detail

@@ -25,7 +25,8 @@ inline std::string named(const char* array, size_t i, const std::string& name) {
 // --- accessors and buffer views (gltf_accessors.cpp) ---------------------------------------------------------
 
 /// Checks a buffer view against its buffer; returns the view.
-const tinygltf::BufferView& checked_view(const Context& ctx, const tinygltf::Model& m, int view, const std::string& who);
+const tinygltf::BufferView& checked_view(const Context& ctx, const tinygltf::Model& m, int view,
+                                         const std::string& who);
 
 /// Structural check of one accessor (types, alignment, every range); reads no data.
 void check_accessor_structure(const Context& ctx, const tinygltf::Model& m, size_t a);
@@ -103,4 +104,4 @@ void add_primitive(Context& ctx, const tinygltf::Model& m, GeometryBuilder& geo,
 /// warns about what was dropped or repaired.
 void flatten_geometry(Context& ctx, const GeometryBuilder& geo);
 
-} // namespace snell::gltf_detail
+}  // namespace snell::gltf_detail

@@ -46,4 +46,4 @@ void check_required_extensions(const Context& ctx, const tinygltf::Model& m) {
     }
 }
 
-} // namespace snell::gltf_detail
+}  // namespace snell::gltf_detail

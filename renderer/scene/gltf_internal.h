@@ -17,7 +17,7 @@ namespace snell::gltf_detail {
 
 /// The file being loaded, its limits and where warnings go.
 struct Context {
-    std::string file;          ///< path or name used in every message
+    std::string file;  ///< path or name used in every message
     LoadLimits limits;
     Scene* scene = nullptr;
     std::set<std::string> warned;  ///< one-time warnings already issued
@@ -39,4 +39,4 @@ void convert_model(Context& ctx, const tinygltf::Model& model);
 /// outside every medium, containment of opaque triangles (scene_validate.cpp).
 void validate_scene(Context& ctx);
 
-} // namespace snell::gltf_detail
+}  // namespace snell::gltf_detail

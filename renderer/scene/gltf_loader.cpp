@@ -138,7 +138,8 @@ void prescan(const Context& ctx, const char* json, size_t size) {
     if (auto nodes = doc.find("nodes"); nodes != doc.end() && nodes->is_array())
         for (size_t i = 0; i < nodes->size(); ++i) {
             const auto& n = (*nodes)[i];
-            if (n.is_object() && n.contains("matrix") && (n.contains("translation") || n.contains("rotation") || n.contains("scale")))
+            if (n.is_object() && n.contains("matrix") &&
+                (n.contains("translation") || n.contains("rotation") || n.contains("scale")))
                 ctx.error("nodes[" + std::to_string(i) + "]", "has both matrix and translation/rotation/scale");
         }
     for (const char* key : {"buffers", "images"}) {
@@ -172,10 +173,14 @@ constexpr uint32_t k_chunk_bin = 0x004E4942u;
 std::vector<uint8_t> sanitize_glb(const Context& ctx, const uint8_t* data, size_t size, std::string& json_out) {
     if (size < 12) ctx.error("GLB header", "file is shorter than the 12-byte GLB header");
     if (read_u32(data) != k_glb_magic) ctx.error("GLB header", "bad magic (not a GLB file)");
-    if (read_u32(data + 4) != 2) ctx.error("GLB header", "unsupported GLB version " + std::to_string(read_u32(data + 4)));
+    if (read_u32(data + 4) != 2)
+        ctx.error("GLB header", "unsupported GLB version " + std::to_string(read_u32(data + 4)));
     size_t length = read_u32(data + 8);
-    if (length > size) ctx.error("GLB header", "declared length " + std::to_string(length) + " exceeds the file size " + std::to_string(size));
-    if (length < 20) ctx.error("GLB header", "declared length " + std::to_string(length) + " leaves no room for a JSON chunk");
+    if (length > size)
+        ctx.error("GLB header",
+                  "declared length " + std::to_string(length) + " exceeds the file size " + std::to_string(size));
+    if (length < 20)
+        ctx.error("GLB header", "declared length " + std::to_string(length) + " leaves no room for a JSON chunk");
     size_t offset = 12;
     const uint8_t* json = nullptr;
     size_t json_len = 0;
@@ -188,8 +193,10 @@ std::vector<uint8_t> sanitize_glb(const Context& ctx, const uint8_t* data, size_
         size_t chunk_len = read_u32(data + offset);
         uint32_t type = read_u32(data + offset + 4);
         offset += 8;
-        if (chunk_len > length - offset) ctx.error(element, "chunk length " + std::to_string(chunk_len) + " runs past the end of the file");
-        if (chunk_len % 4 != 0) ctx.error(element, "chunk length " + std::to_string(chunk_len) + " is not a multiple of 4");
+        if (chunk_len > length - offset)
+            ctx.error(element, "chunk length " + std::to_string(chunk_len) + " runs past the end of the file");
+        if (chunk_len % 4 != 0)
+            ctx.error(element, "chunk length " + std::to_string(chunk_len) + " is not a multiple of 4");
         if (chunk_index == 0) {
             if (type != k_chunk_json) ctx.error(element, "the first chunk is not JSON");
             if (chunk_len == 0) ctx.error(element, "empty JSON chunk");
@@ -315,7 +322,8 @@ Scene parse(const uint8_t* data, size_t size, const std::string& name, bool bina
     ctx.limits = limits;
     ctx.scene = &scene;
 
-    if (size > limits.max_file_bytes) ctx.error("", "file exceeds the " + std::to_string(limits.max_file_bytes) + "-byte cap");
+    if (size > limits.max_file_bytes)
+        ctx.error("", "file exceeds the " + std::to_string(limits.max_file_bytes) + "-byte cap");
     std::string json;
     std::vector<uint8_t> glb;
     if (binary) glb = sanitize_glb(ctx, data, size, json);
@@ -354,11 +362,12 @@ Scene parse(const uint8_t* data, size_t size, const std::string& name, bool bina
     gltf_detail::convert_model(ctx, model);
     gltf_detail::validate_scene(ctx);
     if (options.default_light) add_default_light(scene);
-    if (scene.lights.empty() && !scene.triangles.empty()) ctx.warn("the scene has no light snell renders: renders will be black");
+    if (scene.lights.empty() && !scene.triangles.empty())
+        ctx.warn("the scene has no light snell renders: renders will be black");
     return scene;
 }
 
-} // namespace
+}  // namespace
 
 Scene load_scene(const std::string& path, const LoadLimits& limits, const LoadOptions& options) {
     std::error_code ec;
@@ -382,4 +391,4 @@ Scene load_scene_from_memory(const uint8_t* data, size_t size, const std::string
     return parse(data, size, name, binary, base_dir, limits, options);
 }
 
-} // namespace snell
+}  // namespace snell

@@ -16,9 +16,9 @@ namespace snell {
 
 /// Resource caps, so that a hostile file cannot exhaust memory.
 struct LoadLimits {
-    size_t max_file_bytes = size_t(1) << 30;        ///< the .gltf/.glb itself and each external buffer
-    size_t max_image_pixels = size_t(1) << 26;      ///< per decoded texture (64 Mpixel)
-    size_t max_triangles = size_t(1) << 26;         ///< whole scene after instancing
+    size_t max_file_bytes = size_t(1) << 30;    ///< the .gltf/.glb itself and each external buffer
+    size_t max_image_pixels = size_t(1) << 26;  ///< per decoded texture (64 Mpixel)
+    size_t max_triangles = size_t(1) << 26;     ///< whole scene after instancing
 };
 
 /// What the loader adds to what the file says.
@@ -35,4 +35,4 @@ Scene load_scene_from_memory(const uint8_t* data, size_t size, const std::string
                              const std::string& base_dir = "", const LoadLimits& limits = {},
                              const LoadOptions& options = {});
 
-} // namespace snell
+}  // namespace snell

@@ -20,8 +20,9 @@ glm::vec3 texture_mean(Context& ctx, const tinygltf::Model& m, int texture, cons
         ctx.error(idx("textures", size_t(texture)), "image source " + std::to_string(source) + " does not exist");
     const tinygltf::Image& img = m.images[size_t(source)];
     if (img.image.empty() || img.component != 4 || img.bits != 8) {
-        ctx.warn_once("undecoded:" + std::to_string(source), idx("images", size_t(source)) +
-                                                                  " is not a PNG snell decodes: its material uses baseColorFactor alone");
+        ctx.warn_once("undecoded:" + std::to_string(source),
+                      idx("images", size_t(source)) +
+                          " is not a PNG snell decodes: its material uses baseColorFactor alone");
         return glm::vec3(1.0f);
     }
     glm::dvec3 sum(0.0);
@@ -36,9 +37,11 @@ glm::vec3 texture_mean(Context& ctx, const tinygltf::Model& m, int texture, cons
 /// The base colour factor, checked, and every texture reference of the material.
 glm::vec3 base_color(Context& ctx, const tinygltf::Model& m, const tinygltf::Material& mat, const std::string& who) {
     // Every texture reference must resolve, even those snell does not use.
-    for (int t : {mat.pbrMetallicRoughness.baseColorTexture.index, mat.pbrMetallicRoughness.metallicRoughnessTexture.index,
-                  mat.normalTexture.index, mat.occlusionTexture.index, mat.emissiveTexture.index})
-        if (t >= 0 && size_t(t) >= m.textures.size()) ctx.error(who, "texture " + std::to_string(t) + " does not exist");
+    for (int t :
+         {mat.pbrMetallicRoughness.baseColorTexture.index, mat.pbrMetallicRoughness.metallicRoughnessTexture.index,
+          mat.normalTexture.index, mat.occlusionTexture.index, mat.emissiveTexture.index})
+        if (t >= 0 && size_t(t) >= m.textures.size())
+            ctx.error(who, "texture " + std::to_string(t) + " does not exist");
 
     const auto& bcf = mat.pbrMetallicRoughness.baseColorFactor;
     glm::vec3 albedo(1.0f);
@@ -91,8 +94,8 @@ MaterialExtensions read_extensions(Context& ctx, const tinygltf::Material& mat, 
     if (vol) {
         attenuation_color = vec3_field(ctx, *vol, "attenuationColor", who + " KHR_materials_volume");
         attenuation_distance = number_field(ctx, *vol, "attenuationDistance", who + " KHR_materials_volume");
-        if (attenuation_color &&
-            (glm::any(glm::lessThan(*attenuation_color, glm::dvec3(0.0))) || glm::any(glm::greaterThan(*attenuation_color, glm::dvec3(1.0)))))
+        if (attenuation_color && (glm::any(glm::lessThan(*attenuation_color, glm::dvec3(0.0))) ||
+                                  glm::any(glm::greaterThan(*attenuation_color, glm::dvec3(1.0)))))
             ctx.error(who, "attenuationColor must lie in [0, 1]");
         if (attenuation_distance && !(*attenuation_distance > 0)) ctx.error(who, "attenuationDistance must be > 0");
     }
@@ -104,16 +107,23 @@ MaterialExtensions read_extensions(Context& ctx, const tinygltf::Material& mat, 
         std::string sw = who + " KHR_materials_volume_scatter";
         auto old_name = vec3_field(ctx, *scatter, "multiscatterColor", sw);
         auto new_name = vec3_field(ctx, *scatter, "multiscatterColorFactor", sw);
-        if (old_name && new_name) ctx.error(sw, "has both multiscatterColor and multiscatterColorFactor (one name of the draft's multi-scatter albedo)");
+        if (old_name && new_name)
+            ctx.error(
+                sw,
+                "has both multiscatterColor and multiscatterColorFactor (one name of the draft's multi-scatter albedo)");
         multiscatter = old_name ? *old_name : new_name.value_or(glm::dvec3(0.0));
-        if (glm::any(glm::lessThan(multiscatter, glm::dvec3(0.0))) || glm::any(glm::greaterThan(multiscatter, glm::dvec3(1.0))))
-            ctx.error(sw, std::string(old_name ? "multiscatterColor" : "multiscatterColorFactor") + " must lie in [0, 1]");
+        if (glm::any(glm::lessThan(multiscatter, glm::dvec3(0.0))) ||
+            glm::any(glm::greaterThan(multiscatter, glm::dvec3(1.0))))
+            ctx.error(sw,
+                      std::string(old_name ? "multiscatterColor" : "multiscatterColorFactor") + " must lie in [0, 1]");
         anisotropy = number_field(ctx, *scatter, "scatterAnisotropy", sw).value_or(0.0);
         if (!(anisotropy > -1.0 && anisotropy < 1.0)) ctx.error(sw, "scatterAnisotropy must lie in (-1, 1)");
         if (scatter->Has("multiscatterColorTexture"))
-            ctx.warn_once("scatter-texture:" + who, sw + ": multiscatterColorTexture is not read (the factor alone is used)");
+            ctx.warn_once("scatter-texture:" + who,
+                          sw + ": multiscatterColorTexture is not read (the factor alone is used)");
     }
-    return {transmission, thickness, ior, med, scatter, attenuation_color, attenuation_distance, multiscatter, anisotropy};
+    return {transmission,         thickness,    ior,       med, scatter, attenuation_color,
+            attenuation_distance, multiscatter, anisotropy};
 }
 
 /// The medium of a boundary material: SNELL_medium's coefficients, else the draft's scattering from the volume's
@@ -130,14 +140,16 @@ void read_medium(Context& ctx, const MaterialExtensions& e, const std::string& w
         medium.sigma_s = vec3_field(ctx, *med, "sigmaS", mw).value_or(glm::dvec3(0.0));
         medium.sigma_a = vec3_field(ctx, *med, "sigmaA", mw).value_or(glm::dvec3(0.0));
         medium.g = number_field(ctx, *med, "g", mw).value_or(0.0);
-        if (glm::any(glm::lessThan(medium.sigma_s, glm::dvec3(0.0))) || glm::any(glm::lessThan(medium.sigma_a, glm::dvec3(0.0))))
+        if (glm::any(glm::lessThan(medium.sigma_s, glm::dvec3(0.0))) ||
+            glm::any(glm::lessThan(medium.sigma_a, glm::dvec3(0.0))))
             ctx.error(mw, "sigmaS and sigmaA must be >= 0");
         if (!(medium.g > -1.0 && medium.g < 1.0)) ctx.error(mw, "g must lie in (-1, 1)");
         // SNELL_medium states σ_s, σ_a and g exactly, the draft a perceived colour through an approximate
         // conversion that may still change: the project's own statement wins.
         if (scatter)
-            ctx.warn_once("scatter-medium:" + who, who + ": has both SNELL_medium and KHR_materials_volume_scatter: "
-                                                         "SNELL_medium is used, KHR_materials_volume_scatter is ignored");
+            ctx.warn_once("scatter-medium:" + who, who +
+                                                       ": has both SNELL_medium and KHR_materials_volume_scatter: "
+                                                       "SNELL_medium is used, KHR_materials_volume_scatter is ignored");
     } else if (scatter) {
         // σ_t from KHR_materials_volume's attenuation, which now counts scattering as well (the draft's "Attenuation").
         glm::dvec3 c = attenuation_color.value_or(glm::dvec3(1.0));
@@ -149,8 +161,10 @@ void read_medium(Context& ctx, const MaterialExtensions& e, const std::string& w
         }
         apply_volume_scatter(medium, sigma_t, multiscatter, anisotropy);
         if (!glm::any(glm::greaterThan(medium.sigma_s, glm::dvec3(0.0))))
-            ctx.warn(who + ": KHR_materials_volume_scatter gives sigma_s = 0 (multiscatterColor 0 or no attenuationDistance): "
-                           "nothing will single-scatter");
+            ctx.warn(
+                who +
+                ": KHR_materials_volume_scatter gives sigma_s = 0 (multiscatterColor 0 or no attenuationDistance): "
+                "nothing will single-scatter");
     } else {
         // Absorption only, from the ratified volume extension: sigma_a = -ln(c)/d (infinite d: no absorption).
         glm::dvec3 c = attenuation_color.value_or(glm::dvec3(1.0));
@@ -163,7 +177,7 @@ void read_medium(Context& ctx, const MaterialExtensions& e, const std::string& w
     }
 }
 
-} // namespace
+}  // namespace
 
 void check_textures(const Context& ctx, const tinygltf::Model& m) {
     for (size_t t = 0; t < m.textures.size(); ++t) {
@@ -194,8 +208,9 @@ ParsedMaterial parse_material(Context& ctx, const tinygltf::Model& m, int index)
     bool boundary = transmission > 0 && thickness > 0;
     if (!boundary) {
         if (scatter)
-            ctx.warn_once("scatter-opaque:" + who, who + ": KHR_materials_volume_scatter is ignored: the material is not a medium "
-                                                         "boundary (it needs transmission and a volume thickness)");
+            ctx.warn_once("scatter-opaque:" + who,
+                          who + ": KHR_materials_volume_scatter is ignored: the material is not a medium "
+                                "boundary (it needs transmission and a volume thickness)");
         if (mat.pbrMetallicRoughness.baseColorTexture.index >= 0) {
             albedo *= texture_mean(ctx, m, mat.pbrMetallicRoughness.baseColorTexture.index, who);
             ctx.warn_once("texture", "base colour textures are averaged to their mean colour (no texture lookups)");
@@ -210,7 +225,8 @@ ParsedMaterial parse_material(Context& ctx, const tinygltf::Model& m, int index)
             out.material.ior = ior;
             const tinygltf::Value* tr = ext_object(mat.extensions, "KHR_materials_transmission");
             if (tr && tr->Has("transmissionTexture"))
-                ctx.warn_once("transmission-texture:" + who, who + ": transmissionTexture is not read (the factor alone is used)");
+                ctx.warn_once("transmission-texture:" + who,
+                              who + ": transmissionTexture is not read (the factor alone is used)");
         }
         return out;
     }
@@ -225,4 +241,4 @@ ParsedMaterial parse_material(Context& ctx, const tinygltf::Model& m, int index)
     return out;
 }
 
-} // namespace snell::gltf_detail
+}  // namespace snell::gltf_detail

@@ -66,7 +66,8 @@ GeometryBuilder::Group* primitive_group(Context& ctx, const tinygltf::Model& m, 
                                         size_t mesh_index, const tinygltf::Primitive& prim,
                                         std::map<int, uint32_t>& material_slot, std::map<int, ParsedMaterial>& parsed,
                                         uint32_t& slot) {
-    if (!parsed.count(prim.material)) parsed[prim.material] = parse_material(ctx, m, prim.material);  // default material
+    if (!parsed.count(prim.material))
+        parsed[prim.material] = parse_material(ctx, m, prim.material);  // default material
     const ParsedMaterial& pm = parsed[prim.material];
     if (!material_slot.count(prim.material)) {
         material_slot[prim.material] = uint32_t(ctx.scene->materials.size());
@@ -163,7 +164,7 @@ void emit_triangles(Context& ctx, GeometryBuilder& geo, GeometryBuilder::Group* 
     }
 }
 
-} // namespace
+}  // namespace
 
 /// References and formats of every primitive of a mesh, whether or not a node instances it.
 void check_mesh(const Context& ctx, const tinygltf::Model& m, size_t mesh_index) {
@@ -202,7 +203,8 @@ void add_primitive(Context& ctx, const tinygltf::Model& m, GeometryBuilder& geo,
                    size_t prim_index, const glm::dmat4& world, std::map<int, uint32_t>& material_slot,
                    std::map<int, ParsedMaterial>& parsed) {
     const tinygltf::Primitive& prim = m.meshes[mesh_index].primitives[prim_index];
-    std::string who = named("meshes", mesh_index, m.meshes[mesh_index].name) + ".primitives[" + std::to_string(prim_index) + "]";
+    std::string who =
+        named("meshes", mesh_index, m.meshes[mesh_index].name) + ".primitives[" + std::to_string(prim_index) + "]";
     PrimitiveData data;
     if (!read_primitive(ctx, m, prim, who, data)) return;
     uint32_t slot = 0;
@@ -249,4 +251,4 @@ void flatten_geometry(Context& ctx, const GeometryBuilder& geo) {
         ctx.warn(std::to_string(geo.flipped_normals) + " triangles whose vertex normals point against their winding");
 }
 
-} // namespace snell::gltf_detail
+}  // namespace snell::gltf_detail

@@ -79,14 +79,18 @@ std::vector<int> check_graph(Context& ctx, const tinygltf::Model& m) {
                 ctx.error(who, "children[" + std::to_string(c) + "] refers to missing node " + std::to_string(child));
             if (size_t(child) == i) ctx.error(who, "is its own child (node loop)");
             if (parent[size_t(child)] >= 0)
-                ctx.error(idx("nodes", size_t(child)), "has two parents (nodes[" + std::to_string(parent[size_t(child)]) +
-                                                          "] and nodes[" + std::to_string(i) + "])");
+                ctx.error(idx("nodes", size_t(child)), "has two parents (nodes[" +
+                                                           std::to_string(parent[size_t(child)]) + "] and nodes[" +
+                                                           std::to_string(i) + "])");
             parent[size_t(child)] = int(i);
         }
-        if (n.mesh >= 0 && size_t(n.mesh) >= m.meshes.size()) ctx.error(who, "mesh " + std::to_string(n.mesh) + " does not exist");
+        if (n.mesh >= 0 && size_t(n.mesh) >= m.meshes.size())
+            ctx.error(who, "mesh " + std::to_string(n.mesh) + " does not exist");
         if (n.mesh < -1) ctx.error(who, "mesh index is negative");
-        if (n.camera >= 0 && size_t(n.camera) >= m.cameras.size()) ctx.error(who, "camera " + std::to_string(n.camera) + " does not exist");
-        if (n.skin >= 0 && size_t(n.skin) >= m.skins.size()) ctx.error(who, "skin " + std::to_string(n.skin) + " does not exist");
+        if (n.camera >= 0 && size_t(n.camera) >= m.cameras.size())
+            ctx.error(who, "camera " + std::to_string(n.camera) + " does not exist");
+        if (n.skin >= 0 && size_t(n.skin) >= m.skins.size())
+            ctx.error(who, "skin " + std::to_string(n.skin) + " does not exist");
     }
     // With single parents, a cycle is a parent chain that never reaches a root.
     for (size_t i = 0; i < count; ++i) {
@@ -96,7 +100,8 @@ std::vector<int> check_graph(Context& ctx, const tinygltf::Model& m) {
     }
     std::vector<int> roots;
     if (m.scenes.empty()) {
-        if (m.defaultScene >= 0) ctx.error("scene", "default scene " + std::to_string(m.defaultScene) + " does not exist");
+        if (m.defaultScene >= 0)
+            ctx.error("scene", "default scene " + std::to_string(m.defaultScene) + " does not exist");
         for (size_t i = 0; i < count; ++i)
             if (parent[i] < 0) roots.push_back(int(i));
         if (!roots.empty()) ctx.warn("no scenes: rendering every root node");
@@ -111,8 +116,9 @@ std::vector<int> check_graph(Context& ctx, const tinygltf::Model& m) {
         int r = sc.nodes[k];
         std::string who = idx("scenes", size_t(s)) + ".nodes[" + std::to_string(k) + "]";
         if (r < 0 || size_t(r) >= count) ctx.error(who, "refers to missing node " + std::to_string(r));
-        if (parent[size_t(r)] >= 0) ctx.error(who, "node " + std::to_string(r) + " is not a root (it is a child of nodes[" +
-                                                       std::to_string(parent[size_t(r)]) + "])");
+        if (parent[size_t(r)] >= 0)
+            ctx.error(who, "node " + std::to_string(r) + " is not a root (it is a child of nodes[" +
+                               std::to_string(parent[size_t(r)]) + "])");
         if (seen[size_t(r)]) ctx.error(who, "node " + std::to_string(r) + " is listed twice");
         seen[size_t(r)] = true;
         roots.push_back(r);
@@ -143,14 +149,16 @@ void add_light(Context& ctx, const tinygltf::Model& m, int index, const glm::dma
     if (!l.color.empty()) {
         if (l.color.size() != 3) ctx.error(lw, "color must have 3 components");
         for (int k = 0; k < 3; ++k) {
-            if (!std::isfinite(l.color[size_t(k)]) || l.color[size_t(k)] < 0) ctx.error(lw, "color must be finite and >= 0");
+            if (!std::isfinite(l.color[size_t(k)]) || l.color[size_t(k)] < 0)
+                ctx.error(lw, "color must be finite and >= 0");
             color[k] = l.color[size_t(k)];
         }
     }
     if (!std::isfinite(l.intensity) || l.intensity < 0) ctx.error(lw, "intensity must be finite and >= 0");
     light.intensity = color * l.intensity;
     if (const tinygltf::Value* sphere = ext_object(l.extensions, "SNELL_light_sphere")) {
-        if (light.type != LightType::point) ctx.error(lw, "SNELL_light_sphere applies to point lights only, not " + l.type);
+        if (light.type != LightType::point)
+            ctx.error(lw, "SNELL_light_sphere applies to point lights only, not " + l.type);
         if (!sphere->IsObject()) ctx.error(lw, "SNELL_light_sphere is not an object");
         light.radius = number_field(ctx, *sphere, "radius", lw + " SNELL_light_sphere").value_or(0.0);
         if (light.radius < 0) ctx.error(lw, "SNELL_light_sphere radius must be >= 0");
@@ -160,7 +168,8 @@ void add_light(Context& ctx, const tinygltf::Model& m, int index, const glm::dma
         // Directional and spot lights shine along the node's local −Z, a direction (scale does not move it).
         const glm::dvec3 minus_z = -glm::dvec3(world[2]);
         const double len = glm::length(minus_z);
-        if (!(len > 0) || !std::isfinite(len)) ctx.error(who, "the transform of " + lw + " has no -Z direction (zero scale)");
+        if (!(len > 0) || !std::isfinite(len))
+            ctx.error(who, "the transform of " + lw + " has no -Z direction (zero scale)");
         light.direction = minus_z / len;
     }
     if (light.type == LightType::spot) {
@@ -201,7 +210,7 @@ bool try_camera(Context& ctx, const tinygltf::Model& m, int index, const glm::dm
     return true;
 }
 
-} // namespace
+}  // namespace
 
 void convert_model(Context& ctx, const tinygltf::Model& m) {
     Scene& scene = *ctx.scene;
@@ -243,4 +252,4 @@ void convert_model(Context& ctx, const tinygltf::Model& m) {
     if (!have_camera) scene.camera_from_file = false;
 }
 
-} // namespace snell::gltf_detail
+}  // namespace snell::gltf_detail

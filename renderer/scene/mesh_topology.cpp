@@ -29,7 +29,7 @@ uint32_t find_root(std::vector<uint32_t>& parent, uint32_t x) {
     return x;
 }
 
-} // namespace
+}  // namespace
 
 std::vector<uint32_t> weld_positions(const std::vector<glm::dvec3>& positions, double tolerance) {
     std::vector<uint32_t> rep(positions.size());
@@ -128,7 +128,7 @@ double ray_triangle(const glm::dvec3& o, const glm::dvec3& d, const glm::dvec3& 
     return t;
 }
 
-} // namespace
+}  // namespace
 
 bool point_inside_mesh(const glm::dvec3& p, const std::vector<glm::dvec3>& positions,
                        const std::vector<glm::uvec3>& triangles) {
@@ -172,4 +172,4 @@ double point_triangle_distance(const glm::dvec3& p, const glm::dvec3& a, const g
     return glm::length(p - (a + ab * (vb * denom) + ac * (vc * denom)));
 }
 
-} // namespace snell
+}  // namespace snell

@@ -9,11 +9,11 @@ namespace snell {
 
 /// Result of checking that a triangle set bounds a volume.
 struct ShellReport {
-    uint32_t open_edges = 0;          ///< undirected edges used by only one triangle
-    uint32_t nonmanifold_edges = 0;   ///< undirected edges used by three or more triangles
-    uint32_t misoriented_edges = 0;   ///< edges whose two triangles traverse them in the same direction
-    uint32_t components = 0;          ///< connected shells (through shared welded edges)
-    double signed_volume = 0.0;       ///< Σ det(p0,p1,p2)/6; > 0 for outward (counter-clockwise from outside)
+    uint32_t open_edges = 0;         ///< undirected edges used by only one triangle
+    uint32_t nonmanifold_edges = 0;  ///< undirected edges used by three or more triangles
+    uint32_t misoriented_edges = 0;  ///< edges whose two triangles traverse them in the same direction
+    uint32_t components = 0;         ///< connected shells (through shared welded edges)
+    double signed_volume = 0.0;      ///< Σ det(p0,p1,p2)/6; > 0 for outward (counter-clockwise from outside)
     bool closed() const { return open_edges == 0 && nonmanifold_edges == 0; }
     bool consistently_oriented() const { return misoriented_edges == 0; }
 };
@@ -33,4 +33,4 @@ bool point_inside_mesh(const glm::dvec3& p, const std::vector<glm::dvec3>& posit
 /// Unsigned distance from p to the triangle (a, b, c) (Ericson, Real-Time Collision Detection §5.1.5).
 double point_triangle_distance(const glm::dvec3& p, const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c);
 
-} // namespace snell
+}  // namespace snell

@@ -36,4 +36,4 @@ std::string light_kind(const Light& light) {
     return std::string(light.is_default ? "default " : "") + kind;
 }
 
-} // namespace snell
+}  // namespace snell

@@ -17,14 +17,14 @@ inline constexpr uint32_t k_no_medium = 0xffffffffu;
 
 /// A homogeneous medium enclosed by one closed, outward-oriented boundary.
 struct Medium {
-    std::string name;            ///< the glTF material name (or "material N")
-    double int_ior = 1.5;        ///< index of refraction inside the boundary
-    double ext_ior = 1.0;        ///< index outside (air)
-    glm::dvec3 sigma_s{0.0};     ///< scattering coefficient, 1/scene unit, linear RGB
-    glm::dvec3 sigma_a{0.0};     ///< absorption coefficient, 1/scene unit, linear RGB
-    double g = 0.0;              ///< Henyey–Greenstein asymmetry, g > 0 forward
+    std::string name;         ///< the glTF material name (or "material N")
+    double int_ior = 1.5;     ///< index of refraction inside the boundary
+    double ext_ior = 1.0;     ///< index outside (air)
+    glm::dvec3 sigma_s{0.0};  ///< scattering coefficient, 1/scene unit, linear RGB
+    glm::dvec3 sigma_a{0.0};  ///< absorption coefficient, 1/scene unit, linear RGB
+    double g = 0.0;           ///< Henyey–Greenstein asymmetry, g > 0 forward
 
-    double eta() const { return int_ior / ext_ior; }   ///< relative index n_inside / n_outside
+    double eta() const { return int_ior / ext_ior; }  ///< relative index n_inside / n_outside
     glm::dvec3 sigma_t() const { return sigma_s + sigma_a; }
 };
 
@@ -40,11 +40,11 @@ inline constexpr uint32_t k_max_pane_crossings = 8;
 struct Material {
     std::string name;
     SurfaceKind kind = SurfaceKind::opaque;
-    uint32_t medium = k_no_medium;   ///< index into Scene::media for boundaries
-    glm::vec3 albedo{0.8f};          ///< Lambertian albedo of opaque surfaces and of a pane's untransmitted part
-                                     ///< (baseColorFactor × texture mean)
-    double transmission = 0.0;       ///< pane: KHR_materials_transmission's transmissionFactor t
-    double ior = 1.5;                ///< pane: KHR_materials_ior's ior (the glass's index; air outside is 1)
+    uint32_t medium = k_no_medium;  ///< index into Scene::media for boundaries
+    glm::vec3 albedo{0.8f};         ///< Lambertian albedo of opaque surfaces and of a pane's untransmitted part
+                                    ///< (baseColorFactor × texture mean)
+    double transmission = 0.0;      ///< pane: KHR_materials_transmission's transmissionFactor t
+    double ior = 1.5;               ///< pane: KHR_materials_ior's ior (the glass's index; air outside is 1)
 };
 
 /// KHR_lights_punctual's light types. The values are those of GpuLight's kind (shaders/shared/layouts.h).
@@ -59,14 +59,14 @@ enum class LightType : uint32_t {
 struct Light {
     std::string name;
     LightType type = LightType::point;
-    glm::dvec3 position{0.0};    ///< point and spot lights (unused for directional lights)
+    glm::dvec3 position{0.0};              ///< point and spot lights (unused for directional lights)
     glm::dvec3 direction{0.0, 0.0, -1.0};  ///< directional and spot: unit world direction the light travels (node −Z)
-    glm::dvec3 intensity{1.0};   ///< point, spot: radiant intensity, W/sr; directional: irradiance on a surface facing
-                                 ///< the beam, W/m²; linear RGB (glTF intensity · color)
-    double radius = 0.0;         ///< 0 = point light (point lights only)
-    double inner_cone = 0.0;     ///< spot: full intensity within this angle of `direction` (radians)
+    glm::dvec3 intensity{1.0};  ///< point, spot: radiant intensity, W/sr; directional: irradiance on a surface facing
+                                ///< the beam, W/m²; linear RGB (glTF intensity · color)
+    double radius = 0.0;        ///< 0 = point light (point lights only)
+    double inner_cone = 0.0;    ///< spot: full intensity within this angle of `direction` (radians)
     double outer_cone = 0.7853981633974483;  ///< spot: no light beyond this angle (radians, glTF default π/4)
-    bool is_default = false;     ///< placed by add_default_light (the file has no light), not read from the file
+    bool is_default = false;  ///< placed by add_default_light (the file has no light), not read from the file
 
     bool at_infinity() const { return type == LightType::directional; }
 };
@@ -85,33 +85,33 @@ std::string light_kind(const Light& light);
 
 /// One medium boundary: a contiguous triangle range, closed and outward oriented (checked at load).
 struct Boundary {
-    std::string name;             ///< node/mesh name for messages
+    std::string name;  ///< node/mesh name for messages
     uint32_t first_triangle = 0;
     uint32_t triangle_count = 0;
-    uint32_t medium = 0;          ///< index into Scene::media
-    uint32_t components = 1;      ///< number of disjoint closed shells
+    uint32_t medium = 0;      ///< index into Scene::media
+    uint32_t components = 1;  ///< number of disjoint closed shells
 };
 
 struct Scene {
-    std::string source;                      ///< the file it was loaded from
+    std::string source;  ///< the file it was loaded from
 
-    std::vector<glm::vec3> positions;        ///< world space, scene units
-    std::vector<glm::vec3> normals;          ///< world-space unit shading normals, one per position, outward
-                                             ///< for boundaries; equal to the facet normal where the file had none
-    std::vector<glm::uvec3> triangles;       ///< counter-clockwise seen from the side the normal points to
-    std::vector<uint32_t> triangle_material; ///< index into materials, one per triangle
+    std::vector<glm::vec3> positions;         ///< world space, scene units
+    std::vector<glm::vec3> normals;           ///< world-space unit shading normals, one per position, outward
+                                              ///< for boundaries; equal to the facet normal where the file had none
+    std::vector<glm::uvec3> triangles;        ///< counter-clockwise seen from the side the normal points to
+    std::vector<uint32_t> triangle_material;  ///< index into materials, one per triangle
 
     std::vector<Material> materials;
     std::vector<Medium> media;
-    std::vector<Boundary> boundaries;        ///< boundary triangles first, in Boundary order, then opaque ones
-    std::vector<uint32_t> triangle_medium;   ///< medium containing each opaque or pane triangle (k_no_medium: outside;
-                                             ///< panes are always outside, scene_validate.cpp);
-                                             ///< for boundary triangles, the medium they enclose
+    std::vector<Boundary> boundaries;       ///< boundary triangles first, in Boundary order, then opaque ones
+    std::vector<uint32_t> triangle_medium;  ///< medium containing each opaque or pane triangle (k_no_medium: outside;
+                                            ///< panes are always outside, scene_validate.cpp);
+                                            ///< for boundary triangles, the medium they enclose
     std::vector<Light> lights;
     Camera camera;
-    bool camera_from_file = false;           ///< false: framed from the bounding box
+    bool camera_from_file = false;  ///< false: framed from the bounding box
 
-    std::vector<std::string> warnings;       ///< one line each, shown by `snell info` and logged by renderers
+    std::vector<std::string> warnings;  ///< one line each, shown by `snell info` and logged by renderers
 
     size_t triangle_count() const { return triangles.size(); }
     bool is_boundary(uint32_t tri) const { return materials[triangle_material[tri]].kind == SurfaceKind::boundary; }
@@ -131,4 +131,4 @@ struct Bounds3 {
 /// Bounds of every vertex used by the given triangle range.
 Bounds3 triangle_bounds(const Scene& scene, uint32_t first, uint32_t count);
 
-} // namespace snell
+}  // namespace snell

@@ -43,7 +43,7 @@ bool boundary_is_convex(const Scene& s, const Boundary& b) {
     return b.components == 1;
 }
 
-} // namespace
+}  // namespace
 
 SceneAnalysis analyze_scene(const Scene& s) {
     SceneAnalysis a;
@@ -102,7 +102,8 @@ std::vector<std::string> SceneAnalysis::machinery() const {
     if (pane_triangles)
         m.push_back("thin panes: Fresnel mirror and straight pass-through for eye rays, t(1 - F) per pane on shadow "
                     "and connection rays, (1 - t)(1 - F) diffuse");
-    if (directional_lights) m.push_back("directional lights: connections to a light at infinity (fixed w_L, collimated D)");
+    if (directional_lights)
+        m.push_back("directional lights: connections to a light at infinity (fixed w_L, collimated D)");
     if (spot_lights) m.push_back("spot lights: the glTF cone falloff on the direction leaving the light, per root");
     if (directional_lights || spot_lights) m.push_back(sphere_lights ? "spherical-light sampling" : "no sphere lights");
     else m.push_back(sphere_lights ? "spherical-light sampling" : "point lights only");
@@ -118,4 +119,4 @@ std::string pathtrace_directional_problem(const Scene& scene) {
     return "";
 }
 
-} // namespace snell
+}  // namespace snell

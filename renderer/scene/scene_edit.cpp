@@ -22,7 +22,8 @@ std::string light_problem(const Scene& s, size_t index, const glm::dvec3& p) {
         std::vector<glm::dvec3> pos;
         std::vector<glm::uvec3> tri;
         Bounds3 box = triangle_bounds(s, b.first_triangle, b.triangle_count);
-        bool near = glm::all(glm::greaterThanEqual(p, box.lo - radius)) && glm::all(glm::lessThanEqual(p, box.hi + radius));
+        bool near =
+            glm::all(glm::greaterThanEqual(p, box.lo - radius)) && glm::all(glm::lessThanEqual(p, box.hi + radius));
         if (!near) continue;
         for (uint32_t t = b.first_triangle; t < b.first_triangle + b.triangle_count; ++t) {
             glm::uvec3 base(uint32_t(pos.size()));
@@ -39,7 +40,7 @@ std::string light_problem(const Scene& s, size_t index, const glm::dvec3& p) {
     return "";
 }
 
-} // namespace
+}  // namespace
 
 bool light_position_valid(const Scene& scene, size_t index, const glm::dvec3& position) {
     return light_problem(scene, index, position).empty();
@@ -51,4 +52,4 @@ void set_light_position(Scene& scene, size_t index, const glm::dvec3& position) 
     scene.lights[index].position = position;
 }
 
-} // namespace snell
+}  // namespace snell

@@ -13,4 +13,4 @@ void set_light_position(Scene& scene, size_t index, const glm::dvec3& position);
 /// True when `position` is a valid place for light `index` (same rules, no throw).
 bool light_position_valid(const Scene& scene, size_t index, const glm::dvec3& position);
 
-} // namespace snell
+}  // namespace snell

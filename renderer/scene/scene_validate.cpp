@@ -43,7 +43,7 @@ double distance_to_mesh(const BoundaryGeometry& g, const glm::dvec3& p) {
     return d;
 }
 
-} // namespace
+}  // namespace
 
 void validate_scene(Context& ctx) {
     Scene& s = *ctx.scene;
@@ -88,15 +88,17 @@ void validate_scene(Context& ctx) {
     for (uint32_t t = 0; t < s.triangles.size(); ++t) {
         if (s.is_boundary(t)) continue;
         glm::dvec3 c = (glm::dvec3(s.positions[s.triangles[t].x]) + glm::dvec3(s.positions[s.triangles[t].y]) +
-                        glm::dvec3(s.positions[s.triangles[t].z])) / 3.0;
+                        glm::dvec3(s.positions[s.triangles[t].z])) /
+                       3.0;
         s.triangle_medium[t] = k_no_medium;
         for (size_t b = 0; b < geo.size(); ++b)
             if (inside_bounds(geo[b].bounds, c, 0.0) && point_inside_mesh(c, geo[b].positions, geo[b].triangles)) {
                 s.triangle_medium[t] = uint32_t(b);
                 if (s.is_pane(t))
-                    ctx.error("material '" + s.materials[s.triangle_material[t]].name + "'",
-                              "a thin pane (transmission without KHR_materials_volume) lies inside the medium boundary " +
-                                  s.boundaries[b].name + ": panes inside media are not supported");
+                    ctx.error(
+                        "material '" + s.materials[s.triangle_material[t]].name + "'",
+                        "a thin pane (transmission without KHR_materials_volume) lies inside the medium boundary " +
+                            s.boundaries[b].name + ": panes inside media are not supported");
                 break;
             }
     }
@@ -116,7 +118,8 @@ void validate_scene(Context& ctx) {
                 ctx.error(who, "sphere of radius " + std::to_string(l.radius) + " intersects the medium boundary " +
                                    s.boundaries[b].name);
             if (d - l.radius < touch)
-                ctx.warn(who + " almost touches the medium boundary " + s.boundaries[b].name + "; its connections are rejected");
+                ctx.warn(who + " almost touches the medium boundary " + s.boundaries[b].name +
+                         "; its connections are rejected");
         }
 
     // Camera: framed from the bounding box when the file has none, then checked.
@@ -140,4 +143,4 @@ void validate_scene(Context& ctx) {
     if (s.triangles.empty()) ctx.warn("the scene has no triangles");
 }
 
-} // namespace snell::gltf_detail
+}  // namespace snell::gltf_detail

@@ -22,4 +22,4 @@ void apply_volume_scatter(Medium& medium, const glm::dvec3& sigma_t, const glm::
     medium.g = g;
 }
 
-} // namespace snell
+}  // namespace snell

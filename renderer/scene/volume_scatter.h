@@ -22,4 +22,4 @@ double single_scatter_albedo(double rho_ms);
 /// in [0, 1]) and Henyey–Greenstein `g` in (−1, 1). Fills sigma_s, sigma_a and g of `medium`; the rest is kept.
 void apply_volume_scatter(Medium& medium, const glm::dvec3& sigma_t, const glm::dvec3& rho_ms, double g);
 
-} // namespace snell
+}  // namespace snell

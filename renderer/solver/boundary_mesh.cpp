@@ -28,8 +28,8 @@ double angle_between(const glm::dvec3& a, const glm::dvec3& b) {
 NormalCone triangle_cone(const SolverTriangle& t) {
     NormalCone c;
     glm::dvec3 axis = safe_normalize(t.n0 + t.n1 + t.n2 + t.ng, t.ng);
-    double angle = std::max({angle_between(axis, t.n0), angle_between(axis, t.n1), angle_between(axis, t.n2),
-                             angle_between(axis, t.ng)});
+    double angle = std::max(
+        {angle_between(axis, t.n0), angle_between(axis, t.n1), angle_between(axis, t.n2), angle_between(axis, t.ng)});
     // A cap narrower than a hemisphere is geodesically convex and holds every normalised interpolation of its
     // normals; a wider one does not, so it is widened to "any direction" (method.md §7.2).
     if (angle >= 0.5 * k_pi) angle = k_pi;
@@ -43,7 +43,7 @@ struct BuildItem {
     uint32_t index;
 };
 
-} // namespace
+}  // namespace
 
 NormalCone cone_union(const NormalCone& a_in, const NormalCone& b_in) {
     const NormalCone& a = a_in.angle >= b_in.angle ? a_in : b_in;
@@ -101,8 +101,8 @@ Ownership find_owners(const Scene& scene, const Boundary& b, const BoundaryMesh&
         for (int k = 0; k < 3 && !is_sliver(t); ++k) {
             uint32_t v = weld[3 * t + uint32_t(k)];
             uint32_t a = weld[3 * t + uint32_t((k + 1) % 3)], c = weld[3 * t + uint32_t((k + 2) % 3)];
-            vertex_owner.emplace(v, t);                            // first (smallest) incident triangle wins
-            edge_owner.emplace(std::minmax(a, c), t);               // edge opposite vertex k
+            vertex_owner.emplace(v, t);                // first (smallest) incident triangle wins
+            edge_owner.emplace(std::minmax(a, c), t);  // edge opposite vertex k
         }
     return {std::move(weld), std::move(edge_owner), std::move(vertex_owner)};
 }
@@ -133,7 +133,8 @@ std::vector<SolverTriangle> solver_triangles(const Scene& scene, const Boundary&
         if (tr.flat) tr.n0 = tr.n1 = tr.n2 = tr.ng;
         mesh.any_shading |= !tr.flat;
         tr.center = (tr.p0 + tr.p1 + tr.p2) / 3.0;
-        tr.radius = std::max({glm::length(tr.p0 - tr.center), glm::length(tr.p1 - tr.center), glm::length(tr.p2 - tr.center)});
+        tr.radius =
+            std::max({glm::length(tr.p0 - tr.center), glm::length(tr.p1 - tr.center), glm::length(tr.p2 - tr.center)});
         tr.cone = triangle_cone(tr);
         for (int k = 0; k < 3; ++k) {
             uint32_t v = weld[3 * t + uint32_t(k)];
@@ -174,7 +175,8 @@ std::vector<BuildItem> build_tree(const std::vector<SolverTriangle>& tris, const
             clo = glm::min(clo, items[i].centroid), chi = glm::max(chi, items[i].centroid);
             nlo = glm::min(nlo, items[i].mean_normal), nhi = glm::max(nhi, items[i].mean_normal);
         }
-        double ext[6] = {chi.x - clo.x, chi.y - clo.y, chi.z - clo.z, s * (nhi.x - nlo.x), s * (nhi.y - nlo.y), s * (nhi.z - nlo.z)};
+        double ext[6] = {chi.x - clo.x,       chi.y - clo.y,       chi.z - clo.z,
+                         s * (nhi.x - nlo.x), s * (nhi.y - nlo.y), s * (nhi.z - nlo.z)};
         int axis = int(std::max_element(ext, ext + 6) - ext);
         uint32_t mid = begin + n / 2;
         std::nth_element(items.begin() + begin, items.begin() + mid, items.begin() + end,
@@ -227,7 +229,8 @@ void fit_boxes_and_cones(BoundaryMesh& mesh) {
             node.cone = mesh.triangles[node.first].cone;
             for (uint32_t t = node.first; t < node.first + node.count; ++t) {
                 const SolverTriangle& tr = mesh.triangles[t];
-                for (const glm::dvec3& p : {tr.p0, tr.p1, tr.p2}) node.lo = glm::min(node.lo, p), node.hi = glm::max(node.hi, p);
+                for (const glm::dvec3& p : {tr.p0, tr.p1, tr.p2})
+                    node.lo = glm::min(node.lo, p), node.hi = glm::max(node.hi, p);
                 node.cone = cone_union(node.cone, tr.cone);
             }
         } else if (!mesh.triangles.empty()) {
@@ -243,7 +246,8 @@ void fit_vertex_spheres(BoundaryMesh& mesh) {
     // Node spheres from the contained vertices (tighter than the half-diagonal), via each leaf's triangles.
     std::vector<uint32_t> parent(mesh.nodes.size(), UINT32_MAX);
     for (uint32_t i = 0; i < mesh.nodes.size(); ++i)
-        if (!mesh.nodes[i].leaf() && !mesh.triangles.empty()) parent[mesh.nodes[i].left] = parent[mesh.nodes[i].right] = i;
+        if (!mesh.nodes[i].leaf() && !mesh.triangles.empty())
+            parent[mesh.nodes[i].left] = parent[mesh.nodes[i].right] = i;
     for (uint32_t i = 0; i < mesh.nodes.size(); ++i) {
         if (!mesh.nodes[i].leaf()) continue;
         for (uint32_t t = mesh.nodes[i].first; t < mesh.nodes[i].first + mesh.nodes[i].count; ++t) {
@@ -255,8 +259,7 @@ void fit_vertex_spheres(BoundaryMesh& mesh) {
     }
 }
 
-void shrink_spheres(BoundaryMesh& mesh, const std::vector<uint32_t>& range_lo,
-                    const std::vector<uint32_t>& range_hi) {
+void shrink_spheres(BoundaryMesh& mesh, const std::vector<uint32_t>& range_lo, const std::vector<uint32_t>& range_hi) {
     // A smaller sphere where one is found: the box centre is far from the smallest enclosing ball's for slanted or
     // uneven clusters (the Pool's heightfield patches, its wall fans). Bădoiu–Clarkson steps, c += (p_far − c)/(k + 1),
     // approach that ball; whatever centre they reach, the radius is the farthest vertex from it, so the sphere bounds
@@ -267,7 +270,8 @@ void shrink_spheres(BoundaryMesh& mesh, const std::vector<uint32_t>& range_lo,
         PnNode& node = mesh.nodes[i];
         points.clear();
         for (uint32_t t = range_lo[i]; t < range_hi[i]; ++t)
-            for (const glm::dvec3& p : {mesh.triangles[t].p0, mesh.triangles[t].p1, mesh.triangles[t].p2}) points.push_back(p);
+            for (const glm::dvec3& p : {mesh.triangles[t].p0, mesh.triangles[t].p1, mesh.triangles[t].p2})
+                points.push_back(p);
         glm::dvec3 c = node.center;
         for (int k = 1; k <= 32; ++k) {
             size_t far = 0;
@@ -297,7 +301,8 @@ void fit_normal_slabs(BoundaryMesh& mesh, const std::vector<uint32_t>& range_lo,
         for (uint32_t t = range_lo[i]; t < range_hi[i]; ++t) {
             const SolverTriangle& tr = mesh.triangles[t];
             min_cos = std::min(min_cos, glm::dot(axis, tr.ng));
-            for (const glm::dvec3& p : {tr.p0, tr.p1, tr.p2}) lo = std::min(lo, glm::dot(axis, p)), hi = std::max(hi, glm::dot(axis, p));
+            for (const glm::dvec3& p : {tr.p0, tr.p1, tr.p2})
+                lo = std::min(lo, glm::dot(axis, p)), hi = std::max(hi, glm::dot(axis, p));
         }
         if (!(min_cos > 0)) continue;
         // |N_g − axis| = sqrt(2 − 2 cos) for unit vectors, widened by rounding.
@@ -306,7 +311,7 @@ void fit_normal_slabs(BoundaryMesh& mesh, const std::vector<uint32_t>& range_lo,
     }
 }
 
-} // namespace
+}  // namespace
 
 BoundaryMesh build_boundary_mesh(const Scene& scene, uint32_t boundary, const PnTreeOptions& options) {
     const Boundary& b = scene.boundaries[boundary];
@@ -369,4 +374,4 @@ void SolverStats::merge(const SolverStats& o) {
     for (int i = 0; i < 4; ++i) piece_ends[i] += o.piece_ends[i];
 }
 
-} // namespace snell::solver
+}  // namespace snell::solver

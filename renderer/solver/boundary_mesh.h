@@ -58,8 +58,8 @@ struct PnNode {
     /// plane_spread < 0: the normals span a hemisphere or more (no slab test).
     glm::dvec3 plane_axis{0, 0, 1};
     double plane_lo = 0, plane_hi = 0, plane_spread = -1;
-    uint32_t left = 0, right = 0; ///< inner node: children (left is always this index + 1)
-    uint32_t first = 0, count = 0;///< leaf: triangle range
+    uint32_t left = 0, right = 0;   ///< inner node: children (left is always this index + 1)
+    uint32_t first = 0, count = 0;  ///< leaf: triangle range
     bool leaf() const { return count > 0; }
 };
 
@@ -72,17 +72,17 @@ struct PnTreeOptions {
 /// A boundary ready for queries. Triangles are stored in tree (leaf) order.
 struct BoundaryMesh {
     std::vector<SolverTriangle> triangles;
-    std::vector<PnNode> nodes;        ///< depth-first; nodes[0] is the root
+    std::vector<PnNode> nodes;  ///< depth-first; nodes[0] is the root
     uint32_t max_depth = 0;
-    double eta = 1.0;                 ///< int_ior / ext_ior
-    double scale = 1.0;               ///< S: bounding-box diagonal
-    glm::dvec3 bound_center{0.0};     ///< bounding sphere of the boundary (for sphere-light cap sampling)
+    double eta = 1.0;              ///< int_ior / ext_ior
+    double scale = 1.0;            ///< S: bounding-box diagonal
+    glm::dvec3 bound_center{0.0};  ///< bounding sphere of the boundary (for sphere-light cap sampling)
     double bound_radius = 0.0;
-    uint32_t boundary = 0;            ///< index into Scene::boundaries
+    uint32_t boundary = 0;  ///< index into Scene::boundaries
     bool any_shading = false;
 };
 
 /// Builds the solver mesh and tree of scene.boundaries[boundary].
 BoundaryMesh build_boundary_mesh(const Scene& scene, uint32_t boundary, const PnTreeOptions& options = {});
 
-} // namespace snell::solver
+}  // namespace snell::solver

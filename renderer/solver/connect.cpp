@@ -23,9 +23,9 @@ struct Query {
     CullFrame frame;
     TriangleQuery tq;
     bool index_matched;
-    bool scalar;                            ///< index-matched or light at infinity: the scalar culls of cull.h, not
-                                            ///< the fused ones (whose spindle is the segment V–L's)
-    std::vector<Root>& roots;               ///< per-thread scratch, cleared per query (no allocation per query)
+    bool scalar;               ///< index-matched or light at infinity: the scalar culls of cull.h, not
+                               ///< the fused ones (whose spindle is the segment V–L's)
+    std::vector<Root>& roots;  ///< per-thread scratch, cleared per query (no allocation per query)
     std::vector<uint32_t>& root_triangle;
     FusedCull fused;
 };
@@ -48,7 +48,8 @@ bool refraction_culls_pass(Query& q, const SolverTriangle& t) {
         if (q.o.cull_sidedness && cull_plane_sidedness(q.frame, t)) return ++q.stats.triangles_culled[0], false;
         const SphereView sv = view_sphere(q.frame, t.center, t.radius);
         if (q.o.cull_hcone && cull_half_vector_cone(q.frame, sv, t.cone)) return ++q.stats.triangles_culled[1], false;
-        if (q.o.cull_spindle && cull_spindle_exact(q.frame, t.center, t.radius)) return ++q.stats.triangles_culled[2], false;
+        if (q.o.cull_spindle && cull_spindle_exact(q.frame, t.center, t.radius))
+            return ++q.stats.triangles_culled[2], false;
         if (q.o.cull_critical && cull_critical_angle(q.frame, sv, t.cone)) return ++q.stats.triangles_culled[3], false;
         return true;
     }
@@ -88,8 +89,9 @@ bool node_passes_culls(Query& q, const PnNode& n) {
         if (q.o.cull_sidedness && cull_cone_sidedness(sv, n.cone)) return ++q.stats.nodes_culled[0], false;
         // Zero-width spindle: the straight segment itself (a ray from V along ω_L for a light at infinity: the segment
         // to V + 2(|C − V| + r)ω_L holds every point of the ray within r of C).
-        const glm::dvec3 far = q.frame.l_at_infinity ? q.frame.v + 2 * (glm::length(n.center - q.frame.v) + n.radius) * q.frame.l
-                                                     : q.frame.l;
+        const glm::dvec3 far = q.frame.l_at_infinity
+                                   ? q.frame.v + 2 * (glm::length(n.center - q.frame.v) + n.radius) * q.frame.l
+                                   : q.frame.l;
         return !(q.o.cull_spindle && point_segment_distance(n.center, q.frame.v, far) > n.radius * (1 + 1e-12));
     }
     if (q.scalar) {
@@ -97,7 +99,8 @@ bool node_passes_culls(Query& q, const PnNode& n) {
         const SphereView sv = view_sphere(q.frame, n.center, n.radius);
         if (q.o.cull_sidedness && cull_cone_sidedness(sv, n.cone)) return ++q.stats.nodes_culled[0], false;
         if (q.o.cull_critical && cull_critical_angle(q.frame, sv, n.cone)) return ++q.stats.nodes_culled[1], false;
-        if (q.o.cull_spindle && cull_spindle_node(q.frame, sv, n.center, n.radius)) return ++q.stats.nodes_culled[2], false;
+        if (q.o.cull_spindle && cull_spindle_node(q.frame, sv, n.center, n.radius))
+            return ++q.stats.nodes_culled[2], false;
         if (q.o.cull_hcone && cull_half_vector_cone(q.frame, sv, n.cone)) return ++q.stats.nodes_culled[3], false;
         return true;
     }
@@ -166,12 +169,13 @@ void solve_leaf(Query& q, const PnNode& n) {
     }
 }
 
-} // namespace
+}  // namespace
 
 // Whether the point lies inside is left to the half-open ownership test (§4.7): rejecting slightly
 // negative barycentrics here left gaps at shared vertices and edges, where rounding put the hit outside every
 // incident triangle (tests/solver/hard_cases_geometry_test.cpp, RootsOnSharedEdges).
-bool segment_hits_plane(const SolverTriangle& t, const glm::dvec3& v, const glm::dvec3& l, glm::dvec3& p, bool l_at_infinity) {
+bool segment_hits_plane(const SolverTriangle& t, const glm::dvec3& v, const glm::dvec3& l, glm::dvec3& p,
+                        bool l_at_infinity) {
     glm::dvec3 d = light_offset(l, l_at_infinity, v), e1 = t.p1 - t.p0, e2 = t.p2 - t.p0;
     glm::dvec3 pv = glm::cross(d, e2);
     double det = glm::dot(e1, pv);
@@ -184,8 +188,9 @@ bool segment_hits_plane(const SolverTriangle& t, const glm::dvec3& v, const glm:
     return true;
 }
 
-bool build_connection(const BoundaryMesh& mesh, uint32_t triangle, const Root& r, const glm::dvec3& v, const glm::dvec3& l,
-                      const SolverOptions& o, Connection& c, SolverStats& stats, bool l_at_infinity) {
+bool build_connection(const BoundaryMesh& mesh, uint32_t triangle, const Root& r, const glm::dvec3& v,
+                      const glm::dvec3& l, const SolverOptions& o, Connection& c, SolverStats& stats,
+                      bool l_at_infinity) {
     const SolverTriangle& t = mesh.triangles[triangle];
     const double eta = mesh.eta;
     const double eps_len = tol::length_rel * mesh.scale;
@@ -237,8 +242,16 @@ void find_connections(const BoundaryMesh& mesh, const glm::dvec3& v, const glm::
     thread_local std::vector<uint32_t> root_triangle;
     roots.clear(), root_triangle.clear();
     const bool index_matched = std::abs(mesh.eta - 1.0) < tol::index_matched;
-    Query q{mesh, o, stats, make_cull_frame(v, l, mesh.eta, l_at_infinity), {}, index_matched, index_matched || l_at_infinity,
-            roots, root_triangle, {}};
+    Query q{mesh,
+            o,
+            stats,
+            make_cull_frame(v, l, mesh.eta, l_at_infinity),
+            {},
+            index_matched,
+            index_matched || l_at_infinity,
+            roots,
+            root_triangle,
+            {}};
     if (!q.scalar) q.fused = make_fused_cull(q.frame, o);
     q.tq.v = v, q.tq.l = l, q.tq.eta = mesh.eta;
     q.tq.l_at_infinity = l_at_infinity;
@@ -262,12 +275,13 @@ void find_connections(const BoundaryMesh& mesh, const glm::dvec3& v, const glm::
                 solve_leaf(q, n);
                 continue;
             }
-            if (sp + 7 > 64) {  // room for eight pushes after three more pops
+            if (sp + 7 > 64) {            // room for eight pushes after three more pops
                 ++stats.stack_overflows;  // counted, never silent; trees are ~log2(n/4) deep
                 continue;
             }
             if (q.scalar) {
-                const bool keep_left = node_survives(q, mesh.nodes[n.left]), keep_right = node_survives(q, mesh.nodes[n.right]);
+                const bool keep_left = node_survives(q, mesh.nodes[n.left]),
+                           keep_right = node_survives(q, mesh.nodes[n.right]);
                 if (keep_right) stack[sp++] = n.right;
                 if (keep_left) stack[sp++] = n.left;
                 continue;
@@ -278,7 +292,8 @@ void find_connections(const BoundaryMesh& mesh, const glm::dvec3& v, const glm::
             if (sp > 0 && !mesh.nodes[stack[sp - 1]].leaf()) {
                 const PnNode* expand[4] = {&n, nullptr, nullptr, nullptr};
                 int count = 1;
-                while (count < 4 && sp > 0 && !mesh.nodes[stack[sp - 1]].leaf()) expand[count++] = &mesh.nodes[stack[--sp]];
+                while (count < 4 && sp > 0 && !mesh.nodes[stack[sp - 1]].leaf())
+                    expand[count++] = &mesh.nodes[stack[--sp]];
                 const PnNode* lanes[8];
                 uint32_t ids[8];
                 for (int j = 0; j < count; ++j) {
@@ -291,7 +306,8 @@ void find_connections(const BoundaryMesh& mesh, const glm::dvec3& v, const glm::
                 if (count == 4) cull_node_fused4(q.fused, lanes + 4, verdict + 4);
                 for (int i = 0; i < 2 * count; ++i) {
                     count_node(stats, verdict[i]);
-                    if (verdict[i] == Culled::none && spot_culls(q, lanes[i]->center, lanes[i]->radius)) verdict[i] = Culled::spot;
+                    if (verdict[i] == Culled::none && spot_culls(q, lanes[i]->center, lanes[i]->radius))
+                        verdict[i] = Culled::spot;
                 }
                 for (int i = 2 * count - 1; i >= 0; --i)
                     if (verdict[i] == Culled::none) stack[sp++] = ids[i];
@@ -322,4 +338,4 @@ void find_connections(const BoundaryMesh& mesh, const glm::dvec3& v, const glm::
     stats.roots += out.size();
 }
 
-} // namespace snell::solver
+}  // namespace snell::solver

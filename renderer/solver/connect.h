@@ -26,8 +26,9 @@ bool segment_hits_plane(const SolverTriangle& t, const glm::dvec3& v, const glm:
 /// cosines, Fresnel transmittance and the effective distance (flat closed form, ray differentials, or the straight
 /// line of an index-matched boundary). False when a leg vanishes, the light leg grazes, or D is not finite.
 /// `l_at_infinity`: `l` is the unit direction ω_L towards a directional light; D is then D∞ (method.md §8.4).
-bool build_connection(const BoundaryMesh& mesh, uint32_t triangle, const Root& r, const glm::dvec3& v, const glm::dvec3& l,
-                      const SolverOptions& o, Connection& c, SolverStats& stats, bool l_at_infinity = false);
+bool build_connection(const BoundaryMesh& mesh, uint32_t triangle, const Root& r, const glm::dvec3& v,
+                      const glm::dvec3& l, const SolverOptions& o, Connection& c, SolverStats& stats,
+                      bool l_at_infinity = false);
 
 /// Finds all connections from receiver `v` (inside the medium) to light point `l` (outside), or, with
 /// `l_at_infinity`, to a light at infinity in the unit direction `l` (ω_L, from the scene towards the light).
@@ -39,4 +40,4 @@ void find_connections(const BoundaryMesh& mesh, const glm::dvec3& v, const glm::
                       std::vector<Connection>& out, SolverStats& stats, bool l_at_infinity = false,
                       const SpotCone* spot = nullptr);
 
-} // namespace snell::solver
+}  // namespace snell::solver

@@ -38,7 +38,7 @@ Angle cone_angle(const NormalCone& c) { return angle_cs(c.cos_angle, c.sin_angle
 
 const Angle k_right_angle{0.0, 1.0, false};
 
-} // namespace
+}  // namespace
 
 namespace {
 
@@ -61,7 +61,7 @@ const EtaLimits& eta_limits(double eta) {
     return c;
 }
 
-} // namespace
+}  // namespace
 
 CullFrame make_cull_frame(const glm::dvec3& v, const glm::dvec3& l, double eta, bool l_at_infinity) {
     const EtaLimits& e = eta_limits(eta);
@@ -229,4 +229,4 @@ bool cull_spot_cone(const CullFrame& f, const glm::dvec3& center, double radius)
     return angle_exceeds(d / dist, f.spot_axis, angle_cs(f.spot_cos, f.spot_sin) + sphere);
 }
 
-} // namespace snell::solver
+}  // namespace snell::solver

@@ -13,7 +13,7 @@ namespace snell::solver {
 /// Per-query constants shared by every test: V, L, η and the derived limits of method.md §1.4.
 struct CullFrame {
     glm::dvec3 v{0.0};
-    glm::dvec3 l{0.0};          ///< the light point L, or the unit ω_L towards a light at infinity
+    glm::dvec3 l{0.0};           ///< the light point L, or the unit ω_L towards a light at infinity
     bool l_at_infinity = false;  ///< directional light: θ_L = 0 from every set, the spindle is a cone from V (below)
     double eta = 1.5;
     double sigma = 1.0;        ///< sgn(η − 1)
@@ -49,7 +49,7 @@ void set_spot_cone(CullFrame& f, const SpotCone& s, double eps_len);
 
 /// Angles of a bounding sphere seen from V and L (method.md §6.1).
 struct SphereView {
-    bool contains = false;     ///< V or L inside the sphere: no cone test may cull
+    bool contains = false;  ///< V or L inside the sphere: no cone test may cull
     glm::dvec3 v_hat{0.0}, l_hat{0.0};
     double sin_v = 0, cos_v = 1;  ///< θ_V = asin(r/|V − C|), kept as its sine and cosine (no trigonometry)
     double sin_l = 0, cos_l = 1;  ///< θ_L likewise
@@ -79,4 +79,4 @@ bool cull_spot_cone(const CullFrame& f, const glm::dvec3& center, double radius)
 /// Distance from p to the segment [a, b].
 double point_segment_distance(const glm::dvec3& p, const glm::dvec3& a, const glm::dvec3& b);
 
-} // namespace snell::solver
+}  // namespace snell::solver

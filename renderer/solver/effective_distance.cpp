@@ -33,7 +33,7 @@ void ray_differentials(const SolverTriangle& t, const glm::dvec3& p, const glm::
     const glm::dvec3 n_s = n_tilde / n_len;
     const double c_l = glm::dot(w_l, n_s);
     const double c_v = glm::dot(w_v, n_s);  // signed: < 0
-    const double mu = c_l + eta * c_v;       // h̃·N_s
+    const double mu = c_l + eta * c_v;      // h̃·N_s
     const double wv_ng = glm::dot(w_v, t.ng);
     // Any orthonormal pair perpendicular to w_v gives the same D (a general basis, valid at normal incidence).
     glm::dvec3 u_axes[2];
@@ -54,7 +54,7 @@ void ray_differentials(const SolverTriangle& t, const glm::dvec3& p, const glm::
     }
 }
 
-} // namespace
+}  // namespace
 
 double effective_distance_ray_differential(const SolverTriangle& t, const glm::dvec3& p, const glm::dvec3& w_v,
                                            const glm::dvec3& w_l, double d_v, double d_l, double eta) {
@@ -65,9 +65,9 @@ double effective_distance_ray_differential(const SolverTriangle& t, const glm::d
     return glm::length(glm::cross(delta[0], delta[1]));
 }
 
-// A light at infinity (method.md §8.4). Take a point light at distance R along ω_L with I = E·R², which gives the beam's
-// irradiance E at the medium as R → ∞. Its D of §8.1 is |Δ(u_1) × Δ(u_2)| with Δ = dP⊥ + d_L·dω_L, and d_L/R → 1:
-// D/R² → |dω_L(u_1) × dω_L(u_2)| =: D∞, since dP and dω_L do not depend on d_L (the root P and w_L tend to their
+// A light at infinity (method.md §8.4). Take a point light at distance R along ω_L with I = E·R², which gives the
+// beam's irradiance E at the medium as R → ∞. Its D of §8.1 is |Δ(u_1) × Δ(u_2)| with Δ = dP⊥ + d_L·dω_L, and d_L/R →
+// 1: D/R² → |dω_L(u_1) × dω_L(u_2)| =: D∞, since dP and dω_L do not depend on d_L (the root P and w_L tend to their
 // at-infinity values, which the solver finds directly). The irradiance T·η²·I/D → T·η²·E/D∞: no 1/d² from the light
 // and the boundary's focusing, dω_L, kept. On a flat facet (dN = 0) dω_L = η u + dμ N with
 // dμ = −η (μ/c_L)(u·N), and |dω_L(u_1) × dω_L(u_2)| = η²·cos θ_V/cos θ_L, which is the d_L² coefficient of §8.2's
@@ -75,11 +75,12 @@ double effective_distance_ray_differential(const SolverTriangle& t, const glm::d
 // (E cos θ_L, times T) spread over the refracted beam's cross-section per area (cos θ_V).
 double effective_distance_flat_at_infinity(double cos_l, double cos_v, double eta) { return eta * eta * cos_v / cos_l; }
 
-double effective_distance_ray_differential_at_infinity(const SolverTriangle& t, const glm::dvec3& p, const glm::dvec3& w_v,
-                                                       const glm::dvec3& w_l, double d_v, double eta) {
+double effective_distance_ray_differential_at_infinity(const SolverTriangle& t, const glm::dvec3& p,
+                                                       const glm::dvec3& w_v, const glm::dvec3& w_l, double d_v,
+                                                       double eta) {
     glm::dvec3 dp[2], dwl[2];
     ray_differentials(t, p, w_v, w_l, d_v, eta, dp, dwl);
     return glm::length(glm::cross(dwl[0], dwl[1]));
 }
 
-} // namespace snell::solver
+}  // namespace snell::solver

@@ -21,7 +21,8 @@ double effective_distance_ray_differential(const SolverTriangle& t, const glm::d
 double effective_distance_flat_at_infinity(double cos_l, double cos_v, double eta);
 
 /// §8.4 with shading normals: D∞ = |dω_L(u_1) × dω_L(u_2)|, the ray differential of §8.3 without its d_L-free terms.
-double effective_distance_ray_differential_at_infinity(const SolverTriangle& t, const glm::dvec3& p, const glm::dvec3& w_v,
-                                                       const glm::dvec3& w_l, double d_v, double eta);
+double effective_distance_ray_differential_at_infinity(const SolverTriangle& t, const glm::dvec3& p,
+                                                       const glm::dvec3& w_v, const glm::dvec3& w_l, double d_v,
+                                                       double eta);
 
-} // namespace snell::solver
+}  // namespace snell::solver

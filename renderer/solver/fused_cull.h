@@ -41,12 +41,12 @@ enum class Culled { none = 0, sidedness, critical, spindle, hcone, plane, spot }
 /// Per-query constants of the fused tests.
 struct FusedCull {
     glm::dvec3 v{0.0}, l{0.0}, seg{0.0};  ///< V, L, L − V
-    double inv_seg2 = 0;                   ///< 1/|L − V|²
-    double capsule = 0;                    ///< ρ_max + ε_ang·ℓ: the spindle capsule's radius with its slack
+    double inv_seg2 = 0;                  ///< 1/|L − V|²
+    double capsule = 0;                   ///< ρ_max + ε_ang·ℓ: the spindle capsule's radius with its slack
     double eta = 1.5, sigma = 1;
-    CosSin v_max, l_max;                   ///< θ_V,max and θ_L,max (§1.4)
-    CosSin delta;                          ///< δ_max = acos κ
-    const CullFrame* frame = nullptr;      ///< for the exact spindle test (triangles)
+    CosSin v_max, l_max;                                                   ///< θ_V,max and θ_L,max (§1.4)
+    CosSin delta;                                                          ///< δ_max = acos κ
+    const CullFrame* frame = nullptr;                                      ///< for the exact spindle test (triangles)
     bool sidedness = true, critical = true, spindle = true, hcone = true;  ///< SolverOptions' ablation switches
 };
 
@@ -109,8 +109,9 @@ inline bool fused_capsule_culls(const FusedCull& k, const glm::dvec3& center, do
 inline bool fused_hcone_culls(const FusedCull& k, const FusedView& s, const NormalCone& cone) {
     constexpr double chord = 0.41421356237309515;  // √2 − 1, rounded up
     const glm::dvec3 c_h = k.eta * s.v_hat + s.l_hat;
-    const double r_h = (k.eta * s.theta_v.s * (1 + chord * (1 - s.theta_v.c)) + s.theta_l.s * (1 + chord * (1 - s.theta_l.c))) *
-                       (1 + 4e-16);
+    const double r_h =
+        (k.eta * s.theta_v.s * (1 + chord * (1 - s.theta_v.c)) + s.theta_l.s * (1 + chord * (1 - s.theta_l.c))) *
+        (1 + 4e-16);
     const double len2 = glm::dot(c_h, c_h), r_h2 = r_h * r_h;
     if (len2 <= r_h2) return false;
     const double len_cos_h = std::sqrt(len2 - r_h2);  // |c_H| cos θ_H
@@ -129,8 +130,10 @@ inline bool fused_slab_culls(const FusedCull& k, const PnNode& n, const FusedVie
     if (n.plane_spread < 0) return false;
     const double al = glm::dot(n.plane_axis, k.l), av = glm::dot(n.plane_axis, k.v);
     // ε_ang on the chord, and rounding of the dot products relative to their size.
-    const double slack_l = (s.dist_l + n.radius) * (n.plane_spread + tol::angle) + 1e-15 * (std::abs(al) + std::abs(n.plane_lo));
-    const double slack_v = (s.dist_v + n.radius) * (n.plane_spread + tol::angle) + 1e-15 * (std::abs(av) + std::abs(n.plane_hi));
+    const double slack_l =
+        (s.dist_l + n.radius) * (n.plane_spread + tol::angle) + 1e-15 * (std::abs(al) + std::abs(n.plane_lo));
+    const double slack_v =
+        (s.dist_v + n.radius) * (n.plane_spread + tol::angle) + 1e-15 * (std::abs(av) + std::abs(n.plane_hi));
     return al - n.plane_lo + slack_l < 0 || av - n.plane_hi - slack_v > 0;
 }
 
@@ -159,7 +162,8 @@ inline Culled cull_node_fused(const FusedCull& k, const PnNode& n) {
         if (angle_exceeds(dot_v, k.v_max + phi + s.theta_v) || angle_exceeds(dot_l, k.l_max + phi + s.theta_l))
             return Culled::critical;
     }
-    if (k.spindle && angle_exceeds(-glm::dot(s.v_hat, s.l_hat), k.delta + s.theta_v + s.theta_l)) return Culled::spindle;
+    if (k.spindle && angle_exceeds(-glm::dot(s.v_hat, s.l_hat), k.delta + s.theta_v + s.theta_l))
+        return Culled::spindle;
     if (k.hcone && !any_normal && fused_hcone_culls(k, s, cone)) return Culled::hcone;
     return Culled::none;
 }
@@ -183,13 +187,13 @@ inline void fused2_verdicts(const FusedCull& k, const PnNode& a, const PnNode& b
     const int m_hc = k.hcone ? _mm_movemask_pd(_mm_and_pd(hc, with_normal)) : 0;
     for (int i = 0; i < 2; ++i) {
         const int bit = 1 << i;
-        out[i] = (m_capsule & bit)  ? Culled::spindle
-                 : (m_slab & bit)   ? Culled::sidedness
-                 : (m_side & bit)   ? Culled::sidedness
-                 : (m_crit & bit)   ? Culled::critical
-                 : (m_spin & bit)   ? Culled::spindle
-                 : (m_hc & bit)     ? Culled::hcone
-                                    : Culled::none;
+        out[i] = (m_capsule & bit) ? Culled::spindle
+                 : (m_slab & bit)  ? Culled::sidedness
+                 : (m_side & bit)  ? Culled::sidedness
+                 : (m_crit & bit)  ? Culled::critical
+                 : (m_spin & bit)  ? Culled::spindle
+                 : (m_hc & bit)    ? Culled::hcone
+                                   : Culled::none;
     }
 }
 #endif
@@ -206,7 +210,8 @@ inline void cull_node_fused2(const FusedCull& k, const PnNode& a, const PnNode& 
         return _mm_add_pd(_mm_add_pd(_mm_mul_pd(ax, bx), _mm_mul_pd(ay, by)), _mm_mul_pd(az, bz));
     };
     const __m128d zero = _mm_setzero_pd(), one = _mm_set1_pd(1.0), eps = _mm_set1_pd(tol::angle);
-    const __m128d cx = pair(a.center.x, b.center.x), cy = pair(a.center.y, b.center.y), cz = pair(a.center.z, b.center.z);
+    const __m128d cx = pair(a.center.x, b.center.x), cy = pair(a.center.y, b.center.y),
+                  cz = pair(a.center.z, b.center.z);
     const __m128d r = pair(a.radius, b.radius);
     const __m128d ax = pair(a.cone.axis.x, b.cone.axis.x), ay = pair(a.cone.axis.y, b.cone.axis.y),
                   az = pair(a.cone.axis.z, b.cone.axis.z);
@@ -216,8 +221,10 @@ inline void cull_node_fused2(const FusedCull& k, const PnNode& a, const PnNode& 
     const __m128d sx = _mm_set1_pd(k.seg.x), sy = _mm_set1_pd(k.seg.y), sz = _mm_set1_pd(k.seg.z);
     // The spindle's capsule (fused_capsule_culls).
     const __m128d dx = _mm_sub_pd(cx, vx), dy = _mm_sub_pd(cy, vy), dz = _mm_sub_pd(cz, vz);
-    const __m128d t = _mm_min_pd(_mm_max_pd(_mm_mul_pd(dot3(dx, dy, dz, sx, sy, sz), _mm_set1_pd(k.inv_seg2)), zero), one);
-    const __m128d ox = _mm_sub_pd(dx, _mm_mul_pd(t, sx)), oy = _mm_sub_pd(dy, _mm_mul_pd(t, sy)), oz = _mm_sub_pd(dz, _mm_mul_pd(t, sz));
+    const __m128d t =
+        _mm_min_pd(_mm_max_pd(_mm_mul_pd(dot3(dx, dy, dz, sx, sy, sz), _mm_set1_pd(k.inv_seg2)), zero), one);
+    const __m128d ox = _mm_sub_pd(dx, _mm_mul_pd(t, sx)), oy = _mm_sub_pd(dy, _mm_mul_pd(t, sy)),
+                  oz = _mm_sub_pd(dz, _mm_mul_pd(t, sz));
     const __m128d reach = _mm_add_pd(r, _mm_set1_pd(k.capsule));
     const __m128d capsule = _mm_cmpgt_pd(dot3(ox, oy, oz, ox, oy, oz), _mm_mul_pd(reach, reach));
     // The view (fused_view).
@@ -236,14 +243,17 @@ inline void cull_node_fused2(const FusedCull& k, const PnNode& a, const PnNode& 
     // The slab (fused_slab_culls), on lanes whose node has one.
     const __m128d px = pair(a.plane_axis.x, b.plane_axis.x), py = pair(a.plane_axis.y, b.plane_axis.y),
                   pz = pair(a.plane_axis.z, b.plane_axis.z);
-    const __m128d plo = pair(a.plane_lo, b.plane_lo), phi_ = pair(a.plane_hi, b.plane_hi), spread = pair(a.plane_spread, b.plane_spread);
+    const __m128d plo = pair(a.plane_lo, b.plane_lo), phi_ = pair(a.plane_hi, b.plane_hi),
+                  spread = pair(a.plane_spread, b.plane_spread);
     const __m128d al = dot3(px, py, pz, lx, ly, lz), av = dot3(px, py, pz, vx, vy, vz);
     const __m128d abs_mask = _mm_castsi128_pd(_mm_set1_epi64x(0x7fffffffffffffffLL));
     const __m128d spread_eps = _mm_add_pd(spread, eps), tiny = _mm_set1_pd(1e-15);
-    const __m128d slack_l = _mm_add_pd(_mm_mul_pd(_mm_add_pd(dist_l, r), spread_eps),
-                                       _mm_mul_pd(tiny, _mm_add_pd(_mm_and_pd(al, abs_mask), _mm_and_pd(plo, abs_mask))));
-    const __m128d slack_v = _mm_add_pd(_mm_mul_pd(_mm_add_pd(dist_v, r), spread_eps),
-                                       _mm_mul_pd(tiny, _mm_add_pd(_mm_and_pd(av, abs_mask), _mm_and_pd(phi_, abs_mask))));
+    const __m128d slack_l =
+        _mm_add_pd(_mm_mul_pd(_mm_add_pd(dist_l, r), spread_eps),
+                   _mm_mul_pd(tiny, _mm_add_pd(_mm_and_pd(al, abs_mask), _mm_and_pd(plo, abs_mask))));
+    const __m128d slack_v =
+        _mm_add_pd(_mm_mul_pd(_mm_add_pd(dist_v, r), spread_eps),
+                   _mm_mul_pd(tiny, _mm_add_pd(_mm_and_pd(av, abs_mask), _mm_and_pd(phi_, abs_mask))));
     const __m128d slab = _mm_and_pd(_mm_cmpge_pd(spread, zero),
                                     _mm_or_pd(_mm_cmplt_pd(_mm_add_pd(_mm_sub_pd(al, plo), slack_l), zero),
                                               _mm_cmpgt_pd(_mm_sub_pd(_mm_sub_pd(av, phi_), slack_v), zero)));
@@ -258,15 +268,21 @@ inline void cull_node_fused2(const FusedCull& k, const PnNode& a, const PnNode& 
         o.s = _mm_max_pd(_mm_add_pd(_mm_mul_pd(p.s, q.c), _mm_mul_pd(p.c, q.s)), zero);
         return o;
     };
-    auto exceeds = [&](__m128d d, const CS& lim) { return _mm_andnot_pd(lim.full, _mm_cmplt_pd(d, _mm_sub_pd(lim.c, eps))); };
-    auto uniform = [&](const CosSin& x) { return CS{_mm_set1_pd(x.c), _mm_set1_pd(x.s), x.full ? _mm_cmpeq_pd(zero, zero) : zero}; };
+    auto exceeds = [&](__m128d d, const CS& lim) {
+        return _mm_andnot_pd(lim.full, _mm_cmplt_pd(d, _mm_sub_pd(lim.c, eps)));
+    };
+    auto uniform = [&](const CosSin& x) {
+        return CS{_mm_set1_pd(x.c), _mm_set1_pd(x.s), x.full ? _mm_cmpeq_pd(zero, zero) : zero};
+    };
     const CS tv{cos_v, sin_v, zero}, tl{cos_l, sin_l, zero}, phi{cphi, sphi, zero};
     const __m128d dot_l = dot3(hlx, hly, hlz, ax, ay, az);
     const __m128d dot_v = _mm_sub_pd(zero, dot3(hvx, hvy, hvz, ax, ay, az));
     const CS base{_mm_sub_pd(zero, sphi), cphi, _mm_cmplt_pd(cphi, zero)};
     const __m128d side = _mm_or_pd(exceeds(dot_l, add(base, tl)), exceeds(dot_v, add(base, tv)));
-    const __m128d crit = _mm_or_pd(exceeds(dot_v, add(add(uniform(k.v_max), phi), tv)), exceeds(dot_l, add(add(uniform(k.l_max), phi), tl)));
-    const __m128d spin = exceeds(_mm_sub_pd(zero, dot3(hvx, hvy, hvz, hlx, hly, hlz)), add(add(uniform(k.delta), tv), tl));
+    const __m128d crit = _mm_or_pd(exceeds(dot_v, add(add(uniform(k.v_max), phi), tv)),
+                                   exceeds(dot_l, add(add(uniform(k.l_max), phi), tl)));
+    const __m128d spin =
+        exceeds(_mm_sub_pd(zero, dot3(hvx, hvy, hvz, hlx, hly, hlz)), add(add(uniform(k.delta), tv), tl));
     // The H-cone (fused_hcone_culls).
     const __m128d eta = _mm_set1_pd(k.eta), chord = _mm_set1_pd(0.41421356237309515);
     const __m128d chx = _mm_add_pd(_mm_mul_pd(eta, hvx), hlx), chy = _mm_add_pd(_mm_mul_pd(eta, hvy), hly),
@@ -277,12 +293,13 @@ inline void cull_node_fused2(const FusedCull& k, const PnNode& a, const PnNode& 
         _mm_set1_pd(1 + 4e-16));
     const __m128d len2 = dot3(chx, chy, chz, chx, chy, chz), r_h2 = _mm_mul_pd(r_h, r_h);
     const __m128d len_cos_h = _mm_sqrt_pd(_mm_max_pd(_mm_sub_pd(len2, r_h2), zero));
-    const __m128d past_pi = _mm_and_pd(_mm_cmplt_pd(cphi, zero),
-                                       _mm_cmpgt_pd(_mm_mul_pd(_mm_mul_pd(cphi, cphi), len2), _mm_mul_pd(len_cos_h, len_cos_h)));
+    const __m128d past_pi = _mm_and_pd(_mm_cmplt_pd(cphi, zero), _mm_cmpgt_pd(_mm_mul_pd(_mm_mul_pd(cphi, cphi), len2),
+                                                                              _mm_mul_pd(len_cos_h, len_cos_h)));
     const __m128d limit = _mm_sub_pd(_mm_mul_pd(len_cos_h, cphi), _mm_mul_pd(r_h, sphi));
     const __m128d hdot = _mm_mul_pd(_mm_set1_pd(-k.sigma), dot3(chx, chy, chz, ax, ay, az));
-    const __m128d hc = _mm_andnot_pd(past_pi, _mm_and_pd(_mm_cmpgt_pd(len2, r_h2),
-                                                         _mm_cmplt_pd(hdot, _mm_sub_pd(limit, _mm_set1_pd(tol::angle * (k.eta + 1))))));
+    const __m128d hc = _mm_andnot_pd(
+        past_pi, _mm_and_pd(_mm_cmpgt_pd(len2, r_h2),
+                            _mm_cmplt_pd(hdot, _mm_sub_pd(limit, _mm_set1_pd(tol::angle * (k.eta + 1))))));
     fused2_verdicts(k, a, b, contains, capsule, slab, side, crit, spin, hc, out);
 #else
     out[0] = cull_node_fused(k, a), out[1] = cull_node_fused(k, b);
@@ -332,4 +349,4 @@ inline Culled cull_triangle_fused(const FusedCull& k, const SolverTriangle& t) {
 /// one bit for bit.
 void cull_triangle_fused4(const FusedCull& k, const SolverTriangle* const t[4], Culled out[4]);
 
-} // namespace snell::solver
+}  // namespace snell::solver

@@ -46,7 +46,7 @@ SNELL_AVX2 inline Lanes uniform(const CosSin& x) {
     return {_mm256_set1_pd(x.c), _mm256_set1_pd(x.s), x.full ? _mm256_cmp_pd(zero, zero, _CMP_EQ_OQ) : zero};
 }
 
-} // namespace
+}  // namespace
 
 SNELL_AVX2 void cull_node_fused4_avx2(const FusedCull& k, const PnNode* const n[4], Culled out[4]) {
 #define SNELL_LANES(expr) _mm256_set_pd(n[3]->expr, n[2]->expr, n[1]->expr, n[0]->expr)
@@ -60,7 +60,8 @@ SNELL_AVX2 void cull_node_fused4_avx2(const FusedCull& k, const PnNode* const n[
     const __m256d sx = _mm256_set1_pd(k.seg.x), sy = _mm256_set1_pd(k.seg.y), sz = _mm256_set1_pd(k.seg.z);
     // The spindle's capsule.
     const __m256d dx = _mm256_sub_pd(cx, vx), dy = _mm256_sub_pd(cy, vy), dz = _mm256_sub_pd(cz, vz);
-    const __m256d t = _mm256_min_pd(_mm256_max_pd(_mm256_mul_pd(dot3(dx, dy, dz, sx, sy, sz), _mm256_set1_pd(k.inv_seg2)), zero), one);
+    const __m256d t = _mm256_min_pd(
+        _mm256_max_pd(_mm256_mul_pd(dot3(dx, dy, dz, sx, sy, sz), _mm256_set1_pd(k.inv_seg2)), zero), one);
     const __m256d ox = _mm256_sub_pd(dx, _mm256_mul_pd(t, sx)), oy = _mm256_sub_pd(dy, _mm256_mul_pd(t, sy)),
                   oz = _mm256_sub_pd(dz, _mm256_mul_pd(t, sz));
     const __m256d reach = _mm256_add_pd(r, _mm256_set1_pd(k.capsule));
@@ -84,34 +85,43 @@ SNELL_AVX2 void cull_node_fused4_avx2(const FusedCull& k, const PnNode* const n[
     const __m256d al = dot3(px, py, pz, lx, ly, lz), av = dot3(px, py, pz, vx, vy, vz);
     const __m256d abs_mask = _mm256_castsi256_pd(_mm256_set1_epi64x(0x7fffffffffffffffLL));
     const __m256d spread_eps = _mm256_add_pd(spread, eps), tiny = _mm256_set1_pd(1e-15);
-    const __m256d slack_l = _mm256_add_pd(_mm256_mul_pd(_mm256_add_pd(dist_l, r), spread_eps),
-                                          _mm256_mul_pd(tiny, _mm256_add_pd(_mm256_and_pd(al, abs_mask), _mm256_and_pd(plo, abs_mask))));
-    const __m256d slack_v = _mm256_add_pd(_mm256_mul_pd(_mm256_add_pd(dist_v, r), spread_eps),
-                                          _mm256_mul_pd(tiny, _mm256_add_pd(_mm256_and_pd(av, abs_mask), _mm256_and_pd(phi_, abs_mask))));
-    const __m256d slab = _mm256_and_pd(ge(spread, zero), _mm256_or_pd(lt(_mm256_add_pd(_mm256_sub_pd(al, plo), slack_l), zero),
-                                                                      gt(_mm256_sub_pd(_mm256_sub_pd(av, phi_), slack_v), zero)));
+    const __m256d slack_l =
+        _mm256_add_pd(_mm256_mul_pd(_mm256_add_pd(dist_l, r), spread_eps),
+                      _mm256_mul_pd(tiny, _mm256_add_pd(_mm256_and_pd(al, abs_mask), _mm256_and_pd(plo, abs_mask))));
+    const __m256d slack_v =
+        _mm256_add_pd(_mm256_mul_pd(_mm256_add_pd(dist_v, r), spread_eps),
+                      _mm256_mul_pd(tiny, _mm256_add_pd(_mm256_and_pd(av, abs_mask), _mm256_and_pd(phi_, abs_mask))));
+    const __m256d slab =
+        _mm256_and_pd(ge(spread, zero), _mm256_or_pd(lt(_mm256_add_pd(_mm256_sub_pd(al, plo), slack_l), zero),
+                                                     gt(_mm256_sub_pd(_mm256_sub_pd(av, phi_), slack_v), zero)));
     // Sidedness, critical angle and the spindle's cone.
     const Lanes tv{cos_v, sin_v, zero}, tl{cos_l, sin_l, zero}, phi{cphi, sphi, zero};
     const __m256d dot_l = dot3(hlx, hly, hlz, ax, ay, az);
     const __m256d dot_v = _mm256_sub_pd(zero, dot3(hvx, hvy, hvz, ax, ay, az));
     const Lanes base{_mm256_sub_pd(zero, sphi), cphi, lt(cphi, zero)};
     const __m256d side = _mm256_or_pd(exceeds(dot_l, add(base, tl)), exceeds(dot_v, add(base, tv)));
-    const __m256d crit = _mm256_or_pd(exceeds(dot_v, add(add(uniform(k.v_max), phi), tv)), exceeds(dot_l, add(add(uniform(k.l_max), phi), tl)));
-    const __m256d spin = exceeds(_mm256_sub_pd(zero, dot3(hvx, hvy, hvz, hlx, hly, hlz)), add(add(uniform(k.delta), tv), tl));
+    const __m256d crit = _mm256_or_pd(exceeds(dot_v, add(add(uniform(k.v_max), phi), tv)),
+                                      exceeds(dot_l, add(add(uniform(k.l_max), phi), tl)));
+    const __m256d spin =
+        exceeds(_mm256_sub_pd(zero, dot3(hvx, hvy, hvz, hlx, hly, hlz)), add(add(uniform(k.delta), tv), tl));
     // The H-cone.
     const __m256d eta = _mm256_set1_pd(k.eta), chord = _mm256_set1_pd(0.41421356237309515);
     const __m256d chx = _mm256_add_pd(_mm256_mul_pd(eta, hvx), hlx), chy = _mm256_add_pd(_mm256_mul_pd(eta, hvy), hly),
                   chz = _mm256_add_pd(_mm256_mul_pd(eta, hvz), hlz);
     const __m256d r_h = _mm256_mul_pd(
-        _mm256_add_pd(_mm256_mul_pd(_mm256_mul_pd(eta, sin_v), _mm256_add_pd(one, _mm256_mul_pd(chord, _mm256_sub_pd(one, cos_v)))),
+        _mm256_add_pd(_mm256_mul_pd(_mm256_mul_pd(eta, sin_v),
+                                    _mm256_add_pd(one, _mm256_mul_pd(chord, _mm256_sub_pd(one, cos_v)))),
                       _mm256_mul_pd(sin_l, _mm256_add_pd(one, _mm256_mul_pd(chord, _mm256_sub_pd(one, cos_l))))),
         _mm256_set1_pd(1 + 4e-16));
     const __m256d len2 = dot3(chx, chy, chz, chx, chy, chz), r_h2 = _mm256_mul_pd(r_h, r_h);
     const __m256d len_cos_h = _mm256_sqrt_pd(_mm256_max_pd(_mm256_sub_pd(len2, r_h2), zero));
-    const __m256d past_pi = _mm256_and_pd(lt(cphi, zero), gt(_mm256_mul_pd(_mm256_mul_pd(cphi, cphi), len2), _mm256_mul_pd(len_cos_h, len_cos_h)));
+    const __m256d past_pi = _mm256_and_pd(
+        lt(cphi, zero), gt(_mm256_mul_pd(_mm256_mul_pd(cphi, cphi), len2), _mm256_mul_pd(len_cos_h, len_cos_h)));
     const __m256d limit = _mm256_sub_pd(_mm256_mul_pd(len_cos_h, cphi), _mm256_mul_pd(r_h, sphi));
     const __m256d hdot = _mm256_mul_pd(_mm256_set1_pd(-k.sigma), dot3(chx, chy, chz, ax, ay, az));
-    const __m256d hc = _mm256_andnot_pd(past_pi, _mm256_and_pd(gt(len2, r_h2), lt(hdot, _mm256_sub_pd(limit, _mm256_set1_pd(tol::angle * (k.eta + 1))))));
+    const __m256d hc = _mm256_andnot_pd(
+        past_pi,
+        _mm256_and_pd(gt(len2, r_h2), lt(hdot, _mm256_sub_pd(limit, _mm256_set1_pd(tol::angle * (k.eta + 1))))));
     // Combined in cull_node_fused's order.
     const __m256d any_normal = ge(SNELL_LANES(cone.angle), _mm256_set1_pd(k_pi));
 #undef SNELL_LANES
@@ -148,9 +158,11 @@ SNELL_AVX2 void cull_triangle_fused4_avx2(const FusedCull& k, const SolverTriang
     const __m256d ngx = SNELL_LANES(ng.x), ngy = SNELL_LANES(ng.y), ngz = SNELL_LANES(ng.z);
     const __m256d sl = dot3(_mm256_sub_pd(lx, p0x), _mm256_sub_pd(ly, p0y), _mm256_sub_pd(lz, p0z), ngx, ngy, ngz);
     const __m256d sv = dot3(_mm256_sub_pd(vx, p0x), _mm256_sub_pd(vy, p0y), _mm256_sub_pd(vz, p0z), ngx, ngy, ngz);
-    const __m256d plane = _mm256_andnot_pd(_mm256_and_pd(gt(sl, zero), lt(sv, zero)), _mm256_cmp_pd(zero, zero, _CMP_EQ_OQ));
+    const __m256d plane =
+        _mm256_andnot_pd(_mm256_and_pd(gt(sl, zero), lt(sv, zero)), _mm256_cmp_pd(zero, zero, _CMP_EQ_OQ));
     // The view.
-    const __m256d cx = SNELL_LANES(center.x), cy = SNELL_LANES(center.y), cz = SNELL_LANES(center.z), r = SNELL_LANES(radius);
+    const __m256d cx = SNELL_LANES(center.x), cy = SNELL_LANES(center.y), cz = SNELL_LANES(center.z),
+                  r = SNELL_LANES(radius);
     const __m256d dvx = _mm256_sub_pd(vx, cx), dvy = _mm256_sub_pd(vy, cy), dvz = _mm256_sub_pd(vz, cz);
     const __m256d dlx = _mm256_sub_pd(lx, cx), dly = _mm256_sub_pd(ly, cy), dlz = _mm256_sub_pd(lz, cz);
     const __m256d lv2 = dot3(dvx, dvy, dvz, dvx, dvy, dvz), ll2 = dot3(dlx, dly, dlz, dlx, dly, dlz);
@@ -168,21 +180,26 @@ SNELL_AVX2 void cull_triangle_fused4_avx2(const FusedCull& k, const SolverTriang
     const Lanes tv{cos_v, sin_v, zero}, tl{cos_l, sin_l, zero}, phi{cphi, sphi, zero};
     const __m256d dot_v = _mm256_sub_pd(zero, dot3(hvx, hvy, hvz, ax, ay, az));
     const __m256d dot_l = dot3(hlx, hly, hlz, ax, ay, az);
-    const __m256d crit = _mm256_or_pd(exceeds(dot_v, add(add(uniform(k.v_max), phi), tv)), exceeds(dot_l, add(add(uniform(k.l_max), phi), tl)));
+    const __m256d crit = _mm256_or_pd(exceeds(dot_v, add(add(uniform(k.v_max), phi), tv)),
+                                      exceeds(dot_l, add(add(uniform(k.l_max), phi), tl)));
     // The H-cone.
     const __m256d eta = _mm256_set1_pd(k.eta), chord = _mm256_set1_pd(0.41421356237309515);
     const __m256d chx = _mm256_add_pd(_mm256_mul_pd(eta, hvx), hlx), chy = _mm256_add_pd(_mm256_mul_pd(eta, hvy), hly),
                   chz = _mm256_add_pd(_mm256_mul_pd(eta, hvz), hlz);
     const __m256d r_h = _mm256_mul_pd(
-        _mm256_add_pd(_mm256_mul_pd(_mm256_mul_pd(eta, sin_v), _mm256_add_pd(one, _mm256_mul_pd(chord, _mm256_sub_pd(one, cos_v)))),
+        _mm256_add_pd(_mm256_mul_pd(_mm256_mul_pd(eta, sin_v),
+                                    _mm256_add_pd(one, _mm256_mul_pd(chord, _mm256_sub_pd(one, cos_v)))),
                       _mm256_mul_pd(sin_l, _mm256_add_pd(one, _mm256_mul_pd(chord, _mm256_sub_pd(one, cos_l))))),
         _mm256_set1_pd(1 + 4e-16));
     const __m256d len2 = dot3(chx, chy, chz, chx, chy, chz), r_h2 = _mm256_mul_pd(r_h, r_h);
     const __m256d len_cos_h = _mm256_sqrt_pd(_mm256_max_pd(_mm256_sub_pd(len2, r_h2), zero));
-    const __m256d past_pi = _mm256_and_pd(lt(cphi, zero), gt(_mm256_mul_pd(_mm256_mul_pd(cphi, cphi), len2), _mm256_mul_pd(len_cos_h, len_cos_h)));
+    const __m256d past_pi = _mm256_and_pd(
+        lt(cphi, zero), gt(_mm256_mul_pd(_mm256_mul_pd(cphi, cphi), len2), _mm256_mul_pd(len_cos_h, len_cos_h)));
     const __m256d limit = _mm256_sub_pd(_mm256_mul_pd(len_cos_h, cphi), _mm256_mul_pd(r_h, sphi));
     const __m256d hdot = _mm256_mul_pd(_mm256_set1_pd(-k.sigma), dot3(chx, chy, chz, ax, ay, az));
-    const __m256d hc = _mm256_andnot_pd(past_pi, _mm256_and_pd(gt(len2, r_h2), lt(hdot, _mm256_sub_pd(limit, _mm256_set1_pd(tol::angle * (k.eta + 1))))));
+    const __m256d hc = _mm256_andnot_pd(
+        past_pi,
+        _mm256_and_pd(gt(len2, r_h2), lt(hdot, _mm256_sub_pd(limit, _mm256_set1_pd(tol::angle * (k.eta + 1))))));
     const __m256d any_normal = ge(SNELL_LANES(cone.angle), _mm256_set1_pd(k_pi));
 #undef SNELL_LANES
     const __m256d cones = _mm256_andnot_pd(_mm256_or_pd(contains, any_normal), _mm256_cmp_pd(zero, zero, _CMP_EQ_OQ));
@@ -191,7 +208,10 @@ SNELL_AVX2 void cull_triangle_fused4_avx2(const FusedCull& k, const SolverTriang
     const int m_hc = k.hcone ? _mm256_movemask_pd(_mm256_and_pd(hc, cones)) : 0;
     for (int i = 0; i < 4; ++i) {
         const int bit = 1 << i;
-        out[i] = (m_plane & bit) ? Culled::plane : (m_crit & bit) ? Culled::critical : (m_hc & bit) ? Culled::hcone : Culled::none;
+        out[i] = (m_plane & bit)  ? Culled::plane
+                 : (m_crit & bit) ? Culled::critical
+                 : (m_hc & bit)   ? Culled::hcone
+                                  : Culled::none;
         if (out[i] == Culled::none && k.spindle && fused_spindle_exact_culls(*k.frame, t[i]->center, t[i]->radius))
             out[i] = Culled::spindle;
     }
@@ -213,7 +233,7 @@ void cull_node_fused4(const FusedCull& k, const PnNode* const n[4], Culled out[4
     cull_node_fused2(k, *n[2], *n[3], out + 2);
 }
 
-} // namespace snell::solver
+}  // namespace snell::solver
 
 #else
 
@@ -230,6 +250,6 @@ void cull_node_fused4(const FusedCull& k, const PnNode* const n[4], Culled out[4
     cull_node_fused2(k, *n[2], *n[3], out + 2);
 }
 
-} // namespace snell::solver
+}  // namespace snell::solver
 
 #endif

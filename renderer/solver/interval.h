@@ -35,7 +35,8 @@ inline Interval operator*(Interval a, Interval b) {
 }
 /// Division; the caller guarantees 0 ∉ b (an interval containing 0 yields the whole line).
 inline Interval operator/(Interval a, Interval b) {
-    if (b.lo <= 0 && b.hi >= 0) return {-std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
+    if (b.lo <= 0 && b.hi >= 0)
+        return {-std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
     double p[4] = {a.lo / b.lo, a.lo / b.hi, a.hi / b.lo, a.hi / b.hi};
     return Interval::widen(*std::min_element(p, p + 4), *std::max_element(p, p + 4));
 }
@@ -62,4 +63,4 @@ inline IVec3 operator/(const IVec3& a, Interval s) { return {a.x / s, a.y / s, a
 inline Interval dot(const IVec3& a, const IVec3& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
 inline Interval length(const IVec3& a) { return sqrt(sqr(a.x) + sqr(a.y) + sqr(a.z)); }
 
-} // namespace snell::solver
+}  // namespace snell::solver

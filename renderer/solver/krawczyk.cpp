@@ -31,7 +31,8 @@ Frame make_frame(const SolverTriangle& t) {
     return f;
 }
 
-Enclosure enclose(const SolverTriangle& t, const TriangleQuery& q, const Frame& fr, Interval u, Interval v, bool with_jacobian) {
+Enclosure enclose(const SolverTriangle& t, const TriangleQuery& q, const Frame& fr, Interval u, Interval v,
+                  bool with_jacobian) {
     Enclosure e;
     const glm::dvec3 e1 = t.p1 - t.p0, e2 = t.p2 - t.p0;
     IVec3 p = ivec(t.p0) + u * ivec(e1) + v * ivec(e2);
@@ -71,7 +72,8 @@ Enclosure enclose(const SolverTriangle& t, const TriangleQuery& q, const Frame& 
 }
 
 /// Point Jacobian of g and its inverse; false when nearly singular.
-bool point_inverse(const SolverTriangle& t, const TriangleQuery& q, const Frame& fr, glm::dvec2 y, double inv[2][2], glm::dvec2* g_out) {
+bool point_inverse(const SolverTriangle& t, const TriangleQuery& q, const Frame& fr, glm::dvec2 y, double inv[2][2],
+                   glm::dvec2* g_out) {
     Residual r = evaluate_residual(t, q, y);
     if (!r.valid) return false;
     glm::dvec3 ju, jv;
@@ -106,7 +108,7 @@ KResult krawczyk(const SolverTriangle& t, const TriangleQuery& q, const Frame& f
     if (!point_inverse(t, q, fr, y, out.y_inv, nullptr)) return out;
     Enclosure at_y = enclose(t, q, fr, Interval(y.x), Interval(y.y), false);  // rigorous g(y)
     if (!at_y.ok) return out;
-    const double (&Y)[2][2] = out.y_inv;
+    const double(&Y)[2][2] = out.y_inv;
     Interval dx[2] = {u - y.x, v - y.y};
     Interval k[2];
     for (int i = 0; i < 2; ++i) {
@@ -114,7 +116,8 @@ KResult krawczyk(const SolverTriangle& t, const TriangleQuery& q, const Frame& f
         Interval sum = Interval(y[i]) - yg;
         for (int j = 0; j < 2; ++j) {
             // (I − Y·G(X))_ij
-            Interval m = Interval(i == j ? 1.0 : 0.0) - (Interval(Y[i][0]) * box.jac[0][j] + Interval(Y[i][1]) * box.jac[1][j]);
+            Interval m =
+                Interval(i == j ? 1.0 : 0.0) - (Interval(Y[i][0]) * box.jac[0][j] + Interval(Y[i][1]) * box.jac[1][j]);
             sum = sum + m * dx[j];
         }
         k[i] = sum;
@@ -123,13 +126,14 @@ KResult krawczyk(const SolverTriangle& t, const TriangleQuery& q, const Frame& f
     out.have_k = true;
     Interval cu = intersect(k[0], u), cv = intersect(k[1], v);
     if (cu.lo > cu.hi || cv.lo > cv.hi) out.verdict = KrawczykVerdict::no_root;
-    else if (k[0].lo > u.lo && k[0].hi < u.hi && k[1].lo > v.lo && k[1].hi < v.hi) out.verdict = KrawczykVerdict::unique_root;
+    else if (k[0].lo > u.lo && k[0].hi < u.hi && k[1].lo > v.lo && k[1].hi < v.hi)
+        out.verdict = KrawczykVerdict::unique_root;
     return out;
 }
 
 Interval span(double a, double b, double c) { return {std::min({a, b, c}), std::max({a, b, c})}; }
 
-} // namespace
+}  // namespace
 
 KrawczykVerdict krawczyk_test(const SolverTriangle& t, const TriangleQuery& q, Interval u, Interval v) {
     return krawczyk(t, q, make_frame(t), u, v).verdict;
@@ -171,19 +175,22 @@ void solve_triangle_krawczyk(const SolverTriangle& t, const TriangleQuery& q, in
             // Damped GN from the seed; if it fails or leaves the box, the simplified Newton x ← x − Y g(x)
             // from the box centre, a contraction on a certified box.
             glm::dvec2 uv(std::clamp(seed.x, u.lo, u.hi), std::clamp(seed.y, v.lo, v.hi));
-            bool ok = gauss_newton(t, q, uv, std::max(u.width(), v.width()), stats) && u.contains(uv.x) && v.contains(uv.y);
+            bool ok =
+                gauss_newton(t, q, uv, std::max(u.width(), v.width()), stats) && u.contains(uv.x) && v.contains(uv.y);
             if (!ok) {
                 uv = k.y;
                 for (int it = 0; it < 60; ++it) {
                     Residual r = evaluate_residual(t, q, uv);
                     if (!r.valid) break;
                     glm::dvec2 g(glm::dot(fr.t1, r.f), glm::dot(fr.t2, r.f));
-                    uv -= glm::dvec2(k.y_inv[0][0] * g.x + k.y_inv[0][1] * g.y, k.y_inv[1][0] * g.x + k.y_inv[1][1] * g.y);
+                    uv -= glm::dvec2(k.y_inv[0][0] * g.x + k.y_inv[0][1] * g.y,
+                                     k.y_inv[1][0] * g.x + k.y_inv[1][1] * g.y);
                     if (glm::length(r.f) < tol::gauss_newton) break;
                 }
                 ok = true;
             }
-            if (ok && accept_root(t, q, uv, stats)) roots.push_back({t.p0 + uv.x * (t.p1 - t.p0) + uv.y * (t.p2 - t.p0), uv, true});
+            if (ok && accept_root(t, q, uv, stats))
+                roots.push_back({t.p0 + uv.x * (t.p1 - t.p0) + uv.y * (t.p2 - t.p0), uv, true});
             continue;
         }
         if (s.depth < max_depth) {
@@ -200,7 +207,8 @@ void solve_triangle_krawczyk(const SolverTriangle& t, const TriangleQuery& q, in
         // six seeds, the straight-line seed, its centroid and its quarters' centroids (the caller dedupes).
         SubTriangle quarter[4];
         split4(s, quarter);
-        const glm::dvec2 seeds[6] = {clamp_into(s, seed), (s.a + s.b + s.c) / 3.0,
+        const glm::dvec2 seeds[6] = {clamp_into(s, seed),
+                                     (s.a + s.b + s.c) / 3.0,
                                      (quarter[0].a + quarter[0].b + quarter[0].c) / 3.0,
                                      (quarter[1].a + quarter[1].b + quarter[1].c) / 3.0,
                                      (quarter[2].a + quarter[2].b + quarter[2].c) / 3.0,
@@ -216,4 +224,4 @@ void solve_triangle_krawczyk(const SolverTriangle& t, const TriangleQuery& q, in
     }
 }
 
-} // namespace snell::solver
+}  // namespace snell::solver

@@ -21,4 +21,4 @@ void solve_triangle_krawczyk(const SolverTriangle& t, const TriangleQuery& q, in
 enum class KrawczykVerdict { no_root, unique_root, undecided };
 KrawczykVerdict krawczyk_test(const SolverTriangle& t, const TriangleQuery& q, Interval u, Interval v);
 
-} // namespace snell::solver
+}  // namespace snell::solver

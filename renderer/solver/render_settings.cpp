@@ -49,4 +49,4 @@ void RenderStats::merge(const RenderStats& o) {
     solver.merge(o.solver);
 }
 
-} // namespace snell
+}  // namespace snell

@@ -34,10 +34,10 @@ enum class VolumeEstimator : uint32_t {
 
 /// How an `automatic` volume estimator was resolved (docs/volume_estimator.md, "Choosing the estimator").
 struct VolumeEstimatorChoice {
-    bool automatic = false;    ///< the estimator was chosen by the pilot, not given
-    uint64_t piece_ends = 0;   ///< the pilot's traced piece ends (each piece followed to both ends)
-    uint64_t fold_ends = 0;    ///< of which ended where the root vanished at a fold
-    double seconds = 0.0;      ///< the pilot's time
+    bool automatic = false;   ///< the estimator was chosen by the pilot, not given
+    uint64_t piece_ends = 0;  ///< the pilot's traced piece ends (each piece followed to both ends)
+    uint64_t fold_ends = 0;   ///< of which ended where the root vanished at a fold
+    double seconds = 0.0;     ///< the pilot's time
 };
 
 VolumeEstimator parse_volume_estimator(const std::string& name);  ///< throws snell::Error
@@ -46,22 +46,23 @@ const char* volume_estimator_name(VolumeEstimator e);
 struct RenderSettings {
     int width = 512;
     int height = 512;
-    uint32_t spp = 16;                ///< eye samples per pixel
-    uint32_t seed = 0;                ///< the RNG key: same seed, same image on any run and thread count
-    Sampler sampler = Sampler::independent;  ///< sobol draws the eye sample's dimensions from Sobol pairs (the CLI's default)
+    uint32_t spp = 16;  ///< eye samples per pixel
+    uint32_t seed = 0;  ///< the RNG key: same seed, same image on any run and thread count
+    Sampler sampler =
+        Sampler::independent;  ///< sobol draws the eye sample's dimensions from Sobol pairs (the CLI's default)
     Method method = Method::walter;
-    uint32_t volume_samples = 1;      ///< distance samples per medium segment per eye sample (stratified)
-    uint32_t anchors = 4;             ///< integrate: stratified anchors per medium segment (pieces shared among them)
-    bool fold_chains = true;          ///< CPU integrate: a piece ending at a fold chains to the other root born there
+    uint32_t volume_samples = 1;  ///< distance samples per medium segment per eye sample (stratified)
+    uint32_t anchors = 4;         ///< integrate: stratified anchors per medium segment (pieces shared among them)
+    bool fold_chains = true;      ///< CPU integrate: a piece ending at a fold chains to the other root born there
     VolumeEstimator volume_estimator = VolumeEstimator::sample;  ///< walter only; naive/pathtrace always sample
     VolumeEstimatorChoice volume_choice;  ///< set when volume_estimator was resolved from `automatic`
-    uint32_t max_specular_depth = 8;  ///< reflect/refract events on the eye chain before the path ends
-    uint32_t split_depth = 0;         ///< CPU: the first this many boundary events follow both branches (Fresnel
-                                      ///< weighted) instead of choosing one; 0 = round 1's choice everywhere
-    double time_limit = 0.0;          ///< seconds; 0 = none. Stops after the pass that crosses it.
-    uint32_t threads = 0;             ///< CPU worker threads; 0 = all hardware threads
-    solver::SolverOptions solver;     ///< oracle, culling ablations, effective-distance clamp
-    std::vector<uint32_t> snapshots;  ///< also keep the mean after these sample counts (the benchmark's sweep)
+    uint32_t max_specular_depth = 8;      ///< reflect/refract events on the eye chain before the path ends
+    uint32_t split_depth = 0;             ///< CPU: the first this many boundary events follow both branches (Fresnel
+                                          ///< weighted) instead of choosing one; 0 = round 1's choice everywhere
+    double time_limit = 0.0;              ///< seconds; 0 = none. Stops after the pass that crosses it.
+    uint32_t threads = 0;                 ///< CPU worker threads; 0 = all hardware threads
+    solver::SolverOptions solver;         ///< oracle, culling ablations, effective-distance clamp
+    std::vector<uint32_t> snapshots;      ///< also keep the mean after these sample counts (the benchmark's sweep)
 };
 
 /// Renderer counters beyond the solver's (summed over the render).
@@ -72,25 +73,25 @@ struct RenderStats {
     uint64_t connections_visible = 0;  ///< connections that passed both visibility tests
     uint64_t path_leaks = 0;           ///< eye paths ended by an inconsistent medium transition (rounding)
     uint64_t shading_kills = 0;        ///< eye paths ended because a shading normal sent them the wrong way
-    double piece_integral = 0;         ///< integrate: Σ over pieces of their integral's luminance (the scale of the next)
-    double piece_error = 0;            ///< integrate: Σ |integral − integral from every other node| (error estimate)
+    double piece_integral = 0;  ///< integrate: Σ over pieces of their integral's luminance (the scale of the next)
+    double piece_error = 0;     ///< integrate: Σ |integral − integral from every other node| (error estimate)
     solver::SolverStats solver;
     void merge(const RenderStats& o);
 };
 
 struct RenderResult {
-    Image mean;               ///< per-pixel mean radiance
-    Image variance;           ///< per-pixel variance of the mean (sample variance / samples)
-    uint32_t spp = 0;         ///< samples per pixel actually completed
-    double seconds = 0.0;     ///< wall time of the sampling
-    bool interrupted = false; ///< stopped by the cancel flag (Ctrl-C)
+    Image mean;                ///< per-pixel mean radiance
+    Image variance;            ///< per-pixel variance of the mean (sample variance / samples)
+    uint32_t spp = 0;          ///< samples per pixel actually completed
+    double seconds = 0.0;      ///< wall time of the sampling
+    bool interrupted = false;  ///< stopped by the cancel flag (Ctrl-C)
     bool time_limited = false;
-    std::string device;       ///< e.g. "cpu (2 threads)" or the Vulkan device name
+    std::string device;  ///< e.g. "cpu (2 threads)" or the Vulkan device name
     RenderStats stats;
-    std::vector<uint32_t> snapshot_spp;      ///< for each kept snapshot: its sample count,
-    std::vector<double> snapshot_seconds;    ///< the sampling time until then,
-    std::vector<Image> snapshot_means;       ///< and the mean image
-    uint32_t gpu_max_loop = 0;     ///< Vulkan: largest per-invocation loop count (lavapipe budget 65 535)
+    std::vector<uint32_t> snapshot_spp;    ///< for each kept snapshot: its sample count,
+    std::vector<double> snapshot_seconds;  ///< the sampling time until then,
+    std::vector<Image> snapshot_means;     ///< and the mean image
+    uint32_t gpu_max_loop = 0;             ///< Vulkan: largest per-invocation loop count (lavapipe budget 65 535)
     uint32_t gpu_budget_hits = 0;  ///< Vulkan: invocations that stopped at their loop budget (roots lost; reported)
     uint32_t gpu_truncated = 0;    ///< Vulkan: invocations lavapipe cut short (must be 0)
     uint64_t gpu_ghost_roots = 0;  ///< Vulkan: f32 roots the f64 confirmation rejected (0 without shaderFloat64)
@@ -100,4 +101,4 @@ struct RenderResult {
 /// Called after each completed pass: (fraction of the requested work done, samples per pixel done).
 using ProgressFn = std::function<void(double, uint32_t)>;
 
-} // namespace snell
+}  // namespace snell

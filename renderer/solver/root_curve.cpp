@@ -17,7 +17,7 @@ struct Probe {
     bool inside = false;     ///< and it lies in the triangle (half-open ownership)
     glm::dvec2 uv{0.0};
     glm::dvec3 p{0.0};
-    int sign = 0;            ///< sign of det(BᵀJ) (shading normals), 0 for flat and index-matched triangles
+    int sign = 0;  ///< sign of det(BᵀJ) (shading normals), 0 for flat and index-matched triangles
 };
 
 int det_sign(const SolverTriangle& t, const TriangleQuery& q, const glm::dvec2& uv) {
@@ -37,8 +37,8 @@ TriangleQuery make_query(const BoundaryMesh& mesh, const SolverTriangle& t, cons
     return q;
 }
 
-Probe probe(const BoundaryMesh& mesh, const SolverTriangle& t, const glm::dvec3& v, const glm::dvec3& l, bool l_at_infinity,
-            const glm::dvec2& predicted, SolverStats& stats, const glm::dvec3* near = nullptr) {
+Probe probe(const BoundaryMesh& mesh, const SolverTriangle& t, const glm::dvec3& v, const glm::dvec3& l,
+            bool l_at_infinity, const glm::dvec2& predicted, SolverStats& stats, const glm::dvec3* near = nullptr) {
     Probe pr;
     const TriangleQuery q = make_query(mesh, t, v, l, l_at_infinity);
     if (std::abs(mesh.eta - 1.0) < tol::index_matched) {
@@ -97,7 +97,7 @@ uint32_t locate(const BoundaryMesh& mesh, uint32_t from, const glm::dvec3& p, gl
     }
 }
 
-} // namespace
+}  // namespace
 
 void trace_half_piece(const BoundaryMesh& mesh, const ReceiverLine& line, const glm::dvec3& l, double t0,
                       const Connection& start, int direction, const SolverOptions& o, const TraceOptions& to,
@@ -110,7 +110,9 @@ void trace_half_piece(const BoundaryMesh& mesh, const ReceiverLine& line, const 
     out.nodes.push_back({t0, start});
     ++stats.pieces_traced;
     int sign0 = 0;
-    if (shading) sign0 = det_sign(mesh.triangles[tri_index], make_query(mesh, mesh.triangles[tri_index], line.at(t0), l, line.l_at_infinity), start.uv);
+    if (shading)
+        sign0 = det_sign(mesh.triangles[tri_index],
+                         make_query(mesh, mesh.triangles[tri_index], line.at(t0), l, line.l_at_infinity), start.uv);
 
     double t = t0, t_prev = t0, h = (shading ? to.first_step : to.first_step_flat) * len;
     glm::dvec2 uv = start.uv;
@@ -148,10 +150,12 @@ void trace_half_piece(const BoundaryMesh& mesh, const ReceiverLine& line, const 
         // of any fold. A root of another branch or another part of the surface is not this piece.
         const double radius = mesh.triangles[cand].radius;
         const bool same = pr.converged &&
-                          (!shading || (pr.sign == sign0 && glm::length(pr.p - p_pred) <= std::max(0.2 * radius, 2.0 * glm::length(p - p_prev))));
+                          (!shading || (pr.sign == sign0 && glm::length(pr.p - p_pred) <=
+                                                                std::max(0.2 * radius, 2.0 * glm::length(p - p_prev))));
         if (same && pr.inside) {
             Connection c;
-            if (build_connection(mesh, cand, Root{pr.p, pr.uv, true}, line.at(t_try), l, o, c, stats, line.l_at_infinity)) {
+            if (build_connection(mesh, cand, Root{pr.p, pr.uv, true}, line.at(t_try), l, o, c, stats,
+                                 line.l_at_infinity)) {
                 out.nodes.push_back({t_try, c});
                 ++stats.piece_nodes;
                 if (cand != tri_index) ++stats.piece_crossings;
@@ -161,7 +165,8 @@ void trace_half_piece(const BoundaryMesh& mesh, const ReceiverLine& line, const 
                 t_prev = t, p_prev = p;
                 t = t_try, p = pr.p, uv = pr.uv, D = c.D, tri_index = cand;
                 have_prev = true;
-                h = std::min((shading ? to.max_step : to.max_step_flat) * len, step * std::clamp(1.0 / std::max(change, 1e-12), 0.5, 2.0));
+                h = std::min((shading ? to.max_step : to.max_step_flat) * len,
+                             step * std::clamp(1.0 / std::max(change, 1e-12), 0.5, 2.0));
                 continue;
             }
         } else if (same && !shading) {
@@ -197,7 +202,8 @@ void trace_half_piece(const BoundaryMesh& mesh, const ReceiverLine& line, const 
             out.end = PieceEnd::edge;
             out.t_end = 0.5 * (ta + tb);
             Connection c;
-            if (build_connection(mesh, tri_index, Root{pe, uve, true}, line.at(out.t_end), l, o, c, stats, line.l_at_infinity)) {
+            if (build_connection(mesh, tri_index, Root{pe, uve, true}, line.at(out.t_end), l, o, c, stats,
+                                 line.l_at_infinity)) {
                 out.nodes.push_back({out.t_end, c});
                 ++stats.piece_nodes;
             }
@@ -214,10 +220,11 @@ void trace_half_piece(const BoundaryMesh& mesh, const ReceiverLine& line, const 
     ++stats.piece_ends[uint32_t(out.end)];
 }
 
-bool find_fold_partner(const BoundaryMesh& mesh, const ReceiverLine& line, const glm::dvec3& l, const HalfPiece& h, int sign,
-                       const SolverOptions& o, double& t_partner, Connection& partner, SolverStats& stats) {
+bool find_fold_partner(const BoundaryMesh& mesh, const ReceiverLine& line, const glm::dvec3& l, const HalfPiece& h,
+                       int sign, const SolverOptions& o, double& t_partner, Connection& partner, SolverStats& stats) {
     const size_t n = h.nodes.size();
-    if (h.end != PieceEnd::vanished || n < 3 || sign == 0 || !follows_shading_normals(mesh, h.nodes.back().c.triangle)) return false;
+    if (h.end != PieceEnd::vanished || n < 3 || sign == 0 || !follows_shading_normals(mesh, h.nodes.back().c.triangle))
+        return false;
     // σ of node i from the fold; the half's σ-extent is the first node's.
     auto sigma_of = [&](size_t i) { return std::sqrt(std::abs(h.t_end - h.nodes[i].t)); };
     const double extent = sigma_of(0);
@@ -261,7 +268,8 @@ bool find_fold_partner(const BoundaryMesh& mesh, const ReceiverLine& line, const
         }
         // The other branch: the opposite det sign, and not the node's own root.
         if (!pr.converged || !pr.inside || pr.sign != -sign || !(glm::length(pr.p - node.c.p) > 0)) continue;
-        if (!build_connection(mesh, tri, Root{pr.p, pr.uv, true}, v, l, o, partner, stats, line.l_at_infinity)) continue;
+        if (!build_connection(mesh, tri, Root{pr.p, pr.uv, true}, v, l, o, partner, stats, line.l_at_infinity))
+            continue;
         t_partner = node.t;
         ++stats.fold_partners;
         return true;
@@ -273,7 +281,8 @@ bool follows_shading_normals(const BoundaryMesh& mesh, uint32_t triangle) {
     return !mesh.triangles[triangle].flat && std::abs(mesh.eta - 1.0) >= tol::index_matched;
 }
 
-int branch_sign(const BoundaryMesh& mesh, const Connection& root, const glm::dvec3& v, const glm::dvec3& l, bool l_at_infinity) {
+int branch_sign(const BoundaryMesh& mesh, const Connection& root, const glm::dvec3& v, const glm::dvec3& l,
+                bool l_at_infinity) {
     if (!follows_shading_normals(mesh, root.triangle)) return 0;
     const SolverTriangle& t = mesh.triangles[root.triangle];
     return det_sign(t, make_query(mesh, t, v, l, l_at_infinity), root.uv);
@@ -325,7 +334,8 @@ FoldChain trace_fold_chain(const BoundaryMesh& mesh, const ReceiverLine& line, c
                 x.nodes.insert(x.nodes.end(), half.nodes.begin() + 1, half.nodes.end());
             }
             Pending next;
-            if (follow_folds && cur.sign != 0 && find_fold_partner(mesh, line, l, half, cur.sign, o, next.t, next.root, stats)) {
+            if (follow_folds && cur.sign != 0 &&
+                find_fold_partner(mesh, line, l, half, cur.sign, o, next.t, next.root, stats)) {
                 next.sign = -cur.sign;
                 if (chain.size() < k_max_chain) chain.push_back(next);
                 else ++stats.chains_cut;
@@ -381,7 +391,7 @@ glm::dvec3 held_panel(double delta, const glm::dvec3& f, const glm::dvec3& sigma
     return r;
 }
 
-} // namespace
+}  // namespace
 
 glm::dvec3 integrate_half_piece(const std::vector<double>& t, const std::vector<glm::dvec3>& value, double t_end,
                                 PieceEnd end, int stride, const glm::dvec3& sigma) {
@@ -427,4 +437,4 @@ glm::dvec3 integrate_half_piece_corrected(const std::vector<double>& t, const st
     return glm::max(fine + (fine - coarse) / 3.0, glm::dvec3(0.0));
 }
 
-} // namespace snell::solver
+}  // namespace snell::solver

@@ -39,15 +39,17 @@ struct ReceiverLine {
 /// Step control for following a root. Every length is a fraction of the line's length t_hi − t_lo.
 struct TraceOptions {
     // The defaults are the host/device constants of shaders/shared/layouts.h (f32 there, so both back ends step alike).
-    double target_change = gpu_layout::SNELL_TRACE_TARGET_CHANGE;          ///< shading normals: relative change of 1/D per step
-    double target_change_flat = gpu_layout::SNELL_TRACE_TARGET_CHANGE_FLAT;  ///< flat triangles: the same (smooth up to the edges)
-    double target_move = gpu_layout::SNELL_TRACE_TARGET_MOVE;              ///< flat triangles: barycentric distance per step
-    double first_step = gpu_layout::SNELL_TRACE_FIRST_STEP;                ///< the first step from the anchor (×2 per slow step)
+    double target_change = gpu_layout::SNELL_TRACE_TARGET_CHANGE;  ///< shading normals: relative change of 1/D per step
+    double target_change_flat =
+        gpu_layout::SNELL_TRACE_TARGET_CHANGE_FLAT;            ///< flat triangles: the same (smooth up to the edges)
+    double target_move = gpu_layout::SNELL_TRACE_TARGET_MOVE;  ///< flat triangles: barycentric distance per step
+    double first_step = gpu_layout::SNELL_TRACE_FIRST_STEP;    ///< the first step from the anchor (×2 per slow step)
     double first_step_flat = gpu_layout::SNELL_TRACE_FIRST_STEP_FLAT;
-    double max_step = gpu_layout::SNELL_TRACE_MAX_STEP;                    ///< the largest step (exp(−σ_t t) and phase vary)
+    double max_step = gpu_layout::SNELL_TRACE_MAX_STEP;  ///< the largest step (exp(−σ_t t) and phase vary)
     double max_step_flat = gpu_layout::SNELL_TRACE_MAX_STEP_FLAT;
-    double vanish_resolution = gpu_layout::SNELL_TRACE_VANISH_RESOLUTION;  ///< a vanishing end is bracketed to this (error ∝ √)
-    int max_nodes = 1024;                                      ///< per half piece
+    double vanish_resolution =
+        gpu_layout::SNELL_TRACE_VANISH_RESOLUTION;  ///< a vanishing end is bracketed to this (error ∝ √)
+    int max_nodes = 1024;                           ///< per half piece
 };
 
 /// One point of a half piece: the receiver parameter and the completed connection there.
@@ -93,10 +95,10 @@ void trace_half_piece(const BoundaryMesh& mesh, const ReceiverLine& line, const 
 /// At the fold where half piece `h` of a shading-normal root on branch `sign` vanished, the other root born there
 /// (branch −sign): near a fold t_f the two roots are one smooth curve P(σ) in σ = ±√|t_f − t|, so the partner at a
 /// node's t is P(−σ) of the quadratic through three of its nodes, polished by Gauss–Newton. Tried at nodes with σ
-/// about ½, ¼ and ⅛ of the half's σ-extent (near the fold the two roots are too close to tell apart). True with the node's t and the
-/// partner's connection; false when no root of the other branch is found there.
-bool find_fold_partner(const BoundaryMesh& mesh, const ReceiverLine& line, const glm::dvec3& l, const HalfPiece& h, int sign,
-                       const SolverOptions& o, double& t_partner, Connection& partner, SolverStats& stats);
+/// about ½, ¼ and ⅛ of the half's σ-extent (near the fold the two roots are too close to tell apart). True with the
+/// node's t and the partner's connection; false when no root of the other branch is found there.
+bool find_fold_partner(const BoundaryMesh& mesh, const ReceiverLine& line, const glm::dvec3& l, const HalfPiece& h,
+                       int sign, const SolverOptions& o, double& t_partner, Connection& partner, SolverStats& stats);
 
 /// Pieces one chain may hold (the entry piece and those reached through folds from it). A bound only, against a
 /// cycle the de-duplication missed: at 8 the bumpy sphere (48², 16 spp) cut 1 chain in 6 648 partners, at 64 none
@@ -161,4 +163,4 @@ glm::dvec3 integrate_half_piece_corrected(const std::vector<double>& t, const st
                                           double t_end, PieceEnd end, glm::dvec3* error = nullptr,
                                           const glm::dvec3& sigma = glm::dvec3(0.0));
 
-} // namespace snell::solver
+}  // namespace snell::solver

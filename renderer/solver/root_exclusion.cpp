@@ -33,7 +33,7 @@ double unit_vector_curvature(double h, double d_max) {
     return 1.000001 * std::sqrt(c2 >= 2.0 / 3.0 ? c2 * (4 - 3 * c2) : 4.0 / 3.0);
 }
 
-} // namespace
+}  // namespace
 
 TriangleShape triangle_shape(const SolverTriangle& t) {
     TriangleShape sh;
@@ -58,13 +58,14 @@ namespace {
 /// The first-order model of K about the sub-triangle's centroid and the bounds of the argument above.
 struct TaylorModel {
     bool valid = false;
-    glm::dvec2 cu{0.0};           ///< the centroid (parent barycentrics)
-    glm::dvec3 k0{0.0}, jk[2];    ///< K(c) and ∂K/∂(u, v)
-    double need = 0;              ///< what |K| must exceed over the set to exclude it: remainder + tolerance + slack
-    double jacobian_spread = 0;   ///< bound on ‖J_K(x) − J_K(c)‖ over the set (operator norm, barycentric units)
+    glm::dvec2 cu{0.0};          ///< the centroid (parent barycentrics)
+    glm::dvec3 k0{0.0}, jk[2];   ///< K(c) and ∂K/∂(u, v)
+    double need = 0;             ///< what |K| must exceed over the set to exclude it: remainder + tolerance + slack
+    double jacobian_spread = 0;  ///< bound on ‖J_K(x) − J_K(c)‖ over the set (operator norm, barycentric units)
 };
 
-TaylorModel taylor_model(const SolverTriangle& t, const TriangleQuery& q, const SubTriangle& s, const TriangleShape& shape) {
+TaylorModel taylor_model(const SolverTriangle& t, const TriangleQuery& q, const SubTriangle& s,
+                         const TriangleShape& shape) {
     TaylorModel m;
     const glm::dvec3 e[2] = {t.p1 - t.p0, t.p2 - t.p0};
     const glm::dvec3 dn[2] = {t.n1 - t.n0, t.n2 - t.n0};
@@ -73,7 +74,8 @@ TaylorModel taylor_model(const SolverTriangle& t, const TriangleQuery& q, const 
     // A light at infinity: d_L = ∞ and w_L fixed, so every 1/d_L and 1/d_L² term below is 0 (h_l is then ω_L·N_g,
     // used only for its sign and in unit_vector_curvature, whose result is divided by d_L² = ∞).
     const glm::dvec3 to_v = q.v - p, to_l = light_offset(q, p);
-    const double dv_c = glm::length(to_v), dl_c = q.l_at_infinity ? std::numeric_limits<double>::infinity() : glm::length(to_l);
+    const double dv_c = glm::length(to_v),
+                 dl_c = q.l_at_infinity ? std::numeric_limits<double>::infinity() : glm::length(to_l);
     const double h_v = -glm::dot(q.v - t.p0, t.ng), h_l = glm::dot(light_offset(q, t.p0), t.ng);
     if (!(dv_c > 0) || !(dl_c > 0) || !(h_v > 0) || !(h_l > 0)) return m;
     const double inv_dv = 1 / dv_c, inv_dl = q.l_at_infinity ? 0.0 : 1 / dl_c;
@@ -109,7 +111,8 @@ TaylorModel taylor_model(const SolverTriangle& t, const TriangleQuery& q, const 
     rho_w *= 1 + 1e-15, rho_n *= 1 + 1e-15;  // the scaled radii carry a rounding or two
     const double twice_area = shape.twice_area, longest = shape.longest, e_op = shape.e_op, n_op = shape.n_op;
     if (!(twice_area > 0)) return m;
-    const double beta_reach = dv_c + rho_w + e_op * 2.0;  // |V − P| over the set and a band of at most 2 (checked below)
+    const double beta_reach =
+        dv_c + rho_w + e_op * 2.0;  // |V − P| over the set and a band of at most 2 (checked below)
     const double beta = 1.01 * std::max(q.eps_len, 10.0 * tol::gauss_newton * beta_reach);
     const double band_uv = 6.0 * beta * longest / twice_area;  // 2·Σ β/h_i ≥ the band's reach in (u, v)
     if (!(band_uv < 2.0)) return m;
@@ -127,7 +130,8 @@ TaylorModel taylor_model(const SolverTriangle& t, const TriangleQuery& q, const 
     const double p_mag = std::max({std::abs(p.x), std::abs(p.y), std::abs(p.z)}) + r_w;
     const double tau = std::max(tol::gauss_newton, 16 * std::numeric_limits<double>::epsilon() * p_mag * d1 / h_min);
     const double jk_norm = std::sqrt(glm::dot(m.jk[0], m.jk[0]) + glm::dot(m.jk[1], m.jk[1]));
-    m.need = remainder + (q.eta + 1) * n_max * tau + jk_norm * band_uv + 1e-12 * (1 + glm::length(m.k0) + jk_norm * rho_uv);
+    m.need =
+        remainder + (q.eta + 1) * n_max * tau + jk_norm * band_uv + 1e-12 * (1 + glm::length(m.k0) + jk_norm * rho_uv);
     // J_K(x) − J_K(c) = ∫ K''[x − c, ·]: |K''[a, b]| ≤ |h̃''[a, b]||Ñ| + |h̃'[a]||Ñ'[b]| + |h̃'[b]||Ñ'[a]|, the quadratic
     // bounds of step 3 holding for the symmetric bilinear form too (its norm is that of its quadratic form).
     m.jacobian_spread = d2 * r_w * e_op * n_max + d1 * (r_w * n_op + e_op * r_n);
@@ -136,7 +140,7 @@ TaylorModel taylor_model(const SolverTriangle& t, const TriangleQuery& q, const 
     return m;
 }
 
-} // namespace
+}  // namespace
 
 bool excludes_roots(const SolverTriangle& t, const TriangleQuery& q, const SubTriangle& s) {
     return excludes_roots(t, q, s, triangle_shape(t));
@@ -190,7 +194,8 @@ bool excludes_roots(const SolverTriangle& t, const TriangleQuery& q, const SubTr
     return true;
 }
 
-bool at_most_one_root(const SolverTriangle& t, const TriangleQuery& q, const SubTriangle& s, const TriangleShape& shape) {
+bool at_most_one_root(const SolverTriangle& t, const TriangleQuery& q, const SubTriangle& s,
+                      const TriangleShape& shape) {
     const TaylorModel m = taylor_model(t, q, s, shape);
     if (!m.valid) return false;
     // σ_min(J_K(c))² = det/λ_max of the 2×2 Gram matrix (det from the cross product, free of cancellation).
@@ -203,4 +208,4 @@ bool at_most_one_root(const SolverTriangle& t, const TriangleQuery& q, const Sub
     return sigma_min * (1 - 1e-9) > m.jacobian_spread + 1e-12 * std::sqrt(a + c);
 }
 
-} // namespace snell::solver
+}  // namespace snell::solver

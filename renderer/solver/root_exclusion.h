@@ -10,7 +10,8 @@ namespace snell::solver {
 /// The query-independent sizes the models below need, of the whole triangle (computed once per triangle solve).
 struct TriangleShape {
     double twice_area = 0, longest = 0;  ///< |e1 × e2| and the longest edge
-    double e_op = 0, n_op = 0;           ///< (|e1|² + |e2|²)^½ and (|N1 − N0|² + |N2 − N0|²)^½: bounds of ‖[e1 e2]‖, ‖[N1−N0 N2−N0]‖
+    double e_op = 0,
+           n_op = 0;  ///< (|e1|² + |e2|²)^½ and (|N1 − N0|² + |N2 − N0|²)^½: bounds of ‖[e1 e2]‖, ‖[N1−N0 N2−N0]‖
     double rho_uv = 0, rho_w = 0, rho_n = 0;  ///< largest distance from the centroid to a corner: in (u, v), world, Ñ
 };
 TriangleShape triangle_shape(const SolverTriangle& t);
@@ -29,6 +30,7 @@ bool excludes_roots(const SolverTriangle& t, const TriangleQuery& q, const SubTr
 /// further from singular than it can vary over the set, so K is one-to-one there (root_exclusion.cpp). A root found
 /// inside then needs no second Gauss–Newton run to look for another.
 bool at_most_one_root(const SolverTriangle& t, const TriangleQuery& q, const SubTriangle& s);
-bool at_most_one_root(const SolverTriangle& t, const TriangleQuery& q, const SubTriangle& s, const TriangleShape& shape);
+bool at_most_one_root(const SolverTriangle& t, const TriangleQuery& q, const SubTriangle& s,
+                      const TriangleShape& shape);
 
-} // namespace snell::solver
+}  // namespace snell::solver

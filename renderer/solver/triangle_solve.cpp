@@ -87,7 +87,8 @@ Residual evaluate_residual(const SolverTriangle& t, const TriangleQuery& q, cons
     return r;
 }
 
-void residual_jacobian(const SolverTriangle& t, const TriangleQuery& q, const Residual& r, glm::dvec3& du, glm::dvec3& dv) {
+void residual_jacobian(const SolverTriangle& t, const TriangleQuery& q, const Residual& r, glm::dvec3& du,
+                       glm::dvec3& dv) {
     const glm::dvec3 e[2] = {t.p1 - t.p0, t.p2 - t.p0};
     const glm::dvec3 n[2] = {t.n1 - t.n0, t.n2 - t.n0};
     const glm::dvec3 h = r.h_tilde / r.h_len;
@@ -108,14 +109,14 @@ void residual_jacobian(const SolverTriangle& t, const TriangleQuery& q, const Re
 namespace {
 
 /// §3 with the light at infinity (method.md §8.4): sin θ_L = |ω_L,t| is fixed, so f(x) = η x/sqrt(x² + h_V²) − sin θ_L
-/// along the tangential direction of ω_L from V's foot, and f = 0 has the closed form x = h_V sin θ_L/sqrt(η² − sin² θ_L)
-/// (the limit of the point light's root as L recedes along ω_L). No root when η ≤ sin θ_L: for η < 1 the light is past
-/// the critical angle of the light side (θ_L > θ_L,max).
+/// along the tangential direction of ω_L from V's foot, and f = 0 has the closed form x = h_V sin θ_L/sqrt(η² − sin²
+/// θ_L) (the limit of the point light's root as L recedes along ω_L). No root when η ≤ sin θ_L: for η < 1 the light is
+/// past the critical angle of the light side (θ_L > θ_L,max).
 bool solve_flat_plane_at_infinity(const SolverTriangle& t, const TriangleQuery& q, glm::dvec3& p) {
     const double cos_l = glm::dot(q.l, t.ng);
     if (!(cos_l > tol::grazing)) return false;  // light below or grazing the plane: T → 0 (§8.5)
     double h_v = -glm::dot(q.v - t.p0, t.ng);
-    if (!(h_v > -q.eps_len)) return false;      // V above the plane: wrong side (S4)
+    if (!(h_v > -q.eps_len)) return false;  // V above the plane: wrong side (S4)
     const glm::dvec3 v = effective_receiver(t, q.v, q.eps_len);
     h_v = -glm::dot(v - t.p0, t.ng);
     const glm::dvec3 v_foot = v + h_v * t.ng;
@@ -131,9 +132,10 @@ bool solve_flat_plane_at_infinity(const SolverTriangle& t, const TriangleQuery& 
     return true;
 }
 
-} // namespace
+}  // namespace
 
-bool solve_flat_plane(const SolverTriangle& t, const TriangleQuery& q, glm::dvec3& p, uint32_t& iterations, const glm::dvec3* seed) {
+bool solve_flat_plane(const SolverTriangle& t, const TriangleQuery& q, glm::dvec3& p, uint32_t& iterations,
+                      const glm::dvec3* seed) {
     iterations = 0;
     if (q.l_at_infinity) return solve_flat_plane_at_infinity(t, q, p);
     double h_v = -glm::dot(q.v - t.p0, t.ng);
@@ -153,7 +155,9 @@ bool solve_flat_plane(const SolverTriangle& t, const TriangleQuery& q, glm::dvec
     }
     glm::dvec3 dir = (l_foot - v_foot) / d;
     const double eta = q.eta;
-    auto f = [&](double x) { return eta * x / std::sqrt(x * x + h_v * h_v) - (d - x) / std::sqrt((d - x) * (d - x) + h_l * h_l); };
+    auto f = [&](double x) {
+        return eta * x / std::sqrt(x * x + h_v * h_v) - (d - x) / std::sqrt((d - x) * (d - x) + h_l * h_l);
+    };
     auto fp = [&](double x) {
         double a = x * x + h_v * h_v, b = (d - x) * (d - x) + h_l * h_l;
         return eta * h_v * h_v / (a * std::sqrt(a)) + h_l * h_l / (b * std::sqrt(b));
@@ -228,7 +232,7 @@ bool gauss_newton_step(const SolverTriangle& t, const TriangleQuery& q, glm::dve
     return false;
 }
 
-} // namespace
+}  // namespace
 
 bool gauss_newton(const SolverTriangle& t, const TriangleQuery& q, glm::dvec2& uv, double scale, SolverStats& stats) {
     ++stats.gauss_newton_runs;
@@ -292,13 +296,15 @@ double solid_angle(const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c
     return 2.0 * std::atan2(num, den);
 }
 
-glm::dvec3 point_at(const SolverTriangle& t, const glm::dvec2& uv) { return t.p0 + uv.x * (t.p1 - t.p0) + uv.y * (t.p2 - t.p0); }
+glm::dvec3 point_at(const SolverTriangle& t, const glm::dvec2& uv) {
+    return t.p0 + uv.x * (t.p1 - t.p0) + uv.y * (t.p2 - t.p0);
+}
 
 glm::dvec3 normal_at(const SolverTriangle& t, const glm::dvec2& uv) {
     return safe_normalize((1.0 - uv.x - uv.y) * t.n0 + uv.x * t.n1 + uv.y * t.n2, t.ng);
 }
 
-} // namespace
+}  // namespace
 
 bool projected_jacobian_det(const SolverTriangle& t, const TriangleQuery& q, const glm::dvec2& uv, double& det) {
     const glm::dvec3 t1 = glm::normalize(t.p1 - t.p0), t2 = glm::cross(t.ng, t1);
@@ -331,7 +337,8 @@ bool jacobian_keeps_sign(const SolverTriangle& t, const TriangleQuery& q, const 
 /// triangles 30% less (CPU time −25%), which matters most on the GPU, whose loop budget the subdivision spends.
 constexpr double k_fold_margin = 0.1;
 
-HeuristicVerdict heuristic_verdict(const SolverTriangle& t, const TriangleQuery& q, const SubTriangle& s, double kappa, int cap) {
+HeuristicVerdict heuristic_verdict(const SolverTriangle& t, const TriangleQuery& q, const SubTriangle& s, double kappa,
+                                   int cap) {
     if (s.depth >= cap) return HeuristicVerdict::accept;
     glm::dvec3 qa = point_at(t, s.a), qb = point_at(t, s.b), qc = point_at(t, s.c);
     double omega_v = solid_angle(qa - q.v, qb - q.v, qc - q.v);
@@ -402,10 +409,10 @@ void push_unique(std::vector<Root>& roots, const Root& r, double beta, SolverSta
     roots.push_back(r);
 }
 
-} // namespace
+}  // namespace
 
-void solve_triangle(const SolverTriangle& t, const TriangleQuery& query, const SolverOptions& o, std::vector<Root>& roots,
-                    SolverStats& stats) {
+void solve_triangle(const SolverTriangle& t, const TriangleQuery& query, const SolverOptions& o,
+                    std::vector<Root>& roots, SolverStats& stats) {
     ++stats.triangles_solved;
     // A receiver on the plane is pushed under it (§10); the flat solve, the oracles and the band all see it.
     TriangleQuery q = query;
@@ -494,4 +501,4 @@ void solve_triangle(const SolverTriangle& t, const TriangleQuery& query, const S
     }
 }
 
-} // namespace snell::solver
+}  // namespace snell::solver

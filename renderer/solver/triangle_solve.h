@@ -21,7 +21,7 @@ struct Root {
 /// Per-query context for one triangle solve.
 struct TriangleQuery {
     glm::dvec3 v{0.0};
-    glm::dvec3 l{0.0};         ///< the light point L, or the unit direction ω_L towards a light at infinity
+    glm::dvec3 l{0.0};           ///< the light point L, or the unit direction ω_L towards a light at infinity
     bool l_at_infinity = false;  ///< directional light: every w_L is the fixed l, d_L is infinite (method.md §8.4)
     double eta = 1.5;
     double sigma = 1.0;
@@ -33,7 +33,7 @@ struct Residual {
     glm::dvec3 f{0.0};
     glm::dvec3 p{0.0}, w_v{0.0}, w_l{0.0}, h_tilde{0.0}, n_tilde{0.0}, n_s{0.0};
     double d_v = 0, d_l = 0, h_len = 0, n_len = 0;
-    bool valid = false;      ///< false when |V − P|, |L − P|, |h̃| or |Ñ| vanishes
+    bool valid = false;  ///< false when |V − P|, |L − P|, |h̃| or |Ñ| vanishes
 };
 
 /// The light leg from P: L − P for a light point, the fixed unit ω_L for a light at infinity. Its sign against any
@@ -41,12 +41,15 @@ struct Residual {
 inline glm::dvec3 light_offset(const glm::dvec3& l, bool l_at_infinity, const glm::dvec3& p) {
     return l_at_infinity ? l : l - p;
 }
-inline glm::dvec3 light_offset(const TriangleQuery& q, const glm::dvec3& p) { return light_offset(q.l, q.l_at_infinity, p); }
+inline glm::dvec3 light_offset(const TriangleQuery& q, const glm::dvec3& p) {
+    return light_offset(q.l, q.l_at_infinity, p);
+}
 
 Residual evaluate_residual(const SolverTriangle& t, const TriangleQuery& q, const glm::dvec2& uv);
 
 /// Analytic 3×2 Jacobian [∂F/∂u, ∂F/∂v] at a valid residual (method.md §4.2).
-void residual_jacobian(const SolverTriangle& t, const TriangleQuery& q, const Residual& r, glm::dvec3& du, glm::dvec3& dv);
+void residual_jacobian(const SolverTriangle& t, const TriangleQuery& q, const Residual& r, glm::dvec3& du,
+                       glm::dvec3& dv);
 
 /// Barycentrics (u, v) of a point in the triangle's plane.
 glm::dvec2 barycentrics(const SolverTriangle& t, const glm::dvec3& p);
@@ -86,7 +89,8 @@ enum class HeuristicVerdict {
     accept,       ///< solve here (solid-angle test or depth cap): possibly several roots, both seeds run
     at_most_one,  ///< solve here; no fold inside, so at most one root
 };
-HeuristicVerdict heuristic_verdict(const SolverTriangle& t, const TriangleQuery& q, const SubTriangle& s, double kappa, int cap);
+HeuristicVerdict heuristic_verdict(const SolverTriangle& t, const TriangleQuery& q, const SubTriangle& s, double kappa,
+                                   int cap);
 
 /// True when the parent-barycentric point lies in the sub-triangle.
 bool inside_sub(const SubTriangle& s, const glm::dvec2& uv);
@@ -124,4 +128,4 @@ double residual_tolerance(const TriangleQuery& q, const Residual& r);
 /// O(ε_len)); any other V is returned unchanged.
 glm::dvec3 effective_receiver(const SolverTriangle& t, const glm::dvec3& v, double eps_len);
 
-} // namespace snell::solver
+}  // namespace snell::solver

@@ -13,7 +13,7 @@ using uvec2 = glm::uvec2;
 using uvec4 = glm::uvec4;
 using ivec4 = glm::ivec4;
 using uint = uint32_t;
-} // namespace snell::gpu_layout
+}  // namespace snell::gpu_layout
 #define SNELL_LAYOUT_BEGIN namespace snell::gpu_layout {
 #define SNELL_LAYOUT_END }
 #define SNELL_CONST(type, name, value) inline constexpr type name = value;
@@ -23,4 +23,4 @@ using uint = uint32_t;
 #define SNELL_CONST(type, name, value) const type name = value;
 #endif
 
-#endif // SNELL_SHARED_BRIDGE_H
+#endif  // SNELL_SHARED_BRIDGE_H

@@ -27,7 +27,7 @@ struct GpuTriangle {
 
 /// Unit outward vertex normals of a scene triangle (shading). 48 bytes.
 struct GpuTriangleNormals {
-    vec4 n0;     ///< xyz: normal at p0
+    vec4 n0;  ///< xyz: normal at p0
     vec4 n1;
     vec4 n2;
 };
@@ -43,67 +43,68 @@ struct GpuPnNode {
 
 /// A boundary triangle prepared for the solver (method.md §7.1). 192 bytes.
 struct GpuSolverTriangle {
-    vec4 p0;              ///< xyz: vertices (exactly the scene's f32 positions)
+    vec4 p0;  ///< xyz: vertices (exactly the scene's f32 positions)
     vec4 p1;
     vec4 p2;
-    vec4 n0;              ///< unit outward vertex normals (equal to ng when flat)
+    vec4 n0;  ///< unit outward vertex normals (equal to ng when flat)
     vec4 n1;
     vec4 n2;
-    vec4 ng;              ///< unit outward geometric normal
-    vec4 center_radius;   ///< bounding sphere (radius widened to cover the f32 rounding of the centre)
-    vec4 cone;            ///< xyz: normal-cone axis, w: half-angle
-    uvec4 info;           ///< x: flags (1 flat, 2 sliver), y: edge ownership bits, z: vertex ownership bits, w: scene triangle
-    vec4 cone_cs;         ///< x: cos of the cone half-angle, y: its sin (trig-free culling, f64 on the host), zw: unused
-    uvec4 neighbor;       ///< xyz: the solver triangle (global index) across edge i, opposite vertex i, when it is the
-                          ///< only one there and has shading normals too (root following crosses into it), else
-                          ///< SNELL_NO_TRIANGLE; w: unused
+    vec4 ng;             ///< unit outward geometric normal
+    vec4 center_radius;  ///< bounding sphere (radius widened to cover the f32 rounding of the centre)
+    vec4 cone;           ///< xyz: normal-cone axis, w: half-angle
+    uvec4 info;    ///< x: flags (1 flat, 2 sliver), y: edge ownership bits, z: vertex ownership bits, w: scene triangle
+    vec4 cone_cs;  ///< x: cos of the cone half-angle, y: its sin (trig-free culling, f64 on the host), zw: unused
+    uvec4 neighbor;  ///< xyz: the solver triangle (global index) across edge i, opposite vertex i, when it is the
+                     ///< only one there and has shading normals too (root following crosses into it), else
+                     ///< SNELL_NO_TRIANGLE; w: unused
 };
 
 /// A medium and where its boundary's data lives. 80 bytes.
 struct GpuMedium {
-    vec4 sigma_s_g;       ///< xyz: σ_s (1/unit), w: Henyey–Greenstein g
-    vec4 sigma_a_eta;     ///< xyz: σ_a (1/unit), w: η = int_ior / ext_ior
-    vec4 bound;           ///< xyz: bounding-sphere centre of the boundary, w: radius
-    uvec4 range;          ///< x: first PN node (root), y: first solver triangle, z: triangle count,
-                          ///< w: flags (1 inner visibility, 2 index matched (f32 ε_η), 4 has shading, 8 has flat triangles)
-    vec4 scale;           ///< x: boundary scale S (bounding-box diagonal), y: ε_len = 1e-5·S of the f32 solver,
-                          ///< z: PN node count, w: unused
+    vec4 sigma_s_g;    ///< xyz: σ_s (1/unit), w: Henyey–Greenstein g
+    vec4 sigma_a_eta;  ///< xyz: σ_a (1/unit), w: η = int_ior / ext_ior
+    vec4 bound;        ///< xyz: bounding-sphere centre of the boundary, w: radius
+    uvec4 range;       ///< x: first PN node (root), y: first solver triangle, z: triangle count,
+                  ///< w: flags (1 inner visibility, 2 index matched (f32 ε_η), 4 has shading, 8 has flat triangles)
+    vec4 scale;  ///< x: boundary scale S (bounding-box diagonal), y: ε_len = 1e-5·S of the f32 solver,
+                 ///< z: PN node count, w: unused
 };
 
 /// A material: opaque Lambertian, medium boundary or thin pane. 32 bytes.
 struct GpuMaterial {
-    vec4 albedo_kind;     ///< xyz: albedo (opaque, a pane's diffuse base), w: SNELL_SURFACE_* as a float
-    vec4 pane;            ///< thin pane: x transmissionFactor t, y ior (air outside is 1); zw unused
+    vec4 albedo_kind;  ///< xyz: albedo (opaque, a pane's diffuse base), w: SNELL_SURFACE_* as a float
+    vec4 pane;         ///< thin pane: x transmissionFactor t, y ior (air outside is 1); zw unused
 };
 
 /// A point light, a uniform sphere light, a directional light or a spot light. 64 bytes.
 struct GpuLight {
-    vec4 position_radius; ///< point, spot: xyz centre, w radius (0 = point, always 0 for spots); directional: xyz
-                          ///< the unit ω_L towards the light (minus its direction of travel), w 0
-    vec4 intensity;       ///< xyz: radiant intensity I (W/sr), or a directional light's irradiance E (W/m²); w: 0
-    vec4 direction_kind;  ///< xyz: spot, directional: unit world direction of travel; w: SNELL_LIGHT_* as a float
-    vec4 spot_cone;       ///< spot: x, y the glTF falloff's scale and offset, clamp(cos θ·x + y, 0, 1)²; z, w the cosine
-                          ///< and sine of θ_outer + SNELL_SPOT_CULL_SLACK (the spot-cone cull's limit)
+    vec4 position_radius;  ///< point, spot: xyz centre, w radius (0 = point, always 0 for spots); directional: xyz
+                           ///< the unit ω_L towards the light (minus its direction of travel), w 0
+    vec4 intensity;        ///< xyz: radiant intensity I (W/sr), or a directional light's irradiance E (W/m²); w: 0
+    vec4 direction_kind;   ///< xyz: spot, directional: unit world direction of travel; w: SNELL_LIGHT_* as a float
+    vec4 spot_cone;  ///< spot: x, y the glTF falloff's scale and offset, clamp(cos θ·x + y, 0, 1)²; z, w the cosine
+                     ///< and sine of θ_outer + SNELL_SPOT_CULL_SLACK (the spot-cone cull's limit)
 };
 
 /// Per-render constants. 128 bytes.
 struct GpuFrame {
-    vec4 camera_position; ///< xyz, w: znear
-    vec4 camera_forward;  ///< xyz, w: tan(yfov/2)
-    vec4 camera_right;    ///< xyz, w: image aspect W/H
-    vec4 camera_up;       ///< xyz, w: ray epsilon (scene units)
-    uvec4 size;           ///< x: width, y: height, z: light count, w: medium count
-    uvec4 params;         ///< x: seed, y: max specular depth, z: volume samples per eye sample, w: triangle count
-    vec4 solver;          ///< x: eps_len (1e-5·S of the largest boundary... per medium scale below), y: d_eff_min, z: κ_H, w: D_H
-    vec4 scales;          ///< x: scene scale S, y: 1 = cull by spot cones (SolverOptions::cull_spot), zw: unused
+    vec4 camera_position;  ///< xyz, w: znear
+    vec4 camera_forward;   ///< xyz, w: tan(yfov/2)
+    vec4 camera_right;     ///< xyz, w: image aspect W/H
+    vec4 camera_up;        ///< xyz, w: ray epsilon (scene units)
+    uvec4 size;            ///< x: width, y: height, z: light count, w: medium count
+    uvec4 params;          ///< x: seed, y: max specular depth, z: volume samples per eye sample, w: triangle count
+    vec4 solver;  ///< x: eps_len (1e-5·S of the largest boundary... per medium scale below), y: d_eff_min, z: κ_H, w:
+                  ///< D_H
+    vec4 scales;  ///< x: scene scale S, y: 1 = cull by spot cones (SolverOptions::cull_spot), zw: unused
 };
 
 /// Per-dispatch constants (push constants). 32 bytes.
 struct GpuDispatch {
-    uvec4 work;           ///< x: sample index, y: first pixel, z: pixel count, w: flags (1 = reset the pixel's accumulator)
-    uvec4 strata;         ///< x: first volume stratum, y: strata in this dispatch, z: 1 = last chunk of this sample,
-                          ///< w: row stride S of the pass order, coprime to the height H: pass position j is the pixel
-                          ///< ((j / W)·S mod H)·W + j mod W, so that any range of positions samples rows all over the image
+    uvec4 work;    ///< x: sample index, y: first pixel, z: pixel count, w: flags (1 = reset the pixel's accumulator)
+    uvec4 strata;  ///< x: first volume stratum, y: strata in this dispatch, z: 1 = last chunk of this sample,
+                   ///< w: row stride S of the pass order, coprime to the height H: pass position j is the pixel
+                   ///< ((j / W)·S mod H)·W + j mod W, so that any range of positions samples rows all over the image
 };
 
 SNELL_CONST(uint, SNELL_NO_MEDIUM, 0xffffffffu)
@@ -137,7 +138,7 @@ SNELL_CONST(uint, SNELL_LIGHT_DIRECTIONAL, 1u)
 SNELL_CONST(uint, SNELL_LIGHT_SPOT, 2u)
 
 /// Debug counters (uint array at binding SNELL_BINDING_COUNTERS), indices:
-SNELL_CONST(uint, SNELL_COUNTER_MAX_LOOP, 0u)        ///< atomicMax of loop iterations of any invocation
+SNELL_CONST(uint, SNELL_COUNTER_MAX_LOOP, 0u)  ///< atomicMax of loop iterations of any invocation
 SNELL_CONST(uint, SNELL_COUNTER_RECEIVERS, 1u)
 SNELL_CONST(uint, SNELL_COUNTER_NODES, 2u)
 SNELL_CONST(uint, SNELL_COUNTER_TRIANGLES, 3u)
@@ -148,12 +149,12 @@ SNELL_CONST(uint, SNELL_COUNTER_ROOT_OVERFLOW, 7u)
 SNELL_CONST(uint, SNELL_COUNTER_CLAMPED, 8u)
 SNELL_CONST(uint, SNELL_COUNTER_LEAKS, 9u)
 SNELL_CONST(uint, SNELL_COUNTER_VISIBLE, 10u)
-SNELL_CONST(uint, SNELL_COUNTER_BUDGET_HITS, 11u)    ///< invocations that stopped because their loop budget ran out
-SNELL_CONST(uint, SNELL_COUNTER_TRUNCATED, 12u)      ///< invocations whose end probe loop did not finish: lavapipe cut them
-SNELL_CONST(uint, SNELL_COUNTER_PIECES, 13u)        ///< integrate: half pieces traced
-SNELL_CONST(uint, SNELL_COUNTER_PIECE_NODES, 14u)   ///< integrate: nodes accepted on them
-SNELL_CONST(uint, SNELL_COUNTER_PIECE_CUT, 15u)     ///< integrate: half pieces cut by the node cap or the loop budget
-SNELL_CONST(uint, SNELL_COUNTER_GHOSTS, 16u)        ///< f32 roots the f64 confirmation rejected (render_f64 only)
+SNELL_CONST(uint, SNELL_COUNTER_BUDGET_HITS, 11u)  ///< invocations that stopped because their loop budget ran out
+SNELL_CONST(uint, SNELL_COUNTER_TRUNCATED, 12u)  ///< invocations whose end probe loop did not finish: lavapipe cut them
+SNELL_CONST(uint, SNELL_COUNTER_PIECES, 13u)     ///< integrate: half pieces traced
+SNELL_CONST(uint, SNELL_COUNTER_PIECE_NODES, 14u)  ///< integrate: nodes accepted on them
+SNELL_CONST(uint, SNELL_COUNTER_PIECE_CUT, 15u)    ///< integrate: half pieces cut by the node cap or the loop budget
+SNELL_CONST(uint, SNELL_COUNTER_GHOSTS, 16u)       ///< f32 roots the f64 confirmation rejected (render_f64 only)
 SNELL_CONST(uint, SNELL_COUNTER_COUNT, 17u)
 
 /// Binding numbers of the render pipeline (set 0).
@@ -181,15 +182,15 @@ SNELL_CONST(uint, SNELL_SPEC_SPHERE_LIGHTS, 4u)
 SNELL_CONST(uint, SNELL_SPEC_OPAQUE_OUTSIDE, 5u)
 SNELL_CONST(uint, SNELL_SPEC_OPAQUE_INSIDE, 6u)
 SNELL_CONST(uint, SNELL_SPEC_INDEX_MATCHED, 7u)
-SNELL_CONST(uint, SNELL_SPEC_SAMPLER, 8u)           ///< 0 independent, 1 sobol (core/rng.h Sampler)
-SNELL_CONST(uint, SNELL_SPEC_SPLIT_DEPTH, 9u)       ///< boundary events that follow both Fresnel branches
-SNELL_CONST(uint, SNELL_MAX_SPLIT_DEPTH, 3u)        ///< the Vulkan eye chain's pending-branch stack holds 3
-SNELL_CONST(uint, SNELL_SPEC_VOLUME_ESTIMATOR, 10u) ///< walter inside media: 0 sample (round 1), 1 integrate
-SNELL_CONST(uint, SNELL_SPEC_THIN_PANES, 11u)       ///< thin panes: pane events and visibility walks through panes
+SNELL_CONST(uint, SNELL_SPEC_SAMPLER, 8u)            ///< 0 independent, 1 sobol (core/rng.h Sampler)
+SNELL_CONST(uint, SNELL_SPEC_SPLIT_DEPTH, 9u)        ///< boundary events that follow both Fresnel branches
+SNELL_CONST(uint, SNELL_MAX_SPLIT_DEPTH, 3u)         ///< the Vulkan eye chain's pending-branch stack holds 3
+SNELL_CONST(uint, SNELL_SPEC_VOLUME_ESTIMATOR, 10u)  ///< walter inside media: 0 sample (round 1), 1 integrate
+SNELL_CONST(uint, SNELL_SPEC_THIN_PANES, 11u)        ///< thin panes: pane events and visibility walks through panes
 
 /// Root following along an eye segment (renderer/solver/root_curve.h TraceOptions, shaders/lib/solver/
 /// root_curve.glsl): the step control both back ends use. Lengths are fractions of the segment's length.
-SNELL_CONST(float, SNELL_TRACE_TARGET_CHANGE, 0.1f)        ///< shading normals: relative change of 1/D per step
+SNELL_CONST(float, SNELL_TRACE_TARGET_CHANGE, 0.1f)  ///< shading normals: relative change of 1/D per step
 /// Flat triangles step at 0.05 and 1/8 of the segment at most: 0.15 and 1/2 left 2–3 nodes per half piece, +0.3% on
 /// the flat slab's mean even after the exponential fit (tests/render/analytic_radiance_test.cpp).
 SNELL_CONST(float, SNELL_TRACE_TARGET_CHANGE_FLAT, 0.05f)  ///< flat triangles: the same
@@ -198,7 +199,7 @@ SNELL_CONST(float, SNELL_TRACE_FIRST_STEP, 0.015625f)      ///< shading: first s
 SNELL_CONST(float, SNELL_TRACE_FIRST_STEP_FLAT, 0.125f)    ///< flat: the same (1/8)
 SNELL_CONST(float, SNELL_TRACE_MAX_STEP, 0.25f)            ///< shading: largest step (exp(−σ_t t) and phase vary)
 SNELL_CONST(float, SNELL_TRACE_MAX_STEP_FLAT, 0.125f)
-SNELL_CONST(float, SNELL_TRACE_VANISH_RESOLUTION, 1e-5f)   ///< a vanishing root's end is bracketed to this
+SNELL_CONST(float, SNELL_TRACE_VANISH_RESOLUTION, 1e-5f)  ///< a vanishing root's end is bracketed to this
 /// Vulkan only: a shading-normal piece shorter than this fraction of its segment is credited by its point value at
 /// every anchor that finds it (the `sample` term) instead of by ∫/P(found). P ∝ its length, so a piece whose trace
 /// ends right after its anchor — on the GPU often a ghost root its f32 solver accepted and cannot follow — would
@@ -220,4 +221,4 @@ SNELL_CONST(uint, SNELL_LOOP_BUDGET, 60000u)
 
 SNELL_LAYOUT_END
 
-#endif // SNELL_SHARED_LAYOUTS_H
+#endif  // SNELL_SHARED_LAYOUTS_H

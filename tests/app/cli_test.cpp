@@ -56,7 +56,7 @@ int lines(const std::string& s) {
     return n;
 }
 
-} // namespace
+}  // namespace
 
 TEST(Cli, HelpDocumentsEveryCommand) {
     CliRun r = snell("--help");
@@ -68,8 +68,8 @@ TEST(Cli, HelpDocumentsEveryCommand) {
         EXPECT_NE(h.out.find("usage: snell " + std::string(c)), std::string::npos) << c;
     }
     CliRun render_help = snell("render --help");
-    for (const char* o : {"--backend", "--method", "--spp", "--size", "--seed", "--out", "--variance", "--light", "--time-limit",
-                          "--oracle", "--stats", "--quiet"})
+    for (const char* o : {"--backend", "--method", "--spp", "--size", "--seed", "--out", "--variance", "--light",
+                          "--time-limit", "--oracle", "--stats", "--quiet"})
         EXPECT_NE(render_help.out.find(o), std::string::npos) << o;
 }
 
@@ -85,8 +85,8 @@ TEST(Cli, InfoPrintsASummaryForEveryAsset) {
 
 TEST(Cli, RenderWritesValidOutputsWithMetadata) {
     std::string dir = test::make_temp_dir("cli-render");
-    CliRun r = snell("render " + k_assets + "cuboctahedron.glb --backend cpu --spp 3 --size 24x16 --seed 5 --out " + dir +
-                  "/a.exr --variance " + dir + "/v.pfm --stats " + dir + "/s.json --quiet");
+    CliRun r = snell("render " + k_assets + "cuboctahedron.glb --backend cpu --spp 3 --size 24x16 --seed 5 --out " +
+                     dir + "/a.exr --variance " + dir + "/v.pfm --stats " + dir + "/s.json --quiet");
     ASSERT_EQ(r.code, 0) << r.err;
     EXPECT_TRUE(r.err.empty()) << r.err;
     Image a = read_image(dir + "/a.exr");
@@ -101,11 +101,12 @@ TEST(Cli, RenderWritesValidOutputsWithMetadata) {
     Image v = read_image(dir + "/v.pfm");
     EXPECT_EQ(v.width, 24);
     std::string stats = slurp(dir + "/s.json");
-    for (const char* k : {"\"time_seconds\"", "\"samples_per_second\"", "\"receivers_queried\"", "\"tree_nodes_visited\"",
-                          "\"triangles_culled\"", "\"roots_per_receiver\"", "\"newton_1d_iterations\"", "\"uncertified_roots\"",
-                          "\"clamped_contributions\""})
+    for (const char* k : {"\"time_seconds\"", "\"samples_per_second\"", "\"receivers_queried\"",
+                          "\"tree_nodes_visited\"", "\"triangles_culled\"", "\"roots_per_receiver\"",
+                          "\"newton_1d_iterations\"", "\"uncertified_roots\"", "\"clamped_contributions\""})
         EXPECT_NE(stats.find(k), std::string::npos) << k;
-    CliRun png = snell("render " + k_assets + "cuboctahedron.glb --backend cpu --spp 1 --size 8x8 --out " + dir + "/a.png --quiet");
+    CliRun png = snell("render " + k_assets + "cuboctahedron.glb --backend cpu --spp 1 --size 8x8 --out " + dir +
+                       "/a.png --quiet");
     ASSERT_EQ(png.code, 0) << png.err;
     EXPECT_EQ(read_image(dir + "/a.png").width, 8);
 }
@@ -114,9 +115,12 @@ TEST(Cli, AFileWithoutALightGetsTheDefaultLight) {
     // The files people bring (Blender's and Khronos' test files) mostly have no light: each gets the default key
     // light, said by `info`, and renders something visible; --no-default-light leaves it unlit and exactly black.
     const std::string external = std::string(SNELL_SHARED_DIR) + "/assets-external/";
-    const char* unlit[] = {"BlenderIO-AttenuationTest/16_volume.gltf", "BlenderIO-Cube/01_cube.gltf",
-                           "BlenderIO-IORTest/17_ior.gltf", "BlenderIO-Sphere/01_sphere.gltf",
-                           "BlenderIO-Suzanne/02_suzanne.gltf", "BlenderIO-TransmissionTest/15_transmission.gltf",
+    const char* unlit[] = {"BlenderIO-AttenuationTest/16_volume.gltf",
+                           "BlenderIO-Cube/01_cube.gltf",
+                           "BlenderIO-IORTest/17_ior.gltf",
+                           "BlenderIO-Sphere/01_sphere.gltf",
+                           "BlenderIO-Suzanne/02_suzanne.gltf",
+                           "BlenderIO-TransmissionTest/15_transmission.gltf",
                            "tinygltf-models/Cube/Cube.gltf"};
     std::string dir = test::make_temp_dir("cli-default-light");
     for (const char* rel : unlit) {
@@ -152,10 +156,10 @@ TEST(Cli, AFileWithoutALightGetsTheDefaultLight) {
 TEST(Cli, BadArgumentsGiveOneLineAndExitTwo) {
     std::string dir = test::make_temp_dir("cli-bad");
     const std::string scene = k_assets + "cuboctahedron.glb --backend cpu --out " + dir + "/x.exr ";
-    for (const std::string& args : {scene + "--spp 0", scene + "--spp lots", scene + "--size 0x4", scene + "--size 12",
-                                    scene + "--bogus", scene + "--method magic", scene + "--light 1,2", scene + "--light 0,0,0",
-                                    scene + "--time-limit -1", std::string("render ") + dir + "/missing.glb",
-                                    std::string("render"), std::string("frobnicate")}) {
+    for (const std::string& args :
+         {scene + "--spp 0", scene + "--spp lots", scene + "--size 0x4", scene + "--size 12", scene + "--bogus",
+          scene + "--method magic", scene + "--light 1,2", scene + "--light 0,0,0", scene + "--time-limit -1",
+          std::string("render ") + dir + "/missing.glb", std::string("render"), std::string("frobnicate")}) {
         std::string full = args.rfind("render", 0) == 0 || args == "frobnicate" ? args : "render " + args;
         CliRun r = snell(full);
         EXPECT_EQ(r.code, 2) << full << ": " << r.err;
@@ -165,7 +169,8 @@ TEST(Cli, BadArgumentsGiveOneLineAndExitTwo) {
     CliRun ext = snell("render " + k_assets + "cuboctahedron.glb --backend cpu --out " + dir + "/x.bmp");
     EXPECT_EQ(ext.code, 2);
     EXPECT_NE(ext.err.find(".bmp"), std::string::npos) << ext.err;
-    CliRun pt = snell("render " + k_assets + "cuboctahedron.glb --backend cpu --method pathtrace --out " + dir + "/x.exr");
+    CliRun pt =
+        snell("render " + k_assets + "cuboctahedron.glb --backend cpu --method pathtrace --out " + dir + "/x.exr");
     EXPECT_EQ(pt.code, 2);
     EXPECT_NE(pt.err.find("sphere light"), std::string::npos) << pt.err;
     EXPECT_FALSE(std::filesystem::exists(dir + "/x.exr"));  // nothing written by any failed run
@@ -193,8 +198,8 @@ TEST(Cli, FirstCtrlCWritesThePartialImageAndExits130) {
         int devnull = ::open("/dev/null", O_WRONLY);
         dup2(devnull, 2);
         std::string scene = k_assets + "teapot.glb";
-        execl(k_snell.c_str(), k_snell.c_str(), "render", scene.c_str(), "--backend", "cpu", "--spp", "100000", "--size",
-              "32x32", "--out", out.c_str(), (char*)nullptr);
+        execl(k_snell.c_str(), k_snell.c_str(), "render", scene.c_str(), "--backend", "cpu", "--spp", "100000",
+              "--size", "32x32", "--out", out.c_str(), (char*)nullptr);
         _exit(99);
     }
     // Wait until a few passes are done (the renderer needs well under a second per pass here), then interrupt.
@@ -250,7 +255,8 @@ constexpr bool k_under_asan = false;
 #endif
 
 void put_u32(std::string& bytes, size_t at, uint32_t v, bool big_endian) {
-    for (int i = 0; i < 4; ++i) bytes[at + size_t(i)] = char(big_endian ? (v >> (24 - 8 * i)) & 0xff : (v >> (8 * i)) & 0xff);
+    for (int i = 0; i < 4; ++i)
+        bytes[at + size_t(i)] = char(big_endian ? (v >> (24 - 8 * i)) & 0xff : (v >> (8 * i)) & 0xff);
 }
 
 /// `good` with its header's width and height set to 1000000 (absurd: 12 TB as float RGB).
@@ -268,7 +274,7 @@ std::string with_absurd_size(const std::string& good, const std::string& ext) {
     return bad;
 }
 
-} // namespace
+}  // namespace
 
 TEST(Cli, DiffRefusesMalformedImagesWithOneLineAndExitTwo) {
     // Truncated, empty, absurd-dimension and corrupt files of each format, as either image or as a variance
@@ -283,16 +289,21 @@ TEST(Cli, DiffRefusesMalformedImagesWithOneLineAndExitTwo) {
         std::string corrupt = good;  // every byte after the first 8 overwritten: magic intact, the rest garbage
         for (size_t i = 8; i < corrupt.size(); ++i) corrupt[i] = char(0xa5 ^ (i * 7));
         const std::vector<std::pair<std::string, std::string>> variants = {
-            {"empty", ""}, {"truncated", good.substr(0, good.size() / 2)}, {"huge", with_absurd_size(good, ext)},
-            {"corrupt", corrupt}, {"header-only", good.substr(0, 40)}};
+            {"empty", ""},
+            {"truncated", good.substr(0, good.size() / 2)},
+            {"huge", with_absurd_size(good, ext)},
+            {"corrupt", corrupt},
+            {"header-only", good.substr(0, 40)}};
         for (const auto& [kind, bytes] : variants) {
             const std::string bad = dir + "/" + kind + ext;
             std::ofstream(bad, std::ios::binary) << bytes;
-            for (const std::string& args : {good_path + " " + bad, bad + " " + good_path,
-                                            good_path + " " + good_path + " --var-a " + good_path + " --var-b " + bad}) {
+            for (const std::string& args :
+                 {good_path + " " + bad, bad + " " + good_path,
+                  good_path + " " + good_path + " --var-a " + good_path + " --var-b " + bad}) {
                 CliRun r = snell("diff " + args + " < /dev/null");
                 // Run again under the bounds: a shell-level failure (timeout 124, memory) shows as another code.
-                int bounded = std::system(("bash -c '" + bound + k_snell + " diff " + args + " > /dev/null 2>&1'").c_str());
+                int bounded =
+                    std::system(("bash -c '" + bound + k_snell + " diff " + args + " > /dev/null 2>&1'").c_str());
                 EXPECT_EQ(r.code, 2) << kind << ext << ": " << r.err;
                 EXPECT_TRUE(WIFEXITED(bounded) && WEXITSTATUS(bounded) == 2) << kind << ext << " under " << bound;
                 EXPECT_EQ(r.out, "") << kind << ext;
@@ -314,7 +325,8 @@ TEST(Cli, DiffCatchesAHalfPercentMeanBiasThatNoPixelShows) {
     std::string dir = test::make_temp_dir("cli-diff-bias");
     for (int seed : {1, 2}) {
         std::string n = dir + "/r" + std::to_string(seed);
-        CliRun r = snell("render " + k_assets + "flat_slab.glb --backend cpu --volume-estimator integrate --spp 256 --size 32x32 --seed " +
+        CliRun r = snell("render " + k_assets +
+                         "flat_slab.glb --backend cpu --volume-estimator integrate --spp 256 --size 32x32 --seed " +
                          std::to_string(seed) + " --out " + n + ".exr --variance " + n + "_var.exr --quiet");
         ASSERT_EQ(r.code, 0) << r.err;
     }
@@ -347,7 +359,7 @@ TEST(Cli, DiffCatchesAHalfPercentMeanBiasThatNoPixelShows) {
     std::printf("%s", biased.out.c_str());
 }
 
-} // namespace snell
+}  // namespace snell
 
 namespace snell {
 
@@ -358,7 +370,8 @@ TEST(Cli, BenchQuickProducesWellFormedOutputs) {
     CliRun r = snell("bench --quick --out " + dir);
     ASSERT_EQ(r.code, 0) << r.err;
     std::string csv = slurp(dir + "/bench.csv");
-    ASSERT_EQ(csv.rfind("scene,backend,method,variant,spp,seconds,samples_per_second,rel_rmse,one_minus_ssim\n", 0), 0u) << csv;
+    ASSERT_EQ(csv.rfind("scene,backend,method,variant,spp,seconds,samples_per_second,rel_rmse,one_minus_ssim\n", 0), 0u)
+        << csv;
     int rows = 0, cpu_walter = 0;
     std::istringstream in(csv);
     std::string line;
@@ -371,7 +384,8 @@ TEST(Cli, BenchQuickProducesWellFormedOutputs) {
     EXPECT_GT(rows, 10);
     EXPECT_GT(cpu_walter, 2);
     std::string md = slurp(dir + "/summary.md");
-    for (const char* s : {"## cuboctahedron_sphere_light", "## glass_tile_sphere_light", "time to 1%", "ablations", "no hierarchy"})
+    for (const char* s :
+         {"## cuboctahedron_sphere_light", "## glass_tile_sphere_light", "time to 1%", "ablations", "no hierarchy"})
         EXPECT_NE(md.find(s), std::string::npos) << s;
     EXPECT_TRUE(std::filesystem::exists(dir + "/cuboctahedron_sphere_light.svg"));
     EXPECT_NE(slurp(dir + "/cuboctahedron_sphere_light.svg").find("<polyline"), std::string::npos);
@@ -383,4 +397,4 @@ TEST(Cli, BenchQuickProducesWellFormedOutputs) {
     EXPECT_EQ(again.err.find("reference"), std::string::npos) << "the reference was rendered again:\n" << again.err;
 }
 
-} // namespace snell
+}  // namespace snell

@@ -4,9 +4,9 @@
 // memory bounded while the light moves, and its screenshot matches a headless render of the same view
 // statistically; "spp N" waits for every image on screen, no frame shows a row not yet rendered, --frames stops a
 // scripted run, a file without a light is lit by the default light, and Ctrl-drag turns a directional light (the
-// overlay's light line, carried by the screenshot, says so). Gated on a display (xvfb-run, installed by setup.sh). A machine with no Vulkan at all skips,
-// saying why, unless SNELL_REQUIRE_VULKAN=1 (CI), where every viewer test then fails; a Vulkan that is
-// present but fails never skips.
+// overlay's light line, carried by the screenshot, says so). Gated on a display (xvfb-run, installed by setup.sh). A
+// machine with no Vulkan at all skips, saying why, unless SNELL_REQUIRE_VULKAN=1 (CI), where every viewer test then
+// fails; a Vulkan that is present but fails never skips.
 #include "core/image.h"
 #include "tests/support/gltf_writer.h"
 
@@ -48,8 +48,7 @@ std::string vulkan_absence() {
         if (std::system(cmd.c_str()) == 0) return std::string();
         std::ifstream f(dir + "/err");
         std::string err((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
-        const char* excuses[] = {"cannot create a Vulkan 1.2 instance",
-                                 "no Vulkan 1.2 device with a compute queue"};
+        const char* excuses[] = {"cannot create a Vulkan 1.2 instance", "no Vulkan 1.2 device with a compute queue"};
         for (const char* excuse : excuses)
             if (err.find(excuse) != std::string::npos) return err.substr(0, err.find('\n'));
         return std::string();
@@ -57,17 +56,17 @@ std::string vulkan_absence() {
     return cached;
 }
 
-#define REQUIRE_VIEWER()                                                                \
-    if (!have_xvfb()) GTEST_SKIP() << "xvfb-run is not installed (./setup.sh)";        \
-    if (!vulkan_absence().empty())                                                      \
-        GTEST_SKIP() << "no Vulkan on this machine (" << vulkan_absence() << "); "     \
-                     << "set SNELL_REQUIRE_VULKAN=1 to fail instead"
+#define REQUIRE_VIEWER()                                                        \
+    if (!have_xvfb()) GTEST_SKIP() << "xvfb-run is not installed (./setup.sh)"; \
+    if (!vulkan_absence().empty())                                              \
+    GTEST_SKIP() << "no Vulkan on this machine (" << vulkan_absence() << "); "  \
+                 << "set SNELL_REQUIRE_VULKAN=1 to fail instead"
 
 /// Runs `snell view ARGS` under a fresh Xvfb server; returns the exit code, stderr in `err`.
 int view(const std::string& args, std::string& err, const std::string& env = "") {
     std::string dir = test::make_temp_dir("viewer");
-    std::string cmd = "xvfb-run -a -s '-screen 0 1024x768x24' env " + env + " " + k_snell + " view " + args + " > " + dir +
-                      "/out 2> " + dir + "/err";
+    std::string cmd = "xvfb-run -a -s '-screen 0 1024x768x24' env " + env + " " + k_snell + " view " + args + " > " +
+                      dir + "/out 2> " + dir + "/err";
     int status = std::system(cmd.c_str());
     std::ifstream f(dir + "/err");
     err.assign((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
@@ -102,11 +101,12 @@ int samples_of(const std::string& reached, const std::string& name) {
     return std::regex_search(reached, m, re) ? std::stoi(m[1]) : -1;
 }
 
-} // namespace
+}  // namespace
 
 TEST(Viewer, WithoutADisplayItPointsToRender) {
     std::string dir = test::make_temp_dir("viewer-nodisplay");
-    std::string cmd = "env -u DISPLAY -u WAYLAND_DISPLAY " + k_snell + " view " + k_assets + "teapot.glb > /dev/null 2> " + dir + "/err";
+    std::string cmd = "env -u DISPLAY -u WAYLAND_DISPLAY " + k_snell + " view " + k_assets +
+                      "teapot.glb > /dev/null 2> " + dir + "/err";
     int status = std::system(cmd.c_str());
     std::ifstream f(dir + "/err");
     std::string err((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
@@ -118,10 +118,14 @@ TEST(Viewer, WithoutADisplayItPointsToRender) {
 TEST(Viewer, ScriptedSessionMovesCameraAndLightAndSavesScreenshots) {
     REQUIRE_VIEWER();
     std::string dir = test::make_temp_dir("viewer-script");
-    std::string script = write_script(dir, "frames 2\norbit 30 10\nframes 2\nlight-drag 25 -15\nframes 2\nzoom 1\npan 5 5\n"
-                                           "light-push 1\nframes 2\ncompare split\nframes 3\nscreenshot " + dir + "/split.png\n"
-                                           "compare toggle\nframes 2\ncompare off\nmethod naive\nframes 2\nmethod walter\n"
-                                           "frames 2\nscreenshot " + dir + "/end.exr\n");
+    std::string script =
+        write_script(dir, "frames 2\norbit 30 10\nframes 2\nlight-drag 25 -15\nframes 2\nzoom 1\npan 5 5\n"
+                          "light-push 1\nframes 2\ncompare split\nframes 3\nscreenshot " +
+                              dir +
+                              "/split.png\n"
+                              "compare toggle\nframes 2\ncompare off\nmethod naive\nframes 2\nmethod walter\n"
+                              "frames 2\nscreenshot " +
+                              dir + "/end.exr\n");
     std::string err;
     int rc = view(k_assets + "glass_tile.glb --size 160x120 --script " + script, err, "SNELL_VK_VALIDATION=1");
     EXPECT_EQ(rc, 0) << err;
@@ -141,10 +145,11 @@ namespace {
 /// A short session through the swapchain's resize, minimise and restore paths.
 std::string resize_script(const std::string& dir) {
     return write_script(dir, "frames 2\nresize 200 150\nframes 2\nminimize\nframes 3\nrestore\nframes 2\n"
-                             "resize 96 96\nframes 2\nscreenshot " + dir + "/small.png\n");
+                             "resize 96 96\nframes 2\nscreenshot " +
+                                 dir + "/small.png\n");
 }
 
-} // namespace
+}  // namespace
 
 TEST(Viewer, ResizeAndMinimiseDoNotCrash) {
     REQUIRE_VIEWER();
@@ -155,7 +160,8 @@ TEST(Viewer, ResizeAndMinimiseDoNotCrash) {
     // and present are where this path can go wrong): any message, including the leaks reported when the device
     // and instance are destroyed, reaches stderr (renderer/gpu/vk_context.cpp) and fails the run. (The script's
     // end stops the viewer.)
-    EXPECT_EQ(view(k_assets + "cuboctahedron.glb --size 128x128 --script " + script, err, "SNELL_VK_VALIDATION=sync"), 0)
+    EXPECT_EQ(view(k_assets + "cuboctahedron.glb --size 128x128 --script " + script, err, "SNELL_VK_VALIDATION=sync"),
+              0)
         << err;
     EXPECT_EQ(err.find("validation:"), std::string::npos) << err;
     Image small = read_image(dir + "/small.png");
@@ -183,13 +189,17 @@ TEST(Viewer, ScreenshotMatchesAHeadlessRenderOfTheSameView) {
     // "spp 8" waits for eight samples per pixel however loaded the machine is (frames alone may not get there).
     std::string script = write_script(dir, "light 1.1 0.9 2.2\nframes 2\nspp 8\n");
     std::string err;
-    ASSERT_EQ(view(k_assets + "cuboctahedron.glb --size 64x64 --script " + script + " --screenshot " + dir + "/view.exr", err), 0)
+    ASSERT_EQ(
+        view(k_assets + "cuboctahedron.glb --size 64x64 --script " + script + " --screenshot " + dir + "/view.exr",
+             err),
+        0)
         << err;
     Image shown = read_image(dir + "/view.exr");
     int n_view = std::stoi(shown.metadata["snell.spp"]);
     ASSERT_GE(n_view, 8);
-    std::string render = k_snell + " render " + k_assets + "cuboctahedron.glb --size 64x64 --spp 64 --seed 77 --light 1.1,0.9,2.2 --out " +
-                         dir + "/ref.exr --variance " + dir + "/ref_var.exr --quiet";
+    std::string render = k_snell + " render " + k_assets +
+                         "cuboctahedron.glb --size 64x64 --spp 64 --seed 77 --light 1.1,0.9,2.2 --out " + dir +
+                         "/ref.exr --variance " + dir + "/ref_var.exr --quiet";
     ASSERT_EQ(std::system(render.c_str()), 0);
     Image ref = read_image(dir + "/ref.exr"), var = read_image(dir + "/ref_var.exr");
     // The viewer's pixels hold n_view (or n_view + 1) samples of the same estimator: its variance is the
@@ -220,11 +230,14 @@ TEST(Viewer, SppWaitsForEveryImageOnScreen) {
     // Walter first reaches 2 samples; then the split puts a fresh naive image beside it, and "spp 2" must wait for
     // that one too (it returned at once: walter already had 2, and the screenshot showed the naive half's unrendered
     // rows); in toggle mode only the naive image is on screen, and its count is what "spp 3" waits for.
-    std::string script = write_script(dir, "spp 2\ncompare split\nspp 2\nscreenshot " + dir + "/split.png\n"
-                                           "compare toggle\nspp 3\n");
+    std::string script = write_script(dir, "spp 2\ncompare split\nspp 2\nscreenshot " + dir +
+                                               "/split.png\n"
+                                               "compare toggle\nspp 3\n");
     std::string err;
     // --frames 600 (about 40 times what the script needs here) turns a wait that never ends into a failure below.
-    ASSERT_EQ(view(k_assets + "glass_tile.glb --size 96x64 --frames 600 --script " + script, err, "SNELL_VK_VALIDATION=1"), 0) << err;
+    ASSERT_EQ(
+        view(k_assets + "glass_tile.glb --size 96x64 --frames 600 --script " + script, err, "SNELL_VK_VALIDATION=1"), 0)
+        << err;
     EXPECT_EQ(err.find("validation:"), std::string::npos) << err;
     const std::string first = spp_reached(err, 1), split = spp_reached(err, 3), toggle = spp_reached(err, 6);
     ASSERT_FALSE(first.empty() || split.empty()) << err;
@@ -284,7 +297,10 @@ TEST(Viewer, NoFrameShowsRowsNotYetRendered) {
     // The frame is the finished rows repeated: on this smoothly lit wall its mean is that of the whole image (a
     // headless render of it) to a few percent (measured 0.5%: a shown row is a copy of one at most ~10 rows away),
     // where a frame of a few rows among black ones would have a twentieth of it.
-    ASSERT_EQ(std::system((k_snell + " render " + scene + " --size 320x240 --spp 1 --quiet --out " + dir + "/full.png").c_str()), 0);
+    ASSERT_EQ(
+        std::system(
+            (k_snell + " render " + scene + " --size 320x240 --spp 1 --quiet --out " + dir + "/full.png").c_str()),
+        0);
     const double full = read_image(dir + "/full.png").mean().x;
     EXPECT_NEAR(shown.mean().x / full, 1.0, 0.05) << "frame mean " << shown.mean().x << ", full image " << full;
 }
@@ -301,7 +317,7 @@ bool light0_direction(const Image& shot, glm::dvec3& d) {
     return true;
 }
 
-} // namespace
+}  // namespace
 
 TEST(Viewer, CtrlDragTurnsADirectionalLight) {
     REQUIRE_VIEWER();
@@ -312,15 +328,19 @@ TEST(Viewer, CtrlDragTurnsADirectionalLight) {
     test::TestScene sc = test::glass_box_scene();
     sc.lights[0].type = "directional";
     std::string scene = test::write_gltf(sc, dir);
-    std::string script = write_script(dir, "frames 2\nscreenshot " + dir + "/before.exr\nlight-drag 30 0\nframes 2\n"
-                                           "screenshot " + dir + "/after.exr\n");
+    std::string script = write_script(dir, "frames 2\nscreenshot " + dir +
+                                               "/before.exr\nlight-drag 30 0\nframes 2\n"
+                                               "screenshot " +
+                                               dir + "/after.exr\n");
     std::string err;
     ASSERT_EQ(view(scene + " --size 96x96 --script " + script, err, "SNELL_VK_VALIDATION=1"), 0) << err;
     EXPECT_EQ(err.find("validation:"), std::string::npos) << err;
     Image before = read_image(dir + "/before.exr"), after = read_image(dir + "/after.exr");
     // The overlay's light line, which the screenshot carries: the kind, the direction, and what Ctrl-drag does.
-    EXPECT_NE(before.metadata["snell.lights"].find("directional, along"), std::string::npos) << before.metadata["snell.lights"];
-    EXPECT_NE(before.metadata["snell.lights"].find("Ctrl-drag turns it"), std::string::npos) << before.metadata["snell.lights"];
+    EXPECT_NE(before.metadata["snell.lights"].find("directional, along"), std::string::npos)
+        << before.metadata["snell.lights"];
+    EXPECT_NE(before.metadata["snell.lights"].find("Ctrl-drag turns it"), std::string::npos)
+        << before.metadata["snell.lights"];
     glm::dvec3 d0, d1;
     ASSERT_TRUE(light0_direction(before, d0)) << before.metadata["snell.lights"];
     ASSERT_TRUE(light0_direction(after, d1)) << after.metadata["snell.lights"];
@@ -340,14 +360,18 @@ TEST(Viewer, FramesStopsAScriptedRun) {
     // script: 1 625 frames for --frames 100); the screenshot after them is never taken.
     std::string script = write_script(dir, "frames 400\nscreenshot " + dir + "/never.png\n");
     std::string err;
-    ASSERT_EQ(view(k_assets + "cuboctahedron.glb --size 64x64 --frame-budget 5 --frames 5 --script " + script, err), 0) << err;
+    ASSERT_EQ(view(k_assets + "cuboctahedron.glb --size 64x64 --frame-budget 5 --frames 5 --script " + script, err), 0)
+        << err;
     EXPECT_EQ(exit_counts(err).first, 5) << err;
     EXPECT_NE(err.find("stopped after 5 frames (--frames) before the script's end"), std::string::npos) << err;
     EXPECT_FALSE(std::filesystem::exists(dir + "/never.png"));
     // The script's end stops the viewer too: "frames 3" and nothing else is about as many frames, far below the
     // --frames 100 that would stop a viewer that ran on.
     std::string short_script = write_script(dir, "frames 3\n");
-    ASSERT_EQ(view(k_assets + "cuboctahedron.glb --size 64x64 --frame-budget 5 --frames 100 --script " + short_script, err), 0) << err;
+    ASSERT_EQ(
+        view(k_assets + "cuboctahedron.glb --size 64x64 --frame-budget 5 --frames 100 --script " + short_script, err),
+        0)
+        << err;
     int frames = exit_counts(err).first;
     EXPECT_GE(frames, 3) << err;
     EXPECT_LE(frames, 5) << err;
@@ -374,7 +398,8 @@ TEST(Viewer, MemoryStaysBoundedWhileTheLightMoves) {
     std::string dir = test::make_temp_dir("viewer-memory");
     // About two minutes of frames with the light dragged back and forth (each move restarts the accumulation).
     std::string text = "frames 20\n";
-    for (int i = 0; i < 300; ++i) text += (i % 20 < 10 ? "light-drag 4 1\n" : "light-drag -4 -1\n") + std::string("frames 2\n");
+    for (int i = 0; i < 300; ++i)
+        text += (i % 20 < 10 ? "light-drag 4 1\n" : "light-drag -4 -1\n") + std::string("frames 2\n");
     std::string script = write_script(dir, text);
     std::string log = dir + "/rss.txt";
     // Sample the viewer's resident set size once a second while it runs.
@@ -396,4 +421,4 @@ TEST(Viewer, MemoryStaysBoundedWhileTheLightMoves) {
     EXPECT_LT(late - early, 16 * 1024.0) << "RSS grew from " << early << " kB to " << late << " kB";
 }
 
-} // namespace snell
+}  // namespace snell

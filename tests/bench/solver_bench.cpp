@@ -43,8 +43,8 @@ std::vector<Query> receivers(const Scene& scene, const solver::BoundaryMesh& mes
     }
     Rng rng(seed, 3, 11);
     std::vector<Query> out;
-    const glm::dvec3 light = scene.lights.empty() ? mesh.bound_center + glm::dvec3(0, 0, 4 * mesh.bound_radius)
-                                                  : scene.lights[0].position;
+    const glm::dvec3 light =
+        scene.lights.empty() ? mesh.bound_center + glm::dvec3(0, 0, 4 * mesh.bound_radius) : scene.lights[0].position;
     while (int(out.size()) < n) {
         glm::dvec3 p(lo.x + (hi.x - lo.x) * rng.next_double(), lo.y + (hi.y - lo.y) * rng.next_double(),
                      lo.z + (hi.z - lo.z) * rng.next_double());
@@ -53,12 +53,13 @@ std::vector<Query> receivers(const Scene& scene, const solver::BoundaryMesh& mes
     return out;
 }
 
-} // namespace
+}  // namespace
 
 int main(int argc, char** argv) {
     if (argc < 2) {
-        std::fprintf(stderr, "usage: snell_solver_bench SCENE [--receivers N] [--reps K] [--seed S] [--oracle guaranteed] "
-                             "[--dump FILE | --compare FILE]\n");
+        std::fprintf(stderr,
+                     "usage: snell_solver_bench SCENE [--receivers N] [--reps K] [--seed S] [--oracle guaranteed] "
+                     "[--dump FILE | --compare FILE]\n");
         return 2;
     }
     int n = 2000, reps = 3;
@@ -108,18 +109,20 @@ int main(int argc, char** argv) {
         stats = s, found = f;
     }
     const double q = double(stats.queries);
-    std::printf("%s: %.0f queries, best of %d: %.3f s CPU, %.2f us/query (boundary build %.3f s)\n", argv[1], q, reps, best,
-                1e6 * best / q, build_seconds);
-    std::printf("  per receiver: nodes %.2f (culled side %.2f crit %.2f spindle %.2f hcone %.2f), triangles %.2f (culled "
-                "plane %.2f hcone %.2f spindle %.2f crit %.2f), solved %.3f (excluded %.3f), GN runs %.3f (iter %.2f, failed %.3f), "
-                "subdiv %.3f (children excluded %.3f), krawczyk %.2f, roots %.4f, dup %.3f\n",
-                stats.nodes_visited / q, stats.nodes_culled[0] / q, stats.nodes_culled[1] / q, stats.nodes_culled[2] / q,
-                stats.nodes_culled[3] / q, stats.triangles_tested / q, stats.triangles_culled[0] / q,
-                stats.triangles_culled[1] / q, stats.triangles_culled[2] / q, stats.triangles_culled[3] / q,
-                stats.triangles_solved / q, stats.triangles_excluded / q, stats.gauss_newton_runs / q, stats.gauss_newton_iterations / q,
-                stats.gauss_newton_failures / q, stats.subdivisions / q, stats.subtriangles_excluded / q, stats.krawczyk_tests / q, stats.roots / q,
-                stats.duplicates_merged / q);
-    std::printf("  root overflows %llu, uncertified %llu\n", (unsigned long long)stats.root_overflows, (unsigned long long)stats.uncertified_roots);
+    std::printf("%s: %.0f queries, best of %d: %.3f s CPU, %.2f us/query (boundary build %.3f s)\n", argv[1], q, reps,
+                best, 1e6 * best / q, build_seconds);
+    std::printf(
+        "  per receiver: nodes %.2f (culled side %.2f crit %.2f spindle %.2f hcone %.2f), triangles %.2f (culled "
+        "plane %.2f hcone %.2f spindle %.2f crit %.2f), solved %.3f (excluded %.3f), GN runs %.3f (iter %.2f, failed %.3f), "
+        "subdiv %.3f (children excluded %.3f), krawczyk %.2f, roots %.4f, dup %.3f\n",
+        stats.nodes_visited / q, stats.nodes_culled[0] / q, stats.nodes_culled[1] / q, stats.nodes_culled[2] / q,
+        stats.nodes_culled[3] / q, stats.triangles_tested / q, stats.triangles_culled[0] / q,
+        stats.triangles_culled[1] / q, stats.triangles_culled[2] / q, stats.triangles_culled[3] / q,
+        stats.triangles_solved / q, stats.triangles_excluded / q, stats.gauss_newton_runs / q,
+        stats.gauss_newton_iterations / q, stats.gauss_newton_failures / q, stats.subdivisions / q,
+        stats.subtriangles_excluded / q, stats.krawczyk_tests / q, stats.roots / q, stats.duplicates_merged / q);
+    std::printf("  root overflows %llu, uncertified %llu\n", (unsigned long long)stats.root_overflows,
+                (unsigned long long)stats.uncertified_roots);
     if (!dump.empty()) {
         std::ofstream out(dump);
         out.precision(17);

@@ -27,8 +27,12 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     argv.push_back(nullptr);
     // A command shaped like `snell render`: flags, numbers, choices, sizes, vectors and positionals.
     Command cmd("fuzz", "SCENE [options]", "the fuzz target's command",
-                {{"--spp", "N", "samples"}, {"--size", "WxH", "size"}, {"--light", "X,Y,Z", "light"},
-                 {"--exposure", "EV", "exposure"}, {"--method", "NAME", "method"}, {"--out", "FILE", "output"},
+                {{"--spp", "N", "samples"},
+                 {"--size", "WxH", "size"},
+                 {"--light", "X,Y,Z", "light"},
+                 {"--exposure", "EV", "exposure"},
+                 {"--method", "NAME", "method"},
+                 {"--out", "FILE", "output"},
                  {"--quiet", "", "flag"}},
                 {"SCENE", "OTHER"}, 0, 2);
     try {

@@ -10,7 +10,7 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     static const snell::ImageFormat k_formats[3] = {snell::ImageFormat::exr, snell::ImageFormat::pfm,
-                                                     snell::ImageFormat::png};
+                                                    snell::ImageFormat::png};
     // Smaller than the command line's limits so every decode stays within libFuzzer's 2 GiB RSS limit:
     // 2^20 pixels are 12 MiB as float RGB and 16 MiB per tinyexr plane set of 4.
     snell::ImageReadLimits limits;

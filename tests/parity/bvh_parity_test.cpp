@@ -236,9 +236,9 @@ double f32_scale(const Ray& r, double t) { return 5.96e-8 * (glm::length(glm::dv
 //    between the ray and the triangle's normal: each side places the hit point within a few units of the plane, and
 //    along the ray that error grows as 1/|cos θ| (grazing rays; |cos θ| floored at 1e-3).
 // Measured on the 20 committed scenes (163,840 rays): the largest distance error on the same triangle is 16.3 units
-// (glass_tile's random rays; 9.5 for primary rays), so 64 leaves a factor 4; the 4 ties and 4 edge passes (all on flat_slab
-// and its twin) lie 0.10–0.33 units from an edge, and 64 units is still ~4e-6 of |o| + t, far below any geometric feature of the scenes
-// (the controls below show that a wrong id or a 1e-4 shift is not excused).
+// (glass_tile's random rays; 9.5 for primary rays), so 64 leaves a factor 4; the 4 ties and 4 edge passes (all on
+// flat_slab and its twin) lie 0.10–0.33 units from an edge, and 64 units is still ~4e-6 of |o| + t, far below any
+// geometric feature of the scenes (the controls below show that a wrong id or a 1e-4 shift is not excused).
 constexpr double k_tie = 64.0;
 constexpr double k_distance = 64.0;
 
@@ -319,8 +319,7 @@ Tally compare_closest(const SceneSetup& s, const std::vector<Ray>& rays, const s
             std::printf("    %s: o (%.8g, %.8g, %.8g) d (%.8g, %.8g, %.8g) [%g, %g]: GPU %s t %.9g id %u, Embree %s t "
                         "%.9g id %u\n",
                         why, r.o.x, r.o.y, r.o.z, r.d.x, r.d.y, r.d.z, r.t_min, r.t_max, g.hit ? "hit" : "miss", g.t,
-                        g.id,
-                        e.hit ? "hit" : "miss", e.t, e.triangle);
+                        g.id, e.hit ? "hit" : "miss", e.t, e.triangle);
     }
     return a;
 }
@@ -337,8 +336,8 @@ Tally compare_any(const SceneSetup& s, const std::vector<Ray>& rays, const std::
             continue;
         }
         // The triangle the hitting side found: the GPU reports its any hit; for Embree, its closest hit on the range.
-        uint32_t tri = gpu[i].hit ? gpu[i].id
-                                  : s.embree->intersect(glm::dvec3(r.o), glm::dvec3(r.d), r.t_min, r.t_max).triangle;
+        uint32_t tri =
+            gpu[i].hit ? gpu[i].id : s.embree->intersect(glm::dvec3(r.o), glm::dvec3(r.d), r.t_min, r.t_max).triangle;
         if (tri < s.scene.triangles.size() && edge_hit(s.scene, tri, r)) ++(gpu[i].hit ? a.embree_pass : a.gpu_pass);
         else ++a.hit_miss_unexplained;
     }
@@ -346,11 +345,11 @@ Tally compare_any(const SceneSetup& s, const std::vector<Ray>& rays, const std::
 }
 
 void print_tally(const char* what, const Tally& a) {
-    std::printf("    %-9s %5d rays: both hit %5d, both miss %5d, edge passes GPU %d Embree %d, hit/miss unexplained %d; ids "
-                "equal %d, ties %d, unexplained %d; distance unexplained %d, max |dt| %.1f f32 units (%.2e relative)\n",
-                what, a.rays, a.hit_both, a.miss_both, a.gpu_pass, a.embree_pass, a.hit_miss_unexplained, a.id_equal,
-                a.id_tie,
-                a.id_unexplained, a.distance_unexplained, a.max_distance_units, a.max_distance_rel);
+    std::printf(
+        "    %-9s %5d rays: both hit %5d, both miss %5d, edge passes GPU %d Embree %d, hit/miss unexplained %d; ids "
+        "equal %d, ties %d, unexplained %d; distance unexplained %d, max |dt| %.1f f32 units (%.2e relative)\n",
+        what, a.rays, a.hit_both, a.miss_both, a.gpu_pass, a.embree_pass, a.hit_miss_unexplained, a.id_equal, a.id_tie,
+        a.id_unexplained, a.distance_unexplained, a.max_distance_units, a.max_distance_rel);
 }
 
 /// The GPU traversal's own health: no stack overflow, no budget hit, and no SIMD group that lavapipe could have cut.
@@ -365,15 +364,32 @@ void expect_traversal_complete(BvhRunner& runner, const char* scene) {
 }
 
 const char* const k_scenes[] = {
-    "amber", "bumpy_sphere", "bumpy_sphere_sphere_light", "cuboctahedron", "cuboctahedron_sphere_light", "flat_slab",
-    "flat_slab_sphere_light", "glass_mosaic", "glass_tile", "glass_tile_sphere_light", "index_matched_box",
-    "index_matched_box_sphere_light", "pool", "pool_sphere_light", "pool_sun", "sphere_1280",
-    "sphere_1280_sphere_light", "sphere_20480", "sphere_80", "teapot", "teapot_sphere_light",
+    "amber",
+    "bumpy_sphere",
+    "bumpy_sphere_sphere_light",
+    "cuboctahedron",
+    "cuboctahedron_sphere_light",
+    "flat_slab",
+    "flat_slab_sphere_light",
+    "glass_mosaic",
+    "glass_tile",
+    "glass_tile_sphere_light",
+    "index_matched_box",
+    "index_matched_box_sphere_light",
+    "pool",
+    "pool_sphere_light",
+    "pool_sun",
+    "sphere_1280",
+    "sphere_1280_sphere_light",
+    "sphere_20480",
+    "sphere_80",
+    "teapot",
+    "teapot_sphere_light",
 };
 
 class BvhParity : public ::testing::TestWithParam<const char*> {};
 
-} // namespace
+}  // namespace
 
 TEST(BvhParityScenes, ListIsEveryCommittedScene) {
     std::vector<std::string> on_disk, listed(std::begin(k_scenes), std::end(k_scenes));
@@ -427,7 +443,7 @@ Tally closest_with(const SceneSetup& s, const gpu::GpuSceneData& data, const std
     return compare_closest(s, rays, runner.run(gpu_rays, false), false);
 }
 
-} // namespace
+}  // namespace
 
 TEST(BvhParityControl, CorruptedNodeBoundIsCaught) {
     SNELL_PARITY_REQUIRE_VULKAN();
@@ -473,4 +489,4 @@ TEST(BvhParityControl, ShiftedRaysAreCaught) {
 INSTANTIATE_TEST_SUITE_P(EveryCommittedScene, BvhParity, ::testing::ValuesIn(k_scenes),
                          [](const ::testing::TestParamInfo<const char*>& i) { return std::string(i.param); });
 
-} // namespace snell
+}  // namespace snell

@@ -86,9 +86,9 @@ struct Agreement {
     uint64_t cpu_root_overflows = 0;                ///< roots the CPU's full list (k_max_connections) could not take
     double worst_p = 0, worst_d = 0, worst_t = 0;
     uint32_t max_loop = 0, budget_hits = 0;
-    uint32_t max_consumed = 0;    ///< largest share of lavapipe's limit measured by the probe (serial runs)
-    std::vector<uint32_t> loops;  ///< g_loop per receiver
-    std::vector<double> d_errors; ///< |ΔD|/D per matched root
+    uint32_t max_consumed = 0;      ///< largest share of lavapipe's limit measured by the probe (serial runs)
+    std::vector<uint32_t> loops;    ///< g_loop per receiver
+    std::vector<double> d_errors;   ///< |ΔD|/D per matched root
     int accounting_violations = 0;  ///< receivers whose measured consumption exceeded g_loop + the harness's own
     std::vector<std::vector<glm::dvec3>> roots;  ///< the f32 roots per receiver (to compare runs)
 };
@@ -96,7 +96,8 @@ struct Agreement {
 /// The shader's list: SNELL_MAX_CONNECTIONS connections per receiver (the CPU's k_max_connections, the same constant).
 constexpr uint32_t k_gpu_max_connections = gpu_layout::SNELL_MAX_CONNECTIONS;
 static_assert(k_gpu_max_connections == solver::k_max_connections, "one root cap for both back ends");
-constexpr uint32_t k_connect_stride = 1 + 4 * k_gpu_max_connections + 1;  // header, the connections' 4 slots each, the probe slot
+constexpr uint32_t k_connect_stride =
+    1 + 4 * k_gpu_max_connections + 1;  // header, the connections' 4 slots each, the probe slot
 
 /// lavapipe's limit consumed by the parity shader around a case that runs no loop (the rng mode): the masked passes
 /// through every other mode's loop sites. A case's consumption is bounded by its g_loop plus this.
@@ -116,8 +117,8 @@ struct Query {
 };
 
 /// The receivers and lights of a scene's case, each added to `cases` as well.
-std::vector<Query> draw_queries(const SceneCase& sc, const Scene& scene, const std::vector<solver::BoundaryMesh>& meshes,
-                                ParityCases& cases) {
+std::vector<Query> draw_queries(const SceneCase& sc, const Scene& scene,
+                                const std::vector<solver::BoundaryMesh>& meshes, ParityCases& cases) {
     Rng rng(808, 0, 0);
     std::vector<Query> queries;
     for (uint32_t mi = 0; mi < meshes.size(); ++mi) {
@@ -194,7 +195,8 @@ void compare_receiver(const Query& q, const solver::BoundaryMesh& mesh, const te
     for (const GpuConnection& g : gpu) a.roots.back().push_back(g.p);
     ++a.receivers;
     a.cpu_roots += int(cpu.size()), a.gpu_roots += int(gpu.size());
-    a.most_cpu_roots = std::max(a.most_cpu_roots, cpu.size()), a.most_gpu_roots = std::max(a.most_gpu_roots, gpu.size());
+    a.most_cpu_roots = std::max(a.most_cpu_roots, cpu.size()),
+    a.most_gpu_roots = std::max(a.most_gpu_roots, gpu.size());
     a.cpu_root_overflows += stats.root_overflows;
     // A match: within 1e-4·S. The f32 Gauss–Newton stops at |F| ≲ 1e-5, which pins P to ~1e-5·d_V/σ (σ the
     // curvature-and-distance factor of J, O(1) on these meshes), and P's coordinates carry ~1e-7·|P|.
@@ -235,8 +237,7 @@ void compare_receiver(const Query& q, const solver::BoundaryMesh& mesh, const te
     bool grazing = false, edge = false, fold = false, close = false;
     auto classify = [&](const glm::dvec3& p, double cos_l, double d_v, uint32_t tri, bool gpu_tri) {
         grazing |= cos_l < 0.05;
-        const solver::SolverTriangle& t =
-            gpu_tri ? test::cpu_triangle(data.triangles[tri]) : mesh.triangles[tri];
+        const solver::SolverTriangle& t = gpu_tri ? test::cpu_triangle(data.triangles[tri]) : mesh.triangles[tri];
         double beta = std::max(1e-5 * mesh.scale, 1e-4 * d_v);
         edge |= std::abs(edge_distance(t, p)) < 2 * beta;
         close |= d_v < 1e-2 * mesh.scale;
@@ -260,8 +261,8 @@ void compare_receiver(const Query& q, const solver::BoundaryMesh& mesh, const te
     else if (close || q.close) ++a.close;
     else {
         ++a.unexplained;
-        std::printf("    unexplained: V (%.7g, %.7g, %.7g) L (%.7g, %.7g, %.7g): f64 %zu roots, f32 %zu\n", q.v.x, q.v.y, q.v.z,
-                    q.l.x, q.l.y, q.l.z, cpu.size(), gpu.size());
+        std::printf("    unexplained: V (%.7g, %.7g, %.7g) L (%.7g, %.7g, %.7g): f64 %zu roots, f32 %zu\n", q.v.x,
+                    q.v.y, q.v.z, q.l.x, q.l.y, q.l.z, cpu.size(), gpu.size());
         for (const solver::Connection& c : cpu)
             std::printf("      f64 P (%.7g, %.7g, %.7g) cos_l %.3g tri %u\n", c.p.x, c.p.y, c.p.z, c.cos_l, c.triangle);
         for (const GpuConnection& g : gpu)
@@ -271,17 +272,19 @@ void compare_receiver(const Query& q, const solver::BoundaryMesh& mesh, const te
 
 /// Prints a scene's agreement and sets its |ΔD|/D 99th percentile.
 void summarize(const SceneCase& sc, bool serial, uint32_t base, Agreement& a) {
-    std::printf("  %-28s %5d receivers: agree %5d (%.2f%%); exceptions: grazing %d, edge band %d, fold %d, close to the "
-                "boundary %d, root overflow %d (counted %u), unexplained %d\n",
-                (std::string(sc.file) + (sc.int_ior > 0 ? " (bubble)" : "") + (sc.at_infinity ? " (sun)" : "")).c_str(),
-                a.receivers, a.agree,
-                100.0 * a.agree / std::max(1, a.receivers), a.grazing, a.edge, a.fold, a.close, a.overflow, a.root_overflows,
-                a.unexplained);
-    std::printf("  %-28s roots f64 %d, f32 %d (at most %zu and %zu per receiver); worst matched |ΔP|/S %.2e, |ΔD|/D %.2e, |ΔT| %.2e; max g_loop %u, budget hits %u",
-                "", a.cpu_roots, a.gpu_roots, a.most_cpu_roots, a.most_gpu_roots, a.worst_p, a.worst_d, a.worst_t, a.max_loop,
-                a.budget_hits);
-    if (serial) std::printf("; lavapipe limit consumed at most %u (harness %u), accounting violations %d", a.max_consumed, base,
-                            a.accounting_violations);
+    std::printf(
+        "  %-28s %5d receivers: agree %5d (%.2f%%); exceptions: grazing %d, edge band %d, fold %d, close to the "
+        "boundary %d, root overflow %d (counted %u), unexplained %d\n",
+        (std::string(sc.file) + (sc.int_ior > 0 ? " (bubble)" : "") + (sc.at_infinity ? " (sun)" : "")).c_str(),
+        a.receivers, a.agree, 100.0 * a.agree / std::max(1, a.receivers), a.grazing, a.edge, a.fold, a.close,
+        a.overflow, a.root_overflows, a.unexplained);
+    std::printf(
+        "  %-28s roots f64 %d, f32 %d (at most %zu and %zu per receiver); worst matched |ΔP|/S %.2e, |ΔD|/D %.2e, |ΔT| %.2e; max g_loop %u, budget hits %u",
+        "", a.cpu_roots, a.gpu_roots, a.most_cpu_roots, a.most_gpu_roots, a.worst_p, a.worst_d, a.worst_t, a.max_loop,
+        a.budget_hits);
+    if (serial)
+        std::printf("; lavapipe limit consumed at most %u (harness %u), accounting violations %d", a.max_consumed, base,
+                    a.accounting_violations);
     std::printf("\n");
     std::vector<uint32_t> loops = a.loops;
     std::sort(loops.begin(), loops.end());
@@ -289,8 +292,8 @@ void summarize(const SceneCase& sc, bool serial, uint32_t base, Agreement& a) {
     std::sort(de.begin(), de.end());
     if (!de.empty()) a.d_error_p99 = de[de.size() * 99 / 100];
     if (!loops.empty() && !de.empty())
-        std::printf("  %-28s g_loop median %u, 99th percentile %u, max %u; |ΔD|/D median %.1e, 99th percentile %.1e\n", "",
-                    loops[loops.size() / 2], loops[loops.size() * 99 / 100], loops.back(), de[de.size() / 2],
+        std::printf("  %-28s g_loop median %u, 99th percentile %u, max %u; |ΔD|/D median %.1e, 99th percentile %.1e\n",
+                    "", loops[loops.size() / 2], loops[loops.size() * 99 / 100], loops.back(), de[de.size() / 2],
                     de[de.size() * 99 / 100]);
 }
 
@@ -323,7 +326,7 @@ Agreement compare_scene(const SceneCase& sc, bool serial) {
     return a;
 }
 
-} // namespace
+}  // namespace
 
 TEST(SolverData, FlattensMeshesWithOffsetsAndConservativeBounds) {
     Scene scene = load_scene(std::string(SNELL_SOURCE_DIR) + "/assets/glass_tile.glb");
@@ -424,18 +427,19 @@ TEST(ConnectParity, CommittedMeshesAgreePerReceiver) {
         // T at matched roots: measured ≤ 2.4e-4, from roots 1e-5·S apart where T is steep (near grazing).
         EXPECT_LT(a.worst_t, 1e-3) << sc.file;
     }
-    std::printf("  total %d receivers, agree %d (%.2f%%), largest g_loop %u and largest consumption %u of lavapipe's 65535 "
-                "(budget %u)\n",
-                total.receivers, total.agree, 100.0 * total.agree / total.receivers, total.max_loop, total.max_consumed,
-                gpu_layout::SNELL_LOOP_BUDGET);
+    std::printf(
+        "  total %d receivers, agree %d (%.2f%%), largest g_loop %u and largest consumption %u of lavapipe's 65535 "
+        "(budget %u)\n",
+        total.receivers, total.agree, 100.0 * total.agree / total.receivers, total.max_loop, total.max_consumed,
+        gpu_layout::SNELL_LOOP_BUDGET);
     // The loop budget: the largest per-invocation loop count stays below SNELL_LOOP_BUDGET.
     EXPECT_LT(total.max_loop, gpu_layout::SNELL_LOOP_BUDGET);
     EXPECT_LT(total.max_consumed, 65535u);
 }
 
 /// The GPU's connections of one receiver on `runner` (the connect mode), as (P, triangle).
-std::vector<std::pair<glm::dvec3, uint32_t>> gpu_roots_of(test::ParityRunner& runner, uint32_t medium, const glm::dvec3& v,
-                                                          const glm::dvec3& l) {
+std::vector<std::pair<glm::dvec3, uint32_t>> gpu_roots_of(test::ParityRunner& runner, uint32_t medium,
+                                                          const glm::dvec3& v, const glm::dvec3& l) {
     ParityCases cases;
     size_t c = cases.add();
     cases.f(c, 0, glm::vec4(glm::vec3(v), 0.0f));
@@ -499,8 +503,9 @@ TEST(ConnectParity, SimdGroupsShareTheLoopLimit) {
         Agreement wide = compare_scene(sc, false), serial = compare_scene(sc, true);
         int differ = 0;
         for (size_t i = 0; i < wide.roots.size(); ++i) differ += wide.roots[i] != serial.roots[i];
-        std::printf("  %-28s receivers whose roots differ between workgroups of 64 and 1: %d of %d (largest g_loop %u)\n",
-                    sc.file, differ, wide.receivers, serial.max_loop);
+        std::printf(
+            "  %-28s receivers whose roots differ between workgroups of 64 and 1: %d of %d (largest g_loop %u)\n",
+            sc.file, differ, wide.receivers, serial.max_loop);
         // 8 lanes at the scene's largest g_loop fit in the limit: no silent truncation can occur.
         if (8u * serial.max_loop < 65535u) {
             EXPECT_EQ(differ, 0) << sc.file;
@@ -508,4 +513,4 @@ TEST(ConnectParity, SimdGroupsShareTheLoopLimit) {
     }
 }
 
-} // namespace snell
+}  // namespace snell

@@ -1,7 +1,7 @@
 // Parity of the leaf-math twins on the Vulkan device (lavapipe here): optics (Fresnel at a connection and at a
-// dielectric, a thin pane's split) and phase (Henyey–Greenstein) against core/optics.h and core/phase.h in f64 on the same f32 inputs,
-// and the rng (PCG4D, the unit float, the Sobol stream) bit for bit against core/rng.h. The solver twins are in
-// solver_parity_test.cpp; each tolerance is argued as there.
+// dielectric, a thin pane's split) and phase (Henyey–Greenstein) against core/optics.h and core/phase.h in f64 on the
+// same f32 inputs, and the rng (PCG4D, the unit float, the Sobol stream) bit for bit against core/rng.h. The solver
+// twins are in solver_parity_test.cpp; each tolerance is argued as there.
 #include "core/optics.h"
 #include "core/phase.h"
 #include "core/rng.h"
@@ -21,9 +21,9 @@ namespace snell {
 namespace {
 
 using gpu_layout::GpuSolverTriangle;
-using test::round_f32;
 using test::ParityCases;
 using test::ParityMode;
+using test::round_f32;
 
 double uniform(Rng& rng, double a, double b) { return a + (b - a) * rng.next_double(); }
 
@@ -35,7 +35,7 @@ test::ParityRunner& runner_with(const std::vector<GpuSolverTriangle>& triangles)
     return r;
 }
 
-} // namespace
+}  // namespace
 
 TEST(SolverParity, FresnelAndPhaseMatch) {
     SNELL_PARITY_REQUIRE_VULKAN();
@@ -55,7 +55,8 @@ TEST(SolverParity, FresnelAndPhaseMatch) {
         if (sin_v >= 1) continue;
         double cos_v = round_f32(std::sqrt(1 - sin_v * sin_v));
         double g = round_f32(uniform(rng, -0.95, 0.95)), cos_s = round_f32(uniform(rng, -1, 1));
-        double cos_i = round_f32(uniform(rng, 0, 1)), n_i = round_f32(uniform(rng, 1, 2.5)), n_t = round_f32(uniform(rng, 1, 2.5));
+        double cos_i = round_f32(uniform(rng, 0, 1)), n_i = round_f32(uniform(rng, 1, 2.5)),
+               n_t = round_f32(uniform(rng, 1, 2.5));
         // A thin pane met from either side (cos to its normal of either sign), glass up to diamond's index.
         double pane_cos = round_f32(uniform(pane_rng, -1, 1)), pane_ior = round_f32(uniform(pane_rng, 1, 2.5));
         double pane_t = round_f32(uniform(pane_rng, 0, 1));
@@ -70,7 +71,8 @@ TEST(SolverParity, FresnelAndPhaseMatch) {
         c.pane = pane_split(pane_cos, pane_ior, pane_t);
         cpu.push_back(c);
     }
-    test::ParityResults res = runner_with({gpu::to_gpu_triangle(test::plane_triangle(false))}).run(ParityMode::optics, cases, 8);
+    test::ParityResults res =
+        runner_with({gpu::to_gpu_triangle(test::plane_triangle(false))}).run(ParityMode::optics, cases, 8);
     double e_t = 0, e_fr = 0, e_cos = 0, e_hg = 0, e_pane = 0;
     for (size_t i = 0; i < cpu.size(); ++i) {
         glm::vec4 g = res.f(i, 0);
@@ -112,7 +114,8 @@ TEST(SolverParity, Pcg4dAndUnitFloatAreBitExact) {
         inputs.push_back(glm::uvec4(x, y, z, w));
     }
     for (const glm::uvec4& v : inputs) cases.u(cases.add(), 0, v);
-    test::ParityResults res = runner_with({gpu::to_gpu_triangle(test::plane_triangle(false))}).run(ParityMode::rng, cases, 8);
+    test::ParityResults res =
+        runner_with({gpu::to_gpu_triangle(test::plane_triangle(false))}).run(ParityMode::rng, cases, 8);
     int mismatches = 0;
     for (size_t i = 0; i < inputs.size(); ++i) {
         glm::uvec4 h = pcg4d(inputs[i]);
@@ -142,7 +145,8 @@ TEST(SolverParity, SobolStreamIsBitExact) {
         size_t c = cases.add();
         cases.u(c, 1, k);
     }
-    test::ParityResults res = runner_with({gpu::to_gpu_triangle(test::plane_triangle(false))}).run(ParityMode::rng, cases, 8);
+    test::ParityResults res =
+        runner_with({gpu::to_gpu_triangle(test::plane_triangle(false))}).run(ParityMode::rng, cases, 8);
     int mismatches = 0;
     for (size_t i = 0; i < keys.size(); ++i) {
         Rng cpu(keys[i].x, keys[i].y, keys[i].z, Sampler::sobol);
@@ -152,4 +156,4 @@ TEST(SolverParity, SobolStreamIsBitExact) {
     EXPECT_EQ(mismatches, 0);
 }
 
-} // namespace snell
+}  // namespace snell

@@ -35,7 +35,7 @@ glm::uvec4 bits(const glm::vec4& v) {
     return u;
 }
 
-} // namespace
+}  // namespace
 
 gpu::Context* parity_context(std::string* why) {
     ContextHolder& h = holder();
@@ -67,15 +67,17 @@ glm::vec4 ParityResults::f(size_t c, int slot) const {
 }
 
 ParityRunner::ParityRunner(gpu::Context& ctx, uint32_t local_size, bool f64)
-    : m_ctx(ctx), m_local_size(local_size), m_f64(f64), m_dummy(ctx, 16), m_nodes(ctx, sizeof(GpuPnNode)), m_triangles(ctx, sizeof(GpuSolverTriangle)),
-      m_media(ctx, sizeof(GpuMedium)), m_counters(ctx, SNELL_COUNTER_COUNT * sizeof(uint32_t)) {
+    : m_ctx(ctx), m_local_size(local_size), m_f64(f64), m_dummy(ctx, 16), m_nodes(ctx, sizeof(GpuPnNode)),
+      m_triangles(ctx, sizeof(GpuSolverTriangle)), m_media(ctx, sizeof(GpuMedium)),
+      m_counters(ctx, SNELL_COUNTER_COUNT * sizeof(uint32_t)) {
     // Every solver feature on: the parity shader exercises all code paths.
-    std::vector<gpu::SpecConstant> spec = {{SNELL_SPEC_SHADING, 1u}, {SNELL_SPEC_FLAT, 1u}, {SNELL_SPEC_INDEX_MATCHED, 1u},
-                                           {100u, local_size}};
+    std::vector<gpu::SpecConstant> spec = {
+        {SNELL_SPEC_SHADING, 1u}, {SNELL_SPEC_FLAT, 1u}, {SNELL_SPEC_INDEX_MATCHED, 1u}, {100u, local_size}};
     if (f64 && !ctx.float64_enabled()) throw Error("parity_solver_f64 needs shaderFloat64, which this device lacks");
     const uint32_t* code = f64 ? spirv::parity_solver_f64.data : spirv::parity_solver.data;
     const size_t words = f64 ? spirv::parity_solver_f64.size : spirv::parity_solver.size;
-    m_pipeline = std::make_unique<gpu::ComputePipeline>(ctx, code, words, SNELL_BINDING_COUNT, uint32_t(sizeof(glm::uvec4)), spec);
+    m_pipeline = std::make_unique<gpu::ComputePipeline>(ctx, code, words, SNELL_BINDING_COUNT,
+                                                        uint32_t(sizeof(glm::uvec4)), spec);
     m_dummy.fill_zero();
     m_counters.fill_zero();
 }
@@ -91,7 +93,8 @@ void ParityRunner::set_solver_data(const std::vector<GpuPnNode>& nodes, const st
     upload(m_media, media.data(), media.size() * sizeof(GpuMedium));
 }
 
-ParityResults ParityRunner::run(ParityMode mode, const ParityCases& cases, uint32_t stride, uint32_t chunk, bool probe) {
+ParityResults ParityRunner::run(ParityMode mode, const ParityCases& cases, uint32_t stride, uint32_t chunk,
+                                bool probe) {
     ParityResults out;
     out.stride = stride;
     const uint32_t n = uint32_t(cases.count());
@@ -171,4 +174,4 @@ solver::SolverTriangle cpu_triangle(const GpuSolverTriangle& g) {
     return t;
 }
 
-} // namespace snell::test
+}  // namespace snell::test

@@ -26,22 +26,32 @@ gpu::Context* parity_context(std::string* why = nullptr);
 /// Ends the calling test when the context could not be made: a skip where this machine has no Vulkan at all
 /// and SNELL_REQUIRE_VULKAN is not 1, a failure otherwise (a missing validation layer, a device that does not
 /// open).
-#define SNELL_PARITY_REQUIRE_VULKAN()                                                 \
-    do {                                                                             \
-        std::string why_;                                                            \
-        if (!snell::test::parity_context(&why_)) SNELL_VULKAN_UNAVAILABLE(why_);     \
+#define SNELL_PARITY_REQUIRE_VULKAN()                                            \
+    do {                                                                         \
+        std::string why_;                                                        \
+        if (!snell::test::parity_context(&why_)) SNELL_VULKAN_UNAVAILABLE(why_); \
     } while (0)
 
 /// The modes of shaders/parity_solver.comp.
 enum class ParityMode : uint32_t {
-    cull = 0, flat = 1, residual = 2, gauss_newton = 3, solve_triangle = 4, effective_distance = 5, optics = 6, rng = 7,
+    cull = 0,
+    flat = 1,
+    residual = 2,
+    gauss_newton = 3,
+    solve_triangle = 4,
+    effective_distance = 5,
+    optics = 6,
+    rng = 7,
     connect = 8,
 };
 
 /// Cases of 8 uvec4 each (floats stored as bits), the input layout of parity_solver.comp.
 class ParityCases {
 public:
-    size_t add() { m_words.resize(m_words.size() + 8, glm::uvec4(0u)); return count() - 1; }
+    size_t add() {
+        m_words.resize(m_words.size() + 8, glm::uvec4(0u));
+        return count() - 1;
+    }
     void f(size_t c, int slot, const glm::vec4& v);
     void u(size_t c, int slot, const glm::uvec4& v) { m_words[8 * c + size_t(slot)] = v; }
     size_t count() const { return m_words.size() / 8; }
@@ -72,7 +82,8 @@ public:
                          const std::vector<gpu_layout::GpuMedium>& media);
     /// Runs every case in dispatches of at most `chunk` invocations (short, so no fence wait nears its timeout).
     /// With `probe`, the last slot of each case receives (g_loop, lavapipe's limit consumed): see parity_solver.comp.
-    ParityResults run(ParityMode mode, const ParityCases& cases, uint32_t stride, uint32_t chunk = 4096, bool probe = false);
+    ParityResults run(ParityMode mode, const ParityCases& cases, uint32_t stride, uint32_t chunk = 4096,
+                      bool probe = false);
     /// The counters (SNELL_COUNTER_*) accumulated since the last reset_counters().
     std::vector<uint32_t> counters();
     void reset_counters();
@@ -106,4 +117,4 @@ inline double round_f32(double x) {
 }
 inline glm::dvec3 round_f32(const glm::dvec3& v) { return {round_f32(v.x), round_f32(v.y), round_f32(v.z)}; }
 
-} // namespace snell::test
+}  // namespace snell::test

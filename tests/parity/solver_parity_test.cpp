@@ -29,9 +29,9 @@ namespace snell {
 namespace {
 
 using gpu_layout::GpuSolverTriangle;
-using test::round_f32;
 using test::ParityCases;
 using test::ParityMode;
+using test::round_f32;
 
 /// One single-triangle configuration as both twins see it.
 struct Config {
@@ -40,13 +40,13 @@ struct Config {
     std::string kind;
 };
 
-constexpr double k_scale = 2.0;                  // S of the unit-size configurations (random_shading_config)
-const double k_eps_len = round_f32(1e-5 * k_scale);    // ε_len of the f32 column, given to both twins
+constexpr double k_scale = 2.0;                      // S of the unit-size configurations (random_shading_config)
+const double k_eps_len = round_f32(1e-5 * k_scale);  // ε_len of the f32 column, given to both twins
 
 double uniform(Rng& rng, double a, double b) { return a + (b - a) * rng.next_double(); }
 
-Config finish(const solver::SolverTriangle& t, const glm::dvec3& v, const glm::dvec3& l, double eta, const std::string& kind,
-              std::vector<GpuSolverTriangle>& gpu) {
+Config finish(const solver::SolverTriangle& t, const glm::dvec3& v, const glm::dvec3& l, double eta,
+              const std::string& kind, std::vector<GpuSolverTriangle>& gpu) {
     Config c;
     gpu.push_back(gpu::to_gpu_triangle(t));
     c.t = test::cpu_triangle(gpu.back());
@@ -67,8 +67,8 @@ std::vector<Config> shading_configs(int per_kind, std::vector<GpuSolverTriangle>
         bool grazing;
     };
     const Kind kinds[] = {
-        {"random", 1.5, 0.1, 1.0, 0.05, 3.0, false},   {"bubble", 0.75, 0.1, 1.0, 0.05, 3.0, false},
-        {"diamond", 2.42, 0.1, 1.0, 0.05, 3.0, false}, {"eta_near_one", 1.01, 0.1, 0.5, 0.05, 3.0, false},
+        {"random", 1.5, 0.1, 1.0, 0.05, 3.0, false},    {"bubble", 0.75, 0.1, 1.0, 0.05, 3.0, false},
+        {"diamond", 2.42, 0.1, 1.0, 0.05, 3.0, false},  {"eta_near_one", 1.01, 0.1, 0.5, 0.05, 3.0, false},
         {"v_close", 1.5, 0.1, 1.0, 0.002, 0.05, false}, {"mild", 1.5, 0.01, 0.15, 0.05, 3.0, false},
         {"grazing", 1.5, 0.05, 0.3, 0.05, 3.0, true},
     };
@@ -78,7 +78,8 @@ std::vector<Config> shading_configs(int per_kind, std::vector<GpuSolverTriangle>
             glm::dvec3 l = s.q.l;
             if (k.grazing) {  // the light 80°–89.5° from the facet normal: θ_L → 90°, θ_V → θ_c
                 glm::dvec3 target = 0.5 * (s.t.p0 + s.t.p1);
-                double th = uniform(rng, 80.0, 89.5) * k_pi / 180, ph = uniform(rng, 0, 2 * k_pi), d = uniform(rng, 1, 10);
+                double th = uniform(rng, 80.0, 89.5) * k_pi / 180, ph = uniform(rng, 0, 2 * k_pi),
+                       d = uniform(rng, 1, 10);
                 l = target + d * glm::dvec3(std::sin(th) * std::cos(ph), std::sin(th) * std::sin(ph), std::cos(th));
             }
             out.push_back(finish(s.t, s.q.v, l, k.eta, k.name, gpu));
@@ -91,7 +92,8 @@ std::vector<Config> shading_configs(int per_kind, std::vector<GpuSolverTriangle>
 std::vector<Config> flat_configs(int per_kind, std::vector<GpuSolverTriangle>& gpu) {
     Rng rng(202, 0, 0);
     std::vector<Config> out;
-    const char* kinds[] = {"random", "bubble", "diamond", "normal_incidence", "v_on_plane", "v_above", "l_on_plane", "grazing", "far"};
+    const char* kinds[] = {"random",     "bubble",  "diamond", "normal_incidence", "v_on_plane", "v_above",
+                           "l_on_plane", "grazing", "far"};
     for (const char* kind : kinds)
         for (int i = 0; i < per_kind; ++i) {
             std::string k = kind;
@@ -105,7 +107,8 @@ std::vector<Config> flat_configs(int per_kind, std::vector<GpuSolverTriangle>& g
             // Tilt the plane so that N_g is not an axis (f32 rounding of every coordinate matters).
             glm::dvec3 axis = glm::normalize(xy(-1, 1, -1, 1, 3.0));
             auto tilt = [&](const glm::dvec3& p) {
-                glm::dvec3 z(0, 0, 1), x = glm::normalize(glm::cross(axis, glm::dvec3(0, 1, 0))), y = glm::cross(axis, x);
+                glm::dvec3 z(0, 0, 1), x = glm::normalize(glm::cross(axis, glm::dvec3(0, 1, 0))),
+                                       y = glm::cross(axis, x);
                 return glm::dvec3(5, -2, 1) + p.x * x + p.y * y + p.z * axis + 0.0 * z;
             };
             solver::SolverTriangle t = test::make_triangle(tilt(p0), tilt(p1), tilt(p2));
@@ -160,7 +163,7 @@ test::ParityRunner& runner_with(const std::vector<GpuSolverTriangle>& triangles)
     return r;
 }
 
-} // namespace
+}  // namespace
 
 namespace {
 
@@ -211,12 +214,16 @@ void cull_parity(bool at_infinity) {
         x.f = solver::make_cull_frame(v, l, eta, at_infinity);
         x.s = solver::view_sphere(x.f, c, r);
         const solver::SolverTriangle& t = tris[tri].t;
-        x.bits = (solver::cull_cone_sidedness(x.s, cone) ? 1u : 0u) | (solver::cull_critical_angle(x.f, x.s, cone) ? 2u : 0u) |
-                 (solver::cull_spindle_node(x.f, x.s, c, r) ? 4u : 0u) | (solver::cull_spindle_exact(x.f, c, r) ? 8u : 0u) |
+        x.bits = (solver::cull_cone_sidedness(x.s, cone) ? 1u : 0u) |
+                 (solver::cull_critical_angle(x.f, x.s, cone) ? 2u : 0u) |
+                 (solver::cull_spindle_node(x.f, x.s, c, r) ? 4u : 0u) |
+                 (solver::cull_spindle_exact(x.f, c, r) ? 8u : 0u) |
                  (solver::cull_half_vector_cone(x.f, x.s, cone) ? 16u : 0u) |
                  (solver::cull_plane_sidedness(x.f, t) ? 32u : 0u) | (x.s.contains ? 64u : 0u);
-        x.margin_plane = std::min(std::abs(glm::dot(at_infinity ? l : l - t.p0, t.ng)), std::abs(glm::dot(v - t.p0, t.ng)));
-        x.margin_contains = std::min(std::abs(glm::length(v - c) - r), at_infinity ? 1e300 : std::abs(glm::length(l - c) - r));
+        x.margin_plane =
+            std::min(std::abs(glm::dot(at_infinity ? l : l - t.p0, t.ng)), std::abs(glm::dot(v - t.p0, t.ng)));
+        x.margin_contains =
+            std::min(std::abs(glm::length(v - c) - r), at_infinity ? 1e300 : std::abs(glm::length(l - c) - r));
         cpu.push_back(x);
     }
     test::ParityResults res = runner_with(gpu).run(ParityMode::cull, cases, 8);
@@ -251,7 +258,8 @@ void cull_parity(bool at_infinity) {
                               std::abs(fr.y - f.spindle_r) / f.spindle_r, std::abs(fr.z - f.spindle_c) / f.spindle_r});
     }
     for (int b = 0; b < 5; ++b) {
-        std::printf("  %-16s culled by f64 %5d / %d, f32 only %d, f64 only %d\n", names[b], culled[b], n, gpu_only[b], cpu_only[b]);
+        std::printf("  %-16s culled by f64 %5d / %d, f32 only %d, f64 only %d\n", names[b], culled[b], n, gpu_only[b],
+                    cpu_only[b]);
         // The GPU's slack ε_ang = 1e-5 is 1e4 times the CPU's and covers f32 rounding: it never culls what f64 keeps.
         EXPECT_EQ(gpu_only[b], 0) << names[b] << " culled in f32 what the f64 reference keeps (non-conservative)";
         // The larger slack keeps only what lies within ε_ang of a threshold (1e-5 in cosine, 1e-5·ℓ in distance for
@@ -271,7 +279,7 @@ void cull_parity(bool at_infinity) {
     EXPECT_LT(frame_err, 1e-5);
 }
 
-} // namespace
+}  // namespace
 
 TEST(SolverParity, CullTestsAgreeAndNeverCullWhatTheReferenceKeeps) {
     SNELL_PARITY_REQUIRE_VULKAN();
@@ -372,8 +380,8 @@ TEST(SolverParity, ResidualAndJacobianMatch) {
         worst_j = std::max(worst_j, (glm::length(d3(res.f(i, 1)) - du) + glm::length(d3(res.f(i, 2)) - dv)) / jscale);
         worst_p = std::max(worst_p, glm::length(d3(res.f(i, 3)) - r.p));
     }
-    std::printf("  %zu evaluations: valid mismatches %d; worst |ΔF|/floor %.2f, |ΔJ|/|J| %.2e, |ΔP| %.2e\n", configs.size(),
-                valid_mismatch, worst_f, worst_j, worst_p);
+    std::printf("  %zu evaluations: valid mismatches %d; worst |ΔF|/floor %.2f, |ΔJ|/|J| %.2e, |ΔP| %.2e\n",
+                configs.size(), valid_mismatch, worst_f, worst_j, worst_p);
     EXPECT_EQ(valid_mismatch, 0);
     // Within 16 times the per-evaluation rounding floor: the factor residual_tolerance uses (measured 0.8).
     EXPECT_LT(worst_f, 16.0);
@@ -502,17 +510,19 @@ TEST(SolverParity, SolveTriangleFindsTheSameRoots) {
         for (const solver::Root& r : roots) explained |= near_edge(r.p);
         t.edge += explained;
         if (!explained)
-            std::printf("  unexplained (%s): f64 %zu roots, f32 %u; V (%g %g %g) L (%g %g %g)\n", c.kind.c_str(), roots.size(), n,
-                        c.q.v.x, c.q.v.y, c.q.v.z, c.q.l.x, c.q.l.y, c.q.l.z);
+            std::printf("  unexplained (%s): f64 %zu roots, f32 %u; V (%g %g %g) L (%g %g %g)\n", c.kind.c_str(),
+                        roots.size(), n, c.q.v.x, c.q.v.y, c.q.v.z, c.q.l.x, c.q.l.y, c.q.l.z);
     }
     int configs_total = 0, agree = 0, explained = 0;
     for (const auto& [kind, t] : by_kind) {
-        std::printf("  %-13s %4d configurations, %4d f64 roots, agree %4d, edge-band exceptions %d\n", kind.c_str(), t.configs,
-                    t.roots, t.agree, t.edge);
+        std::printf("  %-13s %4d configurations, %4d f64 roots, agree %4d, edge-band exceptions %d\n", kind.c_str(),
+                    t.configs, t.roots, t.agree, t.edge);
         configs_total += t.configs, agree += t.agree, explained += t.edge;
     }
-    std::printf("  worst matched |Δp| %.2e; largest g_loop of one solve %u, largest measured share of lavapipe's limit %u "
-                "(harness %u)\n", worst, max_loop, max_consumed, base);
+    std::printf(
+        "  worst matched |Δp| %.2e; largest g_loop of one solve %u, largest measured share of lavapipe's limit %u "
+        "(harness %u)\n",
+        worst, max_loop, max_consumed, base);
     EXPECT_GE(agree, int(0.99 * configs_total)) << "root sets differ on more than 1% of triangles";
     EXPECT_EQ(agree + explained, configs_total) << "unexplained root-set differences";
     EXPECT_LT(max_loop, gpu_layout::SNELL_LOOP_BUDGET);
@@ -539,7 +549,8 @@ TEST(SolverParity, EffectiveDistancesMatch) {
         // The ray differential at a root (inputs rounded to f32); the flat closed form on random legs and cosines.
         glm::dvec3 p = round_f32(roots[0].p);
         double d_v = round_f32(glm::length(c.q.v - p)), d_l = round_f32(glm::length(c.q.l - p));
-        glm::dvec3 w_v = round_f32((c.q.v - p) / glm::length(c.q.v - p)), w_l = round_f32((c.q.l - p) / glm::length(c.q.l - p));
+        glm::dvec3 w_v = round_f32((c.q.v - p) / glm::length(c.q.v - p)),
+                   w_l = round_f32((c.q.l - p) / glm::length(c.q.l - p));
         double fd_v = round_f32(uniform(rng, 0.01, 10)), fd_l = round_f32(uniform(rng, 0.01, 100));
         double cos_l = round_f32(uniform(rng, 0.01, 1)), eta = c.q.eta;
         double sin_v = std::sqrt(1 - cos_l * cos_l) / eta;
@@ -560,7 +571,8 @@ TEST(SolverParity, EffectiveDistancesMatch) {
         worst_flat = std::max(worst_flat, std::abs(g.x - cpu[i].flat) / cpu[i].flat);
         worst_ray = std::max(worst_ray, std::abs(g.y - cpu[i].ray) / cpu[i].ray);
     }
-    std::printf("  %zu cases: worst relative |ΔD| flat %.2e, ray differential %.2e\n", cpu.size(), worst_flat, worst_ray);
+    std::printf("  %zu cases: worst relative |ΔD| flat %.2e, ray differential %.2e\n", cpu.size(), worst_flat,
+                worst_ray);
     // Flat: a product of sums of positive terms, a handful of f32 roundings (measured ~2e-7).
     EXPECT_LT(worst_flat, 1e-6);
     // Ray differential: two differential rays of length ~d_L whose cross product cancels near caustics (D ≪
@@ -568,4 +580,4 @@ TEST(SolverParity, EffectiveDistancesMatch) {
     EXPECT_LT(worst_ray, 1e-3);
 }
 
-} // namespace snell
+}  // namespace snell

@@ -65,7 +65,7 @@ uint32_t dispatch_then_copy(gpu::Context& ctx, bool barrier) {
     return first;
 }
 
-} // namespace
+}  // namespace
 
 TEST(Validation, DeviceObjectLeakIsCountedAfterTheContextIsGone) {
     std::string why;
@@ -106,7 +106,8 @@ TEST(Validation, InstanceObjectLeakIsCountedAtInstanceDestruction) {
     ctx.reset();
     std::vector<std::string> messages = log->messages();
     // VUID-vkDestroyInstance-instance-00629, reported inside vkDestroyInstance.
-    EXPECT_EQ(count_containing(messages, "VkDebugUtilsMessengerEXT"), 1u) << (messages.empty() ? "no message" : messages[0]);
+    EXPECT_EQ(count_containing(messages, "VkDebugUtilsMessengerEXT"), 1u)
+        << (messages.empty() ? "no message" : messages[0]);
     EXPECT_EQ(count_containing(messages, "has not been destroyed"), messages.size());
     test::excuse_validation_messages(messages.size());
 }
@@ -124,7 +125,8 @@ TEST(Validation, SynchronisationValidationReportsAMissingBarrier) {
     dispatch_then_copy(*sync, false);
     sync.reset();
     std::vector<std::string> messages = log->messages();
-    EXPECT_EQ(count_containing(messages, "SYNC-HAZARD-READ-AFTER-WRITE"), 1u) << (messages.empty() ? "no message" : messages[0]);
+    EXPECT_EQ(count_containing(messages, "SYNC-HAZARD-READ-AFTER-WRITE"), 1u)
+        << (messages.empty() ? "no message" : messages[0]);
     EXPECT_EQ(count_containing(messages, "SYNC-HAZARD"), messages.size());
     test::excuse_validation_messages(messages.size());
 
@@ -163,4 +165,4 @@ TEST(Validation, EnvironmentVariableSelectsTheLayerAndSynchronisationValidation)
     }
 }
 
-} // namespace snell
+}  // namespace snell

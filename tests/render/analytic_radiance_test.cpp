@@ -51,15 +51,15 @@ Rendered render(const Scene& scene, int w, int h, uint32_t spp, uint32_t volume_
 }
 
 /// Per-pixel reference: the average over a 4×4 grid of film points of `radiance(ray direction)`.
-template <typename F>
-Image reference_image(const Scene& scene, int w, int h, F radiance) {
+template <typename F> Image reference_image(const Scene& scene, int w, int h, F radiance) {
     Image img(w, h);
     for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x) {
             dvec3 sum(0.0);
             for (int j = 0; j < 4; ++j)
                 for (int i = 0; i < 4; ++i)
-                    sum += radiance(scene.camera.ray_direction((x + (i + 0.5) / 4) / w, (y + (j + 0.5) / 4) / h, double(w) / h));
+                    sum += radiance(
+                        scene.camera.ray_direction((x + (i + 0.5) / 4) / w, (y + (j + 0.5) / 4) / h, double(w) / h));
             img.set(x, y, glm::vec3(sum / 16.0));
         }
     return img;
@@ -77,7 +77,7 @@ void expect_mean_matches(const Rendered& r, const Image& ref, const test::StatCo
 const VolumeEstimator k_estimators[] = {VolumeEstimator::sample, VolumeEstimator::integrate};
 const char* name_of(VolumeEstimator e) { return e == VolumeEstimator::sample ? "sample" : "integrate"; }
 
-} // namespace
+}  // namespace
 
 TEST(AnalyticRadiance, IndexMatchedBoxEqualsQuadratureOfSingleScattering) {
     // η = 1: no refraction, no Fresnel, no n² factors; L = ∫ Tr(0,s) σ_s p(θ) I exp(−σ_t ℓ_in) / d_L² ds, where
@@ -103,7 +103,8 @@ TEST(AnalyticRadiance, IndexMatchedBoxEqualsQuadratureOfSingleScattering) {
             ray_box(v, to_l / dist, box, a, b);
             double inside = std::min(b, dist);
             double phase = hg_phase(glm::dot(-to_l / dist, -d), m.g);
-            sum += exp3(-m.sigma_t() * s) * m.sigma_s * phase * light.intensity * exp3(-m.sigma_t() * inside) / (dist * dist);
+            sum += exp3(-m.sigma_t() * s) * m.sigma_s * phase * light.intensity * exp3(-m.sigma_t() * inside) /
+                   (dist * dist);
         }
         return sum * ((t1 - t0) / n);
     });
@@ -144,7 +145,7 @@ TEST(AnalyticRadiance, FlatSlabEqualsTheClosedFormConnection) {
         dvec3 foot(v.x, v.y, z_top), lfoot(light.position.x, light.position.y, z_top);
         double dist = glm::length(lfoot - foot);
         dvec3 dir = dist > 0 ? (lfoot - foot) / dist : dvec3(1, 0, 0);
-        double lo = 0, hi = dist;  // bisection on η sin θ_V − sin θ_L, increasing in x (method.md §3.2)
+        double lo = 0, hi = dist;       // bisection on η sin θ_V − sin θ_L, increasing in x (method.md §3.2)
         for (int k = 0; k < 60; ++k) {  // 2^-60 of the bracket: below double rounding
             double x = 0.5 * (lo + hi);
             double f = eta * x / std::hypot(x, h_v) - (dist - x) / std::hypot(dist - x, h_l);
@@ -163,7 +164,8 @@ TEST(AnalyticRadiance, FlatSlabEqualsTheClosedFormConnection) {
 
     // The deterministic eye chain between the two planes. Branches whose accumulated Fresnel weight falls below
     // 1e-5 are dropped: they change the image by less than 1e-5 relative, far below the render's noise.
-    std::function<dvec3(dvec3, dvec3, bool, int, double)> chain = [&](dvec3 o, dvec3 d, bool inside, int events, double weight) -> dvec3 {
+    std::function<dvec3(dvec3, dvec3, bool, int, double)> chain = [&](dvec3 o, dvec3 d, bool inside, int events,
+                                                                      double weight) -> dvec3 {
         if (weight < 1e-5) return dvec3(0.0);
         if (!inside) {
             if (d.z >= 0) return dvec3(0.0);
@@ -193,7 +195,8 @@ TEST(AnalyticRadiance, FlatSlabEqualsTheClosedFormConnection) {
     };
 
     const int w = 40, h = 40;
-    Image ref = reference_image(scene, w, h, [&](const dvec3& d) { return chain(scene.camera.position, d, false, 0, 1.0); });
+    Image ref =
+        reference_image(scene, w, h, [&](const dvec3& d) { return chain(scene.camera.position, d, false, 0, 1.0); });
     for (VolumeEstimator e : k_estimators) {
         SCOPED_TRACE(name_of(e));
         Rendered r = render(scene, w, h, 128, 4, e);
@@ -205,4 +208,4 @@ TEST(AnalyticRadiance, FlatSlabEqualsTheClosedFormConnection) {
     }
 }
 
-} // namespace snell
+}  // namespace snell

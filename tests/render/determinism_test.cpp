@@ -30,7 +30,11 @@ TEST(Determinism, CancelKeepsWholePassesOnly) {
     s.width = 16, s.height = 16, s.spp = 1000;
     std::atomic<bool> cancel{false};
     cpu::CpuRenderer r(scene, s);
-    RenderResult res = r.render([&](double, uint32_t spp) { if (spp == 5) cancel = true; }, &cancel);
+    RenderResult res = r.render(
+        [&](double, uint32_t spp) {
+            if (spp == 5) cancel = true;
+        },
+        &cancel);
     EXPECT_TRUE(res.interrupted);
     EXPECT_EQ(res.spp, 5u);
     s.spp = 5;
@@ -38,4 +42,4 @@ TEST(Determinism, CancelKeepsWholePassesOnly) {
     EXPECT_EQ(res.mean.rgb, full.mean.rgb);  // the partial image equals a 5-spp render
 }
 
-} // namespace snell
+}  // namespace snell

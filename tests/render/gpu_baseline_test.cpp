@@ -64,9 +64,9 @@ bool render_gpu(const std::string& scene_name, uint32_t spp, uint32_t seed, Rend
 
 /// What checking a candidate against the baseline folder found.
 struct BaselineCheck {
-    bool missing = false;        ///< no baseline: the candidate was written to `candidate_dir`
+    bool missing = false;  ///< no baseline: the candidate was written to `candidate_dir`
     std::string candidate_dir;
-    test::StatCompare z;         ///< the comparison, when the baseline exists
+    test::StatCompare z;  ///< the comparison, when the baseline exists
 };
 
 /// Compares `candidate` with `<dir>/<scene>.exr` and its `_var.exr`; when either is missing, writes the candidate
@@ -106,7 +106,7 @@ fs::path class_dir(const std::string& device) {
 
 class GpuBaseline : public ::testing::TestWithParam<const char*> {};
 
-} // namespace
+}  // namespace
 
 TEST_P(GpuBaseline, CandidateMatchesTheStoredBaselineOfItsBackendClass) {
     const std::string scene = GetParam();
@@ -158,4 +158,4 @@ TEST(GpuBaselineControl, MissingBaselineFailsAndWritesTheCandidate) {
     EXPECT_TRUE(fs::exists(fs::path(c.candidate_dir) / "cuboctahedron_var.exr"));
 }
 
-} // namespace snell
+}  // namespace snell

@@ -17,10 +17,10 @@ namespace snell {
 
 namespace {
 
+using test::image_mean;
 using test::make_gpu;
 using test::mean_z;
 using test::two_seed_noise;
-using test::image_mean;
 
 RenderSettings settings(int size, uint32_t spp, uint32_t seed, VolumeEstimator e) {
     RenderSettings s;
@@ -42,7 +42,7 @@ struct Case {
 
 class GpuIntegrate : public ::testing::TestWithParam<Case> {};
 
-} // namespace
+}  // namespace
 
 TEST_P(GpuIntegrate, ConvergesToTheCpuIntegrate) {
     const Case& k = GetParam();
@@ -145,4 +145,4 @@ TEST(GpuIntegrateNoise, NoFireflyWhereAnEdgeBracketMissed) {
     EXPECT_LT(max_a, 10.0f * max_b);
 }
 
-} // namespace snell
+}  // namespace snell

@@ -17,7 +17,6 @@ namespace {
 
 const std::string k_assets = std::string(SNELL_SOURCE_DIR) + "/assets/";
 
-
 RenderSettings settings(int size, uint32_t spp, uint32_t seed, VolumeEstimator estimator = VolumeEstimator::sample) {
     RenderSettings s;
     s.width = s.height = size, s.spp = spp, s.seed = seed;
@@ -25,10 +24,10 @@ RenderSettings settings(int size, uint32_t spp, uint32_t seed, VolumeEstimator e
     return s;
 }
 
-
 /// The sun against the far point light on Vulkan (`far_too`) and against the CPU reference, which takes 4× the
 /// samples (it is cheap: the comparison's noise is then mostly Vulkan's); image means resolved to `resolve`.
-void sun_on_gpu(const std::string& name, int size, uint32_t spp, VolumeEstimator estimator, bool far_too, double resolve) {
+void sun_on_gpu(const std::string& name, int size, uint32_t spp, VolumeEstimator estimator, bool far_too,
+                double resolve) {
     const Scene sun = test::with_sun(load_scene(k_assets + name + ".glb"));
     const Scene point = test::with_far_point(sun, test::k_far_radii_f32);
     const std::string tag = name + " (" + volume_estimator_name(estimator) + ")";
@@ -38,13 +37,14 @@ void sun_on_gpu(const std::string& name, int size, uint32_t spp, VolumeEstimator
     REQUIRE_GPU(ok ? &a : nullptr, why);
     if (far_too) {
         ASSERT_TRUE(test::checked_gpu_render(point, settings(size, spp, 42, estimator), b, why)) << why;
-        test::expect_same_light(a, b, tag + " sun vs far point (vulkan)", resolve, test::far_model_error(test::k_far_radii_f32));
+        test::expect_same_light(a, b, tag + " sun vs far point (vulkan)", resolve,
+                                test::far_model_error(test::k_far_radii_f32));
     }
     RenderResult c = cpu::CpuRenderer(sun, settings(size, 4 * spp, 43, estimator)).render();
     test::expect_same_light(a, c, tag + " sun, vulkan vs cpu", resolve);
 }
 
-} // namespace
+}  // namespace
 
 // Flat facets: the closed-form root and D∞; `integrate` follows the roots of a light at infinity along the eye rays.
 TEST(GpuDirectionalLight, FlatSlabEqualsTheFarPointLightAndTheCpu) {
@@ -70,19 +70,20 @@ TEST(GpuSpotLight, ConeCoveringTheBoundaryEqualsThePointLightAndAwayIsBlack) {
     ASSERT_TRUE(test::checked_gpu_render(test::with_spot(point, 1.5, 2.0), settings(16, 2, 5), s, why)) << why;
     EXPECT_GT(test::image_mean(p.mean), 0.0);
     EXPECT_EQ(s.mean.rgb, p.mean.rgb);
-    ASSERT_TRUE(test::checked_gpu_render(test::with_spot(point, 0.25, 0.5, true), settings(16, 2, 6), away, why)) << why;
+    ASSERT_TRUE(test::checked_gpu_render(test::with_spot(point, 0.25, 0.5, true), settings(16, 2, 6), away, why))
+        << why;
     EXPECT_EQ(test::image_mean(away.mean), 0.0);
 }
 
 TEST(GpuSpotLight, ConeCullLeavesTheImageUnchangedAndCulls) {
-    // lib/solver/cull.glsl's cull_spot_cone leaves out only roots whose f32 falloff is exactly 0: the same image bit for
-    // bit with and without it (SolverOptions::cull_spot, GpuFrame::scales.y); the narrow spot culls (fewer nodes and
-    // triangles tested on the device), the covering one culls nothing.
-    // sphere_1280: small triangles, so a narrow cone leaves whole subtrees out (the teapot's 12-triangle box has none).
-    // Narrow: 0.25 of the angle with_spot's bounding sphere subtends (its radius is the box's half-diagonal, √3 times
-    // the sphere's), 0.107 rad from 4.2 away, so the cone lights a disc of about half the sphere's radius. At 0.5 the
-    // cone (0.215 rad) left out only a ring 0.027 rad wide inside the sphere's 0.243: triangles (0.021 rad) fit in it,
-    // leaves of four (0.031 rad and more) never did, so no node could be culled.
+    // lib/solver/cull.glsl's cull_spot_cone leaves out only roots whose f32 falloff is exactly 0: the same image bit
+    // for bit with and without it (SolverOptions::cull_spot, GpuFrame::scales.y); the narrow spot culls (fewer nodes
+    // and triangles tested on the device), the covering one culls nothing. sphere_1280: small triangles, so a narrow
+    // cone leaves whole subtrees out (the teapot's 12-triangle box has none). Narrow: 0.25 of the angle with_spot's
+    // bounding sphere subtends (its radius is the box's half-diagonal, √3 times the sphere's), 0.107 rad from 4.2 away,
+    // so the cone lights a disc of about half the sphere's radius. At 0.5 the cone (0.215 rad) left out only a ring
+    // 0.027 rad wide inside the sphere's 0.243: triangles (0.021 rad) fit in it, leaves of four (0.031 rad and more)
+    // never did, so no node could be culled.
     const Scene point = load_scene(k_assets + "sphere_1280.glb");
     for (const auto& [inner, outer, culls] : {std::tuple{0.1, 0.25, true}, std::tuple{1.5, 2.0, false}}) {
         const Scene spot = test::with_spot(point, inner, outer);
@@ -110,4 +111,4 @@ TEST(GpuSpotLight, ConeCullLeavesTheImageUnchangedAndCulls) {
     }
 }
 
-} // namespace snell
+}  // namespace snell

@@ -47,15 +47,16 @@ void gpu_matches_cpu(const Case& c) {
     gpu::GpuCounters counters = gpu->read_counters();
     s.seed = 22;
     RenderResult cpu = cpu::CpuRenderer(scene, s).render();
-    std::printf("%s: gpu %.2fs (max loop %u, budget hits %u of %u invocations) cpu %.2fs\n", c.scene, g.seconds, counters.max_loop,
-                counters.budget_hits, c.size * c.size * c.spp, cpu.seconds);
+    std::printf("%s: gpu %.2fs (max loop %u, budget hits %u of %u invocations) cpu %.2fs\n", c.scene, g.seconds,
+                counters.max_loop, counters.budget_hits, c.size * c.size * c.spp, cpu.seconds);
     EXPECT_EQ(count_nonfinite(g.mean), 0u) << c.scene;
     // lavapipe must never cut an invocation short (that would be a silent wrong image)...
     EXPECT_EQ(counters.truncated, 0u) << c.scene << ": the driver truncated invocations";
     // ...and the solver's own budget stops (reported, roots lost) happen only on sphere_80, whose 80 triangles turn
     // their normals by ~25° each: a handful of fold receivers there need more than one invocation's budget
     // (measured 2 of 32 768). Every other committed scene stays well inside it.
-    if (std::string(c.scene) == "sphere_80") EXPECT_LE(counters.budget_hits, uint32_t(c.size * c.size * c.spp) / 1000) << c.scene;
+    if (std::string(c.scene) == "sphere_80")
+        EXPECT_LE(counters.budget_hits, uint32_t(c.size * c.size * c.spp) / 1000) << c.scene;
     else EXPECT_EQ(counters.budget_hits, 0u) << c.scene << ": invocations reached the loop budget";
     EXPECT_LT(counters.max_loop, 65535u) << c.scene;
     EXPECT_EQ(gpu->context().validation_message_count(), 0u) << c.scene << ": validation-layer messages";
@@ -77,7 +78,8 @@ void gpu_matches_cpu(const Case& c) {
     // medium; the root of the summed variances, used before, assumed independent channels and was √3 too small
     // there: flat_slab's "+0.84% at 3.8σ" was 2.2σ, and 12 seeds at 32², 32 spp scatter by 0.32% against 0.27%).
     double sigma = (z.mean_sigma.x + z.mean_sigma.y + z.mean_sigma.z) / 3.0;
-    std::printf("  %s: mean ratio %.4f, relative σ of the difference %.3f%%\n", c.scene, lum_a / lum_b, 100 * sigma / lum_b);
+    std::printf("  %s: mean ratio %.4f, relative σ of the difference %.3f%%\n", c.scene, lum_a / lum_b,
+                100 * sigma / lum_b);
     if (c.mean_power) {
         EXPECT_LE(sigma, 0.00125 * lum_b) << c.scene << ": the mean test lost its power (more samples needed)";
         EXPECT_LT(std::abs(lum_a - lum_b), 4 * sigma) << c.scene << ": GPU and CPU image means differ";
@@ -86,7 +88,7 @@ void gpu_matches_cpu(const Case& c) {
     if (z.pass_fraction < 0.9975) test::write_failure_images(std::string("gpu_vs_cpu_") + c.scene, g.mean, cpu.mean);
 }
 
-} // namespace
+}  // namespace
 
 class GpuVsCpu : public ::testing::TestWithParam<Case> {};
 
@@ -94,14 +96,16 @@ TEST_P(GpuVsCpu, AgreesStatistically) { gpu_matches_cpu(GetParam()); }
 
 INSTANTIATE_TEST_SUITE_P(
     EveryCommittedScene, GpuVsCpu,
-    ::testing::Values(Case{"cuboctahedron", 32, 32, 1}, Case{"cuboctahedron_sphere_light", 32, 32, 1}, Case{"teapot", 32, 32, 1},
-                      Case{"teapot_sphere_light", 32, 32, 1}, Case{"amber", 32, 32, 1}, Case{"glass_tile", 32, 96, 1, true},
-                      Case{"glass_tile_sphere_light", 32, 96, 1, true}, Case{"glass_mosaic", 32, 96, 1, true},
-                      Case{"pool", 32, 96, 1, true},
-                      Case{"pool_sphere_light", 32, 16, 1}, Case{"bumpy_sphere", 32, 16, 1}, Case{"bumpy_sphere_sphere_light", 32, 16, 1},
-                      Case{"index_matched_box", 32, 32, 1}, Case{"index_matched_box_sphere_light", 32, 32, 1},
-                      Case{"flat_slab", 32, 32, 1}, Case{"flat_slab_sphere_light", 32, 32, 1}, Case{"sphere_80", 32, 32, 1},
-                      Case{"sphere_1280", 32, 16, 1}, Case{"sphere_1280_sphere_light", 32, 16, 1}, Case{"sphere_20480", 32, 16, 1}),
+    ::testing::Values(Case{"cuboctahedron", 32, 32, 1}, Case{"cuboctahedron_sphere_light", 32, 32, 1},
+                      Case{"teapot", 32, 32, 1}, Case{"teapot_sphere_light", 32, 32, 1}, Case{"amber", 32, 32, 1},
+                      Case{"glass_tile", 32, 96, 1, true}, Case{"glass_tile_sphere_light", 32, 96, 1, true},
+                      Case{"glass_mosaic", 32, 96, 1, true}, Case{"pool", 32, 96, 1, true},
+                      Case{"pool_sphere_light", 32, 16, 1}, Case{"bumpy_sphere", 32, 16, 1},
+                      Case{"bumpy_sphere_sphere_light", 32, 16, 1}, Case{"index_matched_box", 32, 32, 1},
+                      Case{"index_matched_box_sphere_light", 32, 32, 1}, Case{"flat_slab", 32, 32, 1},
+                      Case{"flat_slab_sphere_light", 32, 32, 1}, Case{"sphere_80", 32, 32, 1},
+                      Case{"sphere_1280", 32, 16, 1}, Case{"sphere_1280_sphere_light", 32, 16, 1},
+                      Case{"sphere_20480", 32, 16, 1}),
     [](const ::testing::TestParamInfo<Case>& i) { return std::string(i.param.scene); });
 
 TEST(GpuRenderer, VolumeStrataSplitAcrossDispatchesMatchOneChunk) {
@@ -181,4 +185,4 @@ TEST(GpuRenderer, MethodSwitchAndLightMoveRestart) {
     EXPECT_EQ(gpu->samples(), 0u);
 }
 
-} // namespace snell
+}  // namespace snell

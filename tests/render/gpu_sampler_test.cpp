@@ -30,7 +30,7 @@ RenderSettings settings(int size, uint32_t spp, uint32_t seed, Sampler sampler, 
     return s;
 }
 
-} // namespace
+}  // namespace
 
 TEST(GpuSampler, SobolConvergesToTheCpuImage) {
     Scene scene = load_scene(std::string(SNELL_SOURCE_DIR) + "/assets/cuboctahedron.glb");
@@ -108,4 +108,4 @@ TEST(GpuSplit, DeeperThanItsStackIsRefused) {
     }
 }
 
-} // namespace snell
+}  // namespace snell

@@ -28,9 +28,7 @@ RenderSettings settings(uint32_t spp, uint32_t seed, Method method = Method::wal
     return s;
 }
 
-
-
-} // namespace
+}  // namespace
 
 TEST(GpuThinPane, InFrontOfTheMediumPassesTOneMinusFresnel) {
     const Scene with = test::front_scene(true), without = test::front_scene(false);
@@ -41,8 +39,8 @@ TEST(GpuThinPane, InFrontOfTheMediumPassesTOneMinusFresnel) {
     ASSERT_TRUE(test::checked_gpu_render(without, settings(96, 2), b, why)) << why;
     RenderResult expected = test::scaled_per_pixel(b, without, {0, 0, 1}, through_pane);
     test::expect_same_light(a, expected, "pane in front (vulkan)", 0.05);
-    EXPECT_GT(z_against(a, b, k_pane_transmission), k_control_z);  // F ignored
-    EXPECT_GT(z_against(a, b, 1.0), k_control_z);                  // a transparent pane
+    EXPECT_GT(z_against(a, b, k_pane_transmission), k_control_z);                                  // F ignored
+    EXPECT_GT(z_against(a, b, 1.0), k_control_z);                                                  // a transparent pane
     EXPECT_GT(z_against(a, test::scaled_per_pixel(b, without, {0, 0, 1}, swapped)), k_control_z);  // t·F
     EXPECT_GT(test::image_mean(a.mean), 0.5 * test::image_mean(expected.mean));  // an opaque (black) pane
 }
@@ -58,11 +56,12 @@ TEST(GpuThinPane, BetweenTheMediumAndTheSunDarkensByTOneMinusFresnel) {
         REQUIRE_GPU(ok ? &a : nullptr, why);
         ASSERT_TRUE(test::checked_gpu_render(without, settings(32, 4, method), b, why)) << why;
         RenderResult expected = test::scaled_per_pixel(b, without, {0, 1, 0}, [k](double) { return k; });
-        test::expect_same_light(a, expected, std::string("pane towards the sun (vulkan, ") + method_name(method) + ")", 0.05);
-        EXPECT_GT(z_against(a, b, k_pane_transmission), k_control_z);                 // F ignored
-        EXPECT_GT(z_against(a, b, 1.0), k_control_z);                                 // a transparent pane
+        test::expect_same_light(a, expected, std::string("pane towards the sun (vulkan, ") + method_name(method) + ")",
+                                0.05);
+        EXPECT_GT(z_against(a, b, k_pane_transmission), k_control_z);                  // F ignored
+        EXPECT_GT(z_against(a, b, 1.0), k_control_z);                                  // a transparent pane
         EXPECT_GT(z_against(a, b, swapped(std::cos(test::k_sun_tilt))), k_control_z);  // t·F
-        EXPECT_GT(test::image_mean(a.mean), 0.5 * test::image_mean(expected.mean));   // an opaque pane
+        EXPECT_GT(test::image_mean(a.mean), 0.5 * test::image_mean(expected.mean));    // an opaque pane
     }
 }
 
@@ -89,4 +88,4 @@ TEST(GpuThinPane, WindowAndMirrorAgreeWithTheCpu) {
     }
 }
 
-} // namespace snell
+}  // namespace snell

@@ -30,4 +30,4 @@ TEST(GpuTimeout, ADispatchPastTheTimeoutIsAnErrorNotACrash) {
     }
 }
 
-} // namespace snell
+}  // namespace snell

@@ -17,7 +17,6 @@ namespace {
 
 const std::string k_assets = std::string(SNELL_SOURCE_DIR) + "/assets/";
 
-
 RenderResult render(const Scene& scene, int size, uint32_t spp, uint32_t seed, VolumeEstimator estimator,
                     Method method = Method::walter) {
     RenderSettings s;
@@ -35,13 +34,17 @@ void sun_equals_far_point(const std::string& name, int size, uint32_t spp, Volum
                             test::far_model_error(test::k_far_radii));
 }
 
-} // namespace
+}  // namespace
 
 // The flat slab: flat facets, the closed-form root and D∞ = η² cos θ_V/cos θ_L.
-TEST(DirectionalLight, FlatSlabEqualsTheFarPointLight) { sun_equals_far_point("flat_slab", 24, 16, VolumeEstimator::sample); }
+TEST(DirectionalLight, FlatSlabEqualsTheFarPointLight) {
+    sun_equals_far_point("flat_slab", 24, 16, VolumeEstimator::sample);
+}
 
 // The teapot: flat facets with an occluder inside the medium (visibility V→P, surface receivers on the teapot).
-TEST(DirectionalLight, TeapotEqualsTheFarPointLight) { sun_equals_far_point("teapot", 24, 64, VolumeEstimator::sample); }
+TEST(DirectionalLight, TeapotEqualsTheFarPointLight) {
+    sun_equals_far_point("teapot", 24, 64, VolumeEstimator::sample);
+}
 
 // The smooth sphere: shading normals, Gauss–Newton with a fixed w_L and the ray-differential D∞ (the beam's
 // focusing); `integrate` follows the roots along the eye rays (root_curve.h with a light at infinity).
@@ -51,7 +54,9 @@ TEST(DirectionalLight, ShadingNormalSphereEqualsTheFarPointLight) {
 }
 
 // naive: the straight shadow ray to infinity, no 1/d².
-TEST(DirectionalLight, NaiveEqualsTheFarPointLight) { sun_equals_far_point("teapot", 24, 64, VolumeEstimator::sample, Method::naive); }
+TEST(DirectionalLight, NaiveEqualsTheFarPointLight) {
+    sun_equals_far_point("teapot", 24, 64, VolumeEstimator::sample, Method::naive);
+}
 
 TEST(DirectionalLight, PathtraceSaysItCannotReachALightAtInfinity) {
     const Scene sun = test::with_sun(load_scene(k_assets + "teapot_sphere_light.glb"));
@@ -71,7 +76,8 @@ TEST(SpotLight, ConeCoveringTheBoundaryEqualsThePointLight) {
     // Inside the inner cone the falloff is exactly 1: the same image as the point light, bit for bit, seed for seed.
     const Scene point = load_scene(k_assets + "teapot.glb");
     const Scene spot = test::with_spot(point, 1.5, 2.0);
-    RenderResult a = render(spot, 16, 4, 5, VolumeEstimator::sample), b = render(point, 16, 4, 5, VolumeEstimator::sample);
+    RenderResult a = render(spot, 16, 4, 5, VolumeEstimator::sample),
+                 b = render(point, 16, 4, 5, VolumeEstimator::sample);
     EXPECT_GT(test::image_mean(b.mean), 0.0);
     EXPECT_EQ(a.mean.rgb, b.mean.rgb);
 }
@@ -81,7 +87,8 @@ TEST(SpotLight, NarrowConeDarkensWhatItLeavesOut) {
     // A cone of half the boundary's angular size: the medium outside it goes dark, so the image holds clearly less
     // light than under the point light, but some (the cone's centre is lit as before).
     const Scene narrow = test::with_spot(point, 0.25, 0.5);
-    RenderResult p = render(point, 16, 8, 7, VolumeEstimator::sample), n = render(narrow, 16, 8, 8, VolumeEstimator::sample);
+    RenderResult p = render(point, 16, 8, 7, VolumeEstimator::sample),
+                 n = render(narrow, 16, 8, 8, VolumeEstimator::sample);
     const double mp = test::image_mean(p.mean), mn = test::image_mean(n.mean);
     std::printf("teapot: point %.5g, narrow spot %.5g (ratio %.3f)\n", mp, mn, mn / mp);
     EXPECT_GT(mn, 0.02 * mp);
@@ -90,7 +97,8 @@ TEST(SpotLight, NarrowConeDarkensWhatItLeavesOut) {
     // by more than 5 standard errors.
     size_t brighter = 0;
     for (size_t i = 0; i < p.mean.rgb.size(); ++i)
-        brighter += n.mean.rgb[i] - p.mean.rgb[i] > 5 * std::sqrt(double(n.variance.rgb[i]) + double(p.variance.rgb[i])) + 1e-12;
+        brighter += n.mean.rgb[i] - p.mean.rgb[i] >
+                    5 * std::sqrt(double(n.variance.rgb[i]) + double(p.variance.rgb[i])) + 1e-12;
     EXPECT_EQ(brighter, 0u);
     // Aimed away, the cone leaves everything out: black, on every path (walter, naive, outside surfaces).
     const Scene away = test::with_spot(point, 0.25, 0.5, true);
@@ -100,13 +108,13 @@ TEST(SpotLight, NarrowConeDarkensWhatItLeavesOut) {
 
 TEST(SpotLight, ConeCullLeavesTheImageUnchangedAndCulls) {
     // The spot-cone cull (solver::cull_spot_cone) leaves out only roots whose falloff is exactly 0, so the image is the
-    // same bit for bit with and without it; for the narrow spot it culls (fewer nodes visited and triangles tested), for
-    // the cone covering the boundary it culls nothing.
-    // sphere_1280: small triangles, so a narrow cone leaves whole subtrees out (the teapot's 12-triangle box has none).
-    // Narrow: 0.25 of the angle with_spot's bounding sphere subtends (its radius is the box's half-diagonal, √3 times
-    // the sphere's), 0.107 rad from 4.2 away, so the cone lights a disc of about half the sphere's radius. At 0.5 the
-    // cone (0.215 rad) left out only a ring 0.027 rad wide inside the sphere's 0.243: triangles (0.021 rad) fit in it,
-    // leaves of four (0.031 rad and more) never did, so no node could be culled.
+    // same bit for bit with and without it; for the narrow spot it culls (fewer nodes visited and triangles tested),
+    // for the cone covering the boundary it culls nothing. sphere_1280: small triangles, so a narrow cone leaves whole
+    // subtrees out (the teapot's 12-triangle box has none). Narrow: 0.25 of the angle with_spot's bounding sphere
+    // subtends (its radius is the box's half-diagonal, √3 times the sphere's), 0.107 rad from 4.2 away, so the cone
+    // lights a disc of about half the sphere's radius. At 0.5 the cone (0.215 rad) left out only a ring 0.027 rad wide
+    // inside the sphere's 0.243: triangles (0.021 rad) fit in it, leaves of four (0.031 rad and more) never did, so no
+    // node could be culled.
     const Scene point = load_scene(k_assets + "sphere_1280.glb");
     for (const auto& [inner, outer, culls] : {std::tuple{0.1, 0.25, true}, std::tuple{1.5, 2.0, false}}) {
         const Scene spot = test::with_spot(point, inner, outer);
@@ -117,10 +125,11 @@ TEST(SpotLight, ConeCullLeavesTheImageUnchangedAndCulls) {
         RenderResult off = cpu::CpuRenderer(spot, s).render();
         const solver::SolverStats& a = on.stats.solver;
         const solver::SolverStats& b = off.stats.solver;
-        std::printf("sphere_1280 spot outer %.2f: nodes %llu -> %llu, triangles tested %llu -> %llu, spot culled %llu\n", outer,
-                    (unsigned long long)b.nodes_visited, (unsigned long long)a.nodes_visited,
-                    (unsigned long long)b.triangles_tested, (unsigned long long)a.triangles_tested,
-                    (unsigned long long)a.spot_culled);
+        std::printf(
+            "sphere_1280 spot outer %.2f: nodes %llu -> %llu, triangles tested %llu -> %llu, spot culled %llu\n", outer,
+            (unsigned long long)b.nodes_visited, (unsigned long long)a.nodes_visited,
+            (unsigned long long)b.triangles_tested, (unsigned long long)a.triangles_tested,
+            (unsigned long long)a.spot_culled);
         EXPECT_GT(test::image_mean(on.mean), 0.0);
         EXPECT_EQ(on.mean.rgb, off.mean.rgb) << "outer " << outer;
         EXPECT_EQ(b.spot_culled, 0u);
@@ -136,4 +145,4 @@ TEST(SpotLight, ConeCullLeavesTheImageUnchangedAndCulls) {
     }
 }
 
-} // namespace snell
+}  // namespace snell

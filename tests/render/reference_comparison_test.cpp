@@ -27,7 +27,7 @@ Rendered render(const Scene& scene, Method method, int w, int h, uint32_t spp, u
     return {res.mean, res.variance, res.seconds};
 }
 
-} // namespace
+}  // namespace
 
 TEST(PeerReference, CuboctahedronMatchesMitsuba3) {
     // The peer reference's README: image mean within 2% (it agrees with a second Mitsuba integrator to ~1%) and
@@ -47,8 +47,8 @@ TEST(PeerReference, CuboctahedronMatchesMitsuba3) {
     glm::dvec3 ours = r.mean.mean(), theirs = ref.mean();
     for (int k = 0; k < 3; ++k) EXPECT_NEAR(ours[k] / theirs[k], 1.0, 0.02) << "channel " << k;
     test::StatCompare c = test::compare_statistically(r.mean, r.var, ref, ref_var, 8);
-    std::printf("peer reference: mean ratio %.4f %.4f %.4f; %s\n", ours.x / theirs.x, ours.y / theirs.y, ours.z / theirs.z,
-                c.report().c_str());
+    std::printf("peer reference: mean ratio %.4f %.4f %.4f; %s\n", ours.x / theirs.x, ours.y / theirs.y,
+                ours.z / theirs.z, c.report().c_str());
     // 768 block-channels: the Šidák limit makes a false failure of any block a 1% event; one failing block is
     // allowed because the reference's variance is itself estimated from only two halves (a χ² with 64 degrees of
     // freedom per block, 18% relative spread).
@@ -67,7 +67,8 @@ void walter_matches_pathtrace(const std::string& name, int size, uint32_t walter
     std::printf("%s: walter %.2fs pathtrace %.2fs; %s\n", name.c_str(), w.seconds, p.seconds, c.report().c_str());
     for (int k = 0; k < 3; ++k) {
         double diff = c.mean_a[k] - c.mean_b[k];
-        EXPECT_LE(std::abs(diff), 4 * c.mean_sigma[k] + 1e-12 * std::abs(c.mean_b[k])) << name << " channel " << k << ": " << c.report();
+        EXPECT_LE(std::abs(diff), 4 * c.mean_sigma[k] + 1e-12 * std::abs(c.mean_b[k]))
+            << name << " channel " << k << ": " << c.report();
         EXPECT_GT(c.mean_b[k], 0.0) << name << ": the path tracer saw no light";
     }
     EXPECT_EQ(c.failing, 0u) << name << ": " << c.report();
@@ -83,4 +84,4 @@ TEST(WalterVsPathtrace, IndexMatchedBox) { walter_matches_pathtrace("index_match
 TEST(WalterVsPathtrace, FlatSlab) { walter_matches_pathtrace("flat_slab_sphere_light", 32, 64, 4096); }
 TEST(WalterVsPathtrace, Sphere1280) { walter_matches_pathtrace("sphere_1280_sphere_light", 32, 64, 4096); }
 
-} // namespace snell
+}  // namespace snell

@@ -42,4 +42,4 @@ TEST(SanitizerControl, DISABLED_TwoThreadsSharingOneRenderStatsStopTsan) {
     EXPECT_GT(shared.receivers, 0u);
 }
 
-} // namespace snell
+}  // namespace snell

@@ -28,7 +28,7 @@ RenderSettings small_settings(uint32_t threads) {
     return s;
 }
 
-} // namespace
+}  // namespace
 
 class SmallRender : public ::testing::TestWithParam<const char*> {};
 
@@ -53,12 +53,12 @@ TEST_P(SmallRender, FiniteLitAndIndependentOfTheThreadCount) {
 }
 
 INSTANTIATE_TEST_SUITE_P(EveryCommittedScene, SmallRender,
-                         ::testing::Values("cuboctahedron", "cuboctahedron_sphere_light", "teapot", "teapot_sphere_light",
-                                           "amber", "glass_tile", "glass_tile_sphere_light", "glass_mosaic", "pool",
-                                           "pool_sphere_light", "bumpy_sphere", "bumpy_sphere_sphere_light",
-                                           "index_matched_box", "index_matched_box_sphere_light", "flat_slab",
-                                           "flat_slab_sphere_light", "sphere_80", "sphere_1280", "sphere_1280_sphere_light",
-                                           "sphere_20480"),
+                         ::testing::Values("cuboctahedron", "cuboctahedron_sphere_light", "teapot",
+                                           "teapot_sphere_light", "amber", "glass_tile", "glass_tile_sphere_light",
+                                           "glass_mosaic", "pool", "pool_sphere_light", "bumpy_sphere",
+                                           "bumpy_sphere_sphere_light", "index_matched_box",
+                                           "index_matched_box_sphere_light", "flat_slab", "flat_slab_sphere_light",
+                                           "sphere_80", "sphere_1280", "sphere_1280_sphere_light", "sphere_20480"),
                          [](const ::testing::TestParamInfo<const char*>& i) { return std::string(i.param); });
 
-} // namespace snell
+}  // namespace snell

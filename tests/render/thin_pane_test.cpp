@@ -29,8 +29,7 @@ RenderResult render(const Scene& scene, uint32_t spp, uint32_t seed, Method meth
     return cpu::CpuRenderer(scene, s).render();
 }
 
-
-} // namespace
+}  // namespace
 
 TEST(ThinPane, InFrontOfTheMediumPassesTOneMinusFresnel) {
     const Scene with = test::front_scene(true), without = test::front_scene(false);
@@ -61,10 +60,10 @@ TEST(ThinPane, BetweenTheMediumAndTheSunDarkensByTOneMinusFresnel) {
         std::printf("pane towards the sun (%s): factor %.4f, measured %.4f\n", method_name(method), k,
                     test::image_mean(a.mean) / test::image_mean(b.mean));
         test::expect_same_light(a, expected, std::string("pane towards the sun (") + method_name(method) + ")", 0.05);
-        EXPECT_GT(z_against(a, b, k_pane_transmission), k_control_z);  // F ignored
-        EXPECT_GT(z_against(a, b, 1.0), k_control_z);                  // a transparent pane
+        EXPECT_GT(z_against(a, b, k_pane_transmission), k_control_z);                  // F ignored
+        EXPECT_GT(z_against(a, b, 1.0), k_control_z);                                  // a transparent pane
         EXPECT_GT(z_against(a, b, swapped(std::cos(test::k_sun_tilt))), k_control_z);  // t·F instead of t·(1 − F)
-        EXPECT_GT(test::image_mean(a.mean), 0.5 * test::image_mean(expected.mean));  // an opaque pane: a black box
+        EXPECT_GT(test::image_mean(a.mean), 0.5 * test::image_mean(expected.mean));    // an opaque pane: a black box
     }
 }
 
@@ -85,7 +84,8 @@ TEST(ThinPane, PathtraceAgreesWithWalterThroughAPaneTowardsASphereLight) {
 TEST(ThinPane, MirrorBranchCarriesFresnelOfTheMirroredWorld) {
     const Scene pane = test::mirror_scene(false), mirrored = test::mirror_scene(true);
     RenderResult b = render(mirrored, 64, 8);
-    RenderResult expected = test::scaled_per_pixel(b, mirrored, {0, 0, 1}, [](double c) { return test::pane_fresnel(c); });
+    RenderResult expected =
+        test::scaled_per_pixel(b, mirrored, {0, 0, 1}, [](double c) { return test::pane_fresnel(c); });
     for (uint32_t split : {0u, 1u}) {
         SCOPED_TRACE("split depth " + std::to_string(split));
         RenderResult a = render(pane, split ? 64 : 1024, 9, Method::walter, split);
@@ -95,9 +95,8 @@ TEST(ThinPane, MirrorBranchCarriesFresnelOfTheMirroredWorld) {
         // (its own rejection level) suffices here.
         EXPECT_GT(z_against(a, b, test::pane_fresnel(1.0) * 1.1), 4.0);
         // 1 − F mirrored instead of F (the swapped split).
-        EXPECT_GT(z_against(a, test::scaled_per_pixel(b, mirrored, {0, 0, 1}, [](double c) {
-                      return 1.0 - test::pane_fresnel(c);
-                  })),
+        EXPECT_GT(z_against(a, test::scaled_per_pixel(b, mirrored, {0, 0, 1},
+                                                      [](double c) { return 1.0 - test::pane_fresnel(c); })),
                   k_control_z);
     }
 }
@@ -106,12 +105,11 @@ TEST(ThinPane, DiffuseBaseCarriesTheRestOfAnOpaqueSurfacesLight) {
     const Scene pane = test::diffuse_scene(true), opaque = test::diffuse_scene(false);
     RenderResult a = render(pane, 16, 10), b = render(opaque, 16, 11);
     const double t = 0.4;
-    RenderResult expected = test::scaled_per_pixel(b, opaque, {0, 0, 1}, [t](double c) {
-        return (1.0 - t) * (1.0 - test::pane_fresnel(c));
-    });
+    RenderResult expected = test::scaled_per_pixel(b, opaque, {0, 0, 1},
+                                                   [t](double c) { return (1.0 - t) * (1.0 - test::pane_fresnel(c)); });
     test::expect_same_light(a, expected, "pane's diffuse base", 0.05);
     EXPECT_GT(z_against(a, b, 1.0 - t), k_control_z);  // F ignored
     EXPECT_GT(z_against(a, b, 1.0), k_control_z);      // the old opaque surface
 }
 
-} // namespace snell
+}  // namespace snell

@@ -31,4 +31,4 @@ TEST(VarianceCalibration, CpuZScoresOfTwoSeedsHaveUnitSpread) {
     EXPECT_LT(std::abs(z.mean), 4.0 / std::sqrt(1000.0));
 }
 
-} // namespace snell
+}  // namespace snell

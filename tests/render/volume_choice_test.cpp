@@ -23,7 +23,7 @@ RenderSettings auto_settings() {
     return s;
 }
 
-} // namespace
+}  // namespace
 
 TEST(VolumeChoice, RuleFollowsTheFoldFraction) {
     VolumeEstimatorChoice c;
@@ -47,9 +47,10 @@ TEST(VolumeChoice, CommittedScenesGetTheEstimatorTheirFoldsCallFor) {
         const char* scene;
         VolumeEstimator estimator;
     };
-    for (const Want& w : {Want{"bumpy_sphere", VolumeEstimator::integrate}, Want{"sphere_1280", VolumeEstimator::integrate},
-                          Want{"cuboctahedron", VolumeEstimator::sample}, Want{"teapot", VolumeEstimator::sample},
-                          Want{"glass_tile", VolumeEstimator::sample}, Want{"pool", VolumeEstimator::sample}}) {
+    for (const Want& w :
+         {Want{"bumpy_sphere", VolumeEstimator::integrate}, Want{"sphere_1280", VolumeEstimator::integrate},
+          Want{"cuboctahedron", VolumeEstimator::sample}, Want{"teapot", VolumeEstimator::sample},
+          Want{"glass_tile", VolumeEstimator::sample}, Want{"pool", VolumeEstimator::sample}}) {
         SCOPED_TRACE(w.scene);
         Scene scene = scene_named(w.scene);
         cpu::CpuRenderer r(scene, auto_settings());
@@ -104,4 +105,4 @@ TEST(VolumeChoice, OtherMethodsSampleWithoutAPilot) {
     EXPECT_EQ(r.volume_choice.piece_ends, 0u);
 }
 
-} // namespace snell
+}  // namespace snell

@@ -26,8 +26,8 @@ struct Case {
     const char* scene;
     int size;
     uint32_t spp;
-    double bias;        ///< a render scaled by 1 + bias must fail the mean test (the power floor)
-    bool block_test;    ///< also 8×8 blocks (off where heavy tails make the per-block variances unreliable)
+    double bias;      ///< a render scaled by 1 + bias must fail the mean test (the power floor)
+    bool block_test;  ///< also 8×8 blocks (off where heavy tails make the per-block variances unreliable)
     Reference reference;
 };
 
@@ -66,7 +66,7 @@ RenderResult render_reference(const Scene& scene, const Case& c, uint32_t seed) 
 
 class VolumeEstimators : public ::testing::TestWithParam<Case> {};
 
-} // namespace
+}  // namespace
 
 TEST_P(VolumeEstimators, IntegrateAndSampleAgree) {
     const Case c = GetParam();
@@ -82,9 +82,10 @@ TEST_P(VolumeEstimators, IntegrateAndSampleAgree) {
     EXPECT_EQ(i.stats.solver.piece_ends[3], 0u) << "pieces cut by the node budget depend on their anchor (bias)";
     const double z = test::mean_z(i.mean, i.variance, s.mean, s.variance);
     const double z_biased = test::mean_z(i.mean, i.variance, s.mean, s.variance, 1.0 + c.bias);
-    std::printf("%s: reference %.2fs, integrate %.2fs (quadrature error estimate %.2g); mean z %.2f, with a %.1f%% bias %.2f\n",
-                c.scene, s.seconds, i.seconds, i.stats.piece_error / std::max(1e-300, i.stats.piece_integral), z,
-                100 * c.bias, z_biased);
+    std::printf(
+        "%s: reference %.2fs, integrate %.2fs (quadrature error estimate %.2g); mean z %.2f, with a %.1f%% bias %.2f\n",
+        c.scene, s.seconds, i.seconds, i.stats.piece_error / std::max(1e-300, i.stats.piece_integral), z, 100 * c.bias,
+        z_biased);
     // 4σ: a false failure is a 6e-5 event. The power floor: the same test fails on a known bias.
     EXPECT_LT(std::abs(z), 4.0);
     EXPECT_GT(std::abs(z_biased), 4.0) << "the mean test has no power at this sample count";
@@ -114,4 +115,4 @@ INSTANTIATE_TEST_SUITE_P(Scenes, VolumeEstimators,
                                            Case{"sphere_1280", 24, 192, 0.01, false, Reference::no_chains}),
                          [](const ::testing::TestParamInfo<Case>& p) { return std::string(p.param.scene); });
 
-} // namespace snell
+}  // namespace snell

@@ -23,7 +23,8 @@ std::string scene_with_buffer(const std::string& dir, const std::string& uri, co
     std::string json = test::to_gltf_json(sc, &bin);
     fs::create_directories(dir + "/scene");
     fs::create_directories(fs::path(bin_path).parent_path());
-    std::ofstream(bin_path, std::ios::binary).write(reinterpret_cast<const char*>(bin.data()), std::streamsize(bin.size()));
+    std::ofstream(bin_path, std::ios::binary)
+        .write(reinterpret_cast<const char*>(bin.data()), std::streamsize(bin.size()));
     std::string path = dir + "/scene/scene.gltf";
     std::ofstream(path) << json;
     return path;
@@ -41,7 +42,7 @@ void expect_refused(const std::string& path, const std::string& part) {
     }
 }
 
-} // namespace
+}  // namespace
 
 TEST(Sandbox, BufferInsideTheFolderLoads) {
     std::string dir = test::make_temp_dir("sandbox-ok");
@@ -89,13 +90,16 @@ TEST(Sandbox, MemoryLoadsRefuseEveryExternalUri) {
     test::TestScene sc = test::glass_box_scene();
     sc.buffer_uri = "box.bin";
     std::string json = test::to_gltf_json(sc);
-    EXPECT_THROW(load_scene_from_memory(reinterpret_cast<const uint8_t*>(json.data()), json.size(), "mem", false), Error);
+    EXPECT_THROW(load_scene_from_memory(reinterpret_cast<const uint8_t*>(json.data()), json.size(), "mem", false),
+                 Error);
     sc.buffer_uri.clear();
     json = test::to_gltf_json(sc);
-    EXPECT_EQ(load_scene_from_memory(reinterpret_cast<const uint8_t*>(json.data()), json.size(), "mem", false).triangle_count(), 12u);
+    EXPECT_EQ(load_scene_from_memory(reinterpret_cast<const uint8_t*>(json.data()), json.size(), "mem", false)
+                  .triangle_count(),
+              12u);
 }
 
-} // namespace snell
+}  // namespace snell
 
 namespace snell {
 
@@ -108,7 +112,8 @@ TEST(FuzzRegressions, EveryStoredCrashInputIsRejectedCleanly) {
         std::string bytes((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
         for (bool binary : {true, false}) {
             try {
-                (void)load_scene_from_memory(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size(), "regression", binary);
+                (void)load_scene_from_memory(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size(), "regression",
+                                             binary);
             } catch (const Error&) {
             }
         }
@@ -117,4 +122,4 @@ TEST(FuzzRegressions, EveryStoredCrashInputIsRejectedCleanly) {
     EXPECT_GT(n, 0);
 }
 
-} // namespace snell
+}  // namespace snell

@@ -21,8 +21,8 @@ using solver::SolverOptions;
 /// The far point light standing in for the light at infinity: R = 1e10 scene units along ω_L from the origin. Its
 /// directions over a boundary of size S ≤ 21 differ from ω_L by ≤ 2e-9 rad, which moves roots by ~2e-9·d_V (times
 /// the focusing near a fold) and changes D/d_L² relative to D∞ by ~d_V/R ≤ 2e-9; in f64, L − P at |L| = 1e10
-/// carries ~1e-6 of rounding, which turns directions by 1e-16. The tolerances below (1e-5 relative, 1e-6·S for points) sit
-/// orders above that, and far below any error a wrong formula would make (a missing focusing factor changes D∞ by
+/// carries ~1e-6 of rounding, which turns directions by 1e-16. The tolerances below (1e-5 relative, 1e-6·S for points)
+/// sit orders above that, and far below any error a wrong formula would make (a missing focusing factor changes D∞ by
 /// tens of percent, a wrong root moves by a fraction of S).
 constexpr double k_far = 1e10;
 constexpr double k_tol = 1e-5;
@@ -52,7 +52,8 @@ std::vector<Connection> far_point(const solver::BoundaryMesh& mesh, const glm::d
 }
 
 /// Every connection of `a` has one of `b` at the same point, with D∞ equal to b's D/d_L².
-void expect_limit(const std::vector<Connection>& inf, const std::vector<Connection>& far, double scale, const char* what) {
+void expect_limit(const std::vector<Connection>& inf, const std::vector<Connection>& far, double scale,
+                  const char* what) {
     ASSERT_EQ(inf.size(), far.size()) << what;
     for (const Connection& c : inf) {
         const Connection* match = nullptr;
@@ -65,7 +66,7 @@ void expect_limit(const std::vector<Connection>& inf, const std::vector<Connecti
     }
 }
 
-} // namespace
+}  // namespace
 
 TEST(DirectionalLight, FlatFacetRootAndDistanceAreTheFarPointLightsLimit) {
     // The faceted (flat) sphere: one root per facet the closed form solves, every facet's D∞ = η² cos θ_V/cos θ_L.
@@ -134,7 +135,8 @@ TEST(DirectionalLight, RayDifferentialEqualsTheClosedFormOnAFlatFacet) {
             const glm::dvec3 w_v = glm::normalize(q.v - p);
             const double cos_l = w_l.z, cos_v = -w_v.z;
             EXPECT_NEAR(eta * std::sqrt(1 - cos_v * cos_v), std::sqrt(1 - cos_l * cos_l), 1e-12);
-            const double rd = solver::effective_distance_ray_differential_at_infinity(t, p, w_v, w_l, glm::length(q.v - p), eta);
+            const double rd =
+                solver::effective_distance_ray_differential_at_infinity(t, p, w_v, w_l, glm::length(q.v - p), eta);
             EXPECT_NEAR(rd / solver::effective_distance_flat_at_infinity(cos_l, cos_v, eta), 1.0, 1e-9);
         }
     }
@@ -153,15 +155,18 @@ TEST(DirectionalLight, CullsAreConservative) {
         const glm::dvec3 w_l = upper_hemisphere(rng, -0.5);
         const glm::dvec3 v = 9.0 * rng.next_double() * upper_hemisphere(rng, -1.0);
         std::vector<Connection> culled = at_infinity(mesh, v, w_l), all = at_infinity(mesh, v, w_l, none);
-        test::RootMatch m = test::match_roots([&] {
-            std::vector<glm::dvec3> p;
-            for (const Connection& c : all) p.push_back(c.p);
-            return p;
-        }(), [&] {
-            std::vector<glm::dvec3> p;
-            for (const Connection& c : culled) p.push_back(c.p);
-            return p;
-        }(), 1e-7);
+        test::RootMatch m = test::match_roots(
+            [&] {
+                std::vector<glm::dvec3> p;
+                for (const Connection& c : all) p.push_back(c.p);
+                return p;
+            }(),
+            [&] {
+                std::vector<glm::dvec3> p;
+                for (const Connection& c : culled) p.push_back(c.p);
+                return p;
+            }(),
+            1e-7);
         EXPECT_EQ(m.missed, 0) << "receiver " << k;
         EXPECT_EQ(m.unmatched, 0) << "receiver " << k;
         roots += int(all.size());
@@ -184,4 +189,4 @@ TEST(DirectionalLight, IndexMatchedBoundaryIsTheStraightBeam) {
     }
 }
 
-} // namespace snell
+}  // namespace snell

@@ -77,7 +77,7 @@ glm::dvec3 plane_root(const glm::dvec3& n, const glm::dvec3& v, const glm::dvec3
     return fv + 0.5 * (lo + hi) * t;
 }
 
-} // namespace
+}  // namespace
 
 TEST(EffectiveDistance, EtaOneGivesSquaredPathLength) {
     // §8.7 (1): with η = 1 the path is straight and D = (d_V + d_L)², for the closed form and, whatever the
@@ -201,7 +201,8 @@ TEST(EffectiveDistance, ShadingRayDifferentialMatchesRefractAndPropagateTrace) {
                 // The centred difference errs by ~(ε/cos²θ_L)² (near grazing the refracted direction bends on that
                 // angular scale) and rounding by ~1e-16/(ε·cos²θ_L): ε = 1e-5·cos θ_L keeps both ≤ 1e-7 for
                 // cos θ_L ≥ 0.03 (grazing itself is HardCases.GrazingExitNearCritical).
-                const glm::dvec3 ns = glm::normalize((1 - r.uv.x - r.uv.y) * c.t.n0 + r.uv.x * c.t.n1 + r.uv.y * c.t.n2);
+                const glm::dvec3 ns =
+                    glm::normalize((1 - r.uv.x - r.uv.y) * c.t.n0 + r.uv.x * c.t.n1 + r.uv.y * c.t.n2);
                 const double cos_l = glm::dot(w_l, ns);
                 if (cos_l < 0.03) continue;
                 const double eps = 1e-5 * cos_l;
@@ -223,8 +224,9 @@ TEST(EffectiveDistance, ShadingRayDifferentialMatchesRefractAndPropagateTrace) {
                 ++n;
             }
         }
-    std::printf("shading: ray-differential D vs refract-and-propagate trace, %d roots, worst relative difference %.2e\n",
-                n, worst);
+    std::printf(
+        "shading: ray-differential D vs refract-and-propagate trace, %d roots, worst relative difference %.2e\n", n,
+        worst);
     EXPECT_GT(n, 300);       // the generator's yield: ~400 roots with cos θ_L ≥ 0.03
     EXPECT_LT(worst, 1e-6);  // the spec measured 7 digits; 2.4e-7 here
 }
@@ -236,8 +238,8 @@ TEST(EffectiveDistance, EnergyUnderFlatInterfaceIsTheTransmittedFlux) {
     // the rays refracted to the disc's rim leave L at θ_L(R), and every tube of rays keeps its flux.
     const double h_l = 1.3, z_r = 0.8, radius = 12.0;
     for (double eta : {1.33, 1.5, 2.42}) {
-        const solver::BoundaryMesh mesh = test::triangle_mesh(
-            {test::make_triangle({-1000, -1000, 0}, {1000, -1000, 0}, {0, 1000, 0})}, eta);
+        const solver::BoundaryMesh mesh =
+            test::triangle_mesh({test::make_triangle({-1000, -1000, 0}, {1000, -1000, 0}, {0, 1000, 0})}, eta);
         const glm::dvec3 light(0, 0, h_l);
         auto receiver_flux_density = [&](double rho, double* theta_l) {
             std::vector<solver::Connection> cs;
@@ -275,4 +277,4 @@ TEST(EffectiveDistance, EnergyUnderFlatInterfaceIsTheTransmittedFlux) {
     }
 }
 
-} // namespace snell
+}  // namespace snell

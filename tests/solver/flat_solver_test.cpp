@@ -20,7 +20,10 @@ namespace {
 /// Roots in [0, d] of the squared constraint (η² − 1)x²(d − x)² + η²h_L²x² − h_V²(d − x)² = 0 (§3.5), found by
 /// sign changes on a fine grid then bisection: independent of Newton.
 std::vector<double> quartic_roots(double eta, double h_v, double h_l, double d) {
-    auto q = [&](double x) { return (eta * eta - 1) * x * x * (d - x) * (d - x) + eta * eta * h_l * h_l * x * x - h_v * h_v * (d - x) * (d - x); };
+    auto q = [&](double x) {
+        return (eta * eta - 1) * x * x * (d - x) * (d - x) + eta * eta * h_l * h_l * x * x -
+               h_v * h_v * (d - x) * (d - x);
+    };
     std::vector<double> out;
     const int n = 1000;  // roots of the quartic in [0, d] are separated far more than d/1000 here
     for (int i = 0; i < n; ++i) {
@@ -43,8 +46,7 @@ std::vector<double> quartic_roots(double eta, double h_v, double h_l, double d) 
 /// the solver stops once its step or bracket is 1e-15·scale (4.5 units), P = V's foot + x·dir rounds at |P|,
 /// and x is recovered here from P with a few more roundings; 16 units cover the sum. (The measured worst, 0.98,
 /// is a root that stopped with |f| just under τ_1D, where the rounding term is negligible.)
-double flat_convergence(const solver::SolverTriangle& t, const solver::TriangleQuery& q,
-                        const glm::dvec3& p) {
+double flat_convergence(const solver::SolverTriangle& t, const solver::TriangleQuery& q, const glm::dvec3& p) {
     glm::dvec3 v = solver::effective_receiver(t, q.v, q.eps_len);
     double h_v = -glm::dot(v - t.p0, t.ng), h_l = glm::dot(q.l - t.p0, t.ng);
     glm::dvec3 v_foot = v + h_v * t.ng, l_foot = q.l - h_l * t.ng;
@@ -59,7 +61,7 @@ double flat_convergence(const solver::SolverTriangle& t, const solver::TriangleQ
     return std::abs(f) / (solver::tol::newton_1d + fp * 16 * ulp);
 }
 
-} // namespace
+}  // namespace
 
 TEST(FlatSolver, MatchesTheClosedFormQuarticOnRandomConfigurations) {
     const double etas[] = {1.33, 1.5, 2.42, 1.0 / 1.33};
@@ -69,7 +71,8 @@ TEST(FlatSolver, MatchesTheClosedFormQuarticOnRandomConfigurations) {
     for (double eta : etas)
         for (int i = 0; i < 25000; ++i) {
             // §3.4's ranges: h_V in [0.01, 3], h_L in [0.01, 10], d in [0, 10].
-            double h_v = 0.01 + 2.99 * rng.next_double(), h_l = 0.01 + 9.99 * rng.next_double(), d = 10 * rng.next_double();
+            double h_v = 0.01 + 2.99 * rng.next_double(), h_l = 0.01 + 9.99 * rng.next_double(),
+                   d = 10 * rng.next_double();
             glm::dvec3 v(0, 0, -h_v), l(d, 0, h_l);
             // A huge triangle in z = 0 so the root is always inside.
             solver::SolverTriangle t = test::make_triangle({-100, -100, 0}, {100, -100, 0}, {0, 100, 0});
@@ -135,8 +138,8 @@ TEST(FlatSolver, EveryReturnedRootConvergesInTheGrazingDomain) {
             max_iterations = std::max(max_iterations, it);
             double c = flat_convergence(t, q, p);
             worst = std::max(worst, c);
-            EXPECT_LT(c, 1.0) << "unconverged root: eta " << eta << " h_v " << h_v << " h_l " << h_l
-                              << " d " << d << " iterations " << it;
+            EXPECT_LT(c, 1.0) << "unconverged root: eta " << eta << " h_v " << h_v << " h_l " << h_l << " d " << d
+                              << " iterations " << it;
             // The same root through the 3-D residual |H + σN| that every accepted shading-normal root meets
             // (residual_tolerance: τ_F, or its rounding floor where L is this close to the plane).
             solver::Residual r = solver::evaluate_residual(t, q, solver::barycentrics(t, p));
@@ -174,4 +177,4 @@ TEST(FlatSolver, NormalIncidenceGivesTheFoot) {
     EXPECT_NEAR(glm::length(p - glm::dvec3(0.1, 0.2, 0)), 0.0, 1e-12);
 }
 
-} // namespace snell
+}  // namespace snell

@@ -30,18 +30,21 @@ glm::dvec3 unit(Rng& rng) {
 bool reference_node(const solver::CullFrame& f, const solver::SolverOptions& o, const glm::dvec3& c, double r,
                     const solver::NormalCone& cone) {
     const solver::SphereView s = solver::view_sphere(f, c, r);
-    return (o.cull_sidedness && solver::cull_cone_sidedness(s, cone)) || (o.cull_critical && solver::cull_critical_angle(f, s, cone)) ||
-           (o.cull_spindle && solver::cull_spindle_node(f, s, c, r)) || (o.cull_hcone && solver::cull_half_vector_cone(f, s, cone));
+    return (o.cull_sidedness && solver::cull_cone_sidedness(s, cone)) ||
+           (o.cull_critical && solver::cull_critical_angle(f, s, cone)) ||
+           (o.cull_spindle && solver::cull_spindle_node(f, s, c, r)) ||
+           (o.cull_hcone && solver::cull_half_vector_cone(f, s, cone));
 }
 
 bool reference_triangle(const solver::CullFrame& f, const solver::SolverOptions& o, const solver::SolverTriangle& t) {
     const solver::SphereView s = solver::view_sphere(f, t.center, t.radius);
-    return (o.cull_sidedness && solver::cull_plane_sidedness(f, t)) || (o.cull_hcone && solver::cull_half_vector_cone(f, s, t.cone)) ||
+    return (o.cull_sidedness && solver::cull_plane_sidedness(f, t)) ||
+           (o.cull_hcone && solver::cull_half_vector_cone(f, s, t.cone)) ||
            (o.cull_spindle && solver::cull_spindle_exact(f, t.center, t.radius)) ||
            (o.cull_critical && solver::cull_critical_angle(f, s, t.cone));
 }
 
-} // namespace
+}  // namespace
 
 TEST(FusedCull, NodesAndTrianglesDecideAsTheReference) {
     Rng rng(8128, 1, 2);
@@ -95,7 +98,8 @@ TEST(FusedCull, NodesAndTrianglesDecideAsTheReference) {
         const glm::dvec3 ng = glm::normalize(glm::cross(p[1] - p[0], p[2] - p[0]));
         const double tilt = uniform(rng, 0.0, 1.0);
         for (glm::dvec3& nj : n) nj = glm::normalize(ng + tilt * unit(rng));
-        const solver::SolverTriangle t = i % 5 == 0 ? test::make_triangle(p[0], p[1], p[2]) : test::make_triangle(p[0], p[1], p[2], &n[0], &n[1], &n[2]);
+        const solver::SolverTriangle t = i % 5 == 0 ? test::make_triangle(p[0], p[1], p[2])
+                                                    : test::make_triangle(p[0], p[1], p[2], &n[0], &n[1], &n[2]);
         const bool tref = reference_triangle(f, o, t);
         const solver::Culled tverdict = solver::cull_triangle_fused(k, t);
         const bool tfused = tverdict != solver::Culled::none;
@@ -107,12 +111,14 @@ TEST(FusedCull, NodesAndTrianglesDecideAsTheReference) {
             for (int j = 0; j < 4; ++j) lane_mismatch += quad[j] != solver::cull_triangle_fused(k, tring[j]);
         }
         ++tris, tri_culled += tref, tri_mismatch += tref != tfused, tri_bolder += tfused && !tref;
-        if (tref != tfused && tri_mismatch <= 5) std::printf("  triangle mismatch: reference %d fused %d eta %g\n", tref, tfused, eta);
+        if (tref != tfused && tri_mismatch <= 5)
+            std::printf("  triangle mismatch: reference %d fused %d eta %g\n", tref, tfused, eta);
     }
-    std::printf("nodes: %d, culled %d, differing %d (culled only by the fused test: %d; two- and four-lane tests against "
-                "the scalar ones: %d, AVX2 %s); triangles: %d, culled %d, differing %d (%d)\n",
-                nodes, node_culled, node_mismatch, node_bolder, lane_mismatch, solver::fused_cull_has_avx2() ? "used" : "absent",
-                tris, tri_culled, tri_mismatch, tri_bolder);
+    std::printf(
+        "nodes: %d, culled %d, differing %d (culled only by the fused test: %d; two- and four-lane tests against "
+        "the scalar ones: %d, AVX2 %s); triangles: %d, culled %d, differing %d (%d)\n",
+        nodes, node_culled, node_mismatch, node_bolder, lane_mismatch,
+        solver::fused_cull_has_avx2() ? "used" : "absent", tris, tri_culled, tri_mismatch, tri_bolder);
     EXPECT_EQ(lane_mismatch, 0);  // the same operations in the same order: bit-identical verdicts
     // Culling what the reference keeps could lose a root: only a rounding coincidence at a threshold could do it,
     // which random draws do not hit. Keeping what it culls costs time only: rare (measured 0.02%).
@@ -148,7 +154,8 @@ TEST(FusedCull, SlabCullsOnlyNodesWhoseTrianglesAllFailPlaneSidedness) {
                 const solver::PnNode& n = mesh.nodes[i];
                 if (!solver::fused_slab_culls(k, n, solver::fused_view(k, n.center, n.radius))) continue;
                 ++culled;
-                for (uint32_t t = lo[i]; t < hi[i]; ++t) violations += !solver::cull_plane_sidedness(f, mesh.triangles[t]);
+                for (uint32_t t = lo[i]; t < hi[i]; ++t)
+                    violations += !solver::cull_plane_sidedness(f, mesh.triangles[t]);
             }
         }
         std::printf("%s: %d nodes culled by the slab over 200 queries, %d violations\n", name, culled, violations);
@@ -157,4 +164,4 @@ TEST(FusedCull, SlabCullsOnlyNodesWhoseTrianglesAllFailPlaneSidedness) {
     }
 }
 
-} // namespace snell
+}  // namespace snell

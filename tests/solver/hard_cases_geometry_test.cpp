@@ -81,14 +81,14 @@ double fold_position(const solver::SolverTriangle& t, double eta) {
     return lo;
 }
 
-} // namespace
+}  // namespace
 
 TEST(HardCases, DegenerateSliverTriangles) {
     // A fan around C = (0, 0) in z = 0 with M = (1, 0) on its right side, plus three slivers listed FIRST so that
     // they have the smallest indices: zero area on the fan edge C–M, a repeated vertex at C, and a needle of
     // relative height 1e-14. They are skipped, and must not take edge or vertex ownership from the fan.
-    std::vector<glm::vec3> pos = {{0, 0, 0}, {-1, -1, 0}, {1, -1, 0}, {1, 0, 0}, {1, 1, 0}, {-1, 1, 0}, {0.5f, 0, 0},
-                                  {0.25f, 1e-14f, 0}};
+    std::vector<glm::vec3> pos = {{0, 0, 0}, {-1, -1, 0}, {1, -1, 0},   {1, 0, 0},
+                                  {1, 1, 0}, {-1, 1, 0},  {0.5f, 0, 0}, {0.25f, 1e-14f, 0}};
     std::vector<glm::vec3> nrm(pos.size(), glm::vec3(0, 0, 1));
     std::vector<glm::uvec3> tris = {{0, 6, 3}, {0, 0, 3}, {0, 3, 7},  // slivers
                                     {0, 1, 2}, {0, 2, 3}, {0, 3, 4}, {0, 4, 5}, {0, 5, 1}};
@@ -98,7 +98,8 @@ TEST(HardCases, DegenerateSliverTriangles) {
         int slivers = 0;
         for (const solver::SolverTriangle& t : mesh.triangles) {
             slivers += t.sliver;
-            EXPECT_TRUE(all_finite(t.ng) && all_finite(t.cone.axis) && std::isfinite(t.cone.angle) && std::isfinite(t.radius));
+            EXPECT_TRUE(all_finite(t.ng) && all_finite(t.cone.axis) && std::isfinite(t.cone.angle) &&
+                        std::isfinite(t.radius));
         }
         EXPECT_EQ(slivers, 3);
         // Roots exactly at C (a vertex of every triangle) and on the edge C–M, and one inside a fan triangle.
@@ -125,7 +126,8 @@ TEST(HardCases, DegenerateSliverTriangles) {
     std::vector<solver::Root> roots;
     SolverStats stats;
     for (double x = -1; x <= 1; x += 0.05)
-        solver::solve_triangle(needle, test::make_query({x, 0.3, -1}, {x + 0.2, -0.3, 2}, 1.5, 2.0), SolverOptions{}, roots, stats);
+        solver::solve_triangle(needle, test::make_query({x, 0.3, -1}, {x + 0.2, -0.3, 2}, 1.5, 2.0), SolverOptions{},
+                               roots, stats);
     for (const solver::Root& r : roots) EXPECT_TRUE(all_finite(r.p));
 }
 
@@ -253,7 +255,8 @@ TEST(HardCases, CausticSingularityOfD) {
         }
         std::vector<Connection> clamped = connect(mesh, v, k_fold_light, clamp, &clamp_stats);
         ASSERT_EQ(clamped.size(), 2u);
-        std::sort(clamped.begin(), clamped.end(), [](const Connection& a, const Connection& b) { return a.p.x < b.p.x; });
+        std::sort(clamped.begin(), clamped.end(),
+                  [](const Connection& a, const Connection& b) { return a.p.x < b.p.x; });
         for (int k = 0; k < 2; ++k)
             EXPECT_NEAR(clamped[size_t(k)].D, std::max(cs[size_t(k)].D, 0.1), 1e-12 * cs[size_t(k)].D);
     }
@@ -276,30 +279,32 @@ TEST(HardCases, VCloseToBoundary) {
         glm::dvec3 tx, ty;
         orthonormal_basis(n, tx, ty);
         for (double tilt : {0.8, 0.0}) {  // θ_L ≈ 39°, and normal incidence (d_V at its floor)
-        const glm::dvec3 l = x + 2.0 * glm::normalize(n + tilt * tx);
-        // The limit from X itself.
-        const glm::dvec3 w_l = glm::normalize(l - x);
-        const double c_l = glm::dot(w_l, n), c_v = std::sqrt(1 - (1 - c_l * c_l) / (eta * eta));
-        const double e_limit = fresnel_transmittance_connection(c_l, c_v, eta) * c_l / (c_v * glm::dot(l - x, l - x));
-        const double s = mesh->scale;
-        for (double h_rel = 1e-3; h_rel > 1e-12 * 0.99; h_rel *= 0.1) {
-            const double h = h_rel * s;
-            const glm::dvec3 v = x - h * t.ng;
-            std::vector<Connection> cs = connect(*mesh, v, l);
-            int near = 0;
-            for (const Connection& c : cs) {
-                ASSERT_TRUE(finite(c));
-                if (glm::length(c.p - x) > 0.05) continue;  // another root far away on the sphere
-                ++near;
-                double e = c.transmittance * eta * eta / c.D;
-                // First order in h/d_L (P moves by h·tan θ_V, both widths of §8.2 gain O(d_V)): 10·h/d_L, or
-                // 10·ε_len/d_L once V is pushed to depth ε_len (§10), plus rounding.
-                double bound = 10 * std::max(h, solver::tol::length_rel * s) / 2.0 + 1e-9;
-                EXPECT_NEAR(e / e_limit, 1.0, bound) << "h/S = " << h_rel << (mesh == &plane ? " plane" : " sphere");
-                EXPECT_LT(glm::length(c.p - x), 10 * std::max(h, solver::tol::length_rel * s));
+            const glm::dvec3 l = x + 2.0 * glm::normalize(n + tilt * tx);
+            // The limit from X itself.
+            const glm::dvec3 w_l = glm::normalize(l - x);
+            const double c_l = glm::dot(w_l, n), c_v = std::sqrt(1 - (1 - c_l * c_l) / (eta * eta));
+            const double e_limit =
+                fresnel_transmittance_connection(c_l, c_v, eta) * c_l / (c_v * glm::dot(l - x, l - x));
+            const double s = mesh->scale;
+            for (double h_rel = 1e-3; h_rel > 1e-12 * 0.99; h_rel *= 0.1) {
+                const double h = h_rel * s;
+                const glm::dvec3 v = x - h * t.ng;
+                std::vector<Connection> cs = connect(*mesh, v, l);
+                int near = 0;
+                for (const Connection& c : cs) {
+                    ASSERT_TRUE(finite(c));
+                    if (glm::length(c.p - x) > 0.05) continue;  // another root far away on the sphere
+                    ++near;
+                    double e = c.transmittance * eta * eta / c.D;
+                    // First order in h/d_L (P moves by h·tan θ_V, both widths of §8.2 gain O(d_V)): 10·h/d_L, or
+                    // 10·ε_len/d_L once V is pushed to depth ε_len (§10), plus rounding.
+                    double bound = 10 * std::max(h, solver::tol::length_rel * s) / 2.0 + 1e-9;
+                    EXPECT_NEAR(e / e_limit, 1.0, bound)
+                        << "h/S = " << h_rel << (mesh == &plane ? " plane" : " sphere");
+                    EXPECT_LT(glm::length(c.p - x), 10 * std::max(h, solver::tol::length_rel * s));
+                }
+                EXPECT_EQ(near, 1) << "h/S = " << h_rel << (mesh == &plane ? " plane" : " sphere") << " tilt " << tilt;
             }
-            EXPECT_EQ(near, 1) << "h/S = " << h_rel << (mesh == &plane ? " plane" : " sphere") << " tilt " << tilt;
-        }
         }
     }
 }
@@ -331,4 +336,4 @@ TEST(HardCases, LCloseToBoundary) {
     }
 }
 
-} // namespace snell
+}  // namespace snell

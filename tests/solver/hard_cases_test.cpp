@@ -64,7 +64,7 @@ void expect_recall(const Recall& r, const char* name, int min_truth, int min_mul
     }
 }
 
-} // namespace
+}  // namespace
 
 TEST(HardCases, GrazingExitNearCritical) {
     const double eta = 1.5, theta_c = std::asin(1 / eta);
@@ -235,8 +235,8 @@ TEST(HardCases, ShadingVsGeometricDisagreement) {
     const double eta = 1.5;
     struct Case {
         const char* name;
-        glm::dvec3 n_s;   // constant shading normal
-        glm::dvec3 w;     // w_l (light_side) or w_v
+        glm::dvec3 n_s;  // constant shading normal
+        glm::dvec3 w;    // w_l (light_side) or w_v
         bool light_side;
     };
     const Case cases[] = {
@@ -267,7 +267,8 @@ TEST(HardCases, ShadingVsGeometricDisagreement) {
         ASSERT_LT(glm::dot(w_v, k.n_s), 0) << k.name;
         ASSERT_NE(glm::dot(w_l, ng) > 0 && glm::dot(w_v, ng) < 0 && glm::dot(k.n_s, ng) > 0, true) << k.name;
         glm::dvec3 v = p + 1.0 * w_v, l = p + 2.5 * w_l;
-        ASSERT_LT(glm::length(solver::evaluate_residual(t, test::make_query(v, l, eta, 3), glm::dvec2(1.0 / 3)).f), 1e-12);
+        ASSERT_LT(glm::length(solver::evaluate_residual(t, test::make_query(v, l, eta, 3), glm::dvec2(1.0 / 3)).f),
+                  1e-12);
         solver::BoundaryMesh mesh = test::triangle_mesh({t}, eta);
         SolverStats culled, brute;
         EXPECT_TRUE(connect(mesh, v, l, SolverOptions{}, &culled).empty()) << k.name;
@@ -289,7 +290,8 @@ TEST(HardCases, LargeEtaDiamond) {
     }
     // On a mesh, culling at η = 2.42 must keep every connection that brute force finds.
     // A coarser bumpy sphere (1280 triangles) keeps the brute force cheap.
-    solver::BoundaryMesh bumpy = solver::build_boundary_mesh(test::geodesic_sphere_scene(8, eta, true, test::bumpy_radius), 0);
+    solver::BoundaryMesh bumpy =
+        solver::build_boundary_mesh(test::geodesic_sphere_scene(8, eta, true, test::bumpy_radius), 0);
     SolverOptions guaranteed;
     guaranteed.oracle = solver::Oracle::guaranteed;
     int mesh_roots = 0;
@@ -297,7 +299,8 @@ TEST(HardCases, LargeEtaDiamond) {
         double vz = rng.next_double() - 0.5, vy = rng.next_double() - 0.5, vx = rng.next_double() - 0.5;  // GCC's order
         glm::dvec3 v = 14.0 * glm::dvec3(vx, vy, vz);
         std::vector<Connection> tree = connect(bumpy, v, {157.0, -2.585, 90.35}, guaranteed);
-        std::vector<Connection> brute = connect(bumpy, v, {157.0, -2.585, 90.35}, no_culling(solver::Oracle::guaranteed));
+        std::vector<Connection> brute =
+            connect(bumpy, v, {157.0, -2.585, 90.35}, no_culling(solver::Oracle::guaranteed));
         ASSERT_EQ(tree.size(), brute.size());
         for (const Connection& c : tree) {
             bool same = false;
@@ -314,4 +317,4 @@ TEST(HardCases, LargeEtaDiamond) {
     EXPECT_GT(mesh_roots, 4);
 }
 
-} // namespace snell
+}  // namespace snell

@@ -115,7 +115,7 @@ double analytic_sphere_D(const glm::dvec3& v, const glm::dvec3& p, const glm::dv
     return glm::length(glm::cross(delta[0], delta[1]));
 }
 
-} // namespace
+}  // namespace
 
 TEST(MeshQuery, AnalyticSphereLimit) {
     const double eta = 1.5;
@@ -150,8 +150,8 @@ TEST(MeshQuery, AnalyticSphereLimit) {
         }
         ++configs;
         std::vector<Connection> cs = connect(mesh, v, l, SolverOptions{});
-        ASSERT_EQ(cs.size(), truth.size()) << "V (" << v.x << ", " << v.y << ", " << v.z << ") L (" << l.x << ", " << l.y
-                                           << ", " << l.z << ")";
+        ASSERT_EQ(cs.size(), truth.size())
+            << "V (" << v.x << ", " << v.y << ", " << v.z << ") L (" << l.x << ", " << l.y << ", " << l.z << ")";
         // Pair one-to-one (a root found twice must not stand in for a missed one). The kept roots are ≥ 0.1 rad
         // apart, far beyond pos_tol, so the pairing is unambiguous.
         std::vector<glm::dvec3> truth_p;
@@ -203,8 +203,8 @@ TEST(MeshQuery, CullingIsConservative) {
     // brute force is ~1 s per receiver with it against ~12 s with the heuristic (which splits far triangles to D_H).
     Case cases[] = {{"bumpy sphere", solver::build_boundary_mesh(test::bumpy_sphere_scene(1.5), 0), 9.33, 4,
                      solver::Oracle::guaranteed},
-                    {"faceted sphere", solver::build_boundary_mesh(test::geodesic_sphere_scene(16, 1.5, false), 0), 0.99,
-                     30, solver::Oracle::heuristic}};
+                    {"faceted sphere", solver::build_boundary_mesh(test::geodesic_sphere_scene(16, 1.5, false), 0),
+                     0.99, 30, solver::Oracle::heuristic}};
     Rng rng(6, 6, 6);
     for (Case& k : cases) {
         const solver::BoundaryMesh& mesh = k.mesh;
@@ -212,7 +212,8 @@ TEST(MeshQuery, CullingIsConservative) {
         std::vector<uint32_t> leaf_of(mesh.triangles.size(), UINT32_MAX);
         for (uint32_t i = 0; i < mesh.nodes.size(); ++i)
             if (mesh.nodes[i].leaf())
-                for (uint32_t t = mesh.nodes[i].first; t < mesh.nodes[i].first + mesh.nodes[i].count; ++t) leaf_of[t] = i;
+                for (uint32_t t = mesh.nodes[i].first; t < mesh.nodes[i].first + mesh.nodes[i].count; ++t)
+                    leaf_of[t] = i;
         SolverOptions base;
         base.oracle = k.oracle;
         const SolverOptions brute = test::no_culling(k.oracle);
@@ -256,7 +257,8 @@ TEST(MeshQuery, CullingIsConservative) {
                 EXPECT_TRUE(same_set(connect(mesh, v, l, variants[j]), truth, tol)) << k.name << ": ablation " << j;
         }
         std::printf("%s: %d root triangles and %d ancestor nodes checked against every cull test, %d receivers with "
-                    "several roots\n", k.name, holders, ancestors, multi);
+                    "several roots\n",
+                    k.name, holders, ancestors, multi);
         EXPECT_GE(holders, k.receivers / 2);  // the check must have something to check
         // Receivers with several roots (measured 11 of 30 on the faceted sphere, none of the bumpy sphere's 4).
         if (std::string(k.name) == "faceted sphere") {
@@ -280,8 +282,9 @@ TEST(MeshQuery, BumpySphereRootsPerReceiver) {
             solver::SphereView sv = solver::view_sphere(f, t.center, t.radius);
             bool side = !solver::cull_plane_sidedness(f, t);
             // The table's spindle row is the sphere-cone form: angle(v̂, −l̂) ≤ δ_max + θ_V + θ_L.
-            bool spindle = sv.contains || std::acos(std::clamp(glm::dot(sv.v_hat, -sv.l_hat), -1.0, 1.0)) <=
-                                              f.delta_max + std::asin(sv.sin_v) + std::asin(sv.sin_l) + solver::tol::angle;
+            bool spindle =
+                sv.contains || std::acos(std::clamp(glm::dot(sv.v_hat, -sv.l_hat), -1.0, 1.0)) <=
+                                   f.delta_max + std::asin(sv.sin_v) + std::asin(sv.sin_l) + solver::tol::angle;
             bool critical = !solver::cull_critical_angle(f, sv, t.cone);
             bool hcone = !solver::cull_half_vector_cone(f, sv, t.cone);
             funnel[0] += 1;
@@ -352,8 +355,9 @@ TEST(MeshQuery, GuaranteedAndHeuristicAgreeOnMeshes) {
         for (const Connection& c : g) uncertified += !c.certified;
     }
     std::printf("bumpy sphere, 50 receivers: %d connections (%d receivers with several), %d uncertified by the "
-                "guaranteed oracle\n", roots, multi, uncertified);
+                "guaranteed oracle\n",
+                roots, multi, uncertified);
     EXPECT_GT(roots, 25);
 }
 
-} // namespace snell
+}  // namespace snell

@@ -35,7 +35,8 @@ const char* const k_kinds[] = {"wide", "grazing light", "far", "sliver", "close 
 bool hard_config(Rng& rng, int kind, double eta, test::ShadingConfig& c) {
     auto u = [&](double a, double b) { return a + (b - a) * rng.next_double(); };
     glm::dvec3 p0(u(-0.7, -0.2), u(-0.7, -0.2), 0), p1(u(0.2, 0.7), u(-0.6, -0.1), 0), p2(u(-0.3, 0.3), u(0.2, 0.7), 0);
-    if (kind == 3) p0 = glm::dvec3(-1, -0.05, 0), p1 = glm::dvec3(1, u(-0.08, -0.02), 0), p2 = glm::dvec3(u(-0.9, 0.9), 0.1, 0);
+    if (kind == 3)
+        p0 = glm::dvec3(-1, -0.05, 0), p1 = glm::dvec3(1, u(-0.08, -0.02), 0), p2 = glm::dvec3(u(-0.9, 0.9), 0.1, 0);
     const double tilt = u(0.02, kind == 0 || kind == 5 ? 1.2 : 0.8);
     glm::dvec3 n[3];
     for (glm::dvec3& ni : n) ni = glm::normalize(glm::dvec3(u(-tilt, tilt), u(-tilt, tilt), 1.0));
@@ -55,7 +56,8 @@ bool hard_config(Rng& rng, int kind, double eta, test::ShadingConfig& c) {
     if (kind == 4) d_v = std::exp(u(std::log(1e-4), std::log(0.05)));  // V within 1e-4–0.05 of the surface
     glm::dvec3 v, l;
     if (kind == 5) {
-        v = target + d_v * around(glm::dvec3(0, 0, -1), 0.7, 1.0), l = target + d_l * around(glm::dvec3(0, 0, 1), 0.2, 1.0);
+        v = target + d_v * around(glm::dvec3(0, 0, -1), 0.7, 1.0),
+        l = target + d_l * around(glm::dvec3(0, 0, 1), 0.2, 1.0);
     } else {
         const glm::dvec3 w_l = around(ns, cos_lo, cos_hi);
         double cos_t = 0;
@@ -99,7 +101,8 @@ std::vector<glm::dvec3> mesh_truth(const solver::BoundaryMesh& mesh, const glm::
     std::vector<glm::dvec3> truth;
     for (const solver::SolverTriangle& t : mesh.triangles) {
         if (t.sliver || !(glm::dot(l - t.p0, t.ng) > 0 && glm::dot(v - t.p0, t.ng) < 0)) continue;
-        for (const glm::dvec3& p : test::exhaustive_roots(t, test::make_query(v, l, mesh.eta, mesh.scale), t.flat ? 3 : 6, 1e-7)) {
+        for (const glm::dvec3& p :
+             test::exhaustive_roots(t, test::make_query(v, l, mesh.eta, mesh.scale), t.flat ? 3 : 6, 1e-7)) {
             bool known = false;
             for (const glm::dvec3& r : truth) known |= glm::length(r - p) <= 1e-7 * mesh.scale;
             if (!known) truth.push_back(p);
@@ -108,7 +111,7 @@ std::vector<glm::dvec3> mesh_truth(const solver::BoundaryMesh& mesh, const glm::
     return truth;
 }
 
-} // namespace
+}  // namespace
 
 TEST(HeldOutRecallHardCases, TrianglesNothingMissedNothingInvented) {
     // Seven indices (water, glass, diamond, their bubbles, a weakly bending 1.05) × six kinds × 100 draws, both
@@ -120,7 +123,8 @@ TEST(HeldOutRecallHardCases, TrianglesNothingMissedNothingInvented) {
         for (int i = 0; i < 600; ++i) {
             const int kind = i % 6;
             test::ShadingConfig c;
-            for (int tries = 0; tries < 1000 && !hard_config(rng, kind, eta, c); ++tries) {}
+            for (int tries = 0; tries < 1000 && !hard_config(rng, kind, eta, c); ++tries) {
+            }
             const int before = tallies[0].truth_roots;
             test::tally_recall(c.t, c.q, {solver::Oracle::heuristic, solver::Oracle::guaranteed}, tallies);
             per_kind[kind] += tallies[0].truth_roots - before;
@@ -129,9 +133,10 @@ TEST(HeldOutRecallHardCases, TrianglesNothingMissedNothingInvented) {
     const char* names[2] = {"heuristic", "guaranteed"};
     for (int k = 0; k < 2; ++k) {
         const test::RecallTally& r = tallies[k];
-        std::printf("held out (hard cases), %s: %d configurations, %d true roots (%d configurations with several), found "
-                    "%d, missed %d, spurious %d (%d duplicates), nan %d\n",
-                    names[k], r.configs, r.truth_roots, r.multi, r.found, r.missed, r.spurious, r.duplicates, r.nan);
+        std::printf(
+            "held out (hard cases), %s: %d configurations, %d true roots (%d configurations with several), found "
+            "%d, missed %d, spurious %d (%d duplicates), nan %d\n",
+            names[k], r.configs, r.truth_roots, r.multi, r.found, r.missed, r.spurious, r.duplicates, r.nan);
         // The heuristic oracle misses two roots of this set, on the build before the solver-throughput work
         // (6fa6de6) exactly as after it: two sliver triangles (aspect 13; η = 0.75 with two roots, and η = 1.05),
         // both found by the guaranteed oracle. Left as found (the GPU twin shares the heuristic); never more.
@@ -173,7 +178,8 @@ TEST(HeldOutRecallHardCases, GuaranteedOracleFindsConstructedNearFoldPairs) {
             for (int j = 0; j < 2; ++j) {
                 known[j] = t.p0 + b[j].x * (t.p1 - t.p0) + b[j].y * (t.p2 - t.p0);
                 const glm::dvec3 n = glm::normalize((1 - b[j].x - b[j].y) * t.n0 + b[j].x * t.n1 + b[j].y * t.n2);
-                valid &= test::snell_mismatch(glm::normalize(l - known[j]), glm::normalize(v - known[j]), n, eta) < 1e-12;
+                valid &=
+                    test::snell_mismatch(glm::normalize(l - known[j]), glm::normalize(v - known[j]), n, eta) < 1e-12;
             }
             if (!valid) continue;
             ++pairs;
@@ -208,7 +214,8 @@ TEST(HeldOutRecallHardCases, MeshesNothingMissedNothingInvented) {
         const char* scene;
         int receivers;
     };
-    const Case cases[] = {{"pool", 16}, {"bumpy_sphere", 6}, {"sphere_80", 60}, {"glass_tile", 24}, {"sphere_1280", 16}};
+    const Case cases[] = {
+        {"pool", 16}, {"bumpy_sphere", 6}, {"sphere_80", 60}, {"glass_tile", 24}, {"sphere_1280", 16}};
     Rng rng(k_seed, 17, 29);
     int total_truth = 0;
     for (const Case& k : cases) {
@@ -254,14 +261,15 @@ TEST(HeldOutRecallHardCases, MeshesNothingMissedNothingInvented) {
                 test::RootMatch m = test::match_roots(truth, points, tol);
                 missed[o] += m.missed, spurious[o] += m.unmatched;
                 if (m.missed + m.unmatched > 0)
-                    std::printf("  %s receiver %zu, oracle %d: truth %zu, found %zu, missed %d, unmatched %d\n", k.scene, i, o,
-                                truth.size(), points.size(), m.missed, m.unmatched);
+                    std::printf("  %s receiver %zu, oracle %d: truth %zu, found %zu, missed %d, unmatched %d\n",
+                                k.scene, i, o, truth.size(), points.size(), m.missed, m.unmatched);
             }
         }
-        std::printf("held out (meshes), %s: %zu receivers, %d true roots (%d receivers with several); heuristic missed %d "
-                    "spurious %d, guaranteed missed %d spurious %d, nan %d (%.1f s)\n",
-                    k.scene, vs.size(), truth_roots, multi, missed[0], spurious[0], missed[1], spurious[1], nan,
-                    std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+        std::printf(
+            "held out (meshes), %s: %zu receivers, %d true roots (%d receivers with several); heuristic missed %d "
+            "spurious %d, guaranteed missed %d spurious %d, nan %d (%.1f s)\n",
+            k.scene, vs.size(), truth_roots, multi, missed[0], spurious[0], missed[1], spurious[1], nan,
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
         EXPECT_EQ(missed[0] + spurious[0], 0) << k.scene << " heuristic";
         EXPECT_EQ(missed[1] + spurious[1], 0) << k.scene << " guaranteed";
         EXPECT_EQ(nan, 0) << k.scene;
@@ -270,4 +278,4 @@ TEST(HeldOutRecallHardCases, MeshesNothingMissedNothingInvented) {
     EXPECT_GT(total_truth, 80);  // the set must hold roots to mean anything
 }
 
-} // namespace snell
+}  // namespace snell

@@ -61,7 +61,8 @@ std::vector<KnownPair> constructed_pairs() {
             const double mid_y = u(0.25, 0.45), mid_x = u(0.25, 0.45);
             const glm::dvec2 mid(mid_x, mid_y), dir(std::cos(phi), std::sin(phi));
             const double third_y = u(0.6, 0.75), third_x = u(0.05, 0.2);
-            glm::dvec2 b[3] = {mid - 0.5 * separation * dir, mid + 0.5 * separation * dir, glm::dvec2(third_x, third_y)};
+            glm::dvec2 b[3] = {mid - 0.5 * separation * dir, mid + 0.5 * separation * dir,
+                               glm::dvec2(third_x, third_y)};
             const double vz = -u(1.0, 3.0), vy = u(-0.3, 0.3), vx = u(-0.3, 0.3);
             glm::dvec3 v(vx, vy, vz);
             const double lz = u(3.0, 8.0), ly = u(-1.5, 1.5), lx = u(-1.5, 1.5);
@@ -107,7 +108,7 @@ std::vector<glm::dvec3> solve(const KnownPair& k, solver::Oracle oracle) {
     return p;
 }
 
-} // namespace
+}  // namespace
 
 TEST(ExhaustiveTruth, FindsBothRootsOfConstructedNearFoldPairs) {
     // The truth of every recall test (exhaustive_roots at grid 12) must find both roots of each constructed pair.
@@ -180,4 +181,4 @@ TEST(HeldOutRecall, NothingMissedNothingInvented) {
     EXPECT_GT(tallies[0].truth_roots, 500);
 }
 
-} // namespace snell
+}  // namespace snell

@@ -21,7 +21,8 @@ using solver::HalfPiece;
 using solver::PieceEnd;
 using solver::ReceiverLine;
 
-glm::dvec3 integrate(const std::vector<double>& t, const std::vector<double>& f, double t_end, PieceEnd end, int stride = 1) {
+glm::dvec3 integrate(const std::vector<double>& t, const std::vector<double>& f, double t_end, PieceEnd end,
+                     int stride = 1) {
     std::vector<glm::dvec3> v;
     for (double x : f) v.emplace_back(x);
     return solver::integrate_half_piece(t, v, t_end, end, stride);
@@ -32,7 +33,8 @@ double weight(const Connection& c) { return c.transmittance / c.D; }
 
 /// ∫ weight dt over the whole piece of `start` at t0 (both halves), and the piece's ends.
 double piece_integral(const solver::BoundaryMesh& mesh, const ReceiverLine& line, const glm::dvec3& l, double t0,
-                      const Connection& start, double& t_min, double& t_max, solver::SolverStats& stats, int* vanished = nullptr) {
+                      const Connection& start, double& t_min, double& t_max, solver::SolverStats& stats,
+                      int* vanished = nullptr) {
     double sum = 0;
     for (int direction : {-1, 1}) {
         HalfPiece half;
@@ -48,7 +50,7 @@ double piece_integral(const solver::BoundaryMesh& mesh, const ReceiverLine& line
     return sum;
 }
 
-} // namespace
+}  // namespace
 
 TEST(PieceQuadrature, SmoothToASegmentEnd) {
     // e^{−t} on [0, 1] with 33 nodes: the trapezoid error is h²/12·(f(1) − f(0))' ≈ 5e-5 relative.
@@ -80,7 +82,8 @@ TEST(PieceQuadrature, FittedPanelsAreExactForTransmittanceTimesLinear) {
         EXPECT_GT(std::abs(plain[k] / exact[k] - 1.0), 0.03) << k;
     }
     // Backwards, the same integral.
-    const glm::dvec3 back = solver::integrate_half_piece({2.0, 0.0}, {f(2.0), f(0.0)}, 0.0, PieceEnd::segment, 1, sigma);
+    const glm::dvec3 back =
+        solver::integrate_half_piece({2.0, 0.0}, {f(2.0), f(0.0)}, 0.0, PieceEnd::segment, 1, sigma);
     for (int k = 0; k < 3; ++k) EXPECT_NEAR(back[k] / exact[k], 1.0, 1e-12) << k;
     // An edge end holds the last value and lets it decay: 1·∫₀^0.5 e^{−σs} ds from a node at 0 to an edge at 0.5.
     const glm::dvec3 held = solver::integrate_half_piece({0.0}, {glm::dvec3(1.0)}, 0.5, PieceEnd::edge, 1, sigma);
@@ -198,9 +201,10 @@ TEST(RootCurve, IntegratingEstimatorMatchesBruteForceThroughFolds) {
         double brute = 0;
         for (int i = 0; i < n; ++i)
             for (const Connection& c : test::connect(mesh, line.at((i + 0.5) * h), l)) brute += h * weight(c);
-        std::printf("line %d: %d vanished ends of %llu half pieces, %llu crossings; estimate %.6g brute force %.6g (ratio %.4f)\n",
-                    attempt, vanished, (unsigned long long)stats.pieces_traced, (unsigned long long)stats.piece_crossings,
-                    estimate, brute, estimate / brute);
+        std::printf(
+            "line %d: %d vanished ends of %llu half pieces, %llu crossings; estimate %.6g brute force %.6g (ratio %.4f)\n",
+            attempt, vanished, (unsigned long long)stats.pieces_traced, (unsigned long long)stats.piece_crossings,
+            estimate, brute, estimate / brute);
         EXPECT_EQ(stats.piece_ends[uint32_t(PieceEnd::budget)], 0u);
         EXPECT_GT(stats.piece_crossings, 0u);  // the pieces go on across the sphere's edges
         // 2%: the brute force's fold error (~0.5%), the estimator's remaining noise over 400 anchors (which pieces
@@ -225,7 +229,8 @@ TEST(RootCurve, FoldPartnerIsTheOtherRootBornAtTheFold) {
         ReceiverLine line;
         glm::dvec3 a, b;
         for (glm::dvec3* e : {&a, &b}) {
-            const double z = -0.3 - 0.5 * rng.next_double(), y = 2 * rng.next_double() - 1, x = 2 * rng.next_double() - 1;
+            const double z = -0.3 - 0.5 * rng.next_double(), y = 2 * rng.next_double() - 1,
+                         x = 2 * rng.next_double() - 1;
             *e = glm::dvec3(x, y, z);
         }
         a *= 0.8 / std::max(1.0, glm::length(a)), b *= 0.8 / std::max(1.0, glm::length(b));
@@ -250,7 +255,8 @@ TEST(RootCurve, FoldPartnerIsTheOtherRootBornAtTheFold) {
                     // A root the solver finds there: 1e-6 of the sphere's radius is ~10⁴ f64 ulps, far below the
                     // distance between the two roots at the partner's σ (they meet only at the fold).
                     double nearest = 1e300;
-                    for (const Connection& d : test::connect(mesh, line.at(t_p), l)) nearest = std::min(nearest, glm::length(d.p - partner.p));
+                    for (const Connection& d : test::connect(mesh, line.at(t_p), l))
+                        nearest = std::min(nearest, glm::length(d.p - partner.p));
                     EXPECT_LT(nearest, 1e-6);
                     EXPECT_GT(glm::length(partner.p - half.nodes.front().c.p), 0.0);
                     // Its half towards the fold ends there: the fold's t is found to the trace's vanish resolution
@@ -292,8 +298,9 @@ TEST(RootCurve, DISABLED_FoldChainIsTheSameFromEachOfItsPieces) {
                      std::vector<solver::TracedPiece>& found, solver::SolverStats& stats) {
         found.clear(), pieces.clear();
         HalfPiece half;
-        const solver::FoldChain chain = solver::trace_fold_chain(mesh, line, l, t, c, sign, {}, {}, true, found, half,
-                                                                 [](const HalfPiece&) { return solver::HalfIntegral{}; }, stats);
+        const solver::FoldChain chain = solver::trace_fold_chain(
+            mesh, line, l, t, c, sign, {}, {}, true, found, half,
+            [](const HalfPiece&) { return solver::HalfIntegral{}; }, stats);
         for (const solver::TracedPiece& x : found) pieces.push_back({x.t_min, x.t_max, x.sign});
         return chain;
     };
@@ -321,7 +328,8 @@ TEST(RootCurve, DISABLED_FoldChainIsTheSameFromEachOfItsPieces) {
                 const std::vector<solver::TracedPiece> entry_pieces = found;
                 for (size_t j = 1; j < entry_pieces.size(); ++j) {
                     const solver::PieceNode& mid = entry_pieces[j].nodes[entry_pieces[j].nodes.size() / 2];
-                    const solver::FoldChain other = trace(line, mid.t, mid.c, entry_pieces[j].sign, again, found2, stats);
+                    const solver::FoldChain other =
+                        trace(line, mid.t, mid.c, entry_pieces[j].sign, again, found2, stats);
                     ++entries;
                     // The ends are found to the trace's resolution (vanished ends bracketed to 1e-5 of the line, from
                     // nodes that differ with the entry point): 1e-3 of the line is far looser.
@@ -331,7 +339,8 @@ TEST(RootCurve, DISABLED_FoldChainIsTheSameFromEachOfItsPieces) {
                     for (const Ends& a : pieces) {
                         bool matched = false;
                         for (const Ends& b : again)
-                            matched = matched || (a.sign == b.sign && std::abs(a.t_min - b.t_min) < tol && std::abs(a.t_max - b.t_max) < tol);
+                            matched = matched || (a.sign == b.sign && std::abs(a.t_min - b.t_min) < tol &&
+                                                  std::abs(a.t_max - b.t_max) < tol);
                         same = same && matched;
                     }
                     mismatches += !same;
@@ -339,9 +348,10 @@ TEST(RootCurve, DISABLED_FoldChainIsTheSameFromEachOfItsPieces) {
             }
         }
     }
-    std::printf("%d chains of two or more pieces, traced again from %d other entries: %d differ\n", chains, entries, mismatches);
+    std::printf("%d chains of two or more pieces, traced again from %d other entries: %d differ\n", chains, entries,
+                mismatches);
     EXPECT_GE(chains, 20) << "the lines met too few chains: the test lost its power";
     EXPECT_EQ(mismatches, 0);
 }
 
-} // namespace snell
+}  // namespace snell

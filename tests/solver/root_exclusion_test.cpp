@@ -22,7 +22,7 @@ bool inside(const solver::SubTriangle& s, const glm::dvec2& uv, double margin) {
     return bs >= -margin && bt >= -margin && bs + bt <= 1 + margin;
 }
 
-} // namespace
+}  // namespace
 
 TEST(RootExclusion, NeverExcludesASubTriangleHoldingARoot) {
     Rng rng(4711, 2, 9);
@@ -36,7 +36,8 @@ TEST(RootExclusion, NeverExcludesASubTriangleHoldingARoot) {
             ++configs;
             // The truth: roots inside the triangle (exhaustive seeding, grid 12).
             std::vector<glm::dvec2> roots;
-            for (const glm::dvec3& p : test::exhaustive_roots(c.t, c.q, 12, 1e-9)) roots.push_back(solver::barycentrics(c.t, p));
+            for (const glm::dvec3& p : test::exhaustive_roots(c.t, c.q, 12, 1e-9))
+                roots.push_back(solver::barycentrics(c.t, p));
             with_roots += !roots.empty();
             // The triangle, its 4 children and 16 grandchildren and 64 great-grandchildren.
             std::vector<solver::SubTriangle> level = {solver::SubTriangle{}};
@@ -52,8 +53,8 @@ TEST(RootExclusion, NeverExcludesASubTriangleHoldingARoot) {
                     rootless_excluded += !holds && ex;
                     if (ex && holds) {
                         ++violations;
-                        std::printf("  excluded a root: eta %g depth %d V (%g %g %g) L (%g %g %g)\n", eta, depth, c.q.v.x,
-                                    c.q.v.y, c.q.v.z, c.q.l.x, c.q.l.y, c.q.l.z);
+                        std::printf("  excluded a root: eta %g depth %d V (%g %g %g) L (%g %g %g)\n", eta, depth,
+                                    c.q.v.x, c.q.v.y, c.q.v.z, c.q.l.x, c.q.l.y, c.q.l.z);
                     }
                     solver::SubTriangle children[4];
                     solver::split4(s, children);
@@ -65,11 +66,11 @@ TEST(RootExclusion, NeverExcludesASubTriangleHoldingARoot) {
     }
     std::printf("%d configurations (%d with roots), %d sub-triangles tested, %d excluded; %d of the %d root-free ones "
                 "excluded (%.0f%%), %d violations\n",
-                configs, with_roots, tested, excluded, rootless_excluded, rootless, 100.0 * rootless_excluded / rootless,
-                violations);
+                configs, with_roots, tested, excluded, rootless_excluded, rootless,
+                100.0 * rootless_excluded / rootless, violations);
     EXPECT_EQ(violations, 0);
-    EXPECT_GT(with_roots, configs / 10);          // the set holds roots to protect
-    EXPECT_GT(rootless_excluded, rootless / 2);   // and the test is worth its cost
+    EXPECT_GT(with_roots, configs / 10);         // the set holds roots to protect
+    EXPECT_GT(rootless_excluded, rootless / 2);  // and the test is worth its cost
 }
 
-} // namespace snell
+}  // namespace snell

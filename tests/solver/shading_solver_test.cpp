@@ -28,21 +28,26 @@ void compare(const Config& c, solver::Oracle oracle, test::RecallTally& tally) {
     test::tally_recall(c.t, c.q, {oracle}, &tally);
 }
 
-} // namespace
+}  // namespace
 
 TEST(ShadingSolver, JacobianMatchesCentralDifferences) {
     Rng rng(11, 0, 0);
     for (int i = 0; i < 2000; ++i) {
         Config c = random_config(rng, 1.5, 0.1, 1.0, 0.05, 3.0);
-        double v = 0.1 + 0.3 * rng.next_double(), u = 0.2 + 0.5 * rng.next_double();  // GCC's order (see mesh_query_test)
+        double v = 0.1 + 0.3 * rng.next_double(),
+               u = 0.2 + 0.5 * rng.next_double();  // GCC's order (see mesh_query_test)
         glm::dvec2 uv(u, v);
         solver::Residual r = solver::evaluate_residual(c.t, c.q, uv);
         ASSERT_TRUE(r.valid);
         glm::dvec3 ju, jv;
         solver::residual_jacobian(c.t, c.q, r, ju, jv);
         const double h = 1e-6;
-        glm::dvec3 fu = (solver::evaluate_residual(c.t, c.q, uv + glm::dvec2(h, 0)).f - solver::evaluate_residual(c.t, c.q, uv - glm::dvec2(h, 0)).f) / (2 * h);
-        glm::dvec3 fv = (solver::evaluate_residual(c.t, c.q, uv + glm::dvec2(0, h)).f - solver::evaluate_residual(c.t, c.q, uv - glm::dvec2(0, h)).f) / (2 * h);
+        glm::dvec3 fu = (solver::evaluate_residual(c.t, c.q, uv + glm::dvec2(h, 0)).f -
+                         solver::evaluate_residual(c.t, c.q, uv - glm::dvec2(h, 0)).f) /
+                        (2 * h);
+        glm::dvec3 fv = (solver::evaluate_residual(c.t, c.q, uv + glm::dvec2(0, h)).f -
+                         solver::evaluate_residual(c.t, c.q, uv - glm::dvec2(0, h)).f) /
+                        (2 * h);
         // Central differences have O(h²) ≈ 1e-12 truncation and ~1e-10 rounding error relative to |J|.
         EXPECT_LT(glm::length(fu - ju), 1e-7 * (1 + glm::length(ju)));
         EXPECT_LT(glm::length(fv - jv), 1e-7 * (1 + glm::length(jv)));
@@ -56,9 +61,12 @@ TEST(ShadingSolver, HeuristicOracleRecallOnRandomConfigurations) {
     const double etas[] = {1.33, 1.5, 2.42, 1.0 / 1.33};
     for (double eta : etas) {
         Rng rng(uint32_t(eta * 1000), 1, 2);
-        for (int i = 0; i < 4000; ++i) compare(random_config(rng, eta, 0.1, 1.0, 0.05, 3.0), solver::Oracle::heuristic, all);
-        for (int i = 0; i < 1000; ++i) compare(random_config(rng, eta, 0.01, 0.15, 0.05, 3.0), solver::Oracle::heuristic, all);
-        for (int i = 0; i < 1000; ++i) compare(random_config(rng, eta, 0.1, 1.0, 0.002, 0.05), solver::Oracle::heuristic, all);
+        for (int i = 0; i < 4000; ++i)
+            compare(random_config(rng, eta, 0.1, 1.0, 0.05, 3.0), solver::Oracle::heuristic, all);
+        for (int i = 0; i < 1000; ++i)
+            compare(random_config(rng, eta, 0.01, 0.15, 0.05, 3.0), solver::Oracle::heuristic, all);
+        for (int i = 0; i < 1000; ++i)
+            compare(random_config(rng, eta, 0.1, 1.0, 0.002, 0.05), solver::Oracle::heuristic, all);
     }
     std::printf("heuristic: %d configs, %d true roots (%d configs with several), found %d, missed %d, spurious %d "
                 "(%d duplicates), nan %d\n",
@@ -126,4 +134,4 @@ TEST(ShadingSolver, CoplanarityInvariantHoldsAtRoots) {
     EXPECT_GT(checked, 300);
 }
 
-} // namespace snell
+}  // namespace snell

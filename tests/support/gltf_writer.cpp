@@ -54,8 +54,7 @@ std::string base64(const std::vector<uint8_t>& data) {
     return out;
 }
 
-template <typename T>
-void append(std::vector<uint8_t>& buf, const T* p, size_t count) {
+template <typename T> void append(std::vector<uint8_t>& buf, const T* p, size_t count) {
     const auto* b = reinterpret_cast<const uint8_t*>(p);
     buf.insert(buf.end(), b, b + count * sizeof(T));
 }
@@ -69,7 +68,7 @@ std::string arr(const std::vector<double>& v) {
     return s.str();
 }
 
-} // namespace
+}  // namespace
 
 std::string to_gltf_json(const TestScene& sc, std::vector<uint8_t>* bin_out) {
     std::vector<uint8_t> buf;
@@ -81,13 +80,17 @@ std::string to_gltf_json(const TestScene& sc, std::vector<uint8_t>* bin_out) {
         auto add_vec3 = [&](const std::vector<std::array<float, 3>>& v, bool minmax) {
             size_t off = buf.size();
             append(buf, v.data()->data(), v.size() * 3);
-            views << (view ? "," : "") << "{\"buffer\":0,\"byteOffset\":" << off << ",\"byteLength\":" << v.size() * 12 << "}";
+            views << (view ? "," : "") << "{\"buffer\":0,\"byteOffset\":" << off << ",\"byteLength\":" << v.size() * 12
+                  << "}";
             std::array<double, 3> lo{1e30, 1e30, 1e30}, hi{-1e30, -1e30, -1e30};
             for (const auto& p : v)
-                for (int k = 0; k < 3; ++k) lo[size_t(k)] = std::min(lo[size_t(k)], double(p[size_t(k)])), hi[size_t(k)] = std::max(hi[size_t(k)], double(p[size_t(k)]));
-            accessors << (acc ? "," : "") << "{\"bufferView\":" << view << ",\"componentType\":5126,\"count\":" << v.size()
-                      << ",\"type\":\"VEC3\"";
-            if (minmax) accessors << ",\"min\":" << arr({lo[0], lo[1], lo[2]}) << ",\"max\":" << arr({hi[0], hi[1], hi[2]});
+                for (int k = 0; k < 3; ++k)
+                    lo[size_t(k)] = std::min(lo[size_t(k)], double(p[size_t(k)])),
+                    hi[size_t(k)] = std::max(hi[size_t(k)], double(p[size_t(k)]));
+            accessors << (acc ? "," : "") << "{\"bufferView\":" << view
+                      << ",\"componentType\":5126,\"count\":" << v.size() << ",\"type\":\"VEC3\"";
+            if (minmax)
+                accessors << ",\"min\":" << arr({lo[0], lo[1], lo[2]}) << ",\"max\":" << arr({hi[0], hi[1], hi[2]});
             accessors << "}";
             ++view;
             return acc++;
@@ -133,14 +136,15 @@ std::string to_gltf_json(const TestScene& sc, std::vector<uint8_t>* bin_out) {
     j << "],\"meshes\":[" << mesh_json.str() << "],\"materials\":[";
     for (size_t i = 0; i < sc.materials.size(); ++i) {
         const TestMaterial& m = sc.materials[i];
-        j << (i ? "," : "") << "{\"name\":\"" << m.name << "\",\"pbrMetallicRoughness\":{\"baseColorFactor\":"
-          << arr({m.albedo[0], m.albedo[1], m.albedo[2], 1.0}) << ",\"metallicFactor\":0}";
+        j << (i ? "," : "") << "{\"name\":\"" << m.name
+          << "\",\"pbrMetallicRoughness\":{\"baseColorFactor\":" << arr({m.albedo[0], m.albedo[1], m.albedo[2], 1.0})
+          << ",\"metallicFactor\":0}";
         if (m.medium)
             j << ",\"extensions\":{\"KHR_materials_ior\":{\"ior\":" << m.ior
               << "},\"KHR_materials_transmission\":{\"transmissionFactor\":1},\"KHR_materials_volume\":{\"thicknessFactor\":1},"
                  "\"SNELL_medium\":{\"sigmaS\":"
-              << arr({m.sigma_s[0], m.sigma_s[1], m.sigma_s[2]}) << ",\"sigmaA\":" << arr({m.sigma_a[0], m.sigma_a[1], m.sigma_a[2]})
-              << ",\"g\":" << m.g << "}}";
+              << arr({m.sigma_s[0], m.sigma_s[1], m.sigma_s[2]})
+              << ",\"sigmaA\":" << arr({m.sigma_a[0], m.sigma_a[1], m.sigma_a[2]}) << ",\"g\":" << m.g << "}}";
         else if (m.transmission > 0)
             j << ",\"extensions\":{\"KHR_materials_ior\":{\"ior\":" << m.ior
               << "},\"KHR_materials_transmission\":{\"transmissionFactor\":" << m.transmission << "}}";
@@ -150,12 +154,15 @@ std::string to_gltf_json(const TestScene& sc, std::vector<uint8_t>* bin_out) {
       << ",\"aspectRatio\":1.0,\"znear\":0.001}}],";
     j << "\"extensions\":{\"KHR_lights_punctual\":{\"lights\":[";
     for (size_t i = 0; i < sc.lights.size(); ++i) {
-        j << (i ? "," : "") << "{\"type\":\"" << sc.lights[i].type << "\",\"color\":[1,1,1],\"intensity\":" << sc.lights[i].intensity;
+        j << (i ? "," : "") << "{\"type\":\"" << sc.lights[i].type
+          << "\",\"color\":[1,1,1],\"intensity\":" << sc.lights[i].intensity;
         if (sc.lights[i].spot.size() == 2)
-            j << ",\"spot\":{\"innerConeAngle\":" << sc.lights[i].spot[0] << ",\"outerConeAngle\":" << sc.lights[i].spot[1] << "}";
+            j << ",\"spot\":{\"innerConeAngle\":" << sc.lights[i].spot[0]
+              << ",\"outerConeAngle\":" << sc.lights[i].spot[1] << "}";
         else if (sc.lights[i].type == "spot")
             j << ",\"spot\":{}";  // required for spot lights (tinygltf refuses the file without it)
-        if (sc.lights[i].radius > 0) j << ",\"extensions\":{\"SNELL_light_sphere\":{\"radius\":" << sc.lights[i].radius << "}}";
+        if (sc.lights[i].radius > 0)
+            j << ",\"extensions\":{\"SNELL_light_sphere\":{\"radius\":" << sc.lights[i].radius << "}}";
         j << "}";
     }
     j << "]}},";
@@ -217,4 +224,4 @@ TestScene glass_box_scene() {
     return s;
 }
 
-} // namespace snell::test
+}  // namespace snell::test

@@ -36,8 +36,8 @@ struct TestNode {
 
 struct TestMaterial {
     std::string name;
-    bool medium = false;              ///< transmission + volume (+ SNELL_medium)
-    double transmission = 0.0;        ///< not a medium and > 0: a thin pane (KHR_materials_transmission + _ior, no volume)
+    bool medium = false;        ///< transmission + volume (+ SNELL_medium)
+    double transmission = 0.0;  ///< not a medium and > 0: a thin pane (KHR_materials_transmission + _ior, no volume)
     double ior = 1.5;
     std::array<double, 3> sigma_s{1, 1, 1};
     std::array<double, 3> sigma_a{0.1, 0.1, 0.1};
@@ -48,8 +48,8 @@ struct TestMaterial {
 struct TestLight {
     double intensity = 10.0;
     double radius = 0.0;
-    std::string type = "point";       ///< KHR_lights_punctual type: point, directional, spot (or anything, for errors)
-    std::vector<double> spot;         ///< spot: empty (an empty spot object: the defaults) or {inner, outer}ConeAngle
+    std::string type = "point";  ///< KHR_lights_punctual type: point, directional, spot (or anything, for errors)
+    std::vector<double> spot;    ///< spot: empty (an empty spot object: the defaults) or {inner, outer}ConeAngle
 };
 
 struct TestScene {
@@ -74,4 +74,4 @@ std::string make_temp_dir(const std::string& tag);
 /// A typical valid scene: a glass box (medium) with a light above and a camera in front.
 TestScene glass_box_scene();
 
-} // namespace snell::test
+}  // namespace snell::test

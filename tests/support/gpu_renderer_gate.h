@@ -35,7 +35,7 @@ inline bool checked_gpu_render(const Scene& scene, const RenderSettings& s, Rend
     return true;
 }
 
-} // namespace snell::test
+}  // namespace snell::test
 
 /// Ends the test unless `ptr` holds a renderer: a skip only where this machine has no Vulkan at all.
 #define REQUIRE_GPU(ptr, why) \

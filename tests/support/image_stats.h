@@ -42,4 +42,4 @@ inline double two_seed_noise(const Image& a, const Image& b) {
     return std::sqrt(d2 / double(a.rgb.size()) / 2) / (0.5 * (image_mean(a) + image_mean(b)));
 }
 
-} // namespace snell::test
+}  // namespace snell::test

@@ -96,8 +96,8 @@ inline Scene with_spot(Scene s, double inner, double outer, bool away = false) {
 /// channel errors added in quadrature would understate its error. The mean test must have the power to see an error
 /// of `resolve` (relative): each channel's standard error must be ≤ resolve/4 of its mean, so that such a bias sits
 /// ≥ 4 standard errors out — the negative control, failing when too few samples were taken.
-inline void expect_same_light(const RenderResult& a, const RenderResult& b, const std::string& what, double resolve = 0.05,
-                              double model_error = 0.0) {
+inline void expect_same_light(const RenderResult& a, const RenderResult& b, const std::string& what,
+                              double resolve = 0.05, double model_error = 0.0) {
     Image var_b = b.variance;
     for (size_t i = 0; i < var_b.rgb.size(); ++i)
         var_b.rgb[i] = float(double(var_b.rgb[i]) + std::pow(model_error * double(b.mean.rgb[i]), 2));
@@ -109,8 +109,8 @@ inline void expect_same_light(const RenderResult& a, const RenderResult& b, cons
     for (int c = 0; c < 3; ++c) {
         const double mean = z.mean_b[c], sigma = z.mean_sigma[c];
         ASSERT_GT(mean, 0.0) << what << ": black channel " << c;
-        EXPECT_LE(sigma, 0.25 * resolve * mean)
-            << what << ": channel " << c << ": the mean test cannot see a " << 100 * resolve << "% error (more samples needed)";
+        EXPECT_LE(sigma, 0.25 * resolve * mean) << what << ": channel " << c << ": the mean test cannot see a "
+                                                << 100 * resolve << "% error (more samples needed)";
         const double za = (z.mean_a[c] - mean) / sigma;
         EXPECT_LT(std::abs(za), 4.0) << what << ": channel " << c << " means differ by " << za << " sigma";
         means_differ = means_differ || !(std::abs(za) < 4.0);
@@ -118,4 +118,4 @@ inline void expect_same_light(const RenderResult& a, const RenderResult& b, cons
     if (z.pass_fraction < 0.9975 || means_differ) write_failure_images(what, a.mean, b.mean);
 }
 
-} // namespace snell::test
+}  // namespace snell::test

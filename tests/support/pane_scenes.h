@@ -31,11 +31,13 @@ inline TestNode pane_camera(double z = 3.0) {
 
 /// A quad in the plane through `center` spanned by the unit axes u and v, half-sizes (hu, hv), wound so that its
 /// normal is u × v.
-inline TestMesh quad_mesh(std::array<float, 3> center, std::array<float, 3> u, std::array<float, 3> v, float hu, float hv) {
+inline TestMesh quad_mesh(std::array<float, 3> center, std::array<float, 3> u, std::array<float, 3> v, float hu,
+                          float hv) {
     TestMesh m;
     for (float su : {-1.0f, 1.0f})
         for (float sv : {-1.0f, 1.0f})
-            m.positions.push_back({center[0] + su * hu * u[0] + sv * hv * v[0], center[1] + su * hu * u[1] + sv * hv * v[1],
+            m.positions.push_back({center[0] + su * hu * u[0] + sv * hv * v[0],
+                                   center[1] + su * hu * u[1] + sv * hv * v[1],
                                    center[2] + su * hu * u[2] + sv * hv * v[2]});
     // Vertices (−,−), (−,+), (+,−), (+,+): counter-clockwise about u × v.
     m.indices = {0, 2, 3, 0, 3, 1};
@@ -102,7 +104,8 @@ struct PaneSceneBuilder {
 };
 
 /// A thin-pane material (albedo 0 unless given: no diffuse base to light).
-inline TestMaterial pane_material(double transmission = k_pane_transmission, double ior = k_pane_ior, double albedo = 0.0) {
+inline TestMaterial pane_material(double transmission = k_pane_transmission, double ior = k_pane_ior,
+                                  double albedo = 0.0) {
     TestMaterial m;
     m.name = "pane";
     m.transmission = transmission, m.ior = ior;
@@ -198,7 +201,6 @@ inline RenderResult scaled_per_pixel(const RenderResult& r, const Scene& scene, 
     return out;
 }
 
-
 /// |z| of a's image mean against b's scaled by `scale` (or against b as it is). A negative control — the render
 /// against what a wrong model predicts — must give |z| > k_control_z: expect_same_light rejects a channel at 4
 /// standard errors, and mean_z divides by the sum of the channels' errors, which is at least their quadrature sum
@@ -213,4 +215,4 @@ inline double through_pane(double cos_i) { return k_pane_transmission * (1.0 - p
 /// The swapped model's factor, t·F (the reflected part passed instead of the transmitted one): a negative control.
 inline double swapped(double cos_i) { return k_pane_transmission * pane_fresnel(cos_i); }
 
-} // namespace snell::test
+}  // namespace snell::test

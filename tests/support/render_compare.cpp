@@ -11,10 +11,12 @@
 
 namespace snell::test {
 
-StatCompare compare_statistically(const Image& a, const Image& var_a, const Image& b, const Image& var_b, int block, double alpha) {
+StatCompare compare_statistically(const Image& a, const Image& var_a, const Image& b, const Image& var_b, int block,
+                                  double alpha) {
     StatCompare r;
     Image ma = block > 1 ? block_means(a, block) : a, mb = block > 1 ? block_means(b, block) : b;
-    Image va = block > 1 ? block_mean_variances(var_a, block) : var_a, vb = block > 1 ? block_mean_variances(var_b, block) : var_b;
+    Image va = block > 1 ? block_mean_variances(var_a, block) : var_a,
+          vb = block > 1 ? block_mean_variances(var_b, block) : var_b;
     r.tests = ma.rgb.size();
     r.z_limit = sidak_z_threshold(alpha, r.tests);
     for (size_t i = 0; i < r.tests; ++i) {
@@ -24,7 +26,8 @@ StatCompare compare_statistically(const Image& a, const Image& var_a, const Imag
             ++r.nonfinite, ++r.failing;
             continue;
         }
-        double z = v > 0 ? std::abs(d) / std::sqrt(v) : (std::abs(d) > 1e-7 * std::abs(double(mb.rgb[i])) + 1e-30 ? INFINITY : 0.0);
+        double z = v > 0 ? std::abs(d) / std::sqrt(v)
+                         : (std::abs(d) > 1e-7 * std::abs(double(mb.rgb[i])) + 1e-30 ? INFINITY : 0.0);
         r.max_z = std::max(r.max_z, z);
         if (z > r.z_limit) ++r.failing;
     }
@@ -33,7 +36,8 @@ StatCompare compare_statistically(const Image& a, const Image& var_a, const Imag
     r.mean_b = b.mean();
     glm::dvec3 var_sum(0.0);
     for (size_t p = 0; p < a.pixel_count(); ++p)
-        for (int k = 0; k < 3; ++k) var_sum[k] += double(var_a.rgb[3 * p + size_t(k)]) + double(var_b.rgb[3 * p + size_t(k)]);
+        for (int k = 0; k < 3; ++k)
+            var_sum[k] += double(var_a.rgb[3 * p + size_t(k)]) + double(var_b.rgb[3 * p + size_t(k)]);
     r.mean_sigma = glm::sqrt(var_sum) / double(a.pixel_count());
     return r;
 }
@@ -71,12 +75,14 @@ Image scaled(const Image& img, double factor) {
 
 std::string write_failure_images(const std::string& tag, const Image& a, const Image& b) {
     const char* env = std::getenv("SNELL_TEST_OUTPUT");
-    std::filesystem::path dir = env ? std::filesystem::path(env) : std::filesystem::temp_directory_path() / "snell-test-failures";
+    std::filesystem::path dir =
+        env ? std::filesystem::path(env) : std::filesystem::temp_directory_path() / "snell-test-failures";
     std::filesystem::create_directories(dir);
     write_image((dir / (tag + "_rendered.exr")).string(), a);
     write_image((dir / (tag + "_reference.exr")).string(), b);
-    if (a.width == b.width && a.height == b.height) write_image((dir / (tag + "_difference.exr")).string(), difference_image(a, b));
+    if (a.width == b.width && a.height == b.height)
+        write_image((dir / (tag + "_difference.exr")).string(), difference_image(a, b));
     return dir.string();
 }
 
-} // namespace snell::test
+}  // namespace snell::test

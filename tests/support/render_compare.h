@@ -41,4 +41,4 @@ Image scaled(const Image& img, double factor);
 /// after `tag`; returns the folder.
 std::string write_failure_images(const std::string& tag, const Image& a, const Image& b);
 
-} // namespace snell::test
+}  // namespace snell::test

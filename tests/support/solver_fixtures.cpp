@@ -42,19 +42,21 @@ Scene boundary_scene(const std::vector<glm::vec3>& positions, const std::vector<
     return s;
 }
 
-Scene geodesic_sphere_scene(int n, double eta, bool smooth_normals, const std::function<double(const glm::dvec3&)>& radius) {
+Scene geodesic_sphere_scene(int n, double eta, bool smooth_normals,
+                            const std::function<double(const glm::dvec3&)>& radius) {
     const double t = (1.0 + std::sqrt(5.0)) / 2.0;
-    std::vector<glm::dvec3> ico = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
-                                   {0, -1, -t}, {0, 1, -t}, {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
-    const int faces[20][3] = {{0, 11, 5}, {0, 5, 1}, {0, 1, 7}, {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
-                              {11, 10, 2}, {10, 7, 6}, {7, 1, 8}, {3, 9, 4}, {3, 4, 2}, {3, 2, 6}, {3, 6, 8},
-                              {3, 8, 9}, {4, 9, 5}, {2, 4, 11}, {6, 2, 10}, {8, 6, 7}, {9, 8, 1}};
+    std::vector<glm::dvec3> ico = {{-1, t, 0},  {1, t, 0},  {-1, -t, 0}, {1, -t, 0}, {0, -1, t},  {0, 1, t},
+                                   {0, -1, -t}, {0, 1, -t}, {t, 0, -1},  {t, 0, 1},  {-t, 0, -1}, {-t, 0, 1}};
+    const int faces[20][3] = {{0, 11, 5},  {0, 5, 1},  {0, 1, 7},  {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
+                              {11, 10, 2}, {10, 7, 6}, {7, 1, 8},  {3, 9, 4},  {3, 4, 2},   {3, 2, 6}, {3, 6, 8},
+                              {3, 8, 9},   {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
     std::map<std::array<int64_t, 3>, uint32_t> index;  // weld by quantised direction
     std::vector<glm::dvec3> dirs;
     std::vector<glm::uvec3> tris;
     auto vertex = [&](const glm::dvec3& p) {
         glm::dvec3 d = glm::normalize(p);
-        std::array<int64_t, 3> key{int64_t(std::llround(d.x * 1e9)), int64_t(std::llround(d.y * 1e9)), int64_t(std::llround(d.z * 1e9))};
+        std::array<int64_t, 3> key{int64_t(std::llround(d.x * 1e9)), int64_t(std::llround(d.y * 1e9)),
+                                   int64_t(std::llround(d.z * 1e9))};
         auto it = index.find(key);
         if (it != index.end()) return it->second;
         uint32_t id = uint32_t(dirs.size());
@@ -68,7 +70,8 @@ Scene geodesic_sphere_scene(int n, double eta, bool smooth_normals, const std::f
         for (int i = 0; i < n; ++i)
             for (int j = 0; j < n - i; ++j) {
                 tris.push_back({vertex(at(i, j)), vertex(at(i + 1, j)), vertex(at(i, j + 1))});
-                if (i + j < n - 1) tris.push_back({vertex(at(i + 1, j)), vertex(at(i + 1, j + 1)), vertex(at(i, j + 1))});
+                if (i + j < n - 1)
+                    tris.push_back({vertex(at(i + 1, j)), vertex(at(i + 1, j + 1)), vertex(at(i, j + 1))});
             }
     }
     std::vector<glm::vec3> pos(dirs.size()), nrm(dirs.size());
@@ -79,8 +82,7 @@ Scene geodesic_sphere_scene(int n, double eta, bool smooth_normals, const std::f
         glm::dvec3 c = glm::cross(p1 - p0, p2 - p0);  // area-weighted
         for (int k = 0; k < 3; ++k) acc[tr[k]] += c;
     }
-    for (size_t i = 0; i < dirs.size(); ++i)
-        nrm[i] = glm::vec3(radius ? glm::normalize(acc[i]) : dirs[i]);
+    for (size_t i = 0; i < dirs.size(); ++i) nrm[i] = glm::vec3(radius ? glm::normalize(acc[i]) : dirs[i]);
     if (!smooth_normals) {
         // Unweld: one vertex per corner with the facet normal.
         std::vector<glm::vec3> p2, n2;
@@ -117,8 +119,11 @@ solver::SolverTriangle make_triangle(const glm::dvec3& p0, const glm::dvec3& p1,
     t.center = (p0 + p1 + p2) / 3.0;
     t.radius = std::max({glm::length(p0 - t.center), glm::length(p1 - t.center), glm::length(p2 - t.center)});
     t.cone.axis = glm::normalize(t.n0 + t.n1 + t.n2 + t.ng);
-    auto ang = [](const glm::dvec3& a, const glm::dvec3& b) { return std::atan2(glm::length(glm::cross(a, b)), glm::dot(a, b)); };
-    double angle = std::max({ang(t.cone.axis, t.n0), ang(t.cone.axis, t.n1), ang(t.cone.axis, t.n2), ang(t.cone.axis, t.ng)});
+    auto ang = [](const glm::dvec3& a, const glm::dvec3& b) {
+        return std::atan2(glm::length(glm::cross(a, b)), glm::dot(a, b));
+    };
+    double angle =
+        std::max({ang(t.cone.axis, t.n0), ang(t.cone.axis, t.n1), ang(t.cone.axis, t.n2), ang(t.cone.axis, t.ng)});
     t.cone.set(t.cone.axis, angle >= 0.5 * k_pi ? k_pi : angle);
     t.owns_edge = 7, t.owns_vertex = 7;
     return t;
@@ -146,7 +151,8 @@ solver::BoundaryMesh triangle_mesh(const std::vector<solver::SolverTriangle>& tr
     node.cone = triangles.front().cone;
     for (const auto& t : triangles) {
         node.cone = solver::cone_union(node.cone, t.cone);
-        for (const glm::dvec3& p : {t.p0, t.p1, t.p2}) node.radius = std::max(node.radius, glm::length(p - node.center));
+        for (const glm::dvec3& p : {t.p0, t.p1, t.p2})
+            node.radius = std::max(node.radius, glm::length(p - node.center));
     }
     node.first = 0, node.count = uint32_t(triangles.size());
     mesh.nodes.push_back(node);
@@ -198,7 +204,8 @@ double snell_mismatch(const glm::dvec3& w_l, const glm::dvec3& w_v, const glm::d
 std::vector<uint32_t> node_parents(const solver::BoundaryMesh& mesh) {
     std::vector<uint32_t> parent(mesh.nodes.size(), UINT32_MAX);
     for (uint32_t i = 0; i < mesh.nodes.size(); ++i)
-        if (!mesh.nodes[i].leaf() && mesh.nodes.size() > 1) parent[mesh.nodes[i].left] = parent[mesh.nodes[i].right] = i;
+        if (!mesh.nodes[i].leaf() && mesh.nodes.size() > 1)
+            parent[mesh.nodes[i].left] = parent[mesh.nodes[i].right] = i;
     return parent;
 }
 
@@ -233,14 +240,15 @@ namespace {
 
 /// The Snell residual, independent of the solver's half-vector form: refract the light's propagation direction
 /// −w_l at P through N_s (index 1 → η) with core/optics and compare with w_v. Invalid under TIR.
-bool snell_residual(const solver::SolverTriangle& t, const solver::TriangleQuery& q, const glm::dvec2& uv, glm::dvec3& r) {
+bool snell_residual(const solver::SolverTriangle& t, const solver::TriangleQuery& q, const glm::dvec2& uv,
+                    glm::dvec3& r) {
     glm::dvec3 p = t.p0 + uv.x * (t.p1 - t.p0) + uv.y * (t.p2 - t.p0);
     glm::dvec3 n = (1.0 - uv.x - uv.y) * t.n0 + uv.x * t.n1 + uv.y * t.n2;
     if (glm::length(n) < 1e-12) return false;
     n = glm::normalize(n);
     glm::dvec3 d = glm::normalize(p - q.l);  // propagation direction of the light arriving at P
     double cos_i = -glm::dot(d, n);
-    if (cos_i <= 0) return false;           // arriving from inside: not a transmission from outside
+    if (cos_i <= 0) return false;  // arriving from inside: not a transmission from outside
     double cos_t = 0;
     if (fresnel_dielectric(cos_i, 1.0, q.eta, cos_t) >= 1.0) return false;
     glm::dvec3 refracted = refract_direction(d, n, 1.0, q.eta, cos_t);
@@ -248,7 +256,7 @@ bool snell_residual(const solver::SolverTriangle& t, const solver::TriangleQuery
     return true;
 }
 
-} // namespace
+}  // namespace
 
 std::vector<glm::dvec3> exhaustive_roots(const solver::SolverTriangle& t, const solver::TriangleQuery& q, int grid,
                                          double dedupe) {
@@ -260,7 +268,8 @@ std::vector<glm::dvec3> exhaustive_roots(const solver::SolverTriangle& t, const 
         for (int it = 0; it < 60 && glm::length(r) > 1e-13; ++it) {
             const double h = 1e-7;
             glm::dvec3 ru1, ru0, rv1, rv0;
-            if (!snell_residual(t, q, uv + glm::dvec2(h, 0), ru1) || !snell_residual(t, q, uv - glm::dvec2(h, 0), ru0) ||
+            if (!snell_residual(t, q, uv + glm::dvec2(h, 0), ru1) ||
+                !snell_residual(t, q, uv - glm::dvec2(h, 0), ru0) ||
                 !snell_residual(t, q, uv + glm::dvec2(0, h), rv1) || !snell_residual(t, q, uv - glm::dvec2(0, h), rv0))
                 return;
             glm::dvec3 ju = (ru1 - ru0) / (2 * h), jv = (rv1 - rv0) / (2 * h);
@@ -272,7 +281,8 @@ std::vector<glm::dvec3> exhaustive_roots(const solver::SolverTriangle& t, const 
             bool improved = false;
             for (int k = 0; k < 30 && !improved; ++k, step *= 0.5) {
                 glm::dvec3 rn;
-                if (snell_residual(t, q, uv + step, rn) && glm::length(rn) < glm::length(r)) uv += step, r = rn, improved = true;
+                if (snell_residual(t, q, uv + step, rn) && glm::length(rn) < glm::length(r))
+                    uv += step, r = rn, improved = true;
             }
             if (!improved) break;
         }
@@ -368,7 +378,8 @@ void tally_recall(const solver::SolverTriangle& t, const solver::TriangleQuery& 
         for (const glm::dvec3& p : found[k]) tally.nan += !all_finite(p);
         if (m.missed > 0 && std::getenv("SNELL_SOLVER_VERBOSE")) {
             std::printf("missed %d of %zu roots (found %zu), oracle %d, eta %g V (%g %g %g) L (%g %g %g)\n", m.missed,
-                        truth.size(), found[k].size(), int(oracles[k]), q.eta, q.v.x, q.v.y, q.v.z, q.l.x, q.l.y, q.l.z);
+                        truth.size(), found[k].size(), int(oracles[k]), q.eta, q.v.x, q.v.y, q.v.z, q.l.x, q.l.y,
+                        q.l.z);
             std::printf("  normals (%g %g %g) (%g %g %g) (%g %g %g) p0 (%g %g) p1 (%g %g) p2 (%g %g)\n", t.n0.x, t.n0.y,
                         t.n0.z, t.n1.x, t.n1.y, t.n1.z, t.n2.x, t.n2.y, t.n2.z, t.p0.x, t.p0.y, t.p1.x, t.p1.y, t.p2.x,
                         t.p2.y);
@@ -415,4 +426,4 @@ bool constructed_pair(const glm::dvec3& v, const glm::dvec3& l, double eta, cons
     return true;
 }
 
-} // namespace snell::test
+}  // namespace snell::test

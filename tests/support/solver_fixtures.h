@@ -39,11 +39,11 @@ std::vector<glm::dvec3> exhaustive_roots(const solver::SolverTriangle& t, const 
 /// One-to-one pairing of found roots with true roots within `tol`: a maximum bipartite matching, so that a root
 /// found twice (or two found roots near one true root) can never stand in for a true root that was missed.
 struct RootMatch {
-    int matched = 0;             ///< pairs (each true root and each found root in at most one)
-    int missed = 0;              ///< true roots with no partner
-    int unmatched = 0;           ///< found roots with no partner: spurious, or duplicates of a matched root
-    int duplicates = 0;          ///< of `unmatched`, those within `tol` of some true root (a root found twice)
-    std::vector<int> partner;    ///< for each found root, the index of its true root, or −1
+    int matched = 0;           ///< pairs (each true root and each found root in at most one)
+    int missed = 0;            ///< true roots with no partner
+    int unmatched = 0;         ///< found roots with no partner: spurious, or duplicates of a matched root
+    int duplicates = 0;        ///< of `unmatched`, those within `tol` of some true root (a root found twice)
+    std::vector<int> partner;  ///< for each found root, the index of its true root, or −1
 };
 RootMatch match_roots(const std::vector<glm::dvec3>& truth, const std::vector<glm::dvec3>& found, double tol);
 
@@ -112,4 +112,4 @@ glm::dvec3 required_normal(const glm::dvec3& p, const glm::dvec3& v, const glm::
 bool constructed_pair(const glm::dvec3& v, const glm::dvec3& l, double eta, const glm::dvec2 b[3], double tilt,
                       solver::SolverTriangle& t);
 
-} // namespace snell::test
+}  // namespace snell::test

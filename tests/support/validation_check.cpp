@@ -31,8 +31,8 @@ public:
         releases.clear();
         std::vector<std::string> messages = gpu::ValidationLog::process().messages();
         const size_t excused = state().excused;
-        EXPECT_EQ(messages.size(), excused) << "Vulkan validation messages over this run (" << excused
-                                            << " produced on purpose by negative controls)";
+        EXPECT_EQ(messages.size(), excused)
+            << "Vulkan validation messages over this run (" << excused << " produced on purpose by negative controls)";
         // The first few, to say what went wrong (the negative controls' own come in their test's order, so
         // with a failure every message is shown: which one is unexpected is then plain).
         if (messages.size() != excused)
@@ -42,10 +42,10 @@ public:
 
 [[maybe_unused]] ::testing::Environment* const k_environment = ::testing::AddGlobalTestEnvironment(new ValidationCheck);
 
-} // namespace
+}  // namespace
 
 void before_validation_check(std::function<void()> release) { state().releases.push_back(std::move(release)); }
 
 void excuse_validation_messages(size_t count) { state().excused += count; }
 
-} // namespace snell::test
+}  // namespace snell::test

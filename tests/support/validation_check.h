@@ -16,4 +16,4 @@ void before_validation_check(std::function<void()> release);
 /// A negative control that produced `count` validation messages on purpose (and asserted what they say).
 void excuse_validation_messages(size_t count);
 
-} // namespace snell::test
+}  // namespace snell::test

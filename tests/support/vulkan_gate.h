@@ -33,16 +33,15 @@ inline const std::string& vulkan_absence() {
     return why;
 }
 
-} // namespace snell::test
+}  // namespace snell::test
 
 /// Ends the calling test when its Vulkan context or renderer could not be made (`failure` says why): a skip
 /// only where this machine has no Vulkan at all and SNELL_REQUIRE_VULKAN is not 1, a failure otherwise.
-#define SNELL_VULKAN_UNAVAILABLE(failure)                                                         \
-    do {                                                                                          \
-        if (snell::test::vulkan_required())                                                       \
-            FAIL() << "SNELL_REQUIRE_VULKAN=1 and Vulkan failed: " << (failure);                  \
-        if (!snell::test::vulkan_absence().empty())                                               \
-            GTEST_SKIP() << "no Vulkan on this machine (" << snell::test::vulkan_absence()        \
-                         << "); set SNELL_REQUIRE_VULKAN=1 to fail instead";                      \
-        FAIL() << "this machine has a Vulkan device, but: " << (failure);                         \
+#define SNELL_VULKAN_UNAVAILABLE(failure)                                                                        \
+    do {                                                                                                         \
+        if (snell::test::vulkan_required()) FAIL() << "SNELL_REQUIRE_VULKAN=1 and Vulkan failed: " << (failure); \
+        if (!snell::test::vulkan_absence().empty())                                                              \
+            GTEST_SKIP() << "no Vulkan on this machine (" << snell::test::vulkan_absence()                       \
+                         << "); set SNELL_REQUIRE_VULKAN=1 to fail instead";                                     \
+        FAIL() << "this machine has a Vulkan device, but: " << (failure);                                        \
     } while (0)

@@ -16,9 +16,9 @@ namespace {
 
 struct Expected {
     uint32_t boundary, opaque_inside, opaque_outside;
-    bool shading;   ///< some boundary triangle has shading normals
-    bool sphere;    ///< the light has a radius
-    double eta;     ///< of the first medium
+    bool shading;  ///< some boundary triangle has shading normals
+    bool sphere;   ///< the light has a radius
+    double eta;    ///< of the first medium
 };
 
 const std::map<std::string, Expected>& expectations() {
@@ -50,7 +50,7 @@ const std::map<std::string, Expected>& expectations() {
 
 const std::string k_assets = std::string(SNELL_SOURCE_DIR) + "/assets";
 
-} // namespace
+}  // namespace
 
 TEST(Assets, EveryCommittedSceneMatchesItsSummary) {
     size_t files = 0;
@@ -92,8 +92,9 @@ TEST(Assets, GeneratorReproducesTheCommittedFilesByteForByte) {
         };
         std::string committed = read(k_assets + "/" + name + ".glb"), fresh = read(out + "/" + name + ".glb");
         EXPECT_FALSE(committed.empty()) << name;
-        EXPECT_EQ(committed, fresh) << name << ".glb differs from what assets/generate.py writes: regenerate and commit";
+        EXPECT_EQ(committed, fresh) << name
+                                    << ".glb differs from what assets/generate.py writes: regenerate and commit";
     }
 }
 
-} // namespace snell
+}  // namespace snell

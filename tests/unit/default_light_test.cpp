@@ -40,7 +40,7 @@ glm::dvec3 focal_point(const Scene& s) {
     return s.camera.position + s.camera.forward * glm::dot(c - s.camera.position, s.camera.forward);
 }
 
-} // namespace
+}  // namespace
 
 TEST(DefaultLight, AppearsExactlyWhenTheFileHasNone) {
     // No light in the file: one default light, said in the warnings.
@@ -128,9 +128,9 @@ TEST(DefaultLight, FollowsAFramedCamera) {
     ASSERT_FALSE(s.camera_from_file);
     ASSERT_EQ(s.lights.size(), 1u);
     const glm::dvec3 dir = glm::normalize(s.lights[0].position - focal_point(s));
-    EXPECT_GT(glm::dot(dir, s.camera.up), 0.7);         // sin 50° = 0.77: above
-    EXPECT_GT(glm::dot(dir, s.camera.right()), 0.1);    // cos 50° sin 10° = 0.11: a little to the right
-    EXPECT_GT(glm::dot(dir, -s.camera.forward), 0.6);   // cos 50° cos 10° = 0.63: on the camera's side
+    EXPECT_GT(glm::dot(dir, s.camera.up), 0.7);        // sin 50° = 0.77: above
+    EXPECT_GT(glm::dot(dir, s.camera.right()), 0.1);   // cos 50° sin 10° = 0.11: a little to the right
+    EXPECT_GT(glm::dot(dir, -s.camera.forward), 0.6);  // cos 50° cos 10° = 0.63: on the camera's side
 }
 
-} // namespace snell
+}  // namespace snell

@@ -15,7 +15,7 @@ void mc_curve(double c, int n, std::vector<double>& t, std::vector<double>& e) {
     for (int i = 0; i < n; ++i) t.push_back(std::ldexp(1.0, i)), e.push_back(c / std::sqrt(t.back()));
 }
 
-} // namespace
+}  // namespace
 
 TEST(ErrorCurve, InterpolatesBetweenMeasuredPoints) {
     std::vector<double> t, e;

@@ -22,7 +22,7 @@ void noisy(int w, int h, float mean, float sigma, uint32_t seed, Image& img, Ima
     }
 }
 
-} // namespace
+}  // namespace
 
 TEST(ImageCompare, SidakThresholdGrowsWithTestCount) {
     EXPECT_NEAR(sidak_z_threshold(0.05, 1), 1.95996, 1e-4);
@@ -82,8 +82,7 @@ TEST(ImageCompare, LocalBiasIsCaughtByTheBlockTest) {
     const int blocks[4][3] = {{1, 1, +1}, {6, 2, +1}, {3, 5, -1}, {5, 6, -1}};
     for (const auto& k : blocks)
         for (int y = 8 * k[1]; y < 8 * k[1] + 8; ++y)
-            for (int x = 8 * k[0]; x < 8 * k[0] + 8; ++x)
-                b.set(x, y, b.at(x, y) + glm::vec3(float(k[2]) * shift));
+            for (int x = 8 * k[0]; x < 8 * k[0] + 8; ++x) b.set(x, y, b.at(x, y) + glm::vec3(float(k[2]) * shift));
     CompareOptions o;
     o.var_a = &va, o.var_b = &vb;
     CompareResult r = compare_images(a, b, o);
@@ -116,8 +115,8 @@ TEST(ImageCompare, IdenticalStatisticsMatch) {
         pixel_failures += !r.pixel_pass;
         ASSERT_EQ(r.blocks_tested, 4u * 4u * 3u);
     }
-    std::printf("  200 pairs: %d DIFFERENT (pixel %d, mean %d, block %d)\n", different, pixel_failures,
-                mean_failures, block_failures);
+    std::printf("  200 pairs: %d DIFFERENT (pixel %d, mean %d, block %d)\n", different, pixel_failures, mean_failures,
+                block_failures);
     EXPECT_LE(different, 10);
 }
 
@@ -161,4 +160,4 @@ TEST(ImageCompare, BlockMeansAndTheirVariances) {
     EXPECT_FLOAT_EQ(v.at(0, 0).x, 1.0f);  // 64 pixels of variance 64: the mean has variance 64/64
 }
 
-} // namespace snell
+}  // namespace snell

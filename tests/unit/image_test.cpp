@@ -26,7 +26,7 @@ std::string slurp(const std::string& p) {
     return std::string((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
 }
 
-} // namespace
+}  // namespace
 
 TEST(ImageIo, ExrRoundTripKeepsPixelsAndMetadata) {
     std::string dir = test::make_temp_dir("exr");
@@ -139,7 +139,8 @@ void expect_refused(const std::string& path, const std::string& says = "") {
 }
 
 void put_u32(std::string& bytes, size_t at, uint32_t v, bool big_endian) {
-    for (int i = 0; i < 4; ++i) bytes[at + size_t(i)] = char(big_endian ? (v >> (24 - 8 * i)) & 0xff : (v >> (8 * i)) & 0xff);
+    for (int i = 0; i < 4; ++i)
+        bytes[at + size_t(i)] = char(big_endian ? (v >> (24 - 8 * i)) & 0xff : (v >> (8 * i)) & 0xff);
 }
 
 /// Every malformed variant of a valid `good` file of `ext`: empty, truncated at several lengths, and with
@@ -167,7 +168,7 @@ void expect_malformed_variants_refused(const std::string& dir, const std::string
     }
 }
 
-} // namespace
+}  // namespace
 
 TEST(ImageIo, MalformedPfmIsRefusedOnOneLine) {
     std::string dir = test::make_temp_dir("bad-pfm");
@@ -175,7 +176,8 @@ TEST(ImageIo, MalformedPfmIsRefusedOnOneLine) {
     std::string good = slurp(dir + "/good.pfm");
     expect_malformed_variants_refused(dir, ".pfm", good, std::string("PF\n5 4\n-1.0\n").size());
     // Absurd dimensions: refused from the header (under ASan an attempt to allocate 12 TB would abort).
-    expect_refused(put(dir, "huge.pfm", "PF\n1000000 1000000\n-1.0\n" + std::string(64, '\0')), "claims 1000000x1000000");
+    expect_refused(put(dir, "huge.pfm", "PF\n1000000 1000000\n-1.0\n" + std::string(64, '\0')),
+                   "claims 1000000x1000000");
     expect_refused(put(dir, "overflow.pfm", "PF\n99999999999999999999 2\n-1.0\n1234"), "claims");
     expect_refused(put(dir, "negative.pfm", "PF\n-4 4\n-1.0\n1234"), "claims -4x4");
     // Within the limits but truncated: refused before the 3 GiB of pixels are allocated.
@@ -227,8 +229,9 @@ TEST(ImageIo, MalformedExrIsRefusedOnOneLine) {
     // one followed by a good "type" after an attribute tinyexr fails on — it converts what it read even then):
     // refused on one line before tinyexr parses the header. The fuzzer's inputs are kept as
     // regressions, and the same refusal is checked on a well-formed file.
-    for (const char* f : {"regression-type-attribute-tinyexr-assert.exr", "regression-second-type-attribute-tinyexr-assert.exr",
-                          "regression-type-before-failed-attribute-tinyexr-assert.exr"})
+    for (const char* f :
+         {"regression-type-attribute-tinyexr-assert.exr", "regression-second-type-attribute-tinyexr-assert.exr",
+          "regression-type-before-failed-attribute-tinyexr-assert.exr"})
         expect_refused(std::string(SNELL_SOURCE_DIR) + "/tests/fuzz/corpus/exr/" + f, "is not a scanline image");
     const std::string name_attr = std::string("type") + '\0' + "string" + '\0';
     std::string tiled = good;
@@ -258,4 +261,4 @@ TEST(ImageIo, LimitsAreCheckedBeforeDecoding) {
     expect_refused(dir + "/folder.exr");
 }
 
-} // namespace snell
+}  // namespace snell

@@ -37,7 +37,7 @@ void expect_rejected(const TestScene& s, std::initializer_list<const char*> part
     }
 }
 
-} // namespace
+}  // namespace
 
 TEST(Loader, GlassBoxLoadsInWorldSpace) {
     Scene s = load(test::glass_box_scene());
@@ -84,7 +84,8 @@ TEST(Loader, MirroredBoundaryIsRewoundAndStaysOutward) {
     for (uint32_t t = 0; t < 12; ++t) {
         glm::dvec3 n = triangle_geometric_normal(s, t);
         glm::dvec3 c = (glm::dvec3(s.positions[s.triangles[t].x]) + glm::dvec3(s.positions[s.triangles[t].y]) +
-                        glm::dvec3(s.positions[s.triangles[t].z])) / 3.0;
+                        glm::dvec3(s.positions[s.triangles[t].z])) /
+                       3.0;
         EXPECT_GT(glm::dot(n, c), 0.0) << "triangle " << t << " faces inward after mirroring";
     }
 }
@@ -192,10 +193,10 @@ TEST(Loader, BadLightsAreRejectedNamingTheLight) {
         sc.lights[0].radius = radius;
         return sc;
     };
-    expect_rejected(with("spot", {0.5, 0.2}), {"lights[0]", "innerConeAngle"});         // inner >= outer
+    expect_rejected(with("spot", {0.5, 0.2}), {"lights[0]", "innerConeAngle"});  // inner >= outer
     expect_rejected(with("spot", {0.3, 0.3}), {"lights[0]", "innerConeAngle"});
     expect_rejected(with("spot", {-0.1, 0.3}), {"lights[0]", "innerConeAngle"});
-    expect_rejected(with("spot", {0.1, 1.6}), {"lights[0]", "outerConeAngle"});         // past π/2
+    expect_rejected(with("spot", {0.1, 1.6}), {"lights[0]", "outerConeAngle"});  // past π/2
     expect_rejected(with("spot", {0.0, 0.0}), {"lights[0]", "outerConeAngle"});
     expect_rejected(with("area"), {"lights[0]", "type 'area'"});
     expect_rejected(with("spot", {}, 0.1), {"lights[0]", "SNELL_light_sphere", "point lights only"});
@@ -338,7 +339,7 @@ size_t light_node(const nlohmann::json& doc) {
     throw Error("the glass box has no light node");
 }
 
-} // namespace
+}  // namespace
 
 TEST(Loader, EditedGlassBoxLoadsWithEveryExtension) {
     // The control of the tests below: unedited, the scene loads with its medium and its sphere light.
@@ -357,14 +358,12 @@ TEST(Loader, KnownExtensionThatIsNotAnObjectIsAnError) {
     const size_t n = light_node(nlohmann::json::parse(test::to_gltf_json(test::glass_box_scene())));
     for (const nlohmann::json& bad : bad_values) {
         SCOPED_TRACE(bad.dump());
-        for (const char* ext :
-             {"SNELL_medium", "KHR_materials_volume", "KHR_materials_ior", "KHR_materials_transmission",
-              "KHR_materials_volume_scatter"})
+        for (const char* ext : {"SNELL_medium", "KHR_materials_volume", "KHR_materials_ior",
+                                "KHR_materials_transmission", "KHR_materials_volume_scatter"})
             expect_not_an_object([&](nlohmann::json& d) { d["materials"][0]["extensions"][ext] = bad; },
                                  std::string("materials[0].extensions.") + ext);
-        expect_not_an_object(
-            [&](nlohmann::json& d) { d["nodes"][n]["extensions"]["KHR_lights_punctual"] = bad; },
-            "nodes[" + std::to_string(n) + "].extensions.KHR_lights_punctual");
+        expect_not_an_object([&](nlohmann::json& d) { d["nodes"][n]["extensions"]["KHR_lights_punctual"] = bad; },
+                             "nodes[" + std::to_string(n) + "].extensions.KHR_lights_punctual");
         expect_not_an_object([&](nlohmann::json& d) { d["extensions"]["KHR_lights_punctual"] = bad; },
                              "extensions.KHR_lights_punctual");
         expect_not_an_object(
@@ -403,4 +402,4 @@ TEST(Loader, UnknownExtensionsAndExtrasAreNotChecked) {
     EXPECT_GT(s.media[0].sigma_s.x, 0.0);
 }
 
-} // namespace snell
+}  // namespace snell

@@ -14,7 +14,7 @@ void box(std::vector<glm::dvec3>& p, std::vector<glm::uvec3>& t, double lo = -1,
     for (const auto& q : f) t.push_back({q[0], q[1], q[2]}), t.push_back({q[0], q[2], q[3]});
 }
 
-} // namespace
+}  // namespace
 
 TEST(MeshTopology, ClosedOutwardBox) {
     std::vector<glm::dvec3> p;
@@ -89,4 +89,4 @@ TEST(MeshTopology, PointInsideAndDistance) {
     EXPECT_NEAR(point_triangle_distance({3, 0, 1}, {-1, -1, 1}, {1, -1, 1}, {1, 1, 1}), 2.0, 1e-12);
 }
 
-} // namespace snell
+}  // namespace snell

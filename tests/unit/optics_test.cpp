@@ -64,4 +64,4 @@ TEST(Optics, RefractionObeysSnellsLaw) {
     }
 }
 
-} // namespace snell
+}  // namespace snell

@@ -62,4 +62,4 @@ TEST(Phase, SampledDirectionsFollowTheIncomingDirection) {
     EXPECT_NEAR(mean_cos / n, 0.6, 0.01);
 }
 
-} // namespace snell
+}  // namespace snell

@@ -89,7 +89,7 @@ std::vector<std::pair<uint32_t, uint32_t>> node_ranges(const solver::BoundaryMes
     return range;
 }
 
-} // namespace
+}  // namespace
 
 TEST(PnTree, EveryTriangleInExactlyOneLeaf) {
     for (const NamedMesh& m : meshes()) {
@@ -109,7 +109,8 @@ TEST(PnTree, EveryTriangleInExactlyOneLeaf) {
             EXPECT_EQ(leaf_count[t], 1) << m.name << " triangle " << t;
             ++scene_count[mesh.triangles[t].scene_triangle];
         }
-        for (uint32_t t = 0; t < scene_count.size(); ++t) EXPECT_EQ(scene_count[t], 1) << m.name << " scene triangle " << t;
+        for (uint32_t t = 0; t < scene_count.size(); ++t)
+            EXPECT_EQ(scene_count[t], 1) << m.name << " scene triangle " << t;
     }
 }
 
@@ -242,11 +243,12 @@ TEST(PnTree, ConeUnionContainsBothInputs) {
         double theta = angle_between(a.axis, b.axis);
         double bound = std::max({a.angle, b.angle, 0.5 * (theta + a.angle + b.angle)});
         if (bound < k_pi - 1e-6 && theta > 1e-6) {
-            EXPECT_LE(c.angle, bound + 1e-12 + 1e-14 / std::sin(theta)) << "case " << i << " excess " << c.angle - bound;
+            EXPECT_LE(c.angle, bound + 1e-12 + 1e-14 / std::sin(theta))
+                << "case " << i << " excess " << c.angle - bound;
         }
         widened += c.angle > std::max(a.angle, b.angle);
     }
     EXPECT_GT(widened, 10000);
 }
 
-} // namespace snell
+}  // namespace snell

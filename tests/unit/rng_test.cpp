@@ -72,10 +72,13 @@ TEST(SobolSampler, EveryPowerOfTwoPrefixIsANetInEachPair) {
                     for (uint32_t a = 0; a <= m; ++a) {
                         std::vector<int> cells(size_t(1) << m, 0);
                         for (uint32_t i = 0; i < (1u << m); ++i) {
-                            uint32_t cx = a ? pts[i].first >> (32 - a) : 0, cy = m - a ? pts[i].second >> (32 - (m - a)) : 0;
+                            uint32_t cx = a ? pts[i].first >> (32 - a) : 0,
+                                     cy = m - a ? pts[i].second >> (32 - (m - a)) : 0;
                             ++cells[(size_t(cx) << (m - a)) | cy];
                         }
-                        for (int c : cells) ASSERT_EQ(c, 1) << "pixel " << pixel << " seed " << seed << " pair " << k << " m " << m << " a " << a;
+                        for (int c : cells)
+                            ASSERT_EQ(c, 1)
+                                << "pixel " << pixel << " seed " << seed << " pair " << k << " m " << m << " a " << a;
                     }
             }
 }
@@ -118,4 +121,4 @@ TEST(SobolSampler, PairsAreDecorrelatedAndDeepDimensionsIndependent) {
     EXPECT_EQ(sobol.next_u32(), independent.next_u32());
 }
 
-} // namespace snell
+}  // namespace snell

@@ -35,7 +35,7 @@ void expect_rejected(const test::TestScene& s, std::initializer_list<const char*
     }
 }
 
-} // namespace
+}  // namespace
 
 TEST(ThinPaneLoader, TransmissionWithoutAVolumeIsAPaneNotAnOpaqueSurface) {
     const Scene s = test::front_scene(true);
@@ -73,7 +73,8 @@ TEST(ThinPaneLoader, PaneInsideAMediumIsRefusedNamingIt) {
     test::TestScene s = test::glass_box_scene();  // a glass box [−1, 1]³
     s.materials.push_back(test::pane_material());
     s.meshes.push_back(test::quad_mesh({0, 0, 0}, {1, 0, 0}, {0, 1, 0}, 0.5f, 0.5f));
-    s.nodes.push_back(test::TestNode{"inner pane", int(s.meshes.size()) - 1, int(s.materials.size()) - 1, {}, {}, {}, -1, false});
+    s.nodes.push_back(
+        test::TestNode{"inner pane", int(s.meshes.size()) - 1, int(s.materials.size()) - 1, {}, {}, {}, -1, false});
     expect_rejected(s, {"material 'pane'", "thin pane", "inside the medium boundary"});
 }
 
@@ -88,9 +89,10 @@ TEST(ThinPaneLoader, PaneOfIorZeroIsRefused) {
 TEST(ThinPaneLoader, BlendersTransmissionTestLoadsItsSpheresAsPanes) {
     // Five closed UV spheres: "pbr" without transmission, then transmissionFactor 0.8, a texture with factor 1 and
     // 0.7, and a texture without a factor (the default factor 0: opaque). The textures are not read (warned).
-    const Scene s = load_scene(std::string(SNELL_SHARED_DIR) + "/assets-external/BlenderIO-TransmissionTest/15_transmission.gltf");
-    const std::pair<const char*, double> expected[] = {{"transmissionFactor", 0.8}, {"transmissionTexture", 1.0},
-                                                      {"transmissionFactorTexture", 0.7}};
+    const Scene s =
+        load_scene(std::string(SNELL_SHARED_DIR) + "/assets-external/BlenderIO-TransmissionTest/15_transmission.gltf");
+    const std::pair<const char*, double> expected[] = {
+        {"transmissionFactor", 0.8}, {"transmissionTexture", 1.0}, {"transmissionFactorTexture", 0.7}};
     for (const auto& [name, t] : expected) {
         const Material* m = find_material(s, name);
         ASSERT_NE(m, nullptr) << name;
@@ -109,4 +111,4 @@ TEST(ThinPaneLoader, BlendersTransmissionTestLoadsItsSpheresAsPanes) {
     EXPECT_EQ(analyze_scene(s).pane_triangles, 3u * 960u);
 }
 
-} // namespace snell
+}  // namespace snell

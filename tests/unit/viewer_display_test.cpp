@@ -1,6 +1,7 @@
 // What the viewer puts on screen and how it turns a directional light, without a window: the row map that shows only
 // rendered rows during a first pass (app/viewer/display_rows.cpp), the overlay's line per light
-// (app/viewer/overlay_text.cpp) and Ctrl-drag's turn of a light at infinity with its marker (app/viewer/camera_control.cpp).
+// (app/viewer/overlay_text.cpp) and Ctrl-drag's turn of a light at infinity with its marker
+// (app/viewer/camera_control.cpp).
 #include "app/viewer/camera_control.h"
 #include "app/viewer/display_rows.h"
 #include "app/viewer/overlay_text.h"
@@ -84,9 +85,11 @@ TEST(ViewerDisplay, OverlaySaysWhichWayDirectionalAndSpotLightsShine) {
     s.lights = {sun, spot};
     std::vector<std::string> lines = app::light_overlay_lines(s);
     ASSERT_EQ(lines.size(), 2u);
-    EXPECT_NE(lines[0].find("light 0 'sun': directional, along (0.000, 0.600, -0.800) (Ctrl-drag turns it)"), std::string::npos)
+    EXPECT_NE(lines[0].find("light 0 'sun': directional, along (0.000, 0.600, -0.800) (Ctrl-drag turns it)"),
+              std::string::npos)
         << lines[0];
-    EXPECT_NE(lines[1].find("light 1 'spot': spot, cone 5.73-28.6 deg, along (0.000, 0.000, -1.000)"), std::string::npos)
+    EXPECT_NE(lines[1].find("light 1 'spot': spot, cone 5.73-28.6 deg, along (0.000, 0.000, -1.000)"),
+              std::string::npos)
         << lines[1];
     s.lights = {sun};  // the only light: it still says that Ctrl-drag turns it, not moves it
     EXPECT_NE(app::light_overlay_lines(s)[0].find("Ctrl-drag turns it"), std::string::npos);
@@ -124,4 +127,4 @@ TEST(ViewerDisplay, CtrlDragTurnsADirectionalLightsMarkerWithTheCursor) {
     EXPECT_NEAR(std::acos(glm::dot(control.turn_light(down, 20, 0, h), down)), 3.14159265358979 / 10, 1e-9);
 }
 
-} // namespace snell
+}  // namespace snell

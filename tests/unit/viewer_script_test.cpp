@@ -21,7 +21,7 @@ std::string error_of(const std::string& text) {
     return "";
 }
 
-} // namespace
+}  // namespace
 
 TEST(ViewerScript, ParsesCommandsAndComments) {
     auto cmds = app::parse_script_text("frames 3 # warm up\nspp 16\n\nresize 640 480\nmethod naive\n", "s.txt");
@@ -44,4 +44,4 @@ TEST(ViewerScript, RefusesMalformedAndOutOfRangeLinesNamingTheLine) {
     EXPECT_EQ(error_of("frames 16777216\nspp 16777216\nresize 16384 16384\n"), "");
 }
 
-} // namespace snell
+}  // namespace snell

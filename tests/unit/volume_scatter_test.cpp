@@ -35,7 +35,7 @@ std::string glass_box_with(const std::function<void(nlohmann::json& material_ext
     return path;
 }
 
-const glm::dvec3 k_color{0.9, 0.5, 0.2};        // attenuationColor
+const glm::dvec3 k_color{0.9, 0.5, 0.2};         // attenuationColor
 const double k_distance = 0.25;                  // attenuationDistance
 const glm::dvec3 k_multiscatter{0.8, 0.5, 0.1};  // multiscatterColor
 const double k_anisotropy = 0.3;
@@ -44,8 +44,9 @@ void add_volume_scatter(nlohmann::json& ext) {
     ext["KHR_materials_volume"] = {{"thicknessFactor", 1.0},
                                    {"attenuationColor", {k_color.x, k_color.y, k_color.z}},
                                    {"attenuationDistance", k_distance}};
-    ext["KHR_materials_volume_scatter"] = {{"multiscatterColor", {k_multiscatter.x, k_multiscatter.y, k_multiscatter.z}},
-                                           {"scatterAnisotropy", k_anisotropy}};
+    ext["KHR_materials_volume_scatter"] = {
+        {"multiscatterColor", {k_multiscatter.x, k_multiscatter.y, k_multiscatter.z}},
+        {"scatterAnisotropy", k_anisotropy}};
 }
 
 bool has_warning(const Scene& s, const std::string& part) {
@@ -68,10 +69,11 @@ void expect_rejected(const std::string& path, const std::string& element, const 
     }
 }
 
-} // namespace
+}  // namespace
 
 TEST(VolumeScatter, SingleScatterAlbedoIsTheDraftsConversion) {
-    for (double m : {0.05, 0.1, 0.25, 0.5, 0.8, 0.9, 0.99}) EXPECT_DOUBLE_EQ(single_scatter_albedo(m), draft_rho_ss(m)) << m;
+    for (double m : {0.05, 0.1, 0.25, 0.5, 0.8, 0.9, 0.99})
+        EXPECT_DOUBLE_EQ(single_scatter_albedo(m), draft_rho_ss(m)) << m;
     // Values worked out by hand from the README's constants (python, double precision).
     EXPECT_NEAR(single_scatter_albedo(0.5), 0.911708854747404, 1e-14);
     EXPECT_NEAR(single_scatter_albedo(0.1), 0.3842404538459805, 1e-14);
@@ -145,7 +147,8 @@ TEST(VolumeScatter, SnellMediumWinsWithOneWarning) {
     EXPECT_EQ(s.media[0].g, -0.2);
     int warnings = 0;
     for (const std::string& w : s.warnings)
-        warnings += w.find("SNELL_medium is used") != std::string::npos && w.find("materials[0] 'glass'") != std::string::npos;
+        warnings +=
+            w.find("SNELL_medium is used") != std::string::npos && w.find("materials[0] 'glass'") != std::string::npos;
     EXPECT_EQ(warnings, 1);
 }
 
@@ -206,4 +209,4 @@ TEST(VolumeScatter, MalformedValuesAreOneLineErrorsNamingFileAndElement) {
                     "materials[0].extensions.KHR_materials_volume_scatter", "is not an object");
 }
 
-} // namespace snell
+}  // namespace snell
