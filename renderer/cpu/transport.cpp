@@ -193,13 +193,26 @@ struct DistancePdf {
 
 double luminance(const dvec3& v) { return (v.x + v.y + v.z) / 3.0; }
 
+/// The random stream of stratum (anchor) k of the eye sample's medium segment `segment`, and the one of light li's
+/// point there: keyed exactly as the Vulkan twin keys them (stratum_distance and integrate_segment in
+/// shaders/lib/transport.glsl), so a segment's samples start at dimension 0 of their own stream, on the same Sobol
+/// pairs whatever the path drew before it. (Continuing the path's stream here, as before, put them on pairs that
+/// depended on the path: a split, which draws no Fresnel dimension, shifted them, and the CPU was 2.6× noisier than
+/// Vulkan on the index-matched box: docs/volume_estimator.md "--sampler sobol".)
+Rng stratum_stream(const Rng& path, uint32_t segment, uint32_t k) {
+    return Rng(path.pixel, path.sample, pcg4d(glm::uvec4(segment, k, path.seed, 0x5e11u)).x, path.sampler);
+}
+Rng light_stream(const Rng& path, uint32_t segment, uint32_t li) {
+    return Rng(path.pixel, path.sample, pcg4d(glm::uvec4(segment, li, path.seed, 0x1197u)).x, path.sampler);
+}
+
 /// integrate (docs/volume_estimator.md): `anchors` stratified anchors per segment share one light point per
 /// light; every root found at an anchor is followed along the segment to the ends of its piece, unless it lies on
 /// a piece already followed, and each distinct piece X adds its ∫ Tr·σ_s·c dt over P(some anchor lands on X)
 /// (Horvitz–Thompson): unbiased, a piece longer than a stratum is found with probability 1 (no noise from which
 /// pieces cover the anchor), and a fold's |t − t_f|^(−1/2) is integrated instead of sampled.
 dvec3 integrate_segment(const TransportContext& c, uint32_t medium, const dvec3& origin, const dvec3& d,
-                        const DistancePdf& pdf, Rng& rng, Scratch& scratch, RenderStats& stats) {
+                        const DistancePdf& pdf, const Rng& path, uint32_t segment, Scratch& scratch, RenderStats& stats) {
     const Medium& m = c.scene->media[medium];
     const solver::BoundaryMesh& mesh = c.meshes[medium];
     const dvec3 sigma_t = m.sigma_t();
@@ -209,14 +222,18 @@ dvec3 integrate_segment(const TransportContext& c, uint32_t medium, const dvec3&
     line.t_lo = c.ray_eps, line.t_hi = std::max(c.ray_eps, pdf.s_out - c.ray_eps);  // receivers ε_len inside (§10)
     line.l_at_infinity = false;
     double anchor[64];
-    for (uint32_t k = 0; k < n && k < 64; ++k)
-        anchor[k] = std::clamp(pdf.sample((k + rng.next_double()) / n), line.t_lo, line.t_hi);
+    for (uint32_t k = 0; k < n && k < 64; ++k) {
+        Rng stream = stratum_stream(path, segment, k);
+        anchor[k] = std::clamp(pdf.sample((k + stream.next_double()) / n), line.t_lo, line.t_hi);
+    }
     Receiver r;
     r.towards_camera = -d;
     r.g = m.g;
     dvec3 sum(0.0);
-    for (const Light& light : c.scene->lights) {
-        LightPoint lp = sample_light(light, mesh.bound_center, mesh.bound_radius, rng);
+    for (uint32_t li = 0; li < c.scene->lights.size(); ++li) {
+        const Light& light = c.scene->lights[li];
+        Rng light_rng = light_stream(path, segment, li);
+        LightPoint lp = sample_light(light, mesh.bound_center, mesh.bound_radius, light_rng);
         line.l_at_infinity = lp.at_infinity;
         std::vector<solver::TracedPiece>& found = scratch.found;
         found.clear();
@@ -289,16 +306,18 @@ dvec3 integrate_segment(const TransportContext& c, uint32_t medium, const dvec3&
 /// distributed by DistancePdf, each anchor's value divided by its pdf.
 dvec3 medium_segment(const TransportContext& c, uint32_t medium, const dvec3& origin, const dvec3& d, double s_out,
                      Rng& rng, Scratch& scratch, RenderStats& stats) {
+    const uint32_t segment = scratch.segment++;  // counted as the Vulkan twin counts them (each call, in path order)
     const Medium& m = c.scene->media[medium];
     if (m.sigma_s.x <= 0 && m.sigma_s.y <= 0 && m.sigma_s.z <= 0) return dvec3(0.0);
     const dvec3 sigma_t = m.sigma_t();
     const DistancePdf pdf(s_out, (sigma_t.x + sigma_t.y + sigma_t.z) / 3.0);
     if (c.settings.method == Method::walter && c.settings.volume_estimator == VolumeEstimator::integrate)
-        return integrate_segment(c, medium, origin, d, pdf, rng, scratch, stats);
+        return integrate_segment(c, medium, origin, d, pdf, rng, segment, scratch, stats);
     const uint32_t n = std::max(1u, c.settings.volume_samples);
     dvec3 sum(0.0);
     for (uint32_t k = 0; k < n; ++k) {
-        double xi = (k + rng.next_double()) / n;
+        Rng stream = stratum_stream(rng, segment, k);
+        double xi = (k + stream.next_double()) / n;
         double s = pdf.sample(xi);
         const double p = pdf.pdf(s);
         s = std::clamp(s, c.ray_eps, std::max(c.ray_eps, s_out - c.ray_eps));  // receivers at least ε_len inside (§10)
@@ -306,7 +325,7 @@ dvec3 medium_segment(const TransportContext& c, uint32_t medium, const dvec3& or
         r.position = origin + s * d;
         r.towards_camera = -d;
         r.g = m.g;
-        dvec3 l_ss = receive(c, medium, r, rng, scratch, stats);
+        dvec3 l_ss = receive(c, medium, r, stream, scratch, stats);
         sum += exp3(-sigma_t * s) * m.sigma_s * l_ss / (p * n);
     }
     return sum;
@@ -369,7 +388,9 @@ bool pane_event(const TransportContext& c, Rng& rng, PathState& st, const Hit& h
     const double go_on = split.reflect + split.pass;
     if (!(go_on > 0)) return false;
     if (st.depth < c.settings.split_depth && split.reflect > 0 && split.pass > 0) {
-        for (bool reflect : {true, false}) {
+        // Pass-through first, the Vulkan twin's order (its reflected branch waits on the pending stack): the medium
+        // segments are then numbered alike, and their streams (stratum_stream) keyed alike.
+        for (bool reflect : {false, true}) {
             PathState next;
             if (!branch(reflect, next)) {
                 ++stats.shading_kills;
@@ -474,7 +495,9 @@ dvec3 trace_chain(const TransportContext& c, Rng& rng, PathState st, Scratch& sc
             return true;
         };
         if (st.depth < c.settings.split_depth && F > 0 && F < 1) {
-            for (bool reflect : {true, false}) {
+            // Transmission first, the Vulkan twin's order (its reflected branch waits on the pending stack, popped
+            // last in first out, which is this recursion's order): the medium segments are numbered alike.
+            for (bool reflect : {false, true}) {
                 PathState next;
                 if (!branch(reflect, next)) {
                     ++stats.shading_kills;
@@ -507,6 +530,7 @@ dvec3 trace_eye_sample(const TransportContext& c, Rng& rng, double fx, double fy
     st.pos = s.camera.position;
     st.dir = s.camera.ray_direction(fx, fy, aspect);
     st.tnear = s.camera.znear;
+    scratch.segment = 0;
     return trace_chain(c, rng, st, scratch, stats);
 }
 

@@ -38,6 +38,7 @@ struct Scratch {
     std::vector<double> t;
     std::vector<glm::dvec3> value;
     std::vector<solver::TracedPiece> found;
+    uint32_t segment = 0;  ///< medium segments of the current eye sample so far: keys their random streams
 };
 
 /// Radiance arriving at the camera through film point (fx, fy) of an image of aspect `aspect`.

@@ -35,10 +35,12 @@ RenderSettings settings(int size, uint32_t spp, uint32_t seed, Sampler sampler, 
 TEST(GpuSampler, SobolConvergesToTheCpuImage) {
     Scene scene = load_scene(std::string(SNELL_SOURCE_DIR) + "/assets/cuboctahedron.glb");
     std::string why;
-    auto gpu = make_gpu(scene, settings(32, 256, 5, Sampler::sobol), why);
+    // 40², not 32²: with the CPU's medium samples drawn from the Vulkan twin's per-segment streams (2026-12-24) the
+    // 1% control gave |z| 3.65 at 32², short of its 4 (the variance images' σ of the mean is 0.27%, not < 0.25%).
+    auto gpu = make_gpu(scene, settings(40, 256, 5, Sampler::sobol), why);
     REQUIRE_GPU(gpu, why);
     RenderResult g = gpu->render();
-    RenderResult c = cpu::CpuRenderer(scene, settings(32, 256, 6, Sampler::sobol)).render();
+    RenderResult c = cpu::CpuRenderer(scene, settings(40, 256, 6, Sampler::sobol)).render();
     const double z = mean_z(g, c), z_biased = mean_z(g, c, 1.01);
     std::printf("gpu sobol vs cpu sobol: mean z %.2f, with a 1%% bias %.2f\n", z, z_biased);
     // 4σ (a false failure is a 6e-5 event); the power floor: a 1% bias must fail the same test. (A Sobol image's
