@@ -212,7 +212,8 @@ Rng light_stream(const Rng& path, uint32_t segment, uint32_t li) {
 /// (Horvitz–Thompson): unbiased, a piece longer than a stratum is found with probability 1 (no noise from which
 /// pieces cover the anchor), and a fold's |t − t_f|^(−1/2) is integrated instead of sampled.
 dvec3 integrate_segment(const TransportContext& c, uint32_t medium, const dvec3& origin, const dvec3& d,
-                        const DistancePdf& pdf, const Rng& path, uint32_t segment, Scratch& scratch, RenderStats& stats) {
+                        const DistancePdf& pdf, const Rng& path, uint32_t segment, Scratch& scratch,
+                        RenderStats& stats) {
     const Medium& m = c.scene->media[medium];
     const solver::BoundaryMesh& mesh = c.meshes[medium];
     const dvec3 sigma_t = m.sigma_t();
