@@ -24,8 +24,9 @@ std::vector<OptionSpec> render_option_specs() {
          "walter inside media: auto (default: integrate where a small pilot render finds its pieces ending at folds, else sample; docs/volume_estimator.md) | integrate (follow each root found at the anchors along the eye ray and integrate its piece) | sample (round 1: the point value at each distance sample)"},
         {"--anchors", "K",
          "integrate: stratified anchors per medium segment whose roots' pieces are followed (default 4, at most 64)"},
-        {"--no-fold-chains", "",
-         "ablation (CPU integrate): do not follow a piece through a fold to the other root born there"},
+        {"--fold-chains", "",
+         "experiment (CPU integrate): follow a piece through a fold to the other root born there (less noise on the bumpy sphere, but biased by about +0.2% there: docs/volume_estimator.md)"},
+        {"--no-fold-chains", "", "the default (kept so that scripts which name it still run)"},
         {"--volume-samples", "K", "distance samples per medium segment per eye sample (default 1)"},
         {"--split-depth", "N",
          "follow both the reflected and the transmitted branch (Fresnel weighted) at the first N boundary events instead of choosing one (default 1; Vulkan: at most 3)"},
@@ -76,7 +77,7 @@ RenderSettings parse_render_settings(const Command& cmd, Scene& scene) {
                           : solver::Oracle::heuristic;
     s.volume_samples = uint32_t(cmd.get_int("--volume-samples", 1, 1, 4096));
     s.anchors = uint32_t(cmd.get_int("--anchors", 4, 1, 64));
-    s.fold_chains = !cmd.has("--no-fold-chains");
+    s.fold_chains = cmd.has("--fold-chains") && !cmd.has("--no-fold-chains");
     s.volume_estimator =
         parse_volume_estimator(cmd.get_choice("--volume-estimator", "auto", {"auto", "sample", "integrate"}));
     s.max_specular_depth = uint32_t(cmd.get_int("--max-depth", 8, 0, 64));

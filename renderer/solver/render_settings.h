@@ -53,7 +53,8 @@ struct RenderSettings {
     Method method = Method::walter;
     uint32_t volume_samples = 1;  ///< distance samples per medium segment per eye sample (stratified)
     uint32_t anchors = 4;         ///< integrate: stratified anchors per medium segment (pieces shared among them)
-    bool fold_chains = true;      ///< CPU integrate: a piece ending at a fold chains to the other root born there
+    bool fold_chains = false;     ///< CPU integrate: a piece ending at a fold chains to the other root born there
+                                  ///< (off by default: slightly biased, docs/volume_estimator.md "Fold chains")
     VolumeEstimator volume_estimator = VolumeEstimator::sample;  ///< walter only; naive/pathtrace always sample
     VolumeEstimatorChoice volume_choice;  ///< set when volume_estimator was resolved from `automatic`
     uint32_t max_specular_depth = 8;      ///< reflect/refract events on the eye chain before the path ends

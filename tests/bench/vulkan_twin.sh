@@ -4,13 +4,16 @@
 # command-line defaults and the same seeds. Usage: vulkan_twin.sh SCENE... (SIZE default 48, SPP default 16,
 # SEEDS default "1 2 3 4": an even count, paired (1,2), (3,4), ... for the noise; numpy needed: pip install numpy).
 # A benchmark, not a test (tests/render/gpu_render_test.cpp holds the tested bounds): ~20 min for every committed
-# scene on 2 cores.
+# scene on 2 cores. The two backends draw the same random numbers for a (pixel, sample, seed)
+# (docs/volume_estimator.md "--sampler sobol"), so their images at one seed are correlated: besides σ of the ratio
+# as for independent images, the paired σ (from the per-pixel spread over seeds of the Vulkan − CPU difference) is
+# reported, far smaller where the twins agree sample by sample; the verdict uses the paired σ, the stricter test.
 root="$(cd "$(dirname "$0")/../.." && pwd)"
 S="${SNELL:-$root/build/release/app/snell}"; A="$root/assets"
 SIZE="${SIZE:-48}"; SPP="${SPP:-16}"; SEEDS="${SEEDS:-1 2 3 4}"
 T="$(mktemp -d)"; trap 'rm -rf "$T"' EXIT
-echo "| scene | estimator | cpu noise | vulkan noise | noise ratio | mean ratio | σ of ratio | within max(0.3%, 3σ) | cpu s | vulkan s |"
-echo "|---|---|---|---|---|---|---|---|---|---|"
+echo "| scene | estimator | cpu noise | vulkan noise | noise ratio | mean ratio | σ of ratio | paired σ | within max(0.3%, 3 paired σ) | cpu s | vulkan s |"
+echo "|---|---|---|---|---|---|---|---|---|---|---|"
 for sc in "$@"; do
   # lavapipe compiles a pipeline at its first dispatch (seconds): warm Mesa's shader cache before timing.
   $S render $A/$sc.glb --backend vulkan --spp 1 --size 8x8 --out $T/w.pfm --quiet
@@ -27,9 +30,10 @@ def pfm(p):
         f.readline(); w, h = map(int, f.readline().split()); s = float(f.readline())
         return np.frombuffer(f.read(), dtype='<f4' if s < 0 else '>f4').astype(np.float64)
 sc, T, seeds = sys.argv[1], sys.argv[2], sys.argv[3:]
-r = {}
+r, images = {}, {}
 for b in ('cpu', 'vulkan'):
     im = [pfm(f'{T}/{b}{s}.pfm') for s in seeds]
+    images[b] = np.array(im)
     m = np.mean([x.mean() for x in im])
     pairs = [(im[i], im[i + 1]) for i in range(0, len(im) - 1, 2)]
     var_px = np.mean([((x - y) ** 2) / 2 for x, y in pairs], axis=0)   # per pixel-channel variance of one render
@@ -41,8 +45,10 @@ for b in ('cpu', 'vulkan'):
 (mc, nc, vc, tc, ec), (mv, nv, vv, tv, ev) = r['cpu'], r['vulkan']
 ratio = mv / mc
 sigma = ratio * np.sqrt(vc / mc ** 2 + vv / mv ** 2)
-ok = abs(ratio - 1) <= max(0.003, 3 * sigma)
-print(f"| {sc} | {ec} | {100*nc:.2f}% | {100*nv:.2f}% | {nv/nc:.2f} | {ratio:.4f} | {sigma:.4f} | "
+diff = images['vulkan'] - images['cpu']                                   # seeds × pixel-channels
+sigma_paired = np.sqrt(diff.var(axis=0, ddof=1).sum() / diff.shape[1] ** 2 / diff.shape[0]) / mc
+ok = abs(ratio - 1) <= max(0.003, 3 * sigma_paired)
+print(f"| {sc} | {ec} | {100*nc:.2f}% | {100*nv:.2f}% | {nv/nc:.2f} | {ratio:.4f} | {sigma:.4f} | {sigma_paired:.5f} | "
       f"{'yes' if ok else '**no**'} | {tc:.2f} | {tv:.2f} |")
 PY
 done

@@ -19,7 +19,7 @@ namespace {
 enum class Reference {
     sample,      ///< round-1 `sample`, 4× the samples
     one_anchor,  ///< integrate with one anchor and no split
-    no_chains,   ///< integrate as under test but without fold chains (--no-fold-chains)
+    no_chains,   ///< integrate without fold chains (the default), against integrate with them (--fold-chains)
 };
 
 struct Case {
@@ -32,8 +32,8 @@ struct Case {
 };
 
 /// The render under test: integrate as the bench runs it (4 anchors sharing pieces, both Fresnel branches at the
-/// first boundary event).
-RenderResult render_integrate(const Scene& scene, const Case& c, uint32_t seed, bool fold_chains = true) {
+/// first boundary event, no fold chains), or with fold chains (`--fold-chains`, the no_chains case).
+RenderResult render_integrate(const Scene& scene, const Case& c, uint32_t seed, bool fold_chains = false) {
     RenderSettings s;
     s.width = s.height = c.size;
     s.spp = c.spp;
@@ -72,7 +72,7 @@ TEST_P(VolumeEstimators, IntegrateAndSampleAgree) {
     const Case c = GetParam();
     Scene scene = load_scene(std::string(SNELL_SOURCE_DIR) + "/assets/" + c.scene + ".glb");
     RenderResult s = render_reference(scene, c, 31);
-    RenderResult i = render_integrate(scene, c, 32);
+    RenderResult i = render_integrate(scene, c, 32, c.reference == Reference::no_chains);
     ASSERT_GT(i.stats.solver.pieces_traced, 0u);
     if (c.reference == Reference::no_chains) {
         ASSERT_GT(i.stats.solver.fold_partners, 0u) << "no chain was followed: the comparison tests nothing";
@@ -105,13 +105,14 @@ TEST_P(VolumeEstimators, IntegrateAndSampleAgree) {
 // heavy-tailed that its finite-sample mean sits low (measured at 24²: two sample renders of 1 024 spp 0.45% apart,
 // 2.2 of their variance images' σ) and its variance image under-reports: the reference there is integrate with one
 // anchor and no split (the estimator itself is checked against brute force through folds in
-// tests/solver/root_curve_test.cpp), and a 1.5% bias must fail. sphere_1280 (1 280 shading-normal triangles, a
+// tests/solver/root_curve_test.cpp), and a 1.5% bias must fail (384 spp since fold chains went off by default: at
+// 256 spp the noisier unchained render left that bias at z −3.95, short of the floor's 4). sphere_1280 (1 280 shading-normal triangles, a
 // caustic inside) with and without fold chains: the same estimator but for the chains, and a 1% bias must fail
 // (measured at 256 spp: z 1.07, a 2% bias z −21; the first chain seeding, within 10⁻⁴ of the fold, moved the bumpy
 // sphere's mean by +27%).
 INSTANTIATE_TEST_SUITE_P(Scenes, VolumeEstimators,
                          ::testing::Values(Case{"cuboctahedron", 48, 160, 0.01, true, Reference::sample},
-                                           Case{"bumpy_sphere", 24, 256, 0.015, false, Reference::one_anchor},
+                                           Case{"bumpy_sphere", 24, 384, 0.015, false, Reference::one_anchor},
                                            Case{"sphere_1280", 24, 192, 0.01, false, Reference::no_chains}),
                          [](const ::testing::TestParamInfo<Case>& p) { return std::string(p.param.scene); });
 
