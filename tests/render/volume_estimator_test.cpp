@@ -106,10 +106,10 @@ TEST_P(VolumeEstimators, IntegrateAndSampleAgree) {
 // 2.2 of their variance images' σ) and its variance image under-reports: the reference there is integrate with one
 // anchor and no split (the estimator itself is checked against brute force through folds in
 // tests/solver/root_curve_test.cpp), and a 1.5% bias must fail (384 spp since fold chains went off by default: at
-// 256 spp the noisier unchained render left that bias at z −3.95, short of the floor's 4). sphere_1280 (1 280 shading-normal triangles, a
-// caustic inside) with and without fold chains: the same estimator but for the chains, and a 1% bias must fail
-// (measured at 256 spp: z 1.07, a 2% bias z −21; the first chain seeding, within 10⁻⁴ of the fold, moved the bumpy
-// sphere's mean by +27%).
+// 256 spp the noisier unchained render left that bias at z −3.95, short of the floor's 4). sphere_1280 (1 280
+// shading-normal triangles, a caustic inside) with and without fold chains: the same estimator but for the chains, and
+// a 1% bias must fail (measured at 256 spp: z 1.07, a 2% bias z −21; the first chain seeding, within 10⁻⁴ of the fold,
+// moved the bumpy sphere's mean by +27%).
 INSTANTIATE_TEST_SUITE_P(Scenes, VolumeEstimators,
                          ::testing::Values(Case{"cuboctahedron", 48, 160, 0.01, true, Reference::sample},
                                            Case{"bumpy_sphere", 24, 384, 0.015, false, Reference::one_anchor},
