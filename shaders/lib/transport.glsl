@@ -369,13 +369,19 @@ vec3 integrate_segment(uint medium, vec3 origin, vec3 d, float s_out, uint pixel
                     continue;
                 }
                 if (earlier) continue;
-                // P(at least one anchor lands on [t_min, t_max]): anchor j is uniform on its stratum of the CDF.
+                // P(at least one anchor lands on [t_min, t_max]): anchor j is uniform on its stratum [j/K, (j+1)/K) of
+                // the CDF, so P = 1 − Π_j (1 − q_j) with q_j the stratum's share covered. In closed form, without a
+                // loop: a piece covering a whole stratum has P = 1, else it meets at most two strata. (The loop over
+                // j that stood here was ended after its first pass by lavapipe on the bumpy sphere's sphere light —
+                // g_loop 44 051, no budget hit counted, no truncation detected — so P was the first stratum's share
+                // alone and the piece weighed 15× too much: seed 2, pixel (8, 33), sample 7, +21 to the red sum; the
+                // CPU's twin, renderer/cpu/transport.cpp, keeps the loop, which computes the same product.)
                 float u0 = distance_cdf(pdf, lo.t_end), u1 = distance_cdf(pdf, hi.t_end), miss = 1.0;
-                for (uint j = 0u; j < K; ++j) {
-                    if (!solver_loop_tick(0u)) break;
-                    float a = max(u0, float(j) / float(K)), b = min(u1, float(j + 1u) / float(K));
-                    miss *= 1.0 - clamp((b - a) * float(K), 0.0, 1.0);
-                }
+                float x0 = clamp(u0 * float(K), 0.0, float(K)), x1 = clamp(u1 * float(K), 0.0, float(K));
+                float i0 = min(floor(x0), float(K) - 1.0), i1 = min(floor(x1), float(K) - 1.0);
+                if (i1 - i0 >= 2.0) miss = 0.0;
+                else if (i1 == i0) miss = 1.0 - clamp(x1 - x0, 0.0, 1.0);
+                else miss = (1.0 - clamp(i1 - x0, 0.0, 1.0)) * (1.0 - clamp(x1 - i1, 0.0, 1.0));
                 float p_found = 1.0 - miss;
                 // A piece narrower than f32 resolves: its point estimate, which the piece integral tends to.
                 if (p_found > 1e-6) sum += piece / p_found;
