@@ -131,6 +131,8 @@ std::string stats_json(const RenderSettings& s, const RenderResult& r, const std
     kv("quadrature_relative_error", num(r.stats.piece_integral > 0 ? r.stats.piece_error / r.stats.piece_integral : 0));
     kv("path_leaks", std::to_string(r.stats.path_leaks));
     kv("gpu_max_loop_iterations", std::to_string(r.gpu_max_loop));
+    kv("gpu_max_group_loop_iterations", std::to_string(r.gpu_max_group_loop));
+    kv("gpu_loop_undercount", std::to_string(r.gpu_loop_undercount));
     kv("gpu_loop_budget_hits", std::to_string(r.gpu_budget_hits));
     kv("gpu_truncated_invocations", std::to_string(r.gpu_truncated));
     kv("gpu_f64_root_confirmation", r.gpu_f64_confirmation ? "true" : "false");

@@ -27,6 +27,7 @@ layout(push_constant) uniform Push { uvec4 mode_count_first; } push;
 /// Loop iterations of this invocation, shared by every loop (lavapipe's budget, docs/platform.md).
 uint g_loop = 0u;
 bool loop_budget_left() { return g_loop < SNELL_LOOP_BUDGET; }
+void loop_count(uint n) { g_loop += n; }
 
 #include "lib/bvh.glsl"
 

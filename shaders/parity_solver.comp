@@ -23,6 +23,7 @@ layout(push_constant) uniform Push { uvec4 mode_count_stride; } push;
 /// Loop iterations of this invocation, shared by every loop (lavapipe's budget, docs/platform.md).
 uint g_loop = 0u;
 bool loop_budget_left() { return g_loop < SNELL_LOOP_BUDGET; }
+void loop_count(uint n) { g_loop += n; }
 
 const uint k_sampler = 0u;  // rng_make's default here; the sampler parity cases set Rng.sampler themselves
 #include "lib/rng.glsl"

@@ -3,6 +3,7 @@
 // specialization constants, so their code is not in the pipeline.
 #version 460
 #extension GL_GOOGLE_include_directive : require
+#extension GL_KHR_shader_subgroup_basic : require
 #include "shared/layouts.h"
 
 layout(local_size_x = 64) in;
@@ -16,6 +17,8 @@ layout(constant_id = SNELL_SPEC_SPHERE_LIGHTS) const bool k_sphere_lights = true
 layout(constant_id = SNELL_SPEC_OPAQUE_OUTSIDE) const bool k_opaque_outside = true;
 layout(constant_id = SNELL_SPEC_OPAQUE_INSIDE) const bool k_opaque_inside = true;
 layout(constant_id = SNELL_SPEC_THIN_PANES) const bool k_thin_panes = true;
+layout(constant_id = SNELL_SPEC_GROUP_LOOP_BUDGET) const bool k_group_loop_budget = false;
+layout(constant_id = SNELL_SPEC_LOOP_AUDIT) const bool k_loop_audit = false;
 
 layout(std430, binding = SNELL_BINDING_FRAME) readonly buffer FrameBuffer { GpuFrame frame; };
 layout(std430, binding = SNELL_BINDING_BVH) readonly buffer BvhBuffer { GpuBvhNode bvh_nodes[]; };
@@ -33,9 +36,20 @@ layout(std430, binding = SNELL_BINDING_COUNTERS) buffer CounterBuffer { uint cou
 
 layout(push_constant) uniform PushConstants { GpuDispatch dispatch; };
 
-/// Loop iterations of this invocation, shared by every loop (lavapipe's budget is per invocation, docs/platform.md).
+/// Loop iterations of this invocation, shared by every loop (docs/platform.md), and of its SIMD group: lavapipe's
+/// limit counts the group's instruction stream, one per loop pass in which any of its lanes is active, so the group's
+/// count is kept in shared memory by one elected lane per counted pass and the budget is checked against it
+/// (k_group_loop_budget, set on lavapipe). Every lane of a group then stops its loops together, before the driver
+/// would end them silently; elsewhere the budget is the invocation's own (no driver limit to respect).
 uint g_loop = 0u;
-bool loop_budget_left() { return g_loop < SNELL_LOOP_BUDGET; }
+shared uint s_group_loop[64];  // indexed by gl_SubgroupID: at most 64 subgroups in a workgroup of 64
+uint group_loop() { return s_group_loop[gl_SubgroupID]; }
+void loop_count(uint n) {
+    g_loop += n;
+    if (k_group_loop_budget && subgroupElect()) s_group_loop[gl_SubgroupID] += n;
+    if (k_group_loop_budget) subgroupMemoryBarrierShared();
+}
+bool loop_budget_left() { return (k_group_loop_budget ? group_loop() : g_loop) < SNELL_LOOP_BUDGET; }
 
 #include "lib/rng.glsl"
 #include "lib/sampling.glsl"
@@ -46,6 +60,8 @@ bool loop_budget_left() { return g_loop < SNELL_LOOP_BUDGET; }
 #include "lib/transport.glsl"
 
 void main() {
+    if (k_group_loop_budget && subgroupElect()) s_group_loop[gl_SubgroupID] = 0u;
+    subgroupMemoryBarrierShared();
     uint i = gl_GlobalInvocationID.x;
     if (i >= dispatch.work.z) return;
     // Pass position → pixel through the row stride (layouts.h): a dispatch covers rows spread over the image, so its
@@ -75,9 +91,16 @@ void main() {
     // roots on pathological meshes). TRUNCATED, the real detector: lavapipe ends every loop silently once the SIMD
     // group has used its 65 535 iterations (shaders/lib/solver/solver_types.glsl); a 16-iteration loop that does
     // not finish means work was cut short without our knowing. Tests require TRUNCATED = 0 everywhere.
-    uint probe = 0u;
-    for (uint k = 0u; k < 16u; ++k) probe++;
-    if (probe != 16u) atomicAdd(counters[SNELL_COUNTER_TRUNCATED], 1u);
+    // The probe's trip count is read from the frame (2 to 16) so that the compiler cannot fold the loop away: once the
+    // driver's limit is spent every loop makes one pass, and this one stops at 1.
+    // The audit (k_loop_audit, tests only): the probe runs until the driver's limit ends it, so 65 535 − its count is
+    // what the group used, and any excess over the group's count is recorded: the accounting must be an upper bound.
+    uint trips = k_loop_audit ? 70000u + frame.size.x : clamp(frame.size.x, 2u, 16u), probe = 0u;
+    for (uint k = 0u; k < trips; ++k) probe++;
+    if (k_loop_audit ? probe <= 1u : probe != trips) atomicAdd(counters[SNELL_COUNTER_TRUNCATED], 1u);
+    if (k_loop_audit && subgroupElect() && probe > 1u && 65535u - probe > group_loop())
+        atomicMax(counters[SNELL_COUNTER_LOOP_UNDERCOUNT], 65535u - probe - group_loop());
+    if (k_group_loop_budget) atomicMax(counters[SNELL_COUNTER_MAX_GROUP_LOOP], group_loop());
     if (g_loop >= SNELL_LOOP_BUDGET) atomicAdd(counters[SNELL_COUNTER_BUDGET_HITS], 1u);
     if (g_receivers > 0u) atomicAdd(counters[SNELL_COUNTER_RECEIVERS], g_receivers);
     if (g_visible > 0u) atomicAdd(counters[SNELL_COUNTER_VISIBLE], g_visible);

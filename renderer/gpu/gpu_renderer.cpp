@@ -70,6 +70,21 @@ struct GpuRenderer::Impl {
         return ctx->float64_enabled() && !(env && std::string(env) == "0");
     }
 
+    /// The loop budget is the SIMD group's (render.comp, k_group_loop_budget): on a CPU device, i.e. lavapipe, whose
+    /// loop limit counts a group of 8 invocations' passes; SNELL_GROUP_LOOP_BUDGET=0 turns it off (the ablation that
+    /// shows what it prevents: truncated invocations).
+    bool group_loop_budget() const {
+        const char* env = std::getenv("SNELL_GROUP_LOOP_BUDGET");
+        return ctx->properties().deviceType == VK_PHYSICAL_DEVICE_TYPE_CPU && !(env && std::string(env) == "0");
+    }
+
+    /// SNELL_LOOP_AUDIT=1 (tests): render.comp measures what the driver's loop limit counted for each SIMD group
+    /// against the group's own count (GpuCounters::loop_undercount); costs up to 65 535 empty passes per group.
+    bool loop_audit() const {
+        const char* env = std::getenv("SNELL_LOOP_AUDIT");
+        return group_loop_budget() && env && std::string(env) == "1";
+    }
+
     /// walter's `integrate` inside media (anchors and their pieces) rather than point samples.
     bool integrating() const {
         return settings.method == Method::walter && settings.volume_estimator == VolumeEstimator::integrate;
@@ -101,6 +116,8 @@ struct GpuRenderer::Impl {
         // A pane's diffuse base is lit like an opaque surface outside media.
         spec.push_back({SNELL_SPEC_OPAQUE_OUTSIDE, a.opaque_outside || a.pane_triangles ? 1u : 0u});
         spec.push_back({SNELL_SPEC_THIN_PANES, a.pane_triangles ? 1u : 0u});
+        spec.push_back({SNELL_SPEC_GROUP_LOOP_BUDGET, group_loop_budget() ? 1u : 0u});
+        spec.push_back({SNELL_SPEC_LOOP_AUDIT, loop_audit() ? 1u : 0u});
         spec.push_back({SNELL_SPEC_OPAQUE_INSIDE, a.opaque_inside ? 1u : 0u});
         // render_f64 confirms every f32 root in f64 (triangle_solve.glsl's confirm_root: no ghost roots past folds);
         // a device without shaderFloat64 gets the f32-only render pipeline.
@@ -345,6 +362,8 @@ GpuCounters GpuRenderer::read_counters() {
     m_impl->counters.download(raw, sizeof raw);
     GpuCounters c;
     c.max_loop = raw[SNELL_COUNTER_MAX_LOOP];
+    c.max_group_loop = raw[SNELL_COUNTER_MAX_GROUP_LOOP];
+    c.loop_undercount = raw[SNELL_COUNTER_LOOP_UNDERCOUNT];
     c.budget_hits = raw[SNELL_COUNTER_BUDGET_HITS];
     c.truncated = raw[SNELL_COUNTER_TRUNCATED];
     c.receivers = raw[SNELL_COUNTER_RECEIVERS];
@@ -406,6 +425,8 @@ RenderResult GpuRenderer::render(const ProgressFn& progress, const std::atomic<b
     r.stats.solver.piece_nodes = c.piece_nodes;
     r.stats.solver.piece_ends[3] = c.pieces_cut;  // PieceEnd::budget
     r.gpu_max_loop = c.max_loop;
+    r.gpu_max_group_loop = c.max_group_loop;
+    r.gpu_loop_undercount = c.loop_undercount;
     r.gpu_budget_hits = c.budget_hits;
     r.gpu_truncated = c.truncated;
     r.gpu_ghost_roots = c.ghost_roots;

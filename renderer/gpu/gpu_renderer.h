@@ -15,9 +15,11 @@ namespace snell::gpu {
 
 /// GPU counters of the samples accumulated since the last reset.
 struct GpuCounters {
-    uint32_t max_loop = 0;     ///< largest loop count of any invocation (lavapipe's budget is 65 535)
-    uint32_t budget_hits = 0;  ///< invocations that stopped themselves at SNELL_LOOP_BUDGET (roots lost, reported)
-    uint32_t truncated = 0;    ///< invocations lavapipe cut short silently (the end probe failed; must be 0)
+    uint32_t max_loop = 0;         ///< largest loop count of any invocation (lavapipe's budget is 65 535)
+    uint32_t max_group_loop = 0;   ///< largest loop count of any SIMD group (on lavapipe, where the budget is its)
+    uint32_t loop_undercount = 0;  ///< SNELL_LOOP_AUDIT=1: most the driver counted beyond a group's count (must be 0)
+    uint32_t budget_hits = 0;      ///< invocations that stopped themselves at SNELL_LOOP_BUDGET (roots lost, reported)
+    uint32_t truncated = 0;        ///< invocations lavapipe cut short silently (the end probe failed; must be 0)
     uint64_t receivers = 0;
     uint64_t visible = 0;
     uint64_t leaks = 0;

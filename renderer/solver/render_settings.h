@@ -93,6 +93,8 @@ struct RenderResult {
     std::vector<double> snapshot_seconds;  ///< the sampling time until then,
     std::vector<Image> snapshot_means;     ///< and the mean image
     uint32_t gpu_max_loop = 0;             ///< Vulkan: largest per-invocation loop count (lavapipe budget 65 535)
+    uint32_t gpu_max_group_loop = 0;       ///< Vulkan on lavapipe: largest SIMD group's loop count (its budget)
+    uint32_t gpu_loop_undercount = 0;      ///< SNELL_LOOP_AUDIT=1: most the driver counted beyond a group's count
     uint32_t gpu_budget_hits = 0;  ///< Vulkan: invocations that stopped at their loop budget (roots lost; reported)
     uint32_t gpu_truncated = 0;    ///< Vulkan: invocations lavapipe cut short (must be 0)
     uint64_t gpu_ghost_roots = 0;  ///< Vulkan: f32 roots the f64 confirmation rejected (0 without shaderFloat64)

@@ -72,13 +72,13 @@ Hit bvh_trace(vec3 o, vec3 d, float t_min, float t_max, bool any_hit) {
     entry[sp++] = t_root;
     while (sp > 0) {
         if (!loop_budget_left()) break;
-        g_loop++;
+        loop_count(2u);  // the pass and the leaf loop's final (or masked) pass: 1 + its one nested site
         --sp;
         if (entry[sp] > h.t) continue;  // a closer hit was found after this node was pushed
         GpuBvhNode n = bvh_nodes[stack[sp]];
         if (n.link.z == 1u) {
             for (uint i = 0u; i < n.link.y; ++i) {
-                g_loop++;
+                loop_count(1u);
                 float bu, bv;
                 if (intersect_triangle(o, d, scene_tris[n.link.x + i], t_min, h.t, bu, bv)) {
                     h.hit = true;

@@ -34,7 +34,7 @@ uint sobol_dimension(uint index, uint dimension) {
     uint x = 0u, v = 1u << 31u;
     // At most 32 iterations, fewer for small indices (the loop ends with the index's highest bit).
     for (; index != 0u; index >>= 1u, v ^= v >> 1u) {
-        g_loop++;
+        loop_count(1u);
         if ((index & 1u) != 0u) x ^= v;
     }
     return x;

@@ -28,7 +28,7 @@ float ray_visibility(vec3 o, vec3 d, float t_min, float t_max) {
     float passed = 1.0;
     for (uint crossing = 0u; crossing <= SNELL_MAX_PANE_CROSSINGS; ++crossing) {
         if (!loop_budget_left()) return 0.0;
-        g_loop += 1u + 2u;
+        loop_count(1u + 2u);
         if (!(t_max > t_min)) return passed;
         Hit h = bvh_trace(o, d, t_min, t_max, false);
         if (!h.hit) return passed;

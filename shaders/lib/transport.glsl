@@ -136,7 +136,7 @@ vec3 receive_walter(uint medium, Receiver r, inout Rng rng) {
     vec3 sum = vec3(0.0);
     for (uint li = 0u; li < frame.size.z; ++li) {
         // One pass of every loop inside find_connections is charged by lavapipe even when untaken (solver_types.glsl).
-        g_loop += 1u + k_loop_sites_find_connections;
+        loop_count(1u + k_loop_sites_find_connections);
         LightPoint lp = sample_light(lights[li], m.bound, rng);
         g_receivers++;
         // A spot's cone culls what it cannot reach: the roots left out have falloff 0, so the sum is the same
@@ -144,7 +144,7 @@ vec3 receive_walter(uint medium, Receiver r, inout Rng rng) {
         SpotCone cone = SpotCone(lp.spot && frame.scales.y > 0.5, lp.spot_axis, lp.spot_limit.x, lp.spot_limit.y);
         uint n = find_connections(medium, r.position, lp.y, frame.solver.y, lp.at_infinity, cone);
         for (uint k = 0u; k < n; ++k) {
-            g_loop++;
+            loop_count(1u);
             sum += connection_radiance(medium, r, lp, g_connections[k]);
         }
     }
@@ -158,7 +158,7 @@ vec3 receive_naive(uint medium, Receiver r, inout Rng rng) {
     float eps = frame.camera_up.w;
     vec3 sum = vec3(0.0);
     for (uint li = 0u; li < frame.size.z; ++li) {
-        g_loop++;
+        loop_count(1u);
         LightPoint lp = sample_light(lights[li], m.bound, rng);
         g_receivers++;
         // A light at infinity: the ray along ω_L, no 1/dist² (the beam arrives undiminished).
@@ -170,7 +170,7 @@ vec3 receive_naive(uint medium, Receiver r, inout Rng rng) {
         bool blocked = false;
         for (int guard = 0; guard < 64; ++guard) {
             if (!loop_budget_left()) break;
-            g_loop++;
+            loop_count(1u);
             Hit h = bvh_trace(r.position, dir, t, dist - eps, false);
             if (!h.hit) break;
             uint surface = scene_tris[h.tri].info.z;
@@ -221,7 +221,7 @@ vec3 receive_pathtrace(uint medium, Receiver r, inout Rng rng) {
     float best = 1e30;
     int hit_light = -1;
     for (uint li = 0u; li < frame.size.z; ++li) {
-        g_loop++;
+        loop_count(1u);
         if (!(lights[li].position_radius.w > 0.0)) continue;
         float t = ray_sphere(origin, dir_out, lights[li].position_radius.xyz, lights[li].position_radius.w);
         if (t > 0.0 && t < best) {
@@ -294,10 +294,11 @@ float stratum_distance(DistancePdf pdf, uint segment, uint k, uint K, uint pixel
     return clamp(distance_sample(pdf, xi), eps, max(eps, pdf.s_out - eps));
 }
 
-/// Loop sites of one root's work in integrate_segment: two traces (each its loop and the body's sites), four
-/// quadratures, and the probability loop.
-const uint k_loop_sites_integrate_root = 2u * (1u + k_loop_sites_trace_body) +
-                                         4u * k_loop_sites_integrate_half_piece + 1u + k_loop_sites_piece_node_value;
+/// Loop sites of one root's work in integrate_segment: three trace call sites (each its loop and the body's sites),
+/// four quadratures (two corrected integrals of two each) and the point value (P(found) is in closed form: no loop
+/// since 88b2baf).
+const uint k_loop_sites_integrate_root = 3u * (1u + k_loop_sites_trace_body) +
+                                         4u * k_loop_sites_integrate_half_piece + k_loop_sites_piece_node_value;
 
 /// integrate on the GPU (docs/volume_estimator.md), anchors [first, first + count) of K: twin of the CPU's
 /// integrate_segment with one rule changed so that anchors need not meet in one invocation. Every root found at
@@ -328,12 +329,12 @@ vec3 integrate_segment(uint medium, vec3 origin, vec3 d, float s_out, uint pixel
     uint first = dispatch.strata.x, last = min(K, dispatch.strata.x + dispatch.strata.y);
     for (uint k = first; k < last; ++k) {
         if (!loop_budget_left()) break;
-        g_loop++;
+        loop_count(1u);
         Rng unused;
         float s = stratum_distance(pdf, segment, k, K, pixel, sample_index, unused);
         float s_prev = k > 0u ? stratum_distance(pdf, segment, k - 1u, K, pixel, sample_index, unused) : -1e30;
         for (uint li = 0u; li < frame.size.z; ++li) {
-            g_loop += 1u + k_loop_sites_find_connections + 1u + k_loop_sites_integrate_root;
+            loop_count(1u + k_loop_sites_find_connections + 1u + k_loop_sites_integrate_root);
             Rng lrng = rng_make(pixel, sample_index, pcg4d(uvec4(segment, li, frame.params.x, 0x1197u)).x);
             LightPoint lp = sample_light(lights[li], m.bound, lrng);
             line.l = lp.y;
@@ -411,7 +412,7 @@ vec3 medium_segment(uint medium, vec3 origin, vec3 d, float s_out, uint pixel, u
     uint first = dispatch.strata.x, last = min(K, dispatch.strata.x + dispatch.strata.y);
     for (uint k = first; k < last; ++k) {
         if (!loop_budget_left()) break;
-        g_loop++;
+        loop_count(1u);
         uint key = pcg4d(uvec4(segment, k, frame.params.x, 0x5e11u)).x;
         Rng rng = rng_make(pixel, sample_index, key);
         float xi = (float(k) + rng_next(rng)) / float(K);
@@ -443,7 +444,7 @@ vec3 direct_outside(vec3 x, vec3 n, vec3 albedo, inout Rng rng) {
     vec3 sum = vec3(0.0);
     float eps = frame.camera_up.w;
     for (uint li = 0u; li < frame.size.z; ++li) {
-        g_loop++;
+        loop_count(1u);
         GpuLight l = lights[li];
         float u0 = rng_next(rng), u1 = rng_next(rng);
         vec3 to_c = l.position_radius.xyz - x;
@@ -520,10 +521,10 @@ vec3 trace_eye_sample(uint pixel, uint sample_index) {
     uint n_pending = 0u;
     for (;;) {
         if (!loop_budget_left()) break;
-        g_loop++;
+        loop_count(1u);
         for (; st.depth <= max_depth; ++st.depth) {
             if (!loop_budget_left()) break;
-            g_loop++;
+            loop_count(1u);
             Hit h = bvh_trace(st.pos, st.dir, st.t_near, 1e30, false);
             st.t_near = eps;
             if (st.inside != SNELL_NO_MEDIUM) {

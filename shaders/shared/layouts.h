@@ -152,10 +152,12 @@ SNELL_CONST(uint, SNELL_COUNTER_VISIBLE, 10u)
 SNELL_CONST(uint, SNELL_COUNTER_BUDGET_HITS, 11u)  ///< invocations that stopped because their loop budget ran out
 SNELL_CONST(uint, SNELL_COUNTER_TRUNCATED, 12u)  ///< invocations whose end probe loop did not finish: lavapipe cut them
 SNELL_CONST(uint, SNELL_COUNTER_PIECES, 13u)     ///< integrate: half pieces traced
-SNELL_CONST(uint, SNELL_COUNTER_PIECE_NODES, 14u)  ///< integrate: nodes accepted on them
-SNELL_CONST(uint, SNELL_COUNTER_PIECE_CUT, 15u)    ///< integrate: half pieces cut by the node cap or the loop budget
-SNELL_CONST(uint, SNELL_COUNTER_GHOSTS, 16u)       ///< f32 roots the f64 confirmation rejected (render_f64 only)
-SNELL_CONST(uint, SNELL_COUNTER_COUNT, 17u)
+SNELL_CONST(uint, SNELL_COUNTER_PIECE_NODES, 14u)     ///< integrate: nodes accepted on them
+SNELL_CONST(uint, SNELL_COUNTER_PIECE_CUT, 15u)       ///< integrate: half pieces cut by the node cap or the loop budget
+SNELL_CONST(uint, SNELL_COUNTER_GHOSTS, 16u)          ///< f32 roots the f64 confirmation rejected (render_f64 only)
+SNELL_CONST(uint, SNELL_COUNTER_MAX_GROUP_LOOP, 17u)  ///< atomicMax of a SIMD group's loop count (lavapipe)
+SNELL_CONST(uint, SNELL_COUNTER_LOOP_UNDERCOUNT, 18u)  ///< audit: most a group's driver count exceeded its own
+SNELL_CONST(uint, SNELL_COUNTER_COUNT, 19u)
 
 /// Binding numbers of the render pipeline (set 0).
 SNELL_CONST(uint, SNELL_BINDING_FRAME, 0u)
@@ -182,11 +184,13 @@ SNELL_CONST(uint, SNELL_SPEC_SPHERE_LIGHTS, 4u)
 SNELL_CONST(uint, SNELL_SPEC_OPAQUE_OUTSIDE, 5u)
 SNELL_CONST(uint, SNELL_SPEC_OPAQUE_INSIDE, 6u)
 SNELL_CONST(uint, SNELL_SPEC_INDEX_MATCHED, 7u)
-SNELL_CONST(uint, SNELL_SPEC_SAMPLER, 8u)            ///< 0 independent, 1 sobol (core/rng.h Sampler)
-SNELL_CONST(uint, SNELL_SPEC_SPLIT_DEPTH, 9u)        ///< boundary events that follow both Fresnel branches
-SNELL_CONST(uint, SNELL_MAX_SPLIT_DEPTH, 3u)         ///< the Vulkan eye chain's pending-branch stack holds 3
-SNELL_CONST(uint, SNELL_SPEC_VOLUME_ESTIMATOR, 10u)  ///< walter inside media: 0 sample (round 1), 1 integrate
-SNELL_CONST(uint, SNELL_SPEC_THIN_PANES, 11u)        ///< thin panes: pane events and visibility walks through panes
+SNELL_CONST(uint, SNELL_SPEC_SAMPLER, 8u)             ///< 0 independent, 1 sobol (core/rng.h Sampler)
+SNELL_CONST(uint, SNELL_SPEC_SPLIT_DEPTH, 9u)         ///< boundary events that follow both Fresnel branches
+SNELL_CONST(uint, SNELL_MAX_SPLIT_DEPTH, 3u)          ///< the Vulkan eye chain's pending-branch stack holds 3
+SNELL_CONST(uint, SNELL_SPEC_VOLUME_ESTIMATOR, 10u)   ///< walter inside media: 0 sample (round 1), 1 integrate
+SNELL_CONST(uint, SNELL_SPEC_THIN_PANES, 11u)         ///< thin panes: pane events and visibility walks through panes
+SNELL_CONST(uint, SNELL_SPEC_GROUP_LOOP_BUDGET, 12u)  ///< the loop budget is the SIMD group's (lavapipe)
+SNELL_CONST(uint, SNELL_SPEC_LOOP_AUDIT, 13u)         ///< measure the driver's loop count against the group's (tests)
 
 /// Root following along an eye segment (renderer/solver/root_curve.h TraceOptions, shaders/lib/solver/
 /// root_curve.glsl): the step control both back ends use. Lengths are fractions of the segment's length.
@@ -216,7 +220,9 @@ SNELL_CONST(uint, SNELL_TRACE_MAX_NODES_GPU, 128u)
 /// Per-invocation loop budget: lavapipe silently ends every loop of an invocation after 65,535 iterations in
 /// total (docs/platform.md). The shaders stop themselves well before, count it, and a test fails if they must.
 /// Measured since: the 65,535 are shared by a SIMD group of 8 invocations, and masked (untaken) loops count too;
-/// lib/solver/solver_types.glsl says how g_loop accounts for that.
+/// lib/solver/solver_types.glsl says how g_loop accounts for that, render.comp how the group's count is kept. The
+/// margin of 5 535 covers what the group's count misses (the eye chain's masked passes: at most 2 600 measured by
+/// the audit, tests/render/gpu_integrate_test.cpp GpuLoopBudget).
 SNELL_CONST(uint, SNELL_LOOP_BUDGET, 60000u)
 
 SNELL_LAYOUT_END

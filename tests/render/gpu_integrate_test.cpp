@@ -4,6 +4,7 @@
 // samples at equal spp, and has no fireflies where an edge bracket once sent a piece's end far off the segment.
 #include "cpu/cpu_renderer.h"
 #include "gpu/gpu_renderer.h"
+#include "gpu/gpu_scene.h"
 #include "scene/gltf_loader.h"
 #include "tests/support/gpu_renderer_gate.h"
 #include "tests/support/image_stats.h"
@@ -11,6 +12,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <string>
 #include <gtest/gtest.h>
 
 namespace snell {
@@ -143,6 +146,69 @@ TEST(GpuIntegrateNoise, NoFireflyWhereAnEdgeBracketMissed) {
     const float max_b = *std::max_element(ib.rgb.begin(), ib.rgb.end());
     std::printf("largest pixel-channel: integrate %.4f, sample %.4f\n", max_a, max_b);
     EXPECT_LT(max_a, 10.0f * max_b);
+}
+
+}  // namespace snell
+
+namespace snell {
+
+namespace {
+
+/// Sets an environment variable for one scope (the renderer reads its SNELL_* switches when it builds the pipeline).
+class ScopedEnv {
+public:
+    ScopedEnv(const char* name, const char* value) : m_name(name) {
+        if (const char* was = std::getenv(name)) m_saved = was, m_had = true;
+        setenv(name, value, 1);
+    }
+    ~ScopedEnv() {
+        if (m_had) setenv(m_name, m_saved.c_str(), 1);
+        else unsetenv(m_name);
+    }
+    ScopedEnv(const ScopedEnv&) = delete;
+    ScopedEnv& operator=(const ScopedEnv&) = delete;
+
+private:
+    const char* m_name;
+    std::string m_saved;
+    bool m_had = false;
+};
+
+}  // namespace
+
+TEST(GpuLoopBudget, TheGroupCountBoundsTheDriversAndTheTruncationProbeIsLive) {
+    // lavapipe's loop limit counts a SIMD group of 8 invocations' loop passes (render.comp). The bumpy sphere at 16²,
+    // 1 spp has groups at the budget. (1) The audit measures what the driver counted for every group against the
+    // group's own count: the shortfall must fit in the margin between SNELL_LOOP_BUDGET and the driver's 65 535 (it
+    // was up to 24 000 before each BVH pass paid its leaf loop's final pass; 2 200–2 600 since, from the eye chain's
+    // masked passes), and no invocation may be truncated. (2) The control: with the per-invocation budget of before
+    // (SNELL_GROUP_LOOP_BUDGET=0) the same render has truncated invocations (16 measured), and the probe sees them: a
+    // detector that cannot fire would pass (1) on anything.
+    Scene scene = load_scene(std::string(SNELL_SOURCE_DIR) + "/assets/bumpy_sphere.glb");
+    const RenderSettings s = settings(16, 1, 5, VolumeEstimator::integrate);
+    std::string why;
+    RenderResult audited, control;
+    {
+        ScopedEnv audit("SNELL_LOOP_AUDIT", "1");
+        auto gpu = make_gpu(scene, s, why);
+        REQUIRE_GPU(gpu, why);
+        audited = gpu->render();
+    }
+    if (audited.gpu_max_group_loop == 0) GTEST_SKIP() << "not lavapipe: this device has no group loop limit to audit";
+    {
+        ScopedEnv per_invocation("SNELL_GROUP_LOOP_BUDGET", "0");
+        auto gpu = make_gpu(scene, s, why);
+        REQUIRE_GPU(gpu, why);
+        control = gpu->render();
+    }
+    std::printf("audited: group count %u, driver beyond it %u, budget hits %u, truncated %u; per-invocation budget: "
+                "truncated %u\n",
+                audited.gpu_max_group_loop, audited.gpu_loop_undercount, audited.gpu_budget_hits, audited.gpu_truncated,
+                control.gpu_truncated);
+    EXPECT_GT(audited.gpu_max_group_loop, 0u);
+    EXPECT_LT(audited.gpu_loop_undercount, 65535u - gpu_layout::SNELL_LOOP_BUDGET);
+    EXPECT_EQ(audited.gpu_truncated, 0u);
+    EXPECT_GT(control.gpu_truncated, 0u) << "the truncation probe did not fire where the driver cut invocations";
 }
 
 }  // namespace snell

@@ -101,10 +101,11 @@ bool g_solver_budget_hit = false;  ///< this invocation already counted its budg
 // of loop sites its body holds (after inlining) — which also pays the masked final pass of each nested loop — and
 // code entered from outside any counted loop pays one pass of its sites up front (solver_loop_sites). For one
 // invocation this is an upper bound of lavapipe's count (checked on every parity receiver); a SIMD group of 8 shares
-// one limit, so only a workgroup of one invocation is guarded exactly (tests/parity/connect_parity_test.cpp).
+// one limit, so render.comp keeps the group's count too (loop_count: one elected lane adds each counted pass) and
+// checks the budget against it on lavapipe; its audit (SNELL_LOOP_AUDIT=1) measures the driver's count against it.
 
 /// Where code with `sites` loop sites is entered from outside any counted loop: one pass of each.
-void solver_loop_sites(uint sites) { g_loop += sites; }
+void solver_loop_sites(uint sites) { loop_count(sites); }
 
 /// One iteration of any solver loop (with its nested site count): false, and the invocation counted once in
 /// SNELL_COUNTER_BUDGET_HITS, when the budget is gone, so every loop stops itself before lavapipe truncates it
@@ -117,7 +118,7 @@ bool solver_loop_tick(uint nested_sites) {
         }
         return false;
     }
-    g_loop += 1u + nested_sites;
+    loop_count(1u + nested_sites);
     return true;
 }
 
