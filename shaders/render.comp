@@ -74,9 +74,9 @@ void main() {
 
     if (dispatch.strata.z == 0u) {
         // Not the last chunk of this eye sample: keep the partial sum.
-        partial[pixel] = (dispatch.strata.x == 0u ? vec4(0.0) : partial[pixel]) + vec4(value, 0.0);
+        partial[pixel] = (first_chunk_of_sample() ? vec4(0.0) : partial[pixel]) + vec4(value, 0.0);
     } else {
-        vec3 v = value + (dispatch.strata.x == 0u ? vec3(0.0) : partial[pixel].xyz);
+        vec3 v = value + (first_chunk_of_sample() ? vec3(0.0) : partial[pixel].xyz);
         // Welford's online mean and M2 (stable in float where Σx² − n·mean² is not).
         vec4 mean = (dispatch.work.w & 1u) != 0u ? vec4(0.0) : accum_mean[pixel];
         vec4 m2 = (dispatch.work.w & 1u) != 0u ? vec4(0.0) : accum_m2[pixel];

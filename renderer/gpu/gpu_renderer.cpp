@@ -85,6 +85,19 @@ struct GpuRenderer::Impl {
         return group_loop_budget() && env && std::string(env) == "1";
     }
 
+    /// The slots M of GpuDispatch::work.w: each anchor's roots spread over M dispatches per chunk of anchors
+    /// (lib/transport.glsl root_in_dispatch). 3 where shading-normal pieces are integrated, whose SIMD groups reach
+    /// lavapipe's budget at one anchor per dispatch: bumpy_sphere_sphere_light 48², 2 spp, seed 2 has 238 budget hits
+    /// and a mean 0.29% low with 1 slot, 101 and 0.04% low with 2, 64 with 3 and the mean of 4 and 6 slots (57 hits
+    /// left: single pieces), 1.25x the time of 1 slot; SNELL_GPU_ROOT_SLOTS (1–8) overrides it.
+    uint32_t root_slots() const {
+        if (const char* env = std::getenv("SNELL_GPU_ROOT_SLOTS")) {
+            const int v = std::atoi(env);
+            if (v >= 1 && v <= 8) return uint32_t(v);
+        }
+        return integrating() && shading_boundaries() ? 3u : 1u;
+    }
+
     /// walter's `integrate` inside media (anchors and their pieces) rather than point samples.
     bool integrating() const {
         return settings.method == Method::walter && settings.volume_estimator == VolumeEstimator::integrate;
@@ -151,10 +164,10 @@ struct GpuRenderer::Impl {
     }
 
     /// One dispatch; returns its wall time in seconds.
-    double dispatch(uint32_t sample, uint32_t first, uint32_t count, uint32_t stratum_first, uint32_t strata, bool last,
-                    bool reset) {
+    double dispatch(uint32_t sample, uint32_t first, uint32_t count, uint32_t stratum_first, uint32_t strata,
+                    uint32_t slot, uint32_t slots, bool last, bool reset) {
         GpuDispatch d{};
-        d.work = glm::uvec4(sample, first, count, reset ? 1u : 0u);
+        d.work = glm::uvec4(sample, first, count, (reset ? 1u : 0u) | (slots << 8u) | (slot << 16u));
         d.strata = glm::uvec4(stratum_first, strata, last ? 1u : 0u, row_stride(uint32_t(settings.height)));
         auto t0 = std::chrono::steady_clock::now();
         ctx->run_commands([&](VkCommandBuffer cb) {
@@ -183,9 +196,12 @@ struct GpuRenderer::Impl {
         pixels_per_dispatch = std::min(std::max(64u, (pixels_per_dispatch + 63) / 64 * 64), n);
         uint32_t count = std::min(pixels_per_dispatch, n - pass_first);
         double seconds = 0;
+        const uint32_t slots = root_slots();
         for (uint32_t s0 = 0; s0 < K; s0 += chunk) {
             uint32_t strata = std::min(chunk, K - s0);
-            seconds += dispatch(samples, pass_first, count, s0, strata, s0 + strata >= K, fresh);
+            for (uint32_t j = 0; j < slots; ++j)
+                seconds += dispatch(samples, pass_first, count, s0, strata, j, slots,
+                                    s0 + strata >= K && j + 1 == slots, fresh);
         }
         seconds_per_pixel = seconds / std::max(1u, count);
         pass_first += count;

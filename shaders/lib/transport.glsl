@@ -294,6 +294,15 @@ float stratum_distance(DistancePdf pdf, uint segment, uint k, uint K, uint pixel
     return clamp(distance_sample(pdf, xi), eps, max(eps, pdf.s_out - eps));
 }
 
+/// This dispatch's share of an anchor's roots (GpuDispatch::work.w): all of them, or with M slots those whose index
+/// plus the segment's is ≡ its slot mod M. Every dispatch traces the whole eye chain and finds each anchor's roots
+/// (the same ones: the RNG streams are keyed), and follows its share of them, so a heavy sample's pieces are spread
+/// over M dispatches, each inside lavapipe's loop budget.
+bool root_in_dispatch(uint segment, uint r) {
+    uint slots = (dispatch.work.w >> 8u) & 0xffu, slot = (dispatch.work.w >> 16u) & 0xffu;
+    return slots <= 1u || (segment + r) % slots == slot;
+}
+
 /// Loop sites of one root's work in integrate_segment: three trace call sites (each its loop and the body's sites),
 /// four quadratures (two corrected integrals of two each) and the point value (P(found) is in closed form: no loop
 /// since 88b2baf).
@@ -344,6 +353,7 @@ vec3 integrate_segment(uint medium, vec3 origin, vec3 d, float s_out, uint pixel
             uint n = find_connections(medium, line_at(line, s), lp.y, frame.solver.y, lp.at_infinity);
             for (uint r = 0u; r < n; ++r) {
                 if (!solver_loop_tick(k_loop_sites_integrate_root)) break;
+                if (!root_in_dispatch(segment, r)) continue;
                 Connection c = g_connections[r];
                 vec3 value0 = piece_node_value(s, c);
                 // A short shading piece is credited by its point value at every anchor on it (layouts.h,
@@ -495,6 +505,9 @@ struct PathState {
 /// Pending branches at most (k_split_depth ≤ SNELL_MAX_SPLIT_DEPTH: one per split event on the way down).
 #define SNELL_PENDING_BRANCHES 3
 
+/// The eye sample's first dispatch: its first chunk of strata in segment slot 0 (surface terms are added here once).
+bool first_chunk_of_sample() { return dispatch.strata.x == 0u && ((dispatch.work.w >> 16u) & 0xffu) == 0u; }
+
 /// One eye sample of transport.md, twin of trace_chain in renderer/cpu/transport.cpp: while depth < k_split_depth a
 /// boundary or pane event follows both branches (reflection weighted by F, transmission by 1 − F, a pane's
 /// pass-through by t·(1 − F); the reflected one waits on a small stack), deeper events choose one.
@@ -514,7 +527,7 @@ vec3 trace_eye_sample(uint pixel, uint sample_index) {
     st.t_near = frame.camera_position.w;
     vec3 radiance = vec3(0.0);
     float eps = frame.camera_up.w;
-    bool first_chunk = dispatch.strata.x == 0u;
+    bool first_chunk = first_chunk_of_sample();
     uint max_depth = frame.params.y;
     uint segment = 0u;
     PathState pending[SNELL_PENDING_BRANCHES];

@@ -101,7 +101,9 @@ struct GpuFrame {
 
 /// Per-dispatch constants (push constants). 32 bytes.
 struct GpuDispatch {
-    uvec4 work;    ///< x: sample index, y: first pixel, z: pixel count, w: flags (1 = reset the pixel's accumulator)
+    uvec4 work;  ///< x: sample index, y: first pixel, z: pixel count, w: flags: bit 0 resets the pixel's
+                 ///< accumulator; bits 8–15 the segment slots M, bits 16–23 this dispatch's slot j: with M > 1 only
+                 ///< the eye sample's medium segments with index ≡ j mod M are integrated (lib/transport.glsl)
     uvec4 strata;  ///< x: first volume stratum, y: strata in this dispatch, z: 1 = last chunk of this sample,
                    ///< w: row stride S of the pass order, coprime to the height H: pass position j is the pixel
                    ///< ((j / W)·S mod H)·W + j mod W, so that any range of positions samples rows all over the image

@@ -178,16 +178,18 @@ private:
 
 TEST(GpuLoopBudget, TheGroupCountBoundsTheDriversAndTheTruncationProbeIsLive) {
     // lavapipe's loop limit counts a SIMD group of 8 invocations' loop passes (render.comp). The bumpy sphere at 16²,
-    // 1 spp has groups at the budget. (1) The audit measures what the driver counted for every group against the
-    // group's own count: the shortfall must fit in the margin between SNELL_LOOP_BUDGET and the driver's 65 535 (it
-    // was up to 24 000 before each BVH pass paid its leaf loop's final pass; 2 200–2 600 since, from the eye chain's
-    // masked passes), and no invocation may be truncated. (2) The control: with the per-invocation budget of before
-    // (SNELL_GROUP_LOOP_BUDGET=0) the same render has truncated invocations (16 measured), and the probe sees them: a
-    // detector that cannot fire would pass (1) on anything.
+    // 1 spp with each anchor's roots in one dispatch (SNELL_GPU_ROOT_SLOTS=1; the default 3 spreads them over three,
+    // and then no group reaches the budget here) has groups at the budget. (1) The audit measures what the driver
+    // counted for every group against the group's own count: the shortfall must fit in the margin between
+    // SNELL_LOOP_BUDGET and the driver's 65 535 (it was up to 24 000 before each BVH pass paid its leaf loop's final
+    // pass; 2 200–2 600 since, from the eye chain's masked passes), and no invocation may be truncated. (2) The
+    // control: with the per-invocation budget of before (SNELL_GROUP_LOOP_BUDGET=0) the same render has truncated
+    // invocations (16 measured), and the probe sees them: a detector that cannot fire would pass (1) on anything.
     Scene scene = load_scene(std::string(SNELL_SOURCE_DIR) + "/assets/bumpy_sphere.glb");
     const RenderSettings s = settings(16, 1, 5, VolumeEstimator::integrate);
     std::string why;
     RenderResult audited, control;
+    ScopedEnv one_slot("SNELL_GPU_ROOT_SLOTS", "1");
     {
         ScopedEnv audit("SNELL_LOOP_AUDIT", "1");
         auto gpu = make_gpu(scene, s, why);
@@ -209,6 +211,42 @@ TEST(GpuLoopBudget, TheGroupCountBoundsTheDriversAndTheTruncationProbeIsLive) {
     EXPECT_LT(audited.gpu_loop_undercount, 65535u - gpu_layout::SNELL_LOOP_BUDGET);
     EXPECT_EQ(audited.gpu_truncated, 0u);
     EXPECT_GT(control.gpu_truncated, 0u) << "the truncation probe did not fire where the driver cut invocations";
+}
+
+TEST(GpuLoopBudget, RootSlotsSplitTheWorkWithoutChangingIt) {
+    // The roots of each anchor spread over M dispatches (SNELL_GPU_ROOT_SLOTS, 3 by default on shading-normal
+    // boundaries) are the same estimator as one dispatch: the Pool at 16², 4 spp has no budget hit either way, so the
+    // images may differ only by the order in which the partial sums are added (float rounding: 1e-5 relative on the
+    // image mean, 1e-3 on the worst pixel-channel, both far below the noise). A slot that dropped or doubled a share of
+    // the roots moves the mean by percents.
+    Scene scene = load_scene(std::string(SNELL_SOURCE_DIR) + "/assets/pool.glb");
+    const RenderSettings s = settings(16, 4, 3, VolumeEstimator::integrate);
+    std::string why;
+    RenderResult one, three;
+    {
+        ScopedEnv slots("SNELL_GPU_ROOT_SLOTS", "1");
+        auto gpu = make_gpu(scene, s, why);
+        REQUIRE_GPU(gpu, why);
+        one = gpu->render();
+    }
+    {
+        ScopedEnv slots("SNELL_GPU_ROOT_SLOTS", "3");
+        auto gpu = make_gpu(scene, s, why);
+        REQUIRE_GPU(gpu, why);
+        three = gpu->render();
+    }
+    ASSERT_EQ(one.gpu_budget_hits, 0u);
+    ASSERT_EQ(three.gpu_budget_hits, 0u);
+    double worst = 0;
+    for (size_t i = 0; i < one.mean.rgb.size(); ++i)
+        worst = std::max(worst, double(std::abs(one.mean.rgb[i] - three.mean.rgb[i])) /
+                                    std::max(1e-3, double(std::abs(one.mean.rgb[i]))));
+    const double ratio = image_mean(three.mean) / image_mean(one.mean);
+    std::printf("pool: 3 root slots / 1, image mean %.7f, worst pixel-channel relative difference %.2e\n", ratio,
+                worst);
+    EXPECT_GT(image_mean(one.mean), 0.0);
+    EXPECT_NEAR(ratio, 1.0, 1e-5);
+    EXPECT_LT(worst, 1e-3);
 }
 
 }  // namespace snell
