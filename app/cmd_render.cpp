@@ -97,8 +97,9 @@ int run_render(int argc, char** argv, int first) {
         result = renderer.render(report, interrupted);
         if (result.gpu_budget_hits)
             std::fprintf(stderr,
-                         "snell render: warning: %u GPU invocations stopped at their loop budget and lost "
-                         "connections (very coarse shading-normal mesh?)\n",
+                         "snell render: warning: %u GPU invocations stopped at lavapipe's loop budget (shared by "
+                         "8 invocations) and lost part of their work; the image may be slightly dark where they "
+                         "fell (--backend cpu has no budget)\n",
                          result.gpu_budget_hits);
         if (result.gpu_truncated)
             std::fprintf(stderr,

@@ -77,7 +77,9 @@ RenderSettings parse_render_settings(const Command& cmd, Scene& scene) {
                           : solver::Oracle::heuristic;
     s.volume_samples = uint32_t(cmd.get_int("--volume-samples", 1, 1, 4096));
     s.anchors = uint32_t(cmd.get_int("--anchors", 4, 1, 64));
-    s.fold_chains = cmd.has("--fold-chains") && !cmd.has("--no-fold-chains");
+    if (cmd.has("--fold-chains") && cmd.has("--no-fold-chains"))
+        throw UsageError("--fold-chains and --no-fold-chains contradict each other: give one");
+    s.fold_chains = cmd.has("--fold-chains");
     s.volume_estimator =
         parse_volume_estimator(cmd.get_choice("--volume-estimator", "auto", {"auto", "sample", "integrate"}));
     s.max_specular_depth = uint32_t(cmd.get_int("--max-depth", 8, 0, 64));

@@ -159,7 +159,8 @@ TEST(Cli, BadArgumentsGiveOneLineAndExitTwo) {
     for (const std::string& args :
          {scene + "--spp 0", scene + "--spp lots", scene + "--size 0x4", scene + "--size 12", scene + "--bogus",
           scene + "--method magic", scene + "--light 1,2", scene + "--light 0,0,0", scene + "--time-limit -1",
-          std::string("render ") + dir + "/missing.glb", std::string("render"), std::string("frobnicate")}) {
+          scene + "--fold-chains --no-fold-chains", std::string("render ") + dir + "/missing.glb",
+          std::string("render"), std::string("frobnicate")}) {
         std::string full = args.rfind("render", 0) == 0 || args == "frobnicate" ? args : "render " + args;
         CliRun r = snell(full);
         EXPECT_EQ(r.code, 2) << full << ": " << r.err;
