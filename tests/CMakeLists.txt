@@ -187,7 +187,12 @@ if(SNELL_SANITIZE)
     # need thousands of samples and stay in the release run).
     add_test(NAME render_tests_reduced
         COMMAND snell_render_tests "--gtest_filter=EveryCommittedScene/SmallRender.*:Determinism.*:VarianceCalibration.*:AnalyticRadiance.IndexMatchedBoxEqualsQuadratureOfSingleScattering")
-    set_tests_properties(solver_tests_reduced render_tests_reduced PROPERTIES LABELS sanitize TIMEOUT 900)
+    # `snell diff` on truncated, empty, absurd-dimension and corrupt EXR/PFM/PNG files (exit 2, one line naming the
+    # file) with the ASan-built snell: issue 12's done-when asks for it under ASan, and the app label is not run here.
+    add_test(NAME diff_refuses_malformed_images_under_asan
+        COMMAND snell_app_tests "--gtest_filter=Cli.DiffRefusesMalformedImagesWithOneLineAndExitTwo")
+    set_tests_properties(solver_tests_reduced render_tests_reduced diff_refuses_malformed_images_under_asan
+        PROPERTIES LABELS sanitize TIMEOUT 900)
     # Negative controls (render/sanitizer_controls_test.cpp): a heap overflow and a signed overflow in a test
     # binary of these runs must stop it with the sanitizer's report under the preset's options.
     snell_add_expected_failure(asan_stops_a_heap_overflow snell_render_tests
