@@ -174,6 +174,17 @@ private:
     bool m_had = false;
 };
 
+/// A Vulkan render with one SNELL_* switch set while the renderer is built and runs (some are read per dispatch);
+/// false with `why` set when no renderer could be made.
+bool render_with(const char* name, const char* value, const Scene& scene, const RenderSettings& s, RenderResult& out,
+                 std::string& why) {
+    ScopedEnv env(name, value);
+    auto gpu = make_gpu(scene, s, why);
+    if (!gpu) return false;
+    out = gpu->render();
+    return true;
+}
+
 }  // namespace
 
 TEST(GpuLoopBudget, TheGroupCountBoundsTheDriversAndTheTruncationProbeIsLive) {
@@ -190,19 +201,9 @@ TEST(GpuLoopBudget, TheGroupCountBoundsTheDriversAndTheTruncationProbeIsLive) {
     std::string why;
     RenderResult audited, control;
     ScopedEnv one_slot("SNELL_GPU_ROOT_SLOTS", "1");
-    {
-        ScopedEnv audit("SNELL_LOOP_AUDIT", "1");
-        auto gpu = make_gpu(scene, s, why);
-        REQUIRE_GPU(gpu, why);
-        audited = gpu->render();
-    }
+    REQUIRE_GPU(render_with("SNELL_LOOP_AUDIT", "1", scene, s, audited, why), why);
     if (audited.gpu_max_group_loop == 0) GTEST_SKIP() << "not lavapipe: this device has no group loop limit to audit";
-    {
-        ScopedEnv per_invocation("SNELL_GROUP_LOOP_BUDGET", "0");
-        auto gpu = make_gpu(scene, s, why);
-        REQUIRE_GPU(gpu, why);
-        control = gpu->render();
-    }
+    REQUIRE_GPU(render_with("SNELL_GROUP_LOOP_BUDGET", "0", scene, s, control, why), why);
     std::printf("audited: group count %u, driver beyond it %u, budget hits %u, truncated %u; per-invocation budget: "
                 "truncated %u\n",
                 audited.gpu_max_group_loop, audited.gpu_loop_undercount, audited.gpu_budget_hits, audited.gpu_truncated,
@@ -223,18 +224,8 @@ TEST(GpuLoopBudget, RootSlotsSplitTheWorkWithoutChangingIt) {
     const RenderSettings s = settings(16, 4, 3, VolumeEstimator::integrate);
     std::string why;
     RenderResult one, three;
-    {
-        ScopedEnv slots("SNELL_GPU_ROOT_SLOTS", "1");
-        auto gpu = make_gpu(scene, s, why);
-        REQUIRE_GPU(gpu, why);
-        one = gpu->render();
-    }
-    {
-        ScopedEnv slots("SNELL_GPU_ROOT_SLOTS", "3");
-        auto gpu = make_gpu(scene, s, why);
-        REQUIRE_GPU(gpu, why);
-        three = gpu->render();
-    }
+    REQUIRE_GPU(render_with("SNELL_GPU_ROOT_SLOTS", "1", scene, s, one, why), why);
+    REQUIRE_GPU(render_with("SNELL_GPU_ROOT_SLOTS", "3", scene, s, three, why), why);
     ASSERT_EQ(one.gpu_budget_hits, 0u);
     ASSERT_EQ(three.gpu_budget_hits, 0u);
     double worst = 0;
