@@ -78,8 +78,9 @@ void main() {
     } else {
         vec3 v = value + (first_chunk_of_sample() ? vec3(0.0) : partial[pixel].xyz);
         // Welford's online mean and M2 (stable in float where Σx² − n·mean² is not).
-        vec4 mean = (dispatch.work.w & 1u) != 0u ? vec4(0.0) : accum_mean[pixel];
-        vec4 m2 = (dispatch.work.w & 1u) != 0u ? vec4(0.0) : accum_m2[pixel];
+        bool reset = (dispatch.work.w & SNELL_DISPATCH_RESET) != 0u;
+        vec4 mean = reset ? vec4(0.0) : accum_mean[pixel];
+        vec4 m2 = reset ? vec4(0.0) : accum_m2[pixel];
         float n = mean.w + 1.0;
         vec3 delta = v - mean.xyz;
         vec3 new_mean = mean.xyz + delta / n;

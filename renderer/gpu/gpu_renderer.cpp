@@ -89,7 +89,8 @@ struct GpuRenderer::Impl {
     /// (lib/transport.glsl root_in_dispatch). 3 where shading-normal pieces are integrated, whose SIMD groups reach
     /// lavapipe's budget at one anchor per dispatch: bumpy_sphere_sphere_light 48², 2 spp, seed 2 has 238 budget hits
     /// and a mean 0.29% low with 1 slot, 101 and 0.04% low with 2, 64 with 3 and the mean of 4 and 6 slots (57 hits
-    /// left: single pieces), 1.25x the time of 1 slot; SNELL_GPU_ROOT_SLOTS (1–8) overrides it.
+    /// left: single pieces), 1.25x the time of 1 slot there and 1.45x at 4 spp, seed 1 (docs/benchmarks.md §5.1);
+    /// SNELL_GPU_ROOT_SLOTS (1–8, within SNELL_DISPATCH_SLOT_MASK) overrides it.
     uint32_t root_slots() const {
         if (const char* env = std::getenv("SNELL_GPU_ROOT_SLOTS")) {
             const int v = std::atoi(env);
@@ -167,7 +168,9 @@ struct GpuRenderer::Impl {
     double dispatch(uint32_t sample, uint32_t first, uint32_t count, uint32_t stratum_first, uint32_t strata,
                     uint32_t slot, uint32_t slots, bool last, bool reset) {
         GpuDispatch d{};
-        d.work = glm::uvec4(sample, first, count, (reset ? 1u : 0u) | (slots << 8u) | (slot << 16u));
+        d.work = glm::uvec4(sample, first, count,
+                            (reset ? SNELL_DISPATCH_RESET : 0u) | (slots << SNELL_DISPATCH_SLOTS_SHIFT) |
+                                (slot << SNELL_DISPATCH_SLOT_SHIFT));
         d.strata = glm::uvec4(stratum_first, strata, last ? 1u : 0u, row_stride(uint32_t(settings.height)));
         auto t0 = std::chrono::steady_clock::now();
         ctx->run_commands([&](VkCommandBuffer cb) {

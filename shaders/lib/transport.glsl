@@ -298,9 +298,11 @@ float stratum_distance(DistancePdf pdf, uint segment, uint k, uint K, uint pixel
 /// plus the segment's is ≡ its slot mod M. Every dispatch traces the whole eye chain and finds each anchor's roots
 /// (the same ones: the RNG streams are keyed), and follows its share of them, so a heavy sample's pieces are spread
 /// over M dispatches, each inside lavapipe's loop budget.
+uint dispatch_slots() { return (dispatch.work.w >> SNELL_DISPATCH_SLOTS_SHIFT) & SNELL_DISPATCH_SLOT_MASK; }
+uint dispatch_slot() { return (dispatch.work.w >> SNELL_DISPATCH_SLOT_SHIFT) & SNELL_DISPATCH_SLOT_MASK; }
 bool root_in_dispatch(uint segment, uint r) {
-    uint slots = (dispatch.work.w >> 8u) & 0xffu, slot = (dispatch.work.w >> 16u) & 0xffu;
-    return slots <= 1u || (segment + r) % slots == slot;
+    uint slots = dispatch_slots();
+    return slots <= 1u || (segment + r) % slots == dispatch_slot();
 }
 
 /// Loop sites of one root's work in integrate_segment: three trace call sites (each its loop and the body's sites),
@@ -505,8 +507,8 @@ struct PathState {
 /// Pending branches at most (k_split_depth ≤ SNELL_MAX_SPLIT_DEPTH: one per split event on the way down).
 #define SNELL_PENDING_BRANCHES 3
 
-/// The eye sample's first dispatch: its first chunk of strata in segment slot 0 (surface terms are added here once).
-bool first_chunk_of_sample() { return dispatch.strata.x == 0u && ((dispatch.work.w >> 16u) & 0xffu) == 0u; }
+/// The eye sample's first dispatch: its first chunk of strata in root slot 0 (surface terms are added here once).
+bool first_chunk_of_sample() { return dispatch.strata.x == 0u && dispatch_slot() == 0u; }
 
 /// One eye sample of transport.md, twin of trace_chain in renderer/cpu/transport.cpp: while depth < k_split_depth a
 /// boundary or pane event follows both branches (reflection weighted by F, transmission by 1 − F, a pane's

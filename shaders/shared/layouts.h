@@ -109,6 +109,12 @@ struct GpuDispatch {
                    ///< ((j / W)·S mod H)·W + j mod W, so that any range of positions samples rows all over the image
 };
 
+/// GpuDispatch::work.w, written by renderer/gpu/gpu_renderer.cpp and read by render.comp and lib/transport.glsl.
+SNELL_CONST(uint, SNELL_DISPATCH_RESET, 1u)        ///< bit 0: reset the pixel's accumulator
+SNELL_CONST(uint, SNELL_DISPATCH_SLOTS_SHIFT, 8u)  ///< bits 8–15: the root slots M (0 or 1: no split)
+SNELL_CONST(uint, SNELL_DISPATCH_SLOT_SHIFT, 16u)  ///< bits 16–23: this dispatch's slot j
+SNELL_CONST(uint, SNELL_DISPATCH_SLOT_MASK, 0xffu)
+
 SNELL_CONST(uint, SNELL_NO_MEDIUM, 0xffffffffu)
 SNELL_CONST(uint, SNELL_NO_TRIANGLE, 0xffffffffu)
 SNELL_CONST(uint, SNELL_TRI_FLAT, 1u)
