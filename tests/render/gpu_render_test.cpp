@@ -1,5 +1,6 @@
 // The Vulkan renderer against the CPU reference (testing.md layers 5c, 5d, 7): every committed scene agrees
-// per pixel (Šidák-corrected z-test) and in the image mean, with no NaN/Inf; no invocation reaches lavapipe's
+// per pixel (Šidák-corrected z-test) and in the image mean (paired with a CPU render of the same samples, with the
+// power to see a 1% bias on every scene), with no NaN/Inf; no invocation reaches lavapipe's
 // loop budget; the accumulation API restarts cleanly. Stored baselines per backend class (5d) are in
 // gpu_baseline_test.cpp. Skipped only on a machine with no Vulkan at all, and failed there too under
 // SNELL_REQUIRE_VULKAN=1 (tests/support/vulkan_gate.h).
@@ -30,8 +31,13 @@ struct Case {
     int size;
     uint32_t spp;
     uint32_t volume_samples;
-    bool mean_power = false;  ///< σ of the image-mean difference small enough for a 1% negative control
 };
+
+/// The twins' image means may differ by this fraction of the mean (issue 10 item 3's bound), or by 4 paired σ.
+constexpr double k_twin_mean_floor = 0.003;
+/// The largest paired σ of a mean, relative to it, at which the mean test is held to have power: a 1% bias is then
+/// ≥ 5σ, so the 1.01-scaled control fails max(0.3%, 4σ) with room even when the twins differ by the 0.3% floor.
+constexpr double k_paired_sigma_bound = 0.0015;
 
 void gpu_matches_cpu(const Case& c) {
     Scene scene = load_scene(k_assets + c.scene + ".glb");
@@ -60,31 +66,26 @@ void gpu_matches_cpu(const Case& c) {
     else EXPECT_EQ(counters.budget_hits, 0u) << c.scene << ": invocations reached the loop budget";
     EXPECT_LT(counters.max_loop, 65535u) << c.scene;
     EXPECT_EQ(gpu->context().validation_message_count(), 0u) << c.scene << ": validation-layer messages";
-    // Per pixel z-test, and the image mean within 1% (or within 4 standard errors when the mean is that noisy).
+    // Per pixel z-test against an independent CPU render (seed 22).
     test::StatCompare z = test::compare_statistically(g.mean, g.variance, cpu.mean, cpu.variance, 1);
     std::printf("  %s\n", z.report().c_str());
     EXPECT_GE(z.pass_fraction, 0.9975) << c.scene << ": " << z.report();
-    for (int k = 0; k < 3; ++k) {
-        double tol = std::max(0.01 * std::abs(z.mean_b[k]), 4 * z.mean_sigma[k]);
-        EXPECT_NEAR(z.mean_a[k], z.mean_b[k], tol) << c.scene << " channel " << k;
-    }
-    // The negative control where this sample count gives the mean test the power (issue 12 item 5): the image
-    // mean with its standard error σ ≤ 0.125% alone (no 1% floor) — a GPU image scaled by 1.01 must then fail the
-    // 4σ test that the unscaled one passes. Only scenes whose σ is below the bound are held to it (the glass tile,
-    // its sphere-light variant, the glass mosaic and Pool, at 96 spp: at 32 spp their σ was 0.155–0.182% once it
-    // stopped assuming independent channels); the rest keep the 1% floor above, with their σ printed.
-    double lum_a = (z.mean_a.x + z.mean_a.y + z.mean_a.z) / 3, lum_b = (z.mean_b.x + z.mean_b.y + z.mean_b.z) / 3;
-    // σ of the channel average: at most the average of the channels' σ (exact when they are equal, as in a grey
-    // medium; the root of the summed variances, used before, assumed independent channels and was √3 too small
-    // there: flat_slab's "+0.84% at 3.8σ" was 2.2σ, and 12 seeds at 32², 32 spp scatter by 0.32% against 0.27%).
-    double sigma = (z.mean_sigma.x + z.mean_sigma.y + z.mean_sigma.z) / 3.0;
-    std::printf("  %s: mean ratio %.4f, relative σ of the difference %.3f%%\n", c.scene, lum_a / lum_b,
-                100 * sigma / lum_b);
-    if (c.mean_power) {
-        EXPECT_LE(sigma, 0.00125 * lum_b) << c.scene << ": the mean test lost its power (more samples needed)";
-        EXPECT_LT(std::abs(lum_a - lum_b), 4 * sigma) << c.scene << ": GPU and CPU image means differ";
-        EXPECT_GT(std::abs(1.01 * lum_a - lum_b), 4 * sigma) << c.scene << ": a 1% bias passes the mean test";
-    }
+    // The image means, paired (issue 12 item 5): the twins draw the same random numbers for a pixel, sample and seed,
+    // so a CPU render at the GPU's own seed differs from it only where the twins' arithmetic does, and the paired
+    // standard error σ (render_compare.h) is far below the independent one (0.85–1.6% on the scenes that had only
+    // the 1% floor before). Each channel's mean within max(0.3%, 4σ) — 0.3% is issue 10 item 3's bound for the
+    // twin, under which the twins may differ for reasons left alone (f32 decisions near folds) — with the power to
+    // see a 1% bias: σ ≤ k_paired_sigma_bound of the mean on every scene, and the GPU image scaled by 1.01 fails.
+    s.seed = 21;
+    RenderResult cpu_paired = cpu::CpuRenderer(scene, s).render();
+    test::PairedMean paired = test::compare_paired_means(g.mean, cpu_paired.mean);
+    std::printf("  %s: %s\n", c.scene, paired.report().c_str());
+    EXPECT_LE(paired.max_relative_sigma(), k_paired_sigma_bound)
+        << c.scene << ": the mean test lost its power (more samples needed): " << paired.report();
+    EXPECT_TRUE(paired.within(k_twin_mean_floor, 4))
+        << c.scene << ": GPU and CPU image means differ: " << paired.report();
+    test::PairedMean biased = test::compare_paired_means(test::scaled(g.mean, 1.01), cpu_paired.mean);
+    EXPECT_FALSE(biased.within(k_twin_mean_floor, 4)) << c.scene << ": a 1% bias passes the mean test";
     if (z.pass_fraction < 0.9975) test::write_failure_images(std::string("gpu_vs_cpu_") + c.scene, g.mean, cpu.mean);
 }
 
@@ -98,14 +99,13 @@ INSTANTIATE_TEST_SUITE_P(
     EveryCommittedScene, GpuVsCpu,
     ::testing::Values(Case{"cuboctahedron", 32, 32, 1}, Case{"cuboctahedron_sphere_light", 32, 32, 1},
                       Case{"teapot", 32, 32, 1}, Case{"teapot_sphere_light", 32, 32, 1}, Case{"amber", 32, 32, 1},
-                      Case{"glass_tile", 32, 96, 1, true}, Case{"glass_tile_sphere_light", 32, 96, 1, true},
-                      Case{"glass_mosaic", 32, 96, 1, true}, Case{"pool", 32, 96, 1, true},
-                      Case{"pool_sphere_light", 32, 16, 1}, Case{"bumpy_sphere", 32, 16, 1},
-                      Case{"bumpy_sphere_sphere_light", 32, 16, 1}, Case{"index_matched_box", 32, 32, 1},
-                      Case{"index_matched_box_sphere_light", 32, 32, 1}, Case{"flat_slab", 32, 32, 1},
-                      Case{"flat_slab_sphere_light", 32, 32, 1}, Case{"sphere_80", 32, 32, 1},
-                      Case{"sphere_1280", 32, 16, 1}, Case{"sphere_1280_sphere_light", 32, 16, 1},
-                      Case{"sphere_20480", 32, 16, 1}),
+                      Case{"glass_tile", 32, 32, 1}, Case{"glass_tile_sphere_light", 32, 32, 1},
+                      Case{"glass_mosaic", 32, 32, 1}, Case{"pool", 32, 32, 1}, Case{"pool_sphere_light", 32, 16, 1},
+                      Case{"bumpy_sphere", 32, 16, 1}, Case{"bumpy_sphere_sphere_light", 32, 16, 1},
+                      Case{"index_matched_box", 32, 32, 1}, Case{"index_matched_box_sphere_light", 32, 32, 1},
+                      Case{"flat_slab", 32, 32, 1}, Case{"flat_slab_sphere_light", 32, 32, 1},
+                      Case{"sphere_80", 32, 32, 1}, Case{"sphere_1280", 32, 16, 1},
+                      Case{"sphere_1280_sphere_light", 32, 16, 1}, Case{"sphere_20480", 32, 16, 1}),
     [](const ::testing::TestParamInfo<Case>& i) { return std::string(i.param.scene); });
 
 TEST(GpuRenderer, VolumeStrataSplitAcrossDispatchesMatchOneChunk) {

@@ -67,6 +67,44 @@ ZSpread z_spread(const Image& a, const Image& var_a, const Image& b, const Image
     return r;
 }
 
+PairedMean compare_paired_means(const Image& a, const Image& b) {
+    PairedMean r;
+    if (a.width != b.width || a.height != b.height || a.pixel_count() == 0) return r;
+    const double n = double(a.pixel_count());
+    glm::dvec3 sum_d2(0.0);
+    for (size_t i = 0; i < a.pixel_count(); ++i)
+        for (int k = 0; k < 3; ++k) {
+            double va = a.rgb[3 * i + k], vb = b.rgb[3 * i + k];
+            r.mean_a[k] += va / n, r.mean_b[k] += vb / n;
+            sum_d2[k] += (va - vb) * (va - vb);
+        }
+    for (int k = 0; k < 3; ++k) r.sigma[k] = std::sqrt(sum_d2[k]) / n;
+    return r;
+}
+
+bool PairedMean::within(double floor, double z) const {
+    for (int k = 0; k < 3; ++k) {
+        double d = mean_a[k] - mean_b[k];
+        if (!(std::abs(d) <= std::max(floor * std::abs(mean_b[k]), z * sigma[k]))) return false;
+    }
+    return true;
+}
+
+double PairedMean::max_relative_sigma() const {
+    double worst = 0;
+    for (int k = 0; k < 3; ++k) worst = std::max(worst, sigma[k] / std::max(std::abs(mean_b[k]), 1e-300));
+    return worst;
+}
+
+std::string PairedMean::report() const {
+    std::ostringstream o;
+    o << "paired means:";
+    for (int k = 0; k < 3; ++k)
+        o << (k ? "," : "") << " ratio " << mean_a[k] / mean_b[k] << " (σ " << 100 * sigma[k] / std::abs(mean_b[k])
+          << "%)";
+    return o.str();
+}
+
 Image scaled(const Image& img, double factor) {
     Image out = img;
     for (float& v : out.rgb) v = float(double(v) * factor);

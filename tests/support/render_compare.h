@@ -33,6 +33,22 @@ struct ZSpread {
 };
 ZSpread z_spread(const Image& a, const Image& var_a, const Image& b, const Image& var_b);
 
+/// Image means of two renders of the *same samples* (twins that draw the same random numbers for a pixel, sample
+/// and seed, rendered with one seed): a paired test, far stronger than one of independent renders where the twins
+/// agree sample by sample. Per channel, D = mean(a − b) over the pixels and σ = √(Σ_p d_p²) / N, the standard
+/// error of D under the hypothesis that every pixel's difference has mean 0 (its variance is then E[d_p²]); pixels
+/// are independent (each is its own scrambled sequence). A bias only makes σ larger, so σ is conservative.
+struct PairedMean {
+    glm::dvec3 mean_a{0.0}, mean_b{0.0};
+    glm::dvec3 sigma{0.0};  ///< standard error of mean_a − mean_b per channel, paired
+    /// Whether |mean_a − mean_b| ≤ max(floor · |mean_b|, z · σ) in every channel.
+    bool within(double floor, double z) const;
+    /// The largest σ / |mean_b| over the channels: the relative bias the test can see is a few times this.
+    double max_relative_sigma() const;
+    std::string report() const;
+};
+PairedMean compare_paired_means(const Image& a, const Image& b);
+
 /// `img` with every value multiplied by `factor`: a render with a known bias of (factor − 1), for the negative
 /// controls that show a comparison fails when the render is wrong. Scale a variance image by factor².
 Image scaled(const Image& img, double factor);
