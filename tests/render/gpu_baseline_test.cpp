@@ -25,11 +25,23 @@ namespace fs = std::filesystem;
 const char* const k_baseline_scenes[] = {"cuboctahedron", "glass_tile", "flat_slab"};
 
 constexpr int k_size = 32;                 ///< testing.md: baselines are at most 128×128
-constexpr uint32_t k_baseline_spp = 1024;  ///< the regenerated baseline: its noise is 1/8 of the candidate's in σ
+constexpr uint32_t k_baseline_spp = 4096;  ///< the regenerated baseline: its σ is ≤ 1/4 of the candidate's
 /// The fast candidate (2–3 s per scene on lavapipe). At 64 spp the per-pixel variance estimate missed the glass
 /// tile's rare bright paths: 3–9 of 3072 pixel-channels failed (max |z| 8.4) over 4 seeds; at 128 spp, seeds 7–12
 /// fail at most 3 (one grey pixel, within the 0.25% allowed) with max |z| ≤ 6.8, and none on the other two scenes.
-constexpr uint32_t k_candidate_spp = 128;
+/// The flat slab takes 256, for the 1% control below (its mean's σ 0.14% at 128, 0.097% at 256; the glass tile's
+/// 0.055% at 128).
+uint32_t candidate_spp(const std::string& scene) { return scene == "flat_slab" ? 256 : 128; }
+
+/// The relative bias the image-mean test must see (issue 12 item 5: 1%), and the negative control's bias. The
+/// cuboctahedron keeps 3%: `sample`'s heavy-tailed fold spikes there leave a candidate's mean low by 0.3–0.4%
+/// (2.2–2.4σ) at 384 and 640 spp against the 4096-spp baseline (measured), and its σ reaches 0.14% only at ~640 spp,
+/// 5× the candidate's time; a 1% control there would pass or fail by that tail, not by the test's power.
+double resolve(const std::string& scene) { return scene == "cuboctahedron" ? 0.03 : 0.01; }
+/// The largest standard error of a channel's image mean, relative to it, at which the mean test is held to have the
+/// power to see a bias of `resolve`: resolve − 4σ ≥ 3σ, so the scaled control fails the 4σ test unless the
+/// candidate's own mean is more than 3σ low (p ≈ 0.001).
+double mean_sigma_bound(const std::string& scene) { return resolve(scene) / 7; }
 
 /// The backend class whose images may legitimately differ from another's (FMA contraction, sqrt and rcp precision:
 /// platform.md): "lavapipe" for Mesa's software device, "gpu" for any other Vulkan device.
@@ -124,7 +136,7 @@ TEST_P(GpuBaseline, CandidateMatchesTheStoredBaselineOfItsBackendClass) {
         return;
     }
     Render cand;
-    if (!render_gpu(scene, k_candidate_spp, 7, cand, why)) SNELL_VULKAN_UNAVAILABLE(why);
+    if (!render_gpu(scene, candidate_spp(scene), 7, cand, why)) SNELL_VULKAN_UNAVAILABLE(why);
     BaselineCheck c = check_baseline(class_dir(cand.device), scene, cand);
     ASSERT_FALSE(c.missing) << "no " << backend_class(cand.device) << " baseline for " << scene << " (device "
                             << cand.device << "): the candidate is in " << c.candidate_dir
@@ -134,12 +146,18 @@ TEST_P(GpuBaseline, CandidateMatchesTheStoredBaselineOfItsBackendClass) {
     if (!agrees(c.z))
         test::write_failure_images("baseline_" + scene, cand.mean,
                                    read_image((class_dir(cand.device) / (scene + ".exr")).string()));
-    // The negative control of the same comparison: the candidate 3% too bright must not pass (its variance scaled
-    // with it, so only the bias differs). The image means' σ is 0.06% (glass tile) to 0.31% (cuboctahedron) of the
-    // mean at these sample counts, so 3% is 10–50σ: the mean test has the power to see it.
+    // The negative control of the same comparison: the candidate too bright by `resolve` must not pass (its variance
+    // scaled with it, so only the bias differs), and the image means' σ must be small enough for that to be a test.
+    const double bias = resolve(scene);
+    for (int k = 0; k < 3; ++k)
+        EXPECT_LE(c.z.mean_sigma[k], mean_sigma_bound(scene) * c.z.mean_b[k])
+            << scene << " channel " << k << ": the mean test cannot see a " << 100 * bias
+            << "% bias (more samples needed)";
     Render biased = cand;
-    biased.mean = test::scaled(cand.mean, 1.03), biased.variance = test::scaled(cand.variance, 1.03 * 1.03);
-    EXPECT_FALSE(agrees(check_baseline(class_dir(cand.device), scene, biased).z)) << scene << ": a 3% bias passes";
+    biased.mean = test::scaled(cand.mean, 1 + bias),
+    biased.variance = test::scaled(cand.variance, (1 + bias) * (1 + bias));
+    EXPECT_FALSE(agrees(check_baseline(class_dir(cand.device), scene, biased).z))
+        << scene << ": a " << 100 * bias << "% bias passes";
 }
 
 INSTANTIATE_TEST_SUITE_P(StoredBaselines, GpuBaseline, ::testing::ValuesIn(k_baseline_scenes),
