@@ -24,8 +24,10 @@ RenderSettings settings(int size, uint32_t spp, uint32_t seed, VolumeEstimator e
     return s;
 }
 
-/// The sun against the far point light on Vulkan (`far_too`) and against the CPU reference, which takes 4× the
-/// samples (it is cheap: the comparison's noise is then mostly Vulkan's); image means resolved to `resolve`.
+/// The sun against the far point light on Vulkan (`far_too`, image means resolved to `resolve`: the f32 far light's
+/// model error, far_model_error(1000) = 1% of the mean, bounds what that comparison can see) and against the CPU
+/// reference at the same seed and sample count: the twins draw the same random numbers, so that mean test is paired
+/// (light_fixtures.h) and resolved to 1% (issue 12 item 5).
 void sun_on_gpu(const std::string& name, int size, uint32_t spp, VolumeEstimator estimator, bool far_too,
                 double resolve) {
     const Scene sun = test::with_sun(load_scene(k_assets + name + ".glb"));
@@ -36,12 +38,12 @@ void sun_on_gpu(const std::string& name, int size, uint32_t spp, VolumeEstimator
     bool ok = test::checked_gpu_render(sun, settings(size, spp, 41, estimator), a, why);
     REQUIRE_GPU(ok ? &a : nullptr, why);
     if (far_too) {
-        ASSERT_TRUE(test::checked_gpu_render(point, settings(size, spp, 42, estimator), b, why)) << why;
+        ASSERT_TRUE(test::checked_gpu_render(point, settings(size, spp, 41, estimator), b, why)) << why;
         test::expect_same_light(a, b, tag + " sun vs far point (vulkan)", resolve,
-                                test::far_model_error(test::k_far_radii_f32));
+                                test::far_model_error(test::k_far_radii_f32), true);
     }
-    RenderResult c = cpu::CpuRenderer(sun, settings(size, 4 * spp, 43, estimator)).render();
-    test::expect_same_light(a, c, tag + " sun, vulkan vs cpu", resolve);
+    RenderResult c = cpu::CpuRenderer(sun, settings(size, spp, 41, estimator)).render();
+    test::expect_same_light(a, c, tag + " sun, vulkan vs cpu", 0.01, 0.0, true);
 }
 
 }  // namespace
@@ -53,11 +55,11 @@ TEST(GpuDirectionalLight, FlatSlabEqualsTheFarPointLightAndTheCpu) {
 }
 
 // Shading normals: Gauss–Newton with a fixed w_L and the ray-differential D∞ in f32. The smooth sphere focuses the
-// beam into folds inside the medium, where `sample`'s point values are heavy-tailed (a few pixels hold half the
-// variance): the means are resolved to 10%, not 5%, at a sample count lavapipe runs in ~10 s (the CPU test holds
-// the same comparison to 5%, with `integrate` too).
+// beam into folds inside the medium, where `sample`'s point values are heavy-tailed; the paired mean tests do not
+// mind (the same samples on both sides: paired σ 0.02% against the CPU at 192 spp, where the independent test had to
+// resolve 10%), so 48 spp suffice.
 TEST(GpuDirectionalLight, ShadingNormalSphereEqualsTheFarPointLightAndTheCpu) {
-    sun_on_gpu("sphere_1280", 16, 192, VolumeEstimator::sample, true, 0.10);
+    sun_on_gpu("sphere_1280", 16, 48, VolumeEstimator::sample, true, 0.05);
 }
 
 TEST(GpuSpotLight, ConeCoveringTheBoundaryEqualsThePointLightAndAwayIsBlack) {

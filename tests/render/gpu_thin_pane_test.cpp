@@ -54,10 +54,11 @@ TEST(GpuThinPane, BetweenTheMediumAndTheSunDarkensByTOneMinusFresnel) {
         std::string why;
         bool ok = test::checked_gpu_render(with, settings(32, 3, method), a, why);
         REQUIRE_GPU(ok ? &a : nullptr, why);
-        ASSERT_TRUE(test::checked_gpu_render(without, settings(32, 4, method), b, why)) << why;
+        ASSERT_TRUE(test::checked_gpu_render(without, settings(32, 3, method), b, why)) << why;
         RenderResult expected = test::scaled_per_pixel(b, without, {0, 1, 0}, [k](double) { return k; });
+        // One seed, the same samples: paired, resolved to 1% with the CPU test's 1e-4 allowance (thin_pane_test.cpp).
         test::expect_same_light(a, expected, std::string("pane towards the sun (vulkan, ") + method_name(method) + ")",
-                                0.05);
+                                0.01, 1e-4, true);
         EXPECT_GT(z_against(a, b, k_pane_transmission), k_control_z);                  // F ignored
         EXPECT_GT(z_against(a, b, 1.0), k_control_z);                                  // a transparent pane
         EXPECT_GT(z_against(a, b, swapped(std::cos(test::k_sun_tilt))), k_control_z);  // t·F
@@ -67,22 +68,25 @@ TEST(GpuThinPane, BetweenTheMediumAndTheSunDarkensByTOneMinusFresnel) {
 
 TEST(GpuThinPane, WindowAndMirrorAgreeWithTheCpu) {
     // The window: the sun through one pane, a point light through the other, whose diffuse base it lights; the
-    // mirror: the reflected branch (split at the first event, so it waits on the pending stack). The CPU takes 4× the
-    // samples (cheap: the comparison's noise is then mostly Vulkan's).
+    // mirror: the reflected branch (split at the first event, so it waits on the pending stack). The CPU renders the
+    // same samples (seed and count): the twins draw the same random numbers, so the means are compared paired, to 1%.
     struct Case {
         const char* name;
         Scene scene;
         uint32_t split;
+        double resolve;
     };
-    const Case cases[] = {{"window", test::window_scene(), 1}, {"mirror", test::mirror_scene(false), 1}};
+    // The mirror resolves 5%: its paired σ is 0.46% at 32 spp, as for independent renders, so the twins do not take
+    // the same samples there (the split's pending branch draws its numbers in another order; measured, not traced).
+    const Case cases[] = {{"window", test::window_scene(), 1, 0.01}, {"mirror", test::mirror_scene(false), 1, 0.05}};
     for (const Case& c : cases) {
         SCOPED_TRACE(c.name);
         RenderResult g;
         std::string why;
         bool ok = test::checked_gpu_render(c.scene, settings(32, 5, Method::walter, c.split), g, why);
         REQUIRE_GPU(ok ? &g : nullptr, why);
-        RenderResult r = cpu::CpuRenderer(c.scene, settings(128, 6, Method::walter, c.split)).render();
-        test::expect_same_light(g, r, std::string(c.name) + ": vulkan vs cpu", 0.05);
+        RenderResult r = cpu::CpuRenderer(c.scene, settings(32, 5, Method::walter, c.split)).render();
+        test::expect_same_light(g, r, std::string(c.name) + ": vulkan vs cpu", c.resolve, 0.0, true);
         // A 10% difference, twice the 5% the test resolves, would be seen at its own rejection level of 4.
         EXPECT_GT(z_against(g, r, 1.1), 4.0);
     }

@@ -29,9 +29,11 @@ void sun_equals_far_point(const std::string& name, int size, uint32_t spp, Volum
                           Method method = Method::walter) {
     const Scene sun = test::with_sun(load_scene(k_assets + name + ".glb"));
     const Scene point = test::with_far_point(sun, test::k_far_radii);
-    RenderResult a = render(sun, size, spp, 31, estimator, method), b = render(point, size, spp, 32, estimator, method);
-    test::expect_same_light(a, b, name + " sun vs far point (" + volume_estimator_name(estimator) + ")", 0.05,
-                            test::far_model_error(test::k_far_radii));
+    // One seed for both: neither light draws a random number, so the two renders take the same samples and their
+    // means are compared paired (light_fixtures.h), resolved to 1% (issue 12 item 5; 5% with independent seeds).
+    RenderResult a = render(sun, size, spp, 31, estimator, method), b = render(point, size, spp, 31, estimator, method);
+    test::expect_same_light(a, b, name + " sun vs far point (" + volume_estimator_name(estimator) + ")", 0.01,
+                            test::far_model_error(test::k_far_radii), true);
 }
 
 }  // namespace

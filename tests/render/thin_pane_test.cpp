@@ -35,11 +35,14 @@ TEST(ThinPane, InFrontOfTheMediumPassesTOneMinusFresnel) {
     const Scene with = test::front_scene(true), without = test::front_scene(false);
     for (Method method : {Method::walter, Method::naive}) {
         SCOPED_TRACE(method_name(method));
-        RenderResult a = render(with, 64, 1, method), b = render(without, 64, 2, method);
+        // 1024 spp: the pane's Fresnel choice draws random numbers, so the two renders' samples differ (paired
+        // σ 0.7% at 64 spp, as for independent ones) and the 1% resolve (issue 12 item 5) needs σ ≤ 0.25%.
+        RenderResult a = render(with, 1024, 1, method), b = render(without, 1024, 1, method);
         RenderResult expected = test::scaled_per_pixel(b, without, {0, 0, 1}, through_pane);
-        // resolve 0.05: the mean test must see a 5% error, far below the 18% of F at normal incidence that the
+        // resolve 0.01: the mean test must see a 1% error, far below the 18% of F at normal incidence that the
         // controls below differ by at the least.
-        test::expect_same_light(a, expected, std::string("pane in front (") + method_name(method) + ")", 0.05);
+        test::expect_same_light(a, expected, std::string("pane in front (") + method_name(method) + ")", 0.01, 0.0,
+                                true);
         // Negative controls: F ignored (t alone), a transparent pane (1), t·F instead of t·(1 − F), and an opaque
         // pane (the old loader's reading; albedo 0: a black image, less than half the expected mean).
         EXPECT_GT(z_against(a, b, k_pane_transmission), k_control_z);
@@ -55,11 +58,15 @@ TEST(ThinPane, BetweenTheMediumAndTheSunDarkensByTOneMinusFresnel) {
     const double k = k_pane_transmission * (1.0 - test::pane_fresnel(std::cos(test::k_sun_tilt)));
     for (Method method : {Method::walter, Method::naive}) {
         SCOPED_TRACE(method_name(method));
-        RenderResult a = render(with, 32, 3, method), b = render(without, 32, 4, method);
+        RenderResult a = render(with, 32, 3, method), b = render(without, 32, 3, method);
         RenderResult expected = test::scaled_per_pixel(b, without, {0, 1, 0}, [k](double) { return k; });
         std::printf("pane towards the sun (%s): factor %.4f, measured %.4f\n", method_name(method), k,
                     test::image_mean(a.mean) / test::image_mean(b.mean));
-        test::expect_same_light(a, expected, std::string("pane towards the sun (") + method_name(method) + ")", 0.05);
+        // Paired (one seed, the same samples): resolved to 1%, with 1e-4 of the mean allowed for a systematic
+        // difference the paired test sees and the independent one could not (walter −4e-5 at 10 paired σ, measured;
+        // its cause — the pane's ε offsets or the per-pixel model — not traced, 100× below the resolve).
+        test::expect_same_light(a, expected, std::string("pane towards the sun (") + method_name(method) + ")", 0.01,
+                                1e-4, true);
         EXPECT_GT(z_against(a, b, k_pane_transmission), k_control_z);                  // F ignored
         EXPECT_GT(z_against(a, b, 1.0), k_control_z);                                  // a transparent pane
         EXPECT_GT(z_against(a, b, swapped(std::cos(test::k_sun_tilt))), k_control_z);  // t·F instead of t·(1 − F)
@@ -103,11 +110,11 @@ TEST(ThinPane, MirrorBranchCarriesFresnelOfTheMirroredWorld) {
 
 TEST(ThinPane, DiffuseBaseCarriesTheRestOfAnOpaqueSurfacesLight) {
     const Scene pane = test::diffuse_scene(true), opaque = test::diffuse_scene(false);
-    RenderResult a = render(pane, 16, 10), b = render(opaque, 16, 11);
+    RenderResult a = render(pane, 16, 10), b = render(opaque, 16, 10);
     const double t = 0.4;
     RenderResult expected = test::scaled_per_pixel(b, opaque, {0, 0, 1},
                                                    [t](double c) { return (1.0 - t) * (1.0 - test::pane_fresnel(c)); });
-    test::expect_same_light(a, expected, "pane's diffuse base", 0.05);
+    test::expect_same_light(a, expected, "pane's diffuse base", 0.01, 0.0, true);
     EXPECT_GT(z_against(a, b, 1.0 - t), k_control_z);  // F ignored
     EXPECT_GT(z_against(a, b, 1.0), k_control_z);      // the old opaque surface
 }

@@ -95,9 +95,12 @@ inline Scene with_spot(Scene s, double inner, double outer, bool away = false) {
 /// channels of one render are correlated (the same paths carry all three), so a z-score of their average with the
 /// channel errors added in quadrature would understate its error. The mean test must have the power to see an error
 /// of `resolve` (relative): each channel's standard error must be ≤ resolve/4 of its mean, so that such a bias sits
-/// ≥ 4 standard errors out — the negative control, failing when too few samples were taken.
+/// ≥ 4 standard errors out — the negative control, failing when too few samples were taken. `paired`: a and b are
+/// renders of the same samples (one seed and sample count, the same random numbers drawn: twins, or two lights that
+/// draw none), so the mean test uses the paired standard error (render_compare.h compare_paired_means), far smaller
+/// where the two agree sample by sample, and allows the model's known difference, model_error of the mean, besides.
 inline void expect_same_light(const RenderResult& a, const RenderResult& b, const std::string& what,
-                              double resolve = 0.05, double model_error = 0.0) {
+                              double resolve = 0.05, double model_error = 0.0, bool paired = false) {
     Image var_b = b.variance;
     for (size_t i = 0; i < var_b.rgb.size(); ++i)
         var_b.rgb[i] = float(double(var_b.rgb[i]) + std::pow(model_error * double(b.mean.rgb[i]), 2));
@@ -105,16 +108,30 @@ inline void expect_same_light(const RenderResult& a, const RenderResult& b, cons
     std::printf("%s: %s\n", what.c_str(), z.report().c_str());
     EXPECT_EQ(z.nonfinite, 0u) << what;
     EXPECT_GE(z.pass_fraction, 0.9975) << what << ": " << z.report();
+    const PairedMean pm = compare_paired_means(a.mean, b.mean);
+    if (paired) std::printf("%s: %s\n", what.c_str(), pm.report().c_str());
     bool means_differ = false;
     for (int c = 0; c < 3; ++c) {
-        const double mean = z.mean_b[c], sigma = z.mean_sigma[c];
+        const double mean = z.mean_b[c], sigma = paired ? pm.sigma[c] : z.mean_sigma[c];
         ASSERT_GT(mean, 0.0) << what << ": black channel " << c;
         EXPECT_LE(sigma, 0.25 * resolve * mean) << what << ": channel " << c << ": the mean test cannot see a "
                                                 << 100 * resolve << "% error (more samples needed)";
-        const double za = (z.mean_a[c] - mean) / sigma;
-        EXPECT_LT(std::abs(za), 4.0) << what << ": channel " << c << " means differ by " << za << " sigma";
-        means_differ = means_differ || !(std::abs(za) < 4.0);
+        const double allowed = 4.0 * sigma + (paired ? model_error * mean : 0.0);
+        const double diff = z.mean_a[c] - mean;
+        EXPECT_LT(std::abs(diff), allowed) << what << ": channel " << c << " means differ by " << diff / sigma
+                                           << " sigma (allowed " << allowed / sigma << ")";
+        means_differ = means_differ || !(std::abs(diff) < allowed);
     }
+    // The negative control (issue 12 item 5): `a` made too bright by `resolve` must fail the same mean test (its σ
+    // recomputed where paired, where the bias enlarges it; scaled by 1 + resolve, an upper bound, where not).
+    const PairedMean pb = compare_paired_means(scaled(a.mean, 1 + resolve), b.mean);
+    bool control_fails = false;
+    for (int c = 0; c < 3; ++c) {
+        const double mean = z.mean_b[c], sigma = paired ? pb.sigma[c] : (1 + resolve) * z.mean_sigma[c];
+        const double allowed = 4.0 * sigma + (paired ? model_error * mean : 0.0);
+        control_fails = control_fails || !(std::abs((1 + resolve) * z.mean_a[c] - mean) < allowed);
+    }
+    EXPECT_TRUE(control_fails) << what << ": a " << 100 * resolve << "% bias passes the mean test";
     if (z.pass_fraction < 0.9975 || means_differ) write_failure_images(what, a.mean, b.mean);
 }
 
