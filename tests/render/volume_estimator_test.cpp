@@ -1,7 +1,8 @@
 // walter's two volume estimators converge to the same image (docs/volume_estimator.md): `integrate` (each root
 // followed along the eye segment and its piece integrated, 4 anchors, both Fresnel branches at the first boundary
-// event) against `sample` as round 1 ran it, by the image-mean z-test
-// and 8×8 block z-tests, each with a power floor: the same test must fail on `integrate` scaled by a known bias.
+// event) against `sample` as round 1 ran it, by the image-mean z-test (paired where the reference is an integrating
+// render of the same seed) and 8×8 block z-tests, each with a power floor: the same test must fail on `integrate`
+// scaled by a known bias.
 #include "cpu/cpu_renderer.h"
 #include "scene/gltf_loader.h"
 #include "tests/support/image_stats.h"
@@ -72,7 +73,8 @@ TEST_P(VolumeEstimators, IntegrateAndSampleAgree) {
     const Case c = GetParam();
     Scene scene = load_scene(std::string(SNELL_SOURCE_DIR) + "/assets/" + c.scene + ".glb");
     RenderResult s = render_reference(scene, c, 31);
-    RenderResult i = render_integrate(scene, c, 32, c.reference == Reference::no_chains);
+    RenderResult i =
+        render_integrate(scene, c, c.reference == Reference::sample ? 32 : 31, c.reference == Reference::no_chains);
     ASSERT_GT(i.stats.solver.pieces_traced, 0u);
     if (c.reference == Reference::no_chains) {
         ASSERT_GT(i.stats.solver.fold_partners, 0u) << "no chain was followed: the comparison tests nothing";
@@ -80,15 +82,26 @@ TEST_P(VolumeEstimators, IntegrateAndSampleAgree) {
         ASSERT_EQ(s.stats.solver.fold_partners, 0u);
     }
     EXPECT_EQ(i.stats.solver.piece_ends[3], 0u) << "pieces cut by the node budget depend on their anchor (bias)";
-    const double z = test::mean_z(i.mean, i.variance, s.mean, s.variance);
-    const double z_biased = test::mean_z(i.mean, i.variance, s.mean, s.variance, 1.0 + c.bias);
-    std::printf(
-        "%s: reference %.2fs, integrate %.2fs (quadrature error estimate %.2g); mean z %.2f, with a %.1f%% bias %.2f\n",
-        c.scene, s.seconds, i.seconds, i.stats.piece_error / std::max(1e-300, i.stats.piece_integral), z, 100 * c.bias,
-        z_biased);
-    // 4σ: a false failure is a 6e-5 event. The power floor: the same test fails on a known bias.
-    EXPECT_LT(std::abs(z), 4.0);
-    EXPECT_GT(std::abs(z_biased), 4.0) << "the mean test has no power at this sample count";
+    std::printf("%s: reference %.2fs, integrate %.2fs (quadrature error estimate %.2g)\n", c.scene, s.seconds,
+                i.seconds, i.stats.piece_error / std::max(1e-300, i.stats.piece_integral));
+    if (c.reference == Reference::sample) {
+        const double z = test::mean_z(i.mean, i.variance, s.mean, s.variance);
+        const double z_biased = test::mean_z(i.mean, i.variance, s.mean, s.variance, 1.0 + c.bias);
+        std::printf("  mean z %.2f, with a %.1f%% bias %.2f\n", z, 100 * c.bias, z_biased);
+        // 4σ: a false failure is a 6e-5 event. The power floor: the same test fails on a known bias.
+        EXPECT_LT(std::abs(z), 4.0);
+        EXPECT_GT(std::abs(z_biased), 4.0) << "the mean test has no power at this sample count";
+    } else {
+        // The integrating references render the same seed: pixel positions, eye chains and light points are the same
+        // samples, so the means are compared paired (render_compare.h), 4 paired σ in every channel, with the power
+        // to see c.bias (σ ≤ bias/7: bias − 4σ ≥ 3σ) and the control run.
+        const test::PairedMean pm = test::compare_paired_means(i.mean, s.mean);
+        const test::PairedMean biased = test::compare_paired_means(test::scaled(i.mean, 1.0 + c.bias), s.mean);
+        std::printf("  %s\n", pm.report().c_str());
+        EXPECT_TRUE(pm.within(0.0, 4.0)) << pm.report();
+        EXPECT_LE(pm.max_relative_sigma(), c.bias / 7) << "the mean test has no power at this sample count";
+        EXPECT_FALSE(biased.within(0.0, 4.0)) << "a " << 100 * c.bias << "% bias passes: " << biased.report();
+    }
     if (!c.block_test) return;
     test::StatCompare blocks = test::compare_statistically(i.mean, i.variance, s.mean, s.variance, 8);
     EXPECT_EQ(blocks.failing, 0u) << blocks.report();
@@ -104,16 +117,17 @@ TEST_P(VolumeEstimators, IntegrateAndSampleAgree) {
 // 1% bias must fail. bumpy_sphere: 9 680 shading-normal triangles with folds, where sample's noise is so
 // heavy-tailed that its finite-sample mean sits low (measured at 24²: two sample renders of 1 024 spp 0.45% apart,
 // 2.2 of their variance images' σ) and its variance image under-reports: the reference there is integrate with one
-// anchor and no split (the estimator itself is checked against brute force through folds in
-// tests/solver/root_curve_test.cpp), and a 1.5% bias must fail (384 spp since fold chains went off by default: at
-// 256 spp the noisier unchained render left that bias at z −3.95, short of the floor's 4). sphere_1280 (1 280
-// shading-normal triangles, a caustic inside) with and without fold chains: the same estimator but for the chains, and
-// a 1% bias must fail (measured at 256 spp: z 1.07, a 2% bias z −21; the first chain seeding, within 10⁻⁴ of the fold,
-// moved the bumpy sphere's mean by +27%).
+// anchor and no split at the same seed (the estimator itself is checked against brute force through folds in
+// tests/solver/root_curve_test.cpp), compared paired, and a 1.5% bias must fail: the paired σ is 0.16–0.20% at 384
+// spp (0.29% at 64: the tail is the anchors' discovery of tiny fold-bounded pieces, a dimension the two renders do
+// not share), so 1% (σ ≤ 0.14%) would need ~800 spp. sphere_1280 (1 280 shading-normal triangles, a caustic
+// inside) with and without fold chains: the same estimator and the same samples but for the chains, paired (σ
+// 0.016% at 192 spp), and a 1% bias must fail (the first chain seeding, within 10⁻⁴ of the fold, moved the bumpy
+// sphere's mean by +27%).
 INSTANTIATE_TEST_SUITE_P(Scenes, VolumeEstimators,
                          ::testing::Values(Case{"cuboctahedron", 48, 160, 0.01, true, Reference::sample},
                                            Case{"bumpy_sphere", 24, 384, 0.015, false, Reference::one_anchor},
-                                           Case{"sphere_1280", 24, 192, 0.01, false, Reference::no_chains}),
+                                           Case{"sphere_1280", 24, 64, 0.01, false, Reference::no_chains}),
                          [](const ::testing::TestParamInfo<Case>& p) { return std::string(p.param.scene); });
 
 }  // namespace snell
