@@ -65,13 +65,21 @@ template <typename F> Image reference_image(const Scene& scene, int w, int h, F 
     return img;
 }
 
-/// The image mean within max(0.3%, 4 standard errors of the render's mean) of the reference's, per channel.
+/// The image mean within max(0.3%, 4 standard errors of the render's mean) of the reference's, per channel, with the
+/// power to see 1% (issue 12 item 5): σ ≤ 1%/7 of the mean asserted, and the render scaled by 1.01 must fail.
 void expect_mean_matches(const Rendered& r, const Image& ref, const test::StatCompare& c) {
     const glm::dvec3 ra = r.mean.mean(), rb = ref.mean();
+    bool control_fails = false;
     for (int k = 0; k < 3; ++k) {
         const double bound = std::max(0.003 * rb[k], 4.0 * c.mean_sigma[k]);
         EXPECT_NEAR(ra[k], rb[k], bound) << "channel " << k << ": ratio " << ra[k] / rb[k] << "; " << c.report();
+        std::printf("  channel %d: ratio %.5f, σ %.3f%% of the mean\n", k, ra[k] / rb[k],
+                    100 * c.mean_sigma[k] / rb[k]);
+        EXPECT_LE(c.mean_sigma[k], 0.01 / 7 * rb[k]) << "channel " << k << ": the mean test cannot see a 1% bias";
+        const double bound_biased = std::max(0.003 * rb[k], 4.0 * 1.01 * c.mean_sigma[k]);
+        control_fails = control_fails || std::abs(1.01 * ra[k] - rb[k]) > bound_biased;
     }
+    EXPECT_TRUE(control_fails) << "a 1% bias passes the mean test";
 }
 
 const VolumeEstimator k_estimators[] = {VolumeEstimator::sample, VolumeEstimator::integrate};
