@@ -1,7 +1,6 @@
-# The `snell` executable: command-line front end over the renderer libraries, the viewer (the only code that
-# includes GLFW) and the benchmark.
-add_executable(snell
-    main.cpp
+# The `snell` executable: main.cpp over snell_app, the command-line front end as a library (the commands, the viewer
+# — the only code that includes GLFW — and the benchmark), which the tests link instead of compiling its files again.
+add_library(snell_app STATIC
     cli.cpp
     cmd_info.cpp
     cmd_render.cpp
@@ -26,12 +25,16 @@ add_executable(snell
     bench/plot_svg.cpp
     bench/error_curve.cpp
 )
-target_include_directories(snell PRIVATE ${PROJECT_SOURCE_DIR})
-target_compile_definitions(snell PRIVATE SNELL_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
+target_include_directories(snell_app PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_definitions(snell_app PUBLIC SNELL_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
-target_link_libraries(snell PRIVATE snell::gpu snell::cpu snell::solver snell::scene snell::core snell::shaders
-                      snell::shader_layouts snell::glfw PkgConfig::IMGUI snell::warnings)
+target_link_libraries(snell_app PUBLIC snell::render snell::gpu snell::cpu snell::settings snell::solver snell::scene
+                      snell::core snell::shaders snell::shader_layouts snell::glfw PkgConfig::IMGUI
+                      PRIVATE snell::warnings)
+add_library(snell::app ALIAS snell_app)
+add_executable(snell main.cpp)
+target_link_libraries(snell PRIVATE snell::app snell::warnings)
 
 # The benchmark as build targets: `cmake --build build/release --target bench` runs `snell bench` with
 # SNELL_BENCH_ARGS (default: the full run over the seven analogues, hours on 2 cores; see docs/benchmarks.md for

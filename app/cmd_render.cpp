@@ -6,9 +6,7 @@
 #include "app/render_output.h"
 #include "core/error.h"
 #include "core/image.h"
-#include "cpu/cpu_renderer.h"
-#include "cpu/volume_choice.h"
-#include "gpu/gpu_renderer.h"
+#include "render/renderer.h"
 #include "scene/gltf_loader.h"
 #include "solver/connect.h"
 
@@ -87,30 +85,24 @@ int run_render(int argc, char** argv, int first) {
     auto report = [&](double f, uint32_t spp) {
         progress.update(f, std::to_string(spp) + "/" + std::to_string(settings.spp) + " spp");
     };
-    RenderResult result;
-    if (backend == "vulkan") {
-        gpu::ContextOptions options;
-        options.device = cmd.get("--device");
-        settings = cpu::resolve_volume_estimator(scene, settings);
-        gpu::GpuRenderer renderer(scene, settings, options);
-        if (!quiet) std::fprintf(stderr, "snell render: %s\n", renderer.device_name().c_str());
-        result = renderer.render(report, interrupted);
-        if (result.gpu_budget_hits)
-            std::fprintf(stderr,
-                         "snell render: warning: %u GPU invocations stopped at lavapipe's loop budget (shared by "
-                         "8 invocations) and lost part of their work; the image may be slightly dark where they "
-                         "fell (--backend cpu has no budget)\n",
-                         result.gpu_budget_hits);
-        if (result.gpu_truncated)
-            std::fprintf(stderr,
-                         "snell render: warning: the Vulkan driver cut %u invocations short (lavapipe's loop limit);"
-                         " the image is biased: use --backend cpu\n",
-                         result.gpu_truncated);
-    } else {
-        cpu::CpuRenderer renderer(scene, settings);
-        settings = renderer.settings();
-        result = renderer.render(report, interrupted);
-    }
+    gpu::ContextOptions options;
+    options.device = cmd.get("--device");
+    std::unique_ptr<Renderer> renderer =
+        make_renderer(backend == "vulkan" ? Backend::vulkan : Backend::cpu, scene, settings, options);
+    settings = renderer->settings();
+    if (!quiet && backend == "vulkan") std::fprintf(stderr, "snell render: %s\n", renderer->device_name().c_str());
+    RenderResult result = renderer->render(report, interrupted);
+    if (result.gpu_budget_hits)
+        std::fprintf(stderr,
+                     "snell render: warning: %u GPU invocations stopped at lavapipe's loop budget (shared by "
+                     "8 invocations) and lost part of their work; the image may be slightly dark where they "
+                     "fell (--backend cpu has no budget)\n",
+                     result.gpu_budget_hits);
+    if (result.gpu_truncated)
+        std::fprintf(stderr,
+                     "snell render: warning: the Vulkan driver cut %u invocations short (lavapipe's loop limit);"
+                     " the image is biased: use --backend cpu\n",
+                     result.gpu_truncated);
     // Both backends keep SNELL_MAX_CONNECTIONS (16) roots per receiver query; a root past them is lost (never seen on
     // the committed scenes: the bumpy sphere reaches 12).
     if (result.stats.solver.root_overflows)

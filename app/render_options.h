@@ -4,7 +4,7 @@
 #include "app/cli.h"
 #include "scene/gltf_loader.h"
 #include "scene/scene.h"
-#include "solver/render_settings.h"
+#include "settings/render_settings.h"
 
 #include <vector>
 

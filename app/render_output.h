@@ -2,7 +2,7 @@
 // --stats JSON. Every file is written atomically (core/image.h).
 #pragma once
 
-#include "solver/render_settings.h"
+#include "settings/render_settings.h"
 
 #include <map>
 #include <string>

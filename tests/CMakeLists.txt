@@ -56,12 +56,8 @@ snell_add_test(snell_unit_tests LABEL unit
         unit/viewer_display_test.cpp
         unit/default_light_test.cpp
         unit/volume_scatter_test.cpp
-        ${PROJECT_SOURCE_DIR}/app/bench/error_curve.cpp
-        ${PROJECT_SOURCE_DIR}/app/viewer/script.cpp
-        ${PROJECT_SOURCE_DIR}/app/viewer/display_rows.cpp
-        ${PROJECT_SOURCE_DIR}/app/viewer/overlay_text.cpp
-        ${PROJECT_SOURCE_DIR}/app/viewer/camera_control.cpp
-    LIBS snell::solver snell::scene snell::core)
+        unit/render_settings_test.cpp
+    LIBS snell::app snell::solver snell::scene snell::core)
 add_dependencies(snell_unit_tests snell)
 
 snell_add_test(snell_robustness_tests LABEL robustness
@@ -130,8 +126,9 @@ snell_add_test(snell_gpu_render_tests LABEL render TIMEOUT 1500
         render/gpu_light_kinds_test.cpp
         render/gpu_thin_pane_test.cpp
         render/gpu_baseline_test.cpp
+        render/renderer_interface_test.cpp
         support/validation_check.cpp
-    LIBS snell::gpu snell::cpu)
+    LIBS snell::render snell::gpu snell::cpu)
 # The stored baselines of render/gpu_baseline_test.cpp (tests/baselines/<backend class>/), rendered at high sample
 # counts on this machine's Vulkan device; only this target writes them.
 add_custom_target(regenerate-baselines

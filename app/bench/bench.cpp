@@ -7,9 +7,7 @@
 #include "core/error.h"
 #include "core/image.h"
 #include "core/image_compare.h"
-#include "cpu/cpu_renderer.h"
-#include "cpu/volume_choice.h"
-#include "gpu/gpu_renderer.h"
+#include "render/renderer.h"
 #include "scene/gltf_loader.h"
 
 #include <algorithm>
@@ -140,7 +138,7 @@ Reference reference_image(const BenchOptions& o, const Scene& scene, const std::
         auto t0 = std::chrono::steady_clock::now();
         // A bar with ETA on a terminal, a line every ~10% in a log (the reference is the long part of a run).
         Progress progress("  " + stem + " reference", false);
-        RenderResult r = cpu::CpuRenderer(scene, ref_settings).render([&](double f, uint32_t spp) {
+        RenderResult r = make_renderer(Backend::cpu, scene, ref_settings)->render([&](double f, uint32_t spp) {
             progress.update(f, std::to_string(spp) + "/" + std::to_string(o.reference_spp) + " spp");
         });
         progress.finish(std::to_string(r.spp) + " spp in " +
@@ -183,16 +181,10 @@ std::vector<Curve> run_sweeps(const BenchOptions& o, const Scene& scene, const s
                 s.snapshots = sweep(o.max_spp);
                 RenderResult r;
                 try {
-                    if (backend == "vulkan") {
-                        gpu::ContextOptions co;
-                        co.device = o.device;
-                        gpu::GpuRenderer g(scene, cpu::resolve_volume_estimator(scene, s), co);
-                        r = g.render();
-                        if (c.note.empty()) c.note = g.device_name();
-                    } else {
-                        r = cpu::CpuRenderer(scene, s).render();
-                        c.note = r.device;
-                    }
+                    gpu::ContextOptions co;
+                    co.device = o.device;
+                    r = make_renderer(backend == "vulkan" ? Backend::vulkan : Backend::cpu, scene, s, co)->render();
+                    if (c.note.empty()) c.note = r.device;
                 } catch (const Error& e) {
                     c.note = std::string("not run: ") + e.what();
                     curves.push_back(c);
@@ -256,7 +248,7 @@ std::vector<std::pair<std::string, Point>> run_ablations(const BenchOptions& o, 
             s.seed = 11;
             v.apply(s.solver);
             s.time_limit = o.curve_seconds;  // "no hierarchy" on large meshes would otherwise run for hours
-            RenderResult r = cpu::CpuRenderer(scene, s).render();
+            RenderResult r = make_renderer(Backend::cpu, scene, s)->render();
             Point p{r.spp, r.seconds, r.seconds > 0 ? double(r.spp) * o.width * o.height / r.seconds : 0,
                     compare_images(r.mean, reference).rel_rmse, 1.0 - mean_ssim(r.mean, reference)};
             ablation.emplace_back(v.name, p);

@@ -4,7 +4,7 @@
 // one log–log plot per scene and a markdown summary with time-to-1% and time-to-5%.
 #pragma once
 
-#include "solver/render_settings.h"
+#include "settings/render_settings.h"
 
 #include <string>
 #include <vector>

@@ -4,7 +4,7 @@
 #include "app/viewer/camera_control.h"
 #include "core/image.h"
 #include "scene/scene.h"
-#include "solver/render_settings.h"
+#include "settings/render_settings.h"
 
 #include <memory>
 

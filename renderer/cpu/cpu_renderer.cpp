@@ -24,11 +24,7 @@ CpuRenderer::CpuRenderer(const Scene& scene, const RenderSettings& settings) : m
     c.scene = &scene;
     c.settings = settings;
     c.analysis = analyze_scene(scene);
-    // A directional light first: a scene with a sun and no sphere light should hear about the sun.
-    if (settings.method == Method::pathtrace)
-        if (std::string why = pathtrace_directional_problem(scene); !why.empty()) throw Error(why);
-    if (settings.method == Method::pathtrace && !c.analysis.sphere_lights)
-        throw Error(scene.source + ": method pathtrace needs a sphere light (SNELL_light_sphere radius > 0)");
+    if (std::string why = settings_problem(scene, settings, Backend::cpu); !why.empty()) throw Error(why);
     Bounds3 b = triangle_bounds(scene, 0, uint32_t(scene.triangles.size()));
     // Rays spawn this far from surfaces: 1e-5 of the scene size is ~100 float ulps of the coordinates, enough to
     // clear self-intersection in Embree's single precision and far below any feature of the assets.
@@ -48,6 +44,15 @@ CpuRenderer::CpuRenderer(const Scene& scene, const RenderSettings& settings) : m
 CpuRenderer::~CpuRenderer() = default;
 
 const RenderSettings& CpuRenderer::settings() const { return m_impl->ctx.settings; }
+
+unsigned CpuRenderer::thread_count() const {
+    const RenderSettings& rs = m_impl->ctx.settings;
+    return rs.threads ? rs.threads : std::max(1u, std::thread::hardware_concurrency());
+}
+
+std::string CpuRenderer::device_name() const {
+    return "cpu (Embree 3, " + std::to_string(thread_count()) + " threads)";
+}
 
 void CpuRenderer::resolve_volume_estimator_by_pilot() {
     RenderSettings& rs = m_impl->ctx.settings;
@@ -91,12 +96,12 @@ RenderResult CpuRenderer::render(const ProgressFn& progress, const std::atomic<b
     const int w = rs.width, h = rs.height;
     const size_t n = size_t(w) * size_t(h);
     std::vector<glm::dvec3> sum(n, glm::dvec3(0.0)), sum_sq(n, glm::dvec3(0.0));
-    unsigned threads = rs.threads ? rs.threads : std::max(1u, std::thread::hardware_concurrency());
+    const unsigned threads = thread_count();
     const int tile = 16;
     const int tiles_x = (w + tile - 1) / tile, tiles_y = (h + tile - 1) / tile, tiles = tiles_x * tiles_y;
 
     RenderResult result;
-    result.device = "cpu (Embree 3, " + std::to_string(threads) + " threads)";
+    result.device = device_name();
     std::vector<RenderStats> thread_stats(threads);
     auto start = std::chrono::steady_clock::now();
     uint32_t done = 0;

@@ -3,10 +3,11 @@
 #pragma once
 
 #include "scene/scene.h"
-#include "solver/render_settings.h"
+#include "settings/render_settings.h"
 
 #include <atomic>
 #include <memory>
+#include <string>
 
 namespace snell::cpu {
 
@@ -20,6 +21,8 @@ public:
 
     /// The settings rendered: those given, with an `automatic` volume estimator resolved (and `volume_choice` set).
     const RenderSettings& settings() const;
+    /// What renders, e.g. "cpu (Embree 3, 2 threads)" (RenderResult::device).
+    std::string device_name() const;
 
     /// Renders settings.spp passes (one sample per pixel each); stops early after a pass when `cancel` is set or
     /// the time limit is crossed, returning the completed passes only.
@@ -30,6 +33,7 @@ public:
 
 private:
     void resolve_volume_estimator_by_pilot();
+    unsigned thread_count() const;
     struct Impl;
     std::unique_ptr<Impl> m_impl;
 };

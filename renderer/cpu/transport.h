@@ -10,7 +10,7 @@
 #include "scene/scene_analysis.h"
 #include "solver/boundary_mesh.h"
 #include "solver/connect.h"
-#include "solver/render_settings.h"
+#include "settings/render_settings.h"
 #include "solver/root_curve.h"
 
 #include <vector>

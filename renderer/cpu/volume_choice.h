@@ -2,7 +2,7 @@
 #pragma once
 
 #include "scene/scene.h"
-#include "solver/render_settings.h"
+#include "settings/render_settings.h"
 
 namespace snell::cpu {
 

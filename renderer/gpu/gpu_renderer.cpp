@@ -235,28 +235,7 @@ struct GpuRenderer::Impl {
     void init(const Scene& s, const RenderSettings& rs) {
         scene = &s;
         settings = rs;
-        if (rs.solver.oracle == solver::Oracle::guaranteed)
-            throw Error(
-                "the guaranteed (Krawczyk) oracle runs on the CPU only: use --backend cpu or --oracle heuristic");
-        if (rs.split_depth > SNELL_MAX_SPLIT_DEPTH)
-            throw Error("--split-depth above " + std::to_string(SNELL_MAX_SPLIT_DEPTH) +
-                        " runs on the CPU only (the Vulkan eye chain keeps that many pending branches)");
-        if (rs.volume_estimator == VolumeEstimator::automatic)
-            throw Error("the volume estimator 'auto' must be resolved before the Vulkan renderer is made "
-                        "(cpu::resolve_volume_estimator)");
-        if (rs.method == Method::walter && rs.volume_estimator == VolumeEstimator::integrate && rs.anchors > 64)
-            throw Error("--anchors above 64 is not supported (got " + std::to_string(rs.anchors) + ")");
-        if (rs.method == Method::pathtrace) {
-            bool sphere = false;
-            for (const Light& l : s.lights) sphere |= l.radius > 0;
-            if (std::string why = pathtrace_directional_problem(s); !why.empty())
-                throw Error(why);  // before the sphere
-            if (!sphere)
-                throw Error(s.source + ": method pathtrace needs a sphere light (SNELL_light_sphere radius > 0)");
-        }
-        if (!rs.solver.use_tree || !rs.solver.cull_sidedness || !rs.solver.cull_critical || !rs.solver.cull_spindle ||
-            !rs.solver.cull_hcone)
-            throw Error("culling ablations (--no-tree, --no-cull-*) are CPU-only: use --backend cpu");
+        if (std::string why = settings_problem(s, rs, Backend::vulkan); !why.empty()) throw Error(why);
         for (uint32_t i = 0; i < s.boundaries.size(); ++i) meshes.push_back(solver::build_boundary_mesh(s, i));
         data = build_gpu_scene(s, meshes);
         Context& c = *ctx;

@@ -5,7 +5,7 @@
 
 #include "gpu/vk_context.h"
 #include "scene/scene.h"
-#include "solver/render_settings.h"
+#include "settings/render_settings.h"
 
 #include <atomic>
 #include <memory>

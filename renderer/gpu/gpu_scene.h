@@ -2,7 +2,7 @@
 // (the scene BVH by Embree's builder, the position–normal trees by the solver) and uploaded once.
 #pragma once
 
-#include "scene/bvh.h"
+#include "gpu/bvh.h"
 #include "scene/scene.h"
 #include "scene/scene_analysis.h"
 #include "shared/layouts.h"

@@ -13,7 +13,6 @@ add_library(snell_scene STATIC
     scene_edit.cpp
     default_light.cpp
     volume_scatter.cpp
-    bvh.cpp
 )
-target_link_libraries(snell_scene PUBLIC snell::core PRIVATE snell::warnings snell::tinygltf snell::stb snell::embree)
+target_link_libraries(snell_scene PUBLIC snell::core PRIVATE snell::warnings snell::tinygltf snell::stb)
 add_library(snell::scene ALIAS snell_scene)

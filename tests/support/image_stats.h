@@ -3,7 +3,7 @@
 #pragma once
 
 #include "core/image.h"
-#include "solver/render_settings.h"
+#include "settings/render_settings.h"
 
 #include <cmath>
 

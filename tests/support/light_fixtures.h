@@ -4,7 +4,7 @@
 
 #include "core/image.h"
 #include "scene/scene.h"
-#include "solver/render_settings.h"
+#include "settings/render_settings.h"
 #include "tests/support/image_stats.h"
 #include "tests/support/render_compare.h"
 

@@ -6,7 +6,7 @@
 
 #include "core/optics.h"
 #include "scene/gltf_loader.h"
-#include "solver/render_settings.h"
+#include "settings/render_settings.h"
 #include "tests/support/gltf_writer.h"
 #include "tests/support/image_stats.h"
 

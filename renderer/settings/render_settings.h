@@ -1,9 +1,11 @@
 // What to render and how, shared by both backends (CPU reference and Vulkan), and what a render returns.
-// It lives with the solver because both backends depend on the solver and its options.
+// Its own folder (renderer/settings/), above the solver whose options it carries and below both backends, so that
+// neither the solver holds renderer settings nor a backend owns what the other needs.
 #pragma once
 
 #include "core/image.h"
 #include "core/rng.h"
+#include "scene/scene.h"
 #include "solver/solver_types.h"
 
 #include <atomic>
@@ -103,5 +105,15 @@ struct RenderResult {
 
 /// Called after each completed pass: (fraction of the requested work done, samples per pixel done).
 using ProgressFn = std::function<void(double, uint32_t)>;
+
+/// Which renderer runs: the Embree CPU reference or the Vulkan compute renderer.
+enum class Backend : uint32_t { cpu = 0, vulkan = 1 };
+const char* backend_name(Backend b);
+
+/// Why `settings` cannot be rendered on `scene` by `backend`, as the one-line error the user sees ("" when they can):
+/// the one check of settings, which both renderers' constructors apply (so a renderer made directly refuses what the
+/// command line would) and the factory (render/renderer.h) relies on. The Vulkan backend also needs the `auto`
+/// volume estimator resolved first (render/renderer.h does so).
+std::string settings_problem(const Scene& scene, const RenderSettings& settings, Backend backend);
 
 }  // namespace snell

@@ -1,7 +1,7 @@
 // Scene BVH build through Embree's generic builder (rtcBuildBVH: this file uses only the builder API, never
 // Embree's ray tracing, which stays in renderer/cpu). Embree's nodes are temporary; the result is flattened into
 // our depth-first layout.
-#include "scene/bvh.h"
+#include "gpu/bvh.h"
 
 #include "core/error.h"
 
