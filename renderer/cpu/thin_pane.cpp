@@ -3,7 +3,7 @@
 
 #include "core/math.h"
 #include "core/optics.h"
-#include "scene/scene_analysis.h"
+#include "solver/scene_analysis.h"
 
 namespace snell::cpu {
 

@@ -7,7 +7,7 @@
 #include "core/rng.h"
 #include "cpu/embree_scene.h"
 #include "scene/scene.h"
-#include "scene/scene_analysis.h"
+#include "solver/scene_analysis.h"
 #include "solver/boundary_mesh.h"
 #include "solver/connect.h"
 #include "settings/render_settings.h"

@@ -5,7 +5,7 @@
 #include "gpu/gpu_scene.h"
 #include "gpu/solver_data.h"
 #include "gpu/vk_resources.h"
-#include "scene/scene_analysis.h"
+#include "solver/scene_analysis.h"
 #include "spirv/render.h"
 #include "spirv/render_f64.h"
 

@@ -4,7 +4,7 @@
 
 #include "gpu/bvh.h"
 #include "scene/scene.h"
-#include "scene/scene_analysis.h"
+#include "solver/scene_analysis.h"
 #include "shared/layouts.h"
 #include "solver/boundary_mesh.h"
 

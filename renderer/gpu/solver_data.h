@@ -5,7 +5,7 @@
 
 #include "gpu/vk_resources.h"
 #include "scene/scene.h"
-#include "scene/scene_analysis.h"
+#include "solver/scene_analysis.h"
 #include "shared/layouts.h"
 #include "solver/boundary_mesh.h"
 

@@ -9,7 +9,6 @@ add_library(snell_scene STATIC
     gltf_materials.cpp
     gltf_meshes.cpp
     scene_validate.cpp
-    scene_analysis.cpp
     scene_edit.cpp
     default_light.cpp
     volume_scatter.cpp

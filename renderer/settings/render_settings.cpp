@@ -2,7 +2,7 @@
 #include "settings/render_settings.h"
 
 #include "core/error.h"
-#include "scene/scene_analysis.h"
+#include "solver/scene_analysis.h"
 #include "shared/layouts.h"
 
 namespace snell {

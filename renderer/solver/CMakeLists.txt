@@ -9,6 +9,7 @@ add_library(snell_solver STATIC
     connect.cpp
     fused_cull_avx2.cpp
     root_curve.cpp
+    scene_analysis.cpp
 )
 # shader_layouts: the host/device constants the CPU solver shares with its GLSL twin (root following's steps).
 target_link_libraries(snell_solver PUBLIC snell::scene snell::core snell::shader_layouts PRIVATE snell::warnings)

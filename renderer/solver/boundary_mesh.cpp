@@ -7,7 +7,7 @@
 
 #include "core/math.h"
 #include "scene/mesh_topology.h"
-#include "scene/scene_analysis.h"
+#include "solver/scene_analysis.h"
 #include "solver/solver_types.h"
 
 #include <algorithm>

@@ -98,6 +98,8 @@ inline constexpr double length_rel = 1e-9;          ///< ε_len / S: smallest al
 inline constexpr double sliver = 1e-12;             ///< ε_area: |e1×e2| < ε_area(|e1|² + |e2|²) is skipped
 inline constexpr double angle = 1e-9;               ///< ε_ang: slack on every angular cull threshold (rad)
 inline constexpr double index_matched = 1e-6;       ///< ε_η: straight-line connections below this |η − 1|
+inline constexpr double flat_normal_angle = 1e-6;   ///< rad: a triangle is flat (1-D Newton) when every vertex normal
+                                                    ///< lies this close to its geometric normal (method.md §7.1)
 inline constexpr double small_vector = 1e-12;       ///< GN fails if |Ñ| or |h̃| drops below this
 inline constexpr double grazing = 1e-9;             ///< c_L below which a connection carries nothing (§8.5)
 }  // namespace tol

@@ -1,5 +1,7 @@
 // Scene analysis: per-boundary flatness, convexity and occluders, and the scene-wide feature switches.
-#include "scene/scene_analysis.h"
+#include "solver/scene_analysis.h"
+
+#include "solver/solver_types.h"
 
 #include <algorithm>
 #include <cmath>
@@ -15,7 +17,7 @@ glm::dvec3 triangle_geometric_normal(const Scene& scene, uint32_t t) {
 bool triangle_is_flat(const Scene& scene, uint32_t t) {
     glm::dvec3 ng = triangle_geometric_normal(scene, t);
     // cos(1e-6 rad) = 1 − 5e-13: a vertex normal within 1e-6 rad of N_g.
-    const double cos_limit = std::cos(1e-6);
+    const double cos_limit = std::cos(solver::tol::flat_normal_angle);
     for (int k = 0; k < 3; ++k) {
         glm::dvec3 n = glm::normalize(glm::dvec3(scene.normals[scene.triangles[t][k]]));
         if (glm::dot(n, ng) < cos_limit) return false;
@@ -54,7 +56,7 @@ SceneAnalysis analyze_scene(const Scene& s) {
         BoundaryAnalysis& ba = a.boundaries[i];
         ba.triangles = b.triangle_count;
         ba.eta = s.media[b.medium].eta();
-        ba.index_matched = std::abs(ba.eta - 1.0) < 1e-6;  // ε_η (f64), method.md §1.6
+        ba.index_matched = std::abs(ba.eta - 1.0) < solver::tol::index_matched;  // ε_η (f64), method.md §1.6
         for (uint32_t t = b.first_triangle; t < b.first_triangle + b.triangle_count; ++t)
             if (!triangle_is_flat(s, t)) ++ba.shading_triangles;
         ba.convex = boundary_is_convex(s, b);

@@ -1,5 +1,6 @@
 // What a scene needs: the analysis that lets each renderer build and run only the machinery the scene uses
 // (no 2-D Newton for flat meshes, no occlusion pass without occluders, no sphere-light sampling for point lights).
+// With the solver, whose rules it applies (flatness and ε_η: solver_types.h tol), not with the scene it reads.
 #pragma once
 
 #include "scene/scene.h"
@@ -9,7 +10,8 @@
 
 namespace snell {
 
-/// A triangle is flat when all three vertex normals lie within 1e-6 rad of its geometric normal (method.md §7.1).
+/// A triangle is flat when all three vertex normals lie within tol::flat_normal_angle (1e-6 rad) of its geometric
+/// normal (method.md §7.1).
 bool triangle_is_flat(const Scene& scene, uint32_t triangle);
 
 /// The geometric normal (unit, from the winding) of a triangle.
