@@ -3,7 +3,7 @@
 #include "app/commands.h"
 #include "app/render_options.h"
 #include "scene/gltf_loader.h"
-#include "scene/scene_analysis.h"
+#include "solver/scene_analysis.h"
 
 #include <cmath>
 #include <cstdio>

@@ -2,7 +2,7 @@
 #include "app/viewer/overlay.h"
 
 #include "app/viewer/overlay_text.h"
-#include "scene/scene_analysis.h"
+#include "solver/scene_analysis.h"
 
 #define GLFW_INCLUDE_VULKAN
 #include <GLFW/glfw3.h>

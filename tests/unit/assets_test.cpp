@@ -1,7 +1,7 @@
 // Every committed asset loads and matches its documented summary (assets/README.md), and the committed files are
 // exactly what the committed generator writes.
 #include "scene/gltf_loader.h"
-#include "scene/scene_analysis.h"
+#include "solver/scene_analysis.h"
 #include "tests/support/gltf_writer.h"
 
 #include <cstdlib>

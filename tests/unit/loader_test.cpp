@@ -1,7 +1,7 @@
 // The glTF loader on generated scenes: every rule of scene-format.md, accepted and rejected cases.
 #include "core/error.h"
 #include "scene/gltf_loader.h"
-#include "scene/scene_analysis.h"
+#include "solver/scene_analysis.h"
 #include "scene/scene_edit.h"
 #include "tests/support/gltf_writer.h"
 

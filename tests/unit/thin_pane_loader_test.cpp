@@ -4,7 +4,7 @@
 // its transmissive spheres as panes.
 #include "core/error.h"
 #include "scene/gltf_loader.h"
-#include "scene/scene_analysis.h"
+#include "solver/scene_analysis.h"
 #include "tests/support/gltf_writer.h"
 #include "tests/support/pane_scenes.h"
 
