@@ -9,105 +9,162 @@
 
 SNELL_LAYOUT_BEGIN
 
+/// Each struct below is its member list, written once: SNELL_MEMBERS_<Name>(M) applies M(struct, type, member) to
+/// every member in order, and SNELL_STRUCT declares the struct from it. The same lists generate the C++ size and
+/// offset checks (renderer/gpu/gpu_layouts.cpp), the device probe (shaders/probe_layout.comp) and its host side
+/// (tests/parity/layout_probe_test.cpp), so a member added here reaches all four with no other edit. Members are
+/// 16-byte vec4/uvec4 only (checked); each comment says what its components hold.
+#define SNELL_DECLARE_MEMBER(S, type, name) type name;
+#define SNELL_STRUCT(S)                         \
+    struct S {                                  \
+        SNELL_MEMBERS_##S(SNELL_DECLARE_MEMBER) \
+    };
+/// Every shared struct with its binding in the device probe (shaders/probe_layout.comp): X(struct, binding).
+// clang-format off
+#define SNELL_SHARED_STRUCTS(X)                                                                         \
+    X(GpuBvhNode, 0) X(GpuTriangle, 1) X(GpuTriangleNormals, 2) X(GpuPnNode, 3) X(GpuSolverTriangle, 4) \
+    X(GpuMedium, 5) X(GpuMaterial, 6) X(GpuLight, 7) X(GpuFrame, 8) X(GpuDispatch, 9)
+// clang-format on
+SNELL_CONST(uint, SNELL_SHARED_STRUCT_COUNT, 10u)
+
 /// Scene BVH node over every triangle (eye rays and visibility), depth-first. 48 bytes.
-struct GpuBvhNode {
-    vec4 lo;     ///< xyz: box minimum
-    vec4 hi;     ///< xyz: box maximum
-    uvec4 link;  ///< inner: x = left child, y = right child, z = 0; leaf: x = first triangle, y = count, z = 1
-};
+// clang-format off
+#define SNELL_MEMBERS_GpuBvhNode(M)                                                                          \
+    M(GpuBvhNode, vec4, lo)    /* xyz: box minimum */                                                        \
+    M(GpuBvhNode, vec4, hi)    /* xyz: box maximum */                                                        \
+    M(GpuBvhNode, uvec4, link) /* inner: x = left child, y = right child, z = 0; leaf: x = first */          \
+                               /* triangle, y = count, z = 1 */
+// clang-format on
+SNELL_STRUCT(GpuBvhNode)
 
 /// A scene triangle for ray intersection. 64 bytes.
-struct GpuTriangle {
-    vec4 p0;     ///< xyz: vertex 0
-    vec4 e1;     ///< xyz: p1 − p0
-    vec4 e2;     ///< xyz: p2 − p0
-    uvec4 info;  ///< x: material index, y: medium (boundary) index or SNELL_NO_MEDIUM, z: SNELL_SURFACE_* (0 opaque,
-                 ///< 1 boundary, 2 thin pane), w: scene index
-};
+// clang-format off
+#define SNELL_MEMBERS_GpuTriangle(M)                                                                         \
+    M(GpuTriangle, vec4, p0)    /* xyz: vertex 0 */                                                          \
+    M(GpuTriangle, vec4, e1)    /* xyz: p1 − p0 */                                                           \
+    M(GpuTriangle, vec4, e2)    /* xyz: p2 − p0 */                                                           \
+    M(GpuTriangle, uvec4, info) /* x: material index, y: medium (boundary) index or SNELL_NO_MEDIUM, z: */   \
+                                /* SNELL_SURFACE_* (0 opaque, 1 boundary, 2 thin pane), w: scene index */
+// clang-format on
+SNELL_STRUCT(GpuTriangle)
 
 /// Unit outward vertex normals of a scene triangle (shading). 48 bytes.
-struct GpuTriangleNormals {
-    vec4 n0;  ///< xyz: normal at p0
-    vec4 n1;
-    vec4 n2;
-};
+// clang-format off
+#define SNELL_MEMBERS_GpuTriangleNormals(M)                                                                  \
+    M(GpuTriangleNormals, vec4, n0) /* xyz: normal at p0 */                                                  \
+    M(GpuTriangleNormals, vec4, n1)                                                                          \
+    M(GpuTriangleNormals, vec4, n2)
+// clang-format on
+SNELL_STRUCT(GpuTriangleNormals)
 
 /// Position–normal tree node of one boundary (method.md §7.1, 80 bytes).
-struct GpuPnNode {
-    vec4 lo_radius;   ///< xyz: AABB minimum, w: bounding-sphere radius
-    vec4 hi_angle;    ///< xyz: AABB maximum, w: normal-cone half-angle φ (π = any direction)
-    vec4 center_cos;  ///< xyz: sphere centre (AABB centre), w: cos φ
-    vec4 axis_sin;    ///< xyz: cone axis, w: sin φ
-    uvec4 link;       ///< inner: x = left, y = right, z = 0; leaf: x = first solver triangle, y = count, z = 1
-};
+// clang-format off
+#define SNELL_MEMBERS_GpuPnNode(M)                                                                           \
+    M(GpuPnNode, vec4, lo_radius)  /* xyz: AABB minimum, w: bounding-sphere radius */                        \
+    M(GpuPnNode, vec4, hi_angle)   /* xyz: AABB maximum, w: normal-cone half-angle φ (π = any direction) */  \
+    M(GpuPnNode, vec4, center_cos) /* xyz: sphere centre (AABB centre), w: cos φ */                          \
+    M(GpuPnNode, vec4, axis_sin)   /* xyz: cone axis, w: sin φ */                                            \
+    M(GpuPnNode, uvec4, link)      /* inner: x = left, y = right, z = 0; leaf: x = first solver triangle, */ \
+                                   /* y = count, z = 1 */
+// clang-format on
+SNELL_STRUCT(GpuPnNode)
 
 /// A boundary triangle prepared for the solver (method.md §7.1). 192 bytes.
-struct GpuSolverTriangle {
-    vec4 p0;  ///< xyz: vertices (exactly the scene's f32 positions)
-    vec4 p1;
-    vec4 p2;
-    vec4 n0;  ///< unit outward vertex normals (equal to ng when flat)
-    vec4 n1;
-    vec4 n2;
-    vec4 ng;             ///< unit outward geometric normal
-    vec4 center_radius;  ///< bounding sphere (radius widened to cover the f32 rounding of the centre)
-    vec4 cone;           ///< xyz: normal-cone axis, w: half-angle
-    uvec4 info;    ///< x: flags (1 flat, 2 sliver), y: edge ownership bits, z: vertex ownership bits, w: scene triangle
-    vec4 cone_cs;  ///< x: cos of the cone half-angle, y: its sin (trig-free culling, f64 on the host), zw: unused
-    uvec4 neighbor;  ///< xyz: the solver triangle (global index) across edge i, opposite vertex i, when it is the
-                     ///< only one there and has shading normals too (root following crosses into it), else
-                     ///< SNELL_NO_TRIANGLE; w: unused
-};
+// clang-format off
+#define SNELL_MEMBERS_GpuSolverTriangle(M)                                                                   \
+    M(GpuSolverTriangle, vec4, p0)            /* xyz: vertices (exactly the scene's f32 positions) */        \
+    M(GpuSolverTriangle, vec4, p1)                                                                           \
+    M(GpuSolverTriangle, vec4, p2)                                                                           \
+    M(GpuSolverTriangle, vec4, n0)            /* unit outward vertex normals (equal to ng when flat) */      \
+    M(GpuSolverTriangle, vec4, n1)                                                                           \
+    M(GpuSolverTriangle, vec4, n2)                                                                           \
+    M(GpuSolverTriangle, vec4, ng)            /* unit outward geometric normal */                            \
+    M(GpuSolverTriangle, vec4, center_radius) /* bounding sphere (radius widened to cover the f32 */         \
+                                              /* rounding of the centre) */                                  \
+    M(GpuSolverTriangle, vec4, cone)          /* xyz: normal-cone axis, w: half-angle */                     \
+    M(GpuSolverTriangle, uvec4, info)         /* x: flags (1 flat, 2 sliver), y: edge ownership bits, z: */  \
+                                              /* vertex ownership bits, w: scene triangle */                 \
+    M(GpuSolverTriangle, vec4, cone_cs)       /* x: cos of the cone half-angle, y: its sin (trig-free */     \
+                                              /* culling, f64 on the host), zw: unused */                    \
+    M(GpuSolverTriangle, uvec4, neighbor)     /* xyz: the solver triangle (global index) across edge i, */   \
+                                              /* opposite vertex i, when it is the only one there and has */ \
+                                              /* shading normals too (root following crosses into it), */    \
+                                              /* else SNELL_NO_TRIANGLE; w: unused */
+// clang-format on
+SNELL_STRUCT(GpuSolverTriangle)
 
 /// A medium and where its boundary's data lives. 80 bytes.
-struct GpuMedium {
-    vec4 sigma_s_g;    ///< xyz: σ_s (1/unit), w: Henyey–Greenstein g
-    vec4 sigma_a_eta;  ///< xyz: σ_a (1/unit), w: η = int_ior / ext_ior
-    vec4 bound;        ///< xyz: bounding-sphere centre of the boundary, w: radius
-    uvec4 range;       ///< x: first PN node (root), y: first solver triangle, z: triangle count,
-                  ///< w: flags (1 inner visibility, 2 index matched (f32 ε_η), 4 has shading, 8 has flat triangles)
-    vec4 scale;  ///< x: boundary scale S (bounding-box diagonal), y: ε_len = 1e-5·S of the f32 solver,
-                 ///< z: PN node count, w: unused
-};
+// clang-format off
+#define SNELL_MEMBERS_GpuMedium(M)                                                                           \
+    M(GpuMedium, vec4, sigma_s_g)   /* xyz: σ_s (1/unit), w: Henyey–Greenstein g */                          \
+    M(GpuMedium, vec4, sigma_a_eta) /* xyz: σ_a (1/unit), w: η = int_ior / ext_ior */                        \
+    M(GpuMedium, vec4, bound)       /* xyz: bounding-sphere centre of the boundary, w: radius */             \
+    M(GpuMedium, uvec4, range)      /* x: first PN node (root), y: first solver triangle, z: triangle */     \
+                                    /* count, w: flags (1 inner visibility, 2 index matched (f32 ε_η), 4 */  \
+                                    /* has shading, 8 has flat triangles) */                                 \
+    M(GpuMedium, vec4, scale)       /* x: boundary scale S (bounding-box diagonal), y: ε_len = 1e-5·S of */  \
+                                    /* the f32 solver, z: PN node count, w: unused */
+// clang-format on
+SNELL_STRUCT(GpuMedium)
 
 /// A material: opaque Lambertian, medium boundary or thin pane. 32 bytes.
-struct GpuMaterial {
-    vec4 albedo_kind;  ///< xyz: albedo (opaque, a pane's diffuse base), w: SNELL_SURFACE_* as a float
-    vec4 pane;         ///< thin pane: x transmissionFactor t, y ior (air outside is 1); zw unused
-};
+// clang-format off
+#define SNELL_MEMBERS_GpuMaterial(M)                                                                         \
+    M(GpuMaterial, vec4, albedo_kind) /* xyz: albedo (opaque, a pane's diffuse base), w: SNELL_SURFACE_* */  \
+                                      /* as a float */                                                       \
+    M(GpuMaterial, vec4, pane)        /* thin pane: x transmissionFactor t, y ior (air outside is 1); zw */  \
+                                      /* unused */
+// clang-format on
+SNELL_STRUCT(GpuMaterial)
 
 /// A point light, a uniform sphere light, a directional light or a spot light. 64 bytes.
-struct GpuLight {
-    vec4 position_radius;  ///< point, spot: xyz centre, w radius (0 = point, always 0 for spots); directional: xyz
-                           ///< the unit ω_L towards the light (minus its direction of travel), w 0
-    vec4 intensity;        ///< xyz: radiant intensity I (W/sr), or a directional light's irradiance E (W/m²); w: 0
-    vec4 direction_kind;   ///< xyz: spot, directional: unit world direction of travel; w: SNELL_LIGHT_* as a float
-    vec4 spot_cone;  ///< spot: x, y the glTF falloff's scale and offset, clamp(cos θ·x + y, 0, 1)²; z, w the cosine
-                     ///< and sine of θ_outer + SNELL_SPOT_CULL_SLACK (the spot-cone cull's limit)
-};
+// clang-format off
+#define SNELL_MEMBERS_GpuLight(M)                                                                            \
+    M(GpuLight, vec4, position_radius) /* point, spot: xyz centre, w radius (0 = point, always 0 for */      \
+                                       /* spots); directional: xyz the unit ω_L towards the light (minus */  \
+                                       /* its direction of travel), w 0 */                                   \
+    M(GpuLight, vec4, intensity)       /* xyz: radiant intensity I (W/sr), or a directional light's */       \
+                                       /* irradiance E (W/m²); w: 0 */                                       \
+    M(GpuLight, vec4, direction_kind)  /* xyz: spot, directional: unit world direction of travel; w: */      \
+                                       /* SNELL_LIGHT_* as a float */                                        \
+    M(GpuLight, vec4, spot_cone)       /* spot: x, y the glTF falloff's scale and offset, clamp(cos θ·x + */ \
+                                       /* y, 0, 1)²; z, w the cosine and sine of θ_outer + */                \
+                                       /* SNELL_SPOT_CULL_SLACK (the spot-cone cull's limit) */
+// clang-format on
+SNELL_STRUCT(GpuLight)
 
 /// Per-render constants. 128 bytes.
-struct GpuFrame {
-    vec4 camera_position;  ///< xyz, w: znear
-    vec4 camera_forward;   ///< xyz, w: tan(yfov/2)
-    vec4 camera_right;     ///< xyz, w: image aspect W/H
-    vec4 camera_up;        ///< xyz, w: ray epsilon (scene units)
-    uvec4 size;            ///< x: width, y: height, z: light count, w: medium count
-    uvec4 params;          ///< x: seed, y: max specular depth, z: volume samples per eye sample, w: triangle count
-    vec4 solver;  ///< x: eps_len (1e-5·S of the largest boundary... per medium scale below), y: d_eff_min, z: κ_H, w:
-                  ///< D_H
-    vec4 scales;  ///< x: scene scale S, y: 1 = cull by spot cones (SolverOptions::cull_spot), zw: unused
-};
+// clang-format off
+#define SNELL_MEMBERS_GpuFrame(M)                                                                            \
+    M(GpuFrame, vec4, camera_position) /* xyz, w: znear */                                                   \
+    M(GpuFrame, vec4, camera_forward)  /* xyz, w: tan(yfov/2) */                                             \
+    M(GpuFrame, vec4, camera_right)    /* xyz, w: image aspect W/H */                                        \
+    M(GpuFrame, vec4, camera_up)       /* xyz, w: ray epsilon (scene units) */                               \
+    M(GpuFrame, uvec4, size)           /* x: width, y: height, z: light count, w: medium count */            \
+    M(GpuFrame, uvec4, params)         /* x: seed, y: max specular depth, z: volume samples per eye */       \
+                                       /* sample, w: triangle count */                                       \
+    M(GpuFrame, vec4, solver)          /* x: eps_len (1e-5·S of the largest boundary... per medium scale */  \
+                                       /* below), y: d_eff_min, z: κ_H, w: D_H */                            \
+    M(GpuFrame, vec4, scales)          /* x: scene scale S, y: 1 = cull by spot cones */                     \
+                                       /* (SolverOptions::cull_spot), zw: unused */
+// clang-format on
+SNELL_STRUCT(GpuFrame)
 
 /// Per-dispatch constants (push constants). 32 bytes.
-struct GpuDispatch {
-    uvec4 work;  ///< x: sample index, y: first pixel, z: pixel count, w: flags: bit 0 resets the pixel's
-                 ///< accumulator; bits 8–15 the segment slots M, bits 16–23 this dispatch's slot j: with M > 1 only
-                 ///< the eye sample's medium segments with index ≡ j mod M are integrated (lib/transport.glsl)
-    uvec4 strata;  ///< x: first volume stratum, y: strata in this dispatch, z: 1 = last chunk of this sample,
-                   ///< w: row stride S of the pass order, coprime to the height H: pass position j is the pixel
-                   ///< ((j / W)·S mod H)·W + j mod W, so that any range of positions samples rows all over the image
-};
+// clang-format off
+#define SNELL_MEMBERS_GpuDispatch(M)                                                                         \
+    M(GpuDispatch, uvec4, work)   /* x: sample index, y: first pixel, z: pixel count, w: flags: bit 0 */     \
+                                  /* resets the pixel's accumulator; bits 8–15 the segment slots M, bits */  \
+                                  /* 16–23 this dispatch's slot j: with M > 1 only the eye sample's */       \
+                                  /* medium segments with index ≡ j mod M are integrated */                  \
+                                  /* (lib/transport.glsl) */                                                 \
+    M(GpuDispatch, uvec4, strata) /* x: first volume stratum, y: strata in this dispatch, z: 1 = last */     \
+                                  /* chunk of this sample, w: row stride S of the pass order, coprime to */  \
+                                  /* the height H: pass position j is the pixel ((j / W)·S mod H)·W + j */   \
+                                  /* mod W, so that any range of positions samples rows all over the */      \
+                                  /* image */
+// clang-format on
+SNELL_STRUCT(GpuDispatch)
 
 /// GpuDispatch::work.w, written by renderer/gpu/gpu_renderer.cpp and read by render.comp and lib/transport.glsl.
 SNELL_CONST(uint, SNELL_DISPATCH_RESET, 1u)        ///< bit 0: reset the pixel's accumulator

@@ -33,32 +33,14 @@ struct Member {
 TEST(LayoutProbe, DeviceSeesTheStd430OffsetsOfCpp) {
     SNELL_PARITY_REQUIRE_VULKAN();
     gpu::Context& ctx = *test::parity_context();
-    // The order of shaders/probe_layout.comp.
-    const std::vector<std::vector<Member>> structs = {
-        {SNELL_MEMBER(GpuBvhNode, lo), SNELL_MEMBER(GpuBvhNode, hi), SNELL_MEMBER(GpuBvhNode, link)},
-        {SNELL_MEMBER(GpuTriangle, p0), SNELL_MEMBER(GpuTriangle, e1), SNELL_MEMBER(GpuTriangle, e2),
-         SNELL_MEMBER(GpuTriangle, info)},
-        {SNELL_MEMBER(GpuTriangleNormals, n0), SNELL_MEMBER(GpuTriangleNormals, n1),
-         SNELL_MEMBER(GpuTriangleNormals, n2)},
-        {SNELL_MEMBER(GpuPnNode, lo_radius), SNELL_MEMBER(GpuPnNode, hi_angle), SNELL_MEMBER(GpuPnNode, center_cos),
-         SNELL_MEMBER(GpuPnNode, axis_sin), SNELL_MEMBER(GpuPnNode, link)},
-        {SNELL_MEMBER(GpuSolverTriangle, p0), SNELL_MEMBER(GpuSolverTriangle, p1), SNELL_MEMBER(GpuSolverTriangle, p2),
-         SNELL_MEMBER(GpuSolverTriangle, n0), SNELL_MEMBER(GpuSolverTriangle, n1), SNELL_MEMBER(GpuSolverTriangle, n2),
-         SNELL_MEMBER(GpuSolverTriangle, ng), SNELL_MEMBER(GpuSolverTriangle, center_radius),
-         SNELL_MEMBER(GpuSolverTriangle, cone), SNELL_MEMBER(GpuSolverTriangle, info),
-         SNELL_MEMBER(GpuSolverTriangle, cone_cs), SNELL_MEMBER(GpuSolverTriangle, neighbor)},
-        {SNELL_MEMBER(GpuMedium, sigma_s_g), SNELL_MEMBER(GpuMedium, sigma_a_eta), SNELL_MEMBER(GpuMedium, bound),
-         SNELL_MEMBER(GpuMedium, range), SNELL_MEMBER(GpuMedium, scale)},
-        {SNELL_MEMBER(GpuMaterial, albedo_kind), SNELL_MEMBER(GpuMaterial, pane)},
-        {SNELL_MEMBER(GpuLight, position_radius), SNELL_MEMBER(GpuLight, intensity),
-         SNELL_MEMBER(GpuLight, direction_kind), SNELL_MEMBER(GpuLight, spot_cone)},
-        {SNELL_MEMBER(GpuFrame, camera_position), SNELL_MEMBER(GpuFrame, camera_forward),
-         SNELL_MEMBER(GpuFrame, camera_right), SNELL_MEMBER(GpuFrame, camera_up), SNELL_MEMBER(GpuFrame, size),
-         SNELL_MEMBER(GpuFrame, params), SNELL_MEMBER(GpuFrame, solver), SNELL_MEMBER(GpuFrame, scales)},
-        {SNELL_MEMBER(GpuDispatch, work), SNELL_MEMBER(GpuDispatch, strata)},
-    };
+    // The order of shaders/probe_layout.comp: both are generated from layouts.h's member lists.
+#define SNELL_PROBED_MEMBER(S, type, name) SNELL_MEMBER(S, name),
+#define SNELL_PROBED_STRUCT(S, binding) {SNELL_MEMBERS_##S(SNELL_PROBED_MEMBER)},
+    const std::vector<std::vector<Member>> structs = {SNELL_SHARED_STRUCTS(SNELL_PROBED_STRUCT)};
+#undef SNELL_PROBED_STRUCT
+#undef SNELL_PROBED_MEMBER
     const size_t k_buffers = structs.size();
-    ASSERT_EQ(k_buffers, 10u) << "probe_layout.comp has one buffer per struct at bindings 0..9";
+    ASSERT_EQ(k_buffers, size_t(SNELL_SHARED_STRUCT_COUNT)) << "probe_layout.comp has one buffer per struct";
 
     // Two elements of each struct, every word numbered.
     std::vector<gpu::Buffer> buffers;
