@@ -58,9 +58,7 @@ struct GpuRenderer::Impl {
                             uint32_t(scene->media.size()));
         f.params = glm::uvec4(settings.seed, settings.max_specular_depth, strata_per_sample(),
                               uint32_t(scene->triangles.size()));
-        f.solver = glm::vec4(float(1e-5 * data.scale), float(settings.solver.d_eff_min),
-                             float(settings.solver.heuristic_kappa), float(settings.solver.heuristic_depth));
-        f.scales = glm::vec4(float(data.scale), settings.solver.cull_spot ? 1.0f : 0.0f, 0, 0);
+        f.solver = glm::vec4(float(settings.solver.d_eff_min), settings.solver.cull_spot ? 1.0f : 0.0f, 0, 0);
         frame.upload(&f, sizeof f);
     }
 

@@ -63,6 +63,10 @@ std::string settings_problem(const Scene& scene, const RenderSettings& rs, Backe
         if (rs.volume_estimator == VolumeEstimator::automatic)
             return "the volume estimator 'auto' must be resolved before the Vulkan renderer is made "
                    "(cpu::resolve_volume_estimator)";
+        if (rs.solver.heuristic_depth != SNELL_HEURISTIC_DEPTH || rs.solver.heuristic_kappa != SNELL_HEURISTIC_KAPPA)
+            return "the Vulkan solver's heuristic oracle is compiled with D_H = " +
+                   std::to_string(SNELL_HEURISTIC_DEPTH) + " and kappa_H = " + std::to_string(SNELL_HEURISTIC_KAPPA) +
+                   ": other values run on the CPU only (--backend cpu)";
         if (rs.method == Method::walter && rs.volume_estimator == VolumeEstimator::integrate && rs.anchors > 64)
             return "--anchors above 64 is not supported (got " + std::to_string(rs.anchors) + ")";
     }

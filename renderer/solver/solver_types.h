@@ -4,6 +4,8 @@
 // w_l from P towards the light L outside, eta = int_ior / ext_ior, sigma = sgn(eta − 1).
 #pragma once
 
+#include "shared/layouts.h"
+
 #include <cstdint>
 #include <glm/glm.hpp>
 #include <string>
@@ -41,13 +43,15 @@ struct SolverOptions {
     bool cull_hcone = true;      ///< half-vector cone ("interval") test, §6.5
     bool cull_spot = true;       ///< a spot light's outer cone (cull_spot_cone; both back ends, images identical)
     Oracle oracle = Oracle::heuristic;
-    int heuristic_depth = 3;        ///< D_H: the spec's 4 tuned to 3 (recall 100% on every test set, half the
-                                    ///< cost on coarse curved meshes, within the GPU loop budget)
-    double heuristic_kappa = 0.25;  ///< κ_H (§5.2); tuned from the spec's 0.5 against the guaranteed oracle
-                                    ///< and exhaustive search (see triangle_solve.cpp)
-    int guaranteed_depth = 8;       ///< D_K (§1.6)
-    double d_eff_min = 0.0;         ///< effective-distance clamp (§8.6); 0 = off. Point lights only: a beam from a
-                                    ///< light at infinity has no distance to clamp (its connections are never clamped)
+    /// D_H and κ_H (§5.2): shared/layouts.h's SNELL_HEURISTIC_DEPTH (the spec's 4 tuned to 3: recall 100% on every
+    /// test set, half the cost on coarse curved meshes, within the GPU loop budget) and SNELL_HEURISTIC_KAPPA (the
+    /// spec's 0.5 tuned to 0.25 against the guaranteed oracle and exhaustive search, see triangle_solve.cpp), the
+    /// values the GLSL solver is compiled with.
+    int heuristic_depth = SNELL_HEURISTIC_DEPTH;
+    double heuristic_kappa = SNELL_HEURISTIC_KAPPA;
+    int guaranteed_depth = 8;  ///< D_K (§1.6)
+    double d_eff_min = 0.0;    ///< effective-distance clamp (§8.6); 0 = off. Point lights only: a beam from a
+                               ///< light at infinity has no distance to clamp (its connections are never clamped)
 };
 
 /// Counters (summed over queries; per-thread copies are merged).

@@ -335,7 +335,7 @@ bool jacobian_keeps_sign(const SolverTriangle& t, const TriangleQuery& q, const 
 /// Smallest |det(BᵀJ)| over the sub-triangle's samples relative to the largest for "no fold inside": 0.25 and
 /// 0.1 keep recall at 100% on every random set (tests/solver); 0.1 splits the coarse sphere_80's big curved
 /// triangles 30% less (CPU time −25%), which matters most on the GPU, whose loop budget the subdivision spends.
-constexpr double k_fold_margin = 0.1;
+constexpr double k_fold_margin = SNELL_FOLD_MARGIN;  // shared/layouts.h: one value for both solvers
 
 HeuristicVerdict heuristic_verdict(const SolverTriangle& t, const TriangleQuery& q, const SubTriangle& s, double kappa,
                                    int cap) {

@@ -141,8 +141,8 @@ vec3 receive_walter(uint medium, Receiver r, inout Rng rng) {
         g_receivers++;
         // A spot's cone culls what it cannot reach: the roots left out have falloff 0, so the sum is the same
         // (integrate_segment cannot: its roots are followed along the segment, on into the cone).
-        SpotCone cone = SpotCone(lp.spot && frame.scales.y > 0.5, lp.spot_axis, lp.spot_limit.x, lp.spot_limit.y);
-        uint n = find_connections(medium, r.position, lp.y, frame.solver.y, lp.at_infinity, cone);
+        SpotCone cone = SpotCone(lp.spot && frame.solver.y > 0.5, lp.spot_axis, lp.spot_limit.x, lp.spot_limit.y);
+        uint n = find_connections(medium, r.position, lp.y, frame.solver.x, lp.at_infinity, cone);
         for (uint k = 0u; k < n; ++k) {
             loop_count(1u);
             sum += connection_radiance(medium, r, lp, g_connections[k]);
@@ -334,7 +334,7 @@ vec3 integrate_segment(uint medium, vec3 origin, vec3 d, float s_out, uint pixel
     line.eta = m.sigma_a_eta.w;
     line.eps_len = m.scale.y;
     line.index_matched = k_index_matched && (m.range.w & SNELL_MEDIUM_INDEX_MATCHED) != 0u;
-    line.d_eff_min = frame.solver.y;
+    line.d_eff_min = frame.solver.x;
     g_piece_medium = medium, g_piece_origin = origin, g_piece_dir = d;
     vec3 sum = vec3(0.0);
     uint first = dispatch.strata.x, last = min(K, dispatch.strata.x + dispatch.strata.y);
@@ -352,7 +352,7 @@ vec3 integrate_segment(uint medium, vec3 origin, vec3 d, float s_out, uint pixel
             line.l_at_infinity = lp.at_infinity;
             g_piece_light = lp;
             g_receivers++;
-            uint n = find_connections(medium, line_at(line, s), lp.y, frame.solver.y, lp.at_infinity);
+            uint n = find_connections(medium, line_at(line, s), lp.y, frame.solver.x, lp.at_infinity);
             for (uint r = 0u; r < n; ++r) {
                 if (!solver_loop_tick(k_loop_sites_integrate_root)) break;
                 if (!root_in_dispatch(segment, r)) continue;

@@ -133,7 +133,7 @@ SNELL_STRUCT(GpuMaterial)
 // clang-format on
 SNELL_STRUCT(GpuLight)
 
-/// Per-render constants. 128 bytes.
+/// Per-render constants. 112 bytes.
 // clang-format off
 #define SNELL_MEMBERS_GpuFrame(M)                                                                            \
     M(GpuFrame, vec4, camera_position) /* xyz, w: znear */                                                   \
@@ -143,9 +143,7 @@ SNELL_STRUCT(GpuLight)
     M(GpuFrame, uvec4, size)           /* x: width, y: height, z: light count, w: medium count */            \
     M(GpuFrame, uvec4, params)         /* x: seed, y: max specular depth, z: volume samples per eye */       \
                                        /* sample, w: triangle count */                                       \
-    M(GpuFrame, vec4, solver)          /* x: eps_len (1e-5·S of the largest boundary... per medium scale */  \
-                                       /* below), y: d_eff_min, z: κ_H, w: D_H */                            \
-    M(GpuFrame, vec4, scales)          /* x: scene scale S, y: 1 = cull by spot cones */                     \
+    M(GpuFrame, vec4, solver)          /* x: d_eff_min (SolverOptions), y: 1 = cull by spot cones */         \
                                        /* (SolverOptions::cull_spot), zw: unused */
 // clang-format on
 SNELL_STRUCT(GpuFrame)
@@ -185,6 +183,15 @@ SNELL_CONST(uint, SNELL_SURFACE_PANE, 2u)
 /// SNELL_COUNTER_ROOT_OVERFLOW). Under a sun the bumpy sphere's bumps focus the beam onto up to 12 roots per receiver
 /// (tests/parity/connect_parity_test.cpp); 8, the Vulkan list's size until issue 14, lost the roots past it.
 SNELL_CONST(uint, SNELL_MAX_CONNECTIONS, 16u)
+/// The heuristic oracle's tuned constants (method.md §5.2), one value for both solvers: the depth cap D_H (the spec's
+/// 4 tuned to 3: recall 100% on every test set, half the work) and κ_H (the spec's 0.5 tuned to 0.25 against the
+/// guaranteed oracle), the defaults of solver::SolverOptions and compiled into the GLSL solver (its stack is sized
+/// 3·D_H + 1, so Vulkan refuses other values: settings_problem); and the fold margin of the at-most-one-root
+/// verdict (a sub-triangle whose Jacobian keeps its sign by this margin holds at most one root). Macros, not
+/// SNELL_CONST: GLSL needs D_H in #if, and each side reads κ_H and the margin in its own precision.
+#define SNELL_HEURISTIC_DEPTH 3
+#define SNELL_HEURISTIC_KAPPA 0.25
+#define SNELL_FOLD_MARGIN 0.1
 /// The spot-cone cull's slack (radians, added to the outer cone's half-angle θ_outer; renderer/solver/cull.h
 /// cull_spot_cone and lib/solver/cull.glsl): a node or triangle is culled only when every root it can hold is this far
 /// outside the cone, where cos θ ≤ cos(θ_outer + 1e-3) lies ≥ 1e-3·sin θ_outer + 5e-7 below cos θ_outer — beyond the

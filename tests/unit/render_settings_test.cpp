@@ -47,6 +47,12 @@ TEST(RenderSettingsCheck, WhatOnlyTheCpuRunsIsRefusedOnVulkanWithItsReason) {
     rs = RenderSettings{};
     rs.volume_estimator = VolumeEstimator::automatic;
     vulkan_only_refuses(rs, "'auto' must be resolved");
+    rs = RenderSettings{};
+    rs.solver.heuristic_depth = SNELL_HEURISTIC_DEPTH + 1;  // the GLSL stack is sized for the compiled D_H
+    vulkan_only_refuses(rs, "compiled with D_H = 3");
+    rs = RenderSettings{};
+    rs.solver.heuristic_kappa = 0.5;
+    vulkan_only_refuses(rs, "kappa_H = 0.25");
 }
 
 TEST(RenderSettingsCheck, PathtraceWithoutASphereLightIsRefusedOnBothNamingTheFile) {

@@ -71,14 +71,8 @@ const float tol_small_vector = 1e-6;
 /// c_L below which a connection carries nothing: at grazing T → 0 and D → ∞ (§8.5, f32).
 const float tol_grazing = 1e-6;
 
-/// The heuristic oracle's depth cap D_H and constant κ_H (§5.2); the CPU defaults of solver::SolverOptions, with κ_H
-/// tuned there from the spec's 0.5 to 0.25 and D_H from 4 to 3. Fixed at compile time: the stack is sized 3·D_H + 1.
-#ifndef SNELL_HEURISTIC_DEPTH
-#define SNELL_HEURISTIC_DEPTH 3
-#endif
-#ifndef SNELL_HEURISTIC_KAPPA
-#define SNELL_HEURISTIC_KAPPA 0.25
-#endif
+// The heuristic oracle's D_H and κ_H and the fold margin: SNELL_HEURISTIC_DEPTH, SNELL_HEURISTIC_KAPPA and
+// SNELL_FOLD_MARGIN of shared/layouts.h, one value for both solvers (fixed at compile time here).
 
 /// Per-invocation solver counters, flushed to counters[] once per query by find_connections (one atomic each
 /// instead of one per event).

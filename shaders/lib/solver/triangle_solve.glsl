@@ -546,7 +546,7 @@ uint heuristic_verdict(SolverTriangle t, TriangleQuery q, SubTriangle s, float k
     float ratio = sqrt(omega_n) / max(alpha_h, 1e-30);
     if (ratio <= 0.25 * kappa) return k_verdict_accept;
     if (ratio <= kappa && jacobian_keeps_sign(t, q, s, 0.0)) return k_verdict_accept;
-    return jacobian_keeps_sign(t, q, s, 0.1) ? k_verdict_at_most_one : k_verdict_split;  // k_fold_margin of the C++ twin
+    return jacobian_keeps_sign(t, q, s, SNELL_FOLD_MARGIN) ? k_verdict_at_most_one : k_verdict_split;
 }
 
 /// True when the parent-barycentric point lies in the sub-triangle.
