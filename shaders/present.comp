@@ -4,6 +4,7 @@
 // nearest row already rendered, so that no frame shows a row that has not been.
 #version 460
 #extension GL_GOOGLE_include_directive : require
+#include "shared/layouts.h"
 
 layout(local_size_x = 16, local_size_y = 16) in;
 
@@ -13,11 +14,7 @@ layout(std430, binding = 2) writeonly buffer Pixels { uint pixels[]; };
 layout(std430, binding = 3) readonly buffer RowsA { uint rows_a[]; };  ///< per screen row: the row of A to show
 layout(std430, binding = 4) readonly buffer RowsB { uint rows_b[]; };  ///< the same for B
 
-layout(push_constant) uniform Push {
-    uvec4 size;     ///< x, y: image size; z: split column (pixels left of it show A, the rest B); w: tone mapper
-    vec4 params;    ///< x: exposure in stops; yz: light marker pixel position (negative: none); w: marker radius
-    uvec4 format;   ///< x: 1 = BGRA swapchain order, 0 = RGBA
-} push;
+layout(push_constant) uniform Push { GpuPresentPush push; };  // shared/layouts.h
 
 #include "lib/tonemap.glsl"
 

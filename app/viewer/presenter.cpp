@@ -11,7 +11,8 @@
 namespace snell::app {
 
 Presenter::Presenter(gpu::Context& ctx, VulkanWindow& vw)
-    : m_ctx(ctx), m_vw(vw), m_present(ctx, spirv::present.data, spirv::present.size, 5, 48) {}
+    : m_ctx(ctx), m_vw(vw), m_present(ctx, spirv::present.data, spirv::present.size, gpu_layout::SNELL_PRESENT_BINDINGS,
+                                      uint32_t(sizeof(gpu_layout::GpuPresentPush))) {}
 
 void Presenter::ensure_pixels() {
     size_t bytes = size_t(m_vw.extent().width) * m_vw.extent().height * 4;
@@ -42,10 +43,7 @@ void Presenter::prepare(const gpu::GpuRenderer& left, const gpu::GpuRenderer& ri
     VkExtent2D ext = m_vw.extent();
     m_present.bind({&left.mean_buffer(), &right.mean_buffer(), m_pixels.get(), m_rows_a.get(), m_rows_b.get()});
     uint32_t split = split_screen ? ext.width / 2 : ext.width;
-    m_push.size = glm::uvec4(ext.width, ext.height, split,
-                             uint32_t(s.mapper == ToneMapper::pbr_neutral ? 0
-                                      : s.mapper == ToneMapper::aces      ? 1
-                                                                          : 2));
+    m_push.size = glm::uvec4(ext.width, ext.height, split, uint32_t(s.mapper));  // SNELL_TONEMAP_*
     glm::dvec2 marker(-1.0);
     if (!s.scene.lights.empty()) {
         // A light at infinity is marked in its direction from the focal point (CameraControl::light_marker).

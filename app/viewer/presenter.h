@@ -7,6 +7,7 @@
 #include "app/viewer/vulkan_window.h"
 #include "gpu/gpu_renderer.h"
 #include "gpu/vk_resources.h"
+#include "shared/layouts.h"
 
 #include <glm/glm.hpp>
 #include <memory>
@@ -37,11 +38,7 @@ private:
     VulkanWindow& m_vw;
     gpu::ComputePipeline m_present;
     std::unique_ptr<gpu::Buffer> m_pixels, m_rows_a, m_rows_b;  // rows_*: per screen row, the accumulation row shown
-    struct {
-        glm::uvec4 size;
-        glm::vec4 params;
-        glm::uvec4 format;
-    } m_push{};
+    gpu_layout::GpuPresentPush m_push{};                        // shaders/present.comp's push constants
 };
 
 }  // namespace snell::app

@@ -4,6 +4,7 @@
 // member or struct is checked with no edit here; tests/parity/layout_probe_test.cpp checks the same on the device.
 #include "shared/layouts.h"
 
+#include "core/image.h"
 #include "scene/scene.h"
 
 #include <cstddef>
@@ -43,6 +44,11 @@ static_assert(gpu_layout::SNELL_LIGHT_POINT == uint32_t(LightType::point) &&
 
 // Push constants: Vulkan guarantees 128 bytes.
 static_assert(sizeof(GpuDispatch) <= 128, "GpuDispatch exceeds the guaranteed push-constant size");
+static_assert(sizeof(GpuPresentPush) <= 128, "GpuPresentPush exceeds the guaranteed push-constant size");
+static_assert(SNELL_TONEMAP_PBR_NEUTRAL == uint32_t(ToneMapper::pbr_neutral) &&
+                  SNELL_TONEMAP_ACES == uint32_t(ToneMapper::aces) &&
+                  SNELL_TONEMAP_LINEAR == uint32_t(ToneMapper::linear),
+              "the present pass's tone-mapper ids are snell::ToneMapper's values");
 
 #undef SNELL_MEMBER_IS_16_BYTES
 #undef SNELL_MEMBER_OFFSET

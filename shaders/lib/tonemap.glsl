@@ -2,9 +2,7 @@
 #ifndef SNELL_TONEMAP_GLSL
 #define SNELL_TONEMAP_GLSL
 
-const uint SNELL_TONEMAP_PBR_NEUTRAL = 0u;
-const uint SNELL_TONEMAP_ACES = 1u;
-const uint SNELL_TONEMAP_LINEAR = 2u;
+// The mapper ids SNELL_TONEMAP_* are shared/layouts.h's (snell::ToneMapper's values).
 
 vec3 tone_map(vec3 linear_rgb, uint mapper, float exposure_stops) {
     vec3 c = max(linear_rgb * exp2(exposure_stops), vec3(0.0));

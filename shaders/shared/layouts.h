@@ -23,9 +23,10 @@ SNELL_LAYOUT_BEGIN
 // clang-format off
 #define SNELL_SHARED_STRUCTS(X)                                                                         \
     X(GpuBvhNode, 0) X(GpuTriangle, 1) X(GpuTriangleNormals, 2) X(GpuPnNode, 3) X(GpuSolverTriangle, 4) \
-    X(GpuMedium, 5) X(GpuMaterial, 6) X(GpuLight, 7) X(GpuFrame, 8) X(GpuDispatch, 9)
+    X(GpuMedium, 5) X(GpuMaterial, 6) X(GpuLight, 7) X(GpuFrame, 8) X(GpuDispatch, 9)      \
+    X(GpuPresentPush, 10)
 // clang-format on
-SNELL_CONST(uint, SNELL_SHARED_STRUCT_COUNT, 10u)
+SNELL_CONST(uint, SNELL_SHARED_STRUCT_COUNT, 11u)
 
 /// Scene BVH node over every triangle (eye rays and visibility), depth-first. 48 bytes.
 // clang-format off
@@ -163,6 +164,23 @@ SNELL_STRUCT(GpuFrame)
                                   /* image */
 // clang-format on
 SNELL_STRUCT(GpuDispatch)
+
+/// The viewer's present pass (shaders/present.comp, app/viewer/presenter.cpp): push constants. 48 bytes.
+// clang-format off
+#define SNELL_MEMBERS_GpuPresentPush(M)                                                                      \
+    M(GpuPresentPush, uvec4, size)  /* x, y: image size; z: split column (pixels left of it show A, */       \
+                                    /* the rest B); w: tone mapper SNELL_TONEMAP_* */                        \
+    M(GpuPresentPush, vec4, params) /* x: exposure in stops; yz: light marker pixel position */              \
+                                    /* (negative: none); w: marker radius */                                 \
+    M(GpuPresentPush, uvec4, format) /* x: 1 = BGRA swapchain order, 0 = RGBA */
+// clang-format on
+SNELL_STRUCT(GpuPresentPush)
+/// The present pass's storage buffers, bindings 0..4: mean A, mean B, packed pixels, row map A, row map B.
+SNELL_CONST(uint, SNELL_PRESENT_BINDINGS, 5u)
+/// GpuPresentPush::size.w: the tone mapper, snell::ToneMapper's values (gpu_layouts.cpp checks).
+SNELL_CONST(uint, SNELL_TONEMAP_PBR_NEUTRAL, 0u)
+SNELL_CONST(uint, SNELL_TONEMAP_ACES, 1u)
+SNELL_CONST(uint, SNELL_TONEMAP_LINEAR, 2u)
 
 /// GpuDispatch::work.w, written by renderer/gpu/gpu_renderer.cpp and read by render.comp and lib/transport.glsl.
 SNELL_CONST(uint, SNELL_DISPATCH_RESET, 1u)        ///< bit 0: reset the pixel's accumulator
