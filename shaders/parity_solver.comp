@@ -29,10 +29,12 @@ const uint k_sampler = 0u;  // rng_make's default here; the sampler parity cases
 #include "lib/rng.glsl"
 #include "lib/phase.glsl"
 #include "lib/solver/connect.glsl"
+#include "lib/tonemap.glsl"
 
 // Modes (the test's enum Mode).
 const uint k_mode_cull = 0u, k_mode_flat = 1u, k_mode_residual = 2u, k_mode_gauss_newton = 3u;
 const uint k_mode_solve_triangle = 4u, k_mode_effective_distance = 5u, k_mode_optics = 6u, k_mode_rng = 7u;
+const uint k_mode_sampling = 9u;
 const uint k_mode_connect = 8u;
 /// With this bit in the mode, a probe loop runs after the case until lavapipe's limit ends it, and the last result
 /// slot receives (g_loop, the limit consumed before the probe): the test of solver_types.glsl's accounting.
@@ -150,6 +152,19 @@ void run_rng() {
     out_u(2u, uvec4(rng_next_u32(r), 0u, 0u, 0u));
 }
 
+// Slot 0: a unit normal n; slot 1: (cos_max, u0, u1); slot 2: (linear rgb, exposure), slot 3.x: the tone mapper.
+// Out 0, 1: orthonormal_basis(n); out 2: sample_uniform_cap(n, ...); out 3: tone_map.
+void run_sampling() {
+    vec3 n = in_f(0u).xyz, t, b;
+    orthonormal_basis(n, t, b);
+    out_f(0u, vec4(t, 0.0));
+    out_f(1u, vec4(b, 0.0));
+    vec4 c = in_f(1u);
+    out_f(2u, vec4(sample_uniform_cap(n, c.x, c.y, c.z), 0.0));
+    vec4 m = in_f(2u);
+    out_f(3u, vec4(tone_map(m.xyz, in_u(3u).x, m.w), 0.0));
+}
+
 void run_connect() {
     vec4 a = in_f(0u), b = in_f(1u);
     uint n = find_connections(floatBitsToUint(a.w), a.xyz, b.xyz, b.w, case_at_infinity());
@@ -179,6 +194,7 @@ void main() {
     else if (mode == k_mode_optics) run_optics();
     else if (mode == k_mode_rng) run_rng();
     else if (mode == k_mode_connect) run_connect();
+    else if (mode == k_mode_sampling) run_sampling();
     atomicMax(counters[SNELL_COUNTER_MAX_LOOP], g_loop);
     if ((push.mode_count_stride.x & k_probe_flag) != 0u) {
         uint probe = 0u;

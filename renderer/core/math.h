@@ -20,7 +20,9 @@ template <typename V> inline V safe_normalize(const V& v, const V& fallback) {
 /// Right-handed orthonormal basis (t, b) around the unit vector n (Duff et al. 2017, "Building an
 /// Orthonormal Basis, Revisited"); continuous except on a measure-zero set and valid at n = ±z.
 template <typename T> inline void orthonormal_basis(const glm::vec<3, T>& n, glm::vec<3, T>& t, glm::vec<3, T>& b) {
-    T sign = std::copysign(T(1), n.z);
+    // n.z = −0 counts as positive, as in the GLSL twin (sampling.glsl): std::copysign gave −1 there, so the two
+    // backends built different frames (and different samples) for such a normal (tests/parity: SamplingParity).
+    T sign = n.z >= T(0) ? T(1) : T(-1);
     T a = T(-1) / (sign + n.z);
     T bb = n.x * n.y * a;
     t = glm::vec<3, T>(T(1) + sign * n.x * n.x * a, sign * bb, -sign * n.x);

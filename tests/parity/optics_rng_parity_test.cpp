@@ -2,9 +2,12 @@
 // dielectric, a thin pane's split) and phase (Henyey–Greenstein) against core/optics.h and core/phase.h in f64 on the
 // same f32 inputs, and the rng (PCG4D, the unit float, the Sobol stream) bit for bit against core/rng.h. The solver
 // twins are in solver_parity_test.cpp; each tolerance is argued as there.
+#include "core/image.h"
+#include "core/math.h"
 #include "core/optics.h"
 #include "core/phase.h"
 #include "core/rng.h"
+#include "core/sampling.h"
 #include "gpu/solver_data.h"
 #include "tests/parity/parity_harness.h"
 #include "tests/support/solver_fixtures.h"
@@ -154,6 +157,71 @@ TEST(SolverParity, SobolStreamIsBitExact) {
         mismatches += res.u(i, 2).x != cpu.next_u32();
     }
     EXPECT_EQ(mismatches, 0);
+}
+
+TEST(SamplingParity, FramesCapSamplesAndToneMappersMatch) {
+    // Sampling's and tone mapping's leaf twins (shaders/lib/sampling.glsl, tonemap.glsl) against core/math.h,
+    // core/sampling.h and core/image.cpp, over random inputs and the corners: normals along ±z with z = ±0 (where
+    // orthonormal_basis once chose opposite frames on the two sides), caps from a point to the hemisphere, colours
+    // from black to far above white under every mapper and exposure.
+    SNELL_PARITY_REQUIRE_VULKAN();
+    Rng rng(1010, 0, 0);
+    ParityCases cases;
+    std::vector<glm::vec3> normals = {{1, 0, 0.0f}, {1, 0, -0.0f},   {0, 1, -0.0f},   {0, 0, 1},
+                                      {0, 0, -1},   {0.6f, 0, 0.8f}, {0.6f, 0, -0.8f}};
+    for (int i = 0; i < 4000; ++i) {
+        const double z = uniform(rng, -1, 1), phi = uniform(rng, 0, 6.283185307179586);
+        const double r = std::sqrt(std::max(0.0, 1 - z * z));
+        normals.push_back(glm::normalize(glm::vec3(float(r * std::cos(phi)), float(r * std::sin(phi)), float(z))));
+    }
+    struct Input {
+        glm::vec3 n;
+        float cos_max, u0, u1;
+        glm::vec3 rgb;
+        float exposure;
+        ToneMapper mapper;
+    };
+    std::vector<Input> in;
+    const ToneMapper mappers[] = {ToneMapper::pbr_neutral, ToneMapper::aces, ToneMapper::linear};
+    for (size_t i = 0; i < normals.size(); ++i) {
+        Input x{normals[i],
+                float(round_f32(uniform(rng, -0.99, 0.9999))),
+                float(round_f32(uniform(rng, 0, 1))),
+                float(round_f32(uniform(rng, 0, 1))),
+                glm::vec3(float(round_f32(uniform(rng, 0, 4))), float(round_f32(uniform(rng, 0, 0.5))),
+                          float(round_f32(uniform(rng, 0, 20)))),
+                float(round_f32(uniform(rng, -4, 4))),
+                mappers[i % 3]};
+        size_t c = cases.add();
+        cases.f(c, 0, glm::vec4(x.n, 0.0f));
+        cases.f(c, 1, glm::vec4(x.cos_max, x.u0, x.u1, 0.0f));
+        cases.f(c, 2, glm::vec4(x.rgb, x.exposure));
+        cases.u(c, 3, glm::uvec4(uint32_t(x.mapper), 0u, 0u, 0u));
+        in.push_back(x);
+    }
+    test::ParityResults res =
+        runner_with({gpu::to_gpu_triangle(test::plane_triangle(false))}).run(ParityMode::sampling, cases, 8);
+    double e_frame = 0, e_cap = 0, e_tone = 0;
+    for (size_t i = 0; i < in.size(); ++i) {
+        const glm::dvec3 n(in[i].n);
+        glm::dvec3 t, b;
+        orthonormal_basis(n, t, b);
+        e_frame = std::max({e_frame, double(glm::length(glm::dvec3(res.f(i, 0)) - t)),
+                            double(glm::length(glm::dvec3(res.f(i, 1)) - b))});
+        const glm::dvec3 cap = sample_uniform_cap(n, double(in[i].cos_max), double(in[i].u0), double(in[i].u1));
+        e_cap = std::max(e_cap, double(glm::length(glm::dvec3(res.f(i, 2)) - cap)));
+        const glm::vec3 tone = tone_map(in[i].rgb, in[i].mapper, in[i].exposure);
+        e_tone = std::max(e_tone, double(glm::length(glm::vec3(res.f(i, 3)) - tone)));
+    }
+    std::printf("  %zu cases: worst |Δ frame| %.2e, |Δ cap direction| %.2e, |Δ tone-mapped rgb| %.2e\n", in.size(),
+                e_frame, e_cap, e_tone);
+    // A frame from a unit normal: sums and products of O(1) terms, a few ulps (a sign chosen differently would be
+    // an error of ~2). The cap's direction adds cos/sin of 2π·u1 in f32 (~1e-7 each) and sqrt(1 − z²), whose slope
+    // near the pole turns a few ulps of z into ~1e-4 of r: 1e-3 bounds it with room. Tone mapping: rational
+    // functions of values up to 2^4·20, clamped to [0, 1]: a few ulps of 1.
+    EXPECT_LT(e_frame, 1e-5);
+    EXPECT_LT(e_cap, 1e-3);
+    EXPECT_LT(e_tone, 1e-5);
 }
 
 }  // namespace snell

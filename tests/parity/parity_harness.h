@@ -43,6 +43,7 @@ enum class ParityMode : uint32_t {
     optics = 6,
     rng = 7,
     connect = 8,
+    sampling = 9,  ///< orthonormal_basis, sample_uniform_cap, tone_map
 };
 
 /// Cases of 8 uvec4 each (floats stored as bits), the input layout of parity_solver.comp.
