@@ -37,6 +37,11 @@ SNELL_SHARED_STRUCTS(SNELL_CHECK_STD430)
 static_assert(0 SNELL_SHARED_STRUCTS(SNELL_COUNT_STRUCT) == SNELL_SHARED_STRUCT_COUNT, "SNELL_SHARED_STRUCT_COUNT");
 
 static_assert(gpu_layout::SNELL_MAX_PANE_CROSSINGS == k_max_pane_crossings, "one pane-crossing cap for both renderers");
+static_assert(SNELL_SURFACE_OPAQUE == uint32_t(SurfaceKind::opaque) &&
+                  SNELL_SURFACE_BOUNDARY == uint32_t(SurfaceKind::boundary) &&
+                  SNELL_SURFACE_PANE == uint32_t(SurfaceKind::pane),
+              "the GPU's surface kinds are snell::SurfaceKind's values");
+static_assert(SNELL_NO_MEDIUM == k_no_medium, "one 'outside every medium' sentinel for both sides");
 static_assert(gpu_layout::SNELL_LIGHT_POINT == uint32_t(LightType::point) &&
                   gpu_layout::SNELL_LIGHT_DIRECTIONAL == uint32_t(LightType::directional) &&
                   gpu_layout::SNELL_LIGHT_SPOT == uint32_t(LightType::spot),

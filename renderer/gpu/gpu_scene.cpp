@@ -49,18 +49,14 @@ GpuSceneData build_gpu_scene(const Scene& scene, const std::vector<solver::Bound
     for (uint32_t t : bvh.triangles) {
         const glm::uvec3& idx = scene.triangles[t];
         glm::vec3 p0 = scene.positions[idx.x], p1 = scene.positions[idx.y], p2 = scene.positions[idx.z];
-        const uint32_t surface = scene.is_boundary(t) ? SNELL_SURFACE_BOUNDARY
-                                 : scene.is_pane(t)   ? SNELL_SURFACE_PANE
-                                                      : SNELL_SURFACE_OPAQUE;
+        const uint32_t surface = uint32_t(scene.materials[scene.triangle_material[t]].kind);  // SNELL_SURFACE_*
         d.triangles.push_back({glm::vec4(p0, 0.0f), glm::vec4(p1 - p0, 0.0f), glm::vec4(p2 - p0, 0.0f),
                                glm::uvec4(scene.triangle_material[t], scene.triangle_medium[t], surface, t)});
         d.normals.push_back({glm::vec4(scene.normals[idx.x], 0.0f), glm::vec4(scene.normals[idx.y], 0.0f),
                              glm::vec4(scene.normals[idx.z], 0.0f)});
     }
     for (const Material& m : scene.materials) {
-        const uint32_t surface = m.kind == SurfaceKind::boundary ? SNELL_SURFACE_BOUNDARY
-                                 : m.kind == SurfaceKind::pane   ? SNELL_SURFACE_PANE
-                                                                 : SNELL_SURFACE_OPAQUE;
+        const uint32_t surface = uint32_t(m.kind);  // SNELL_SURFACE_* (gpu_layouts.cpp)
         d.materials.push_back(
             {glm::vec4(m.albedo, float(surface)), glm::vec4(float(m.transmission), float(m.ior), 0.0f, 0.0f)});
     }

@@ -30,7 +30,8 @@ struct Medium {
 
 /// What a triangle is: a medium boundary (a dielectric interface), an opaque Lambertian surface, or a thin pane
 /// (KHR_materials_transmission without a volume: thin-walled glass, a window pane).
-enum class SurfaceKind : uint32_t { boundary = 0, opaque = 1, pane = 2 };
+/// The values are the GPU's SNELL_SURFACE_* (shaders/shared/layouts.h; renderer/gpu/gpu_layouts.cpp checks).
+enum class SurfaceKind : uint32_t { opaque = 0, boundary = 1, pane = 2 };
 
 /// The most panes one visibility ray passes (thin_pane.h); a ray that meets more is blocked. Also the GPU's
 /// SNELL_MAX_PANE_CROSSINGS (shaders/shared/layouts.h, checked equal in renderer/gpu/gpu_layouts.cpp).
