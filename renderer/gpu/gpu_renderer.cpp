@@ -138,9 +138,22 @@ struct GpuRenderer::Impl {
         const size_t words = f64 ? spirv::render_f64.size : spirv::render.size;
         pipeline = std::make_unique<ComputePipeline>(*ctx, code, words, SNELL_BINDING_COUNT,
                                                      uint32_t(sizeof(GpuDispatch)), spec);
-        pipeline->bind({&frame, &bvh, &tris, &normals, &materials, &media, &lights, &pn, &solver_tris, &mean, &m2,
-                        &partial, &counters});
+        bind_buffers();
         warm_up();
+    }
+
+    /// Every buffer at its SNELL_BINDING_* (shared/layouts.h), whatever order they are listed in here.
+    void bind_buffers() {
+        std::vector<const Buffer*> at(SNELL_BINDING_COUNT, nullptr);
+        at[SNELL_BINDING_FRAME] = &frame, at[SNELL_BINDING_BVH] = &bvh, at[SNELL_BINDING_TRIANGLES] = &tris;
+        at[SNELL_BINDING_NORMALS] = &normals, at[SNELL_BINDING_MATERIALS] = &materials,
+        at[SNELL_BINDING_MEDIA] = &media;
+        at[SNELL_BINDING_LIGHTS] = &lights, at[SNELL_BINDING_PN_NODES] = &pn;
+        at[SNELL_BINDING_SOLVER_TRIANGLES] = &solver_tris, at[SNELL_BINDING_ACCUM_MEAN] = &mean;
+        at[SNELL_BINDING_ACCUM_M2] = &m2, at[SNELL_BINDING_PARTIAL] = &partial, at[SNELL_BINDING_COUNTERS] = &counters;
+        for (uint32_t b = 0; b < SNELL_BINDING_COUNT; ++b)
+            if (!at[b]) throw Error("internal: render pipeline binding " + std::to_string(b) + " has no buffer");
+        pipeline->bind(at);
     }
 
     /// The pass order's row stride (layouts.h, GpuDispatch::strata.w): the integer nearest H/φ that is coprime to H,
@@ -310,8 +323,7 @@ void GpuRenderer::resize(int width, int height) {
     m.settings.height = std::max(1, height);
     vkDeviceWaitIdle(m.ctx->device());
     m.allocate_images();
-    m.pipeline->bind({&m.frame, &m.bvh, &m.tris, &m.normals, &m.materials, &m.media, &m.lights, &m.pn, &m.solver_tris,
-                      &m.mean, &m.m2, &m.partial, &m.counters});
+    m.bind_buffers();
     m.upload_frame();
     reset();
 }
