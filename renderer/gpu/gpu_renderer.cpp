@@ -53,12 +53,13 @@ struct GpuRenderer::Impl {
         f.camera_position = glm::vec4(glm::vec3(c.position), float(c.znear));
         f.camera_forward = glm::vec4(glm::vec3(c.forward), float(std::tan(0.5 * c.yfov)));
         f.camera_right = glm::vec4(glm::vec3(right), float(double(settings.width) / settings.height));
-        f.camera_up = glm::vec4(glm::vec3(c.up), float(eps));
+        f.camera_up = glm::vec4(glm::vec3(c.up), 0.0f);
         f.size = glm::uvec4(uint32_t(settings.width), uint32_t(settings.height), uint32_t(scene->lights.size()),
                             uint32_t(scene->media.size()));
         f.params = glm::uvec4(settings.seed, settings.max_specular_depth, strata_per_sample(),
                               uint32_t(scene->triangles.size()));
-        f.solver = glm::vec4(float(settings.solver.d_eff_min), settings.solver.cull_spot ? 1.0f : 0.0f, 0, 0);
+        f.options =
+            glm::vec4(float(settings.solver.d_eff_min), settings.solver.cull_spot ? 1.0f : 0.0f, float(eps), 0.0f);
         frame.upload(&f, sizeof f);
     }
 

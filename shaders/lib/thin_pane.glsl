@@ -24,7 +24,7 @@ float pane_pass(uint tri, vec3 dir, float u, float v) {
 /// ε past it (its neighbouring triangle at a shared edge is not crossed twice).
 float ray_visibility(vec3 o, vec3 d, float t_min, float t_max) {
     if (!k_thin_panes) return bvh_trace(o, d, t_min, t_max, true).hit ? 0.0 : 1.0;
-    float eps = frame.camera_up.w;
+    float eps = frame.options.z;
     float passed = 1.0;
     for (uint crossing = 0u; crossing <= SNELL_MAX_PANE_CROSSINGS; ++crossing) {
         if (!loop_budget_left()) return 0.0;

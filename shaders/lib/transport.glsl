@@ -118,10 +118,10 @@ vec3 connection_radiance(uint medium, Receiver r, LightPoint lp, Connection c) {
     vec3 f = receiver_response(r, c.w_v);
     if (f.x == 0.0 && f.y == 0.0 && f.z == 0.0) return vec3(0.0);
     if (k_inner_visibility && (m.range.w & SNELL_MEDIUM_INNER_VISIBILITY) != 0u &&
-        !segment_clear(r.position, c.p, frame.camera_up.w))
+        !segment_clear(r.position, c.p, frame.options.z))
         return vec3(0.0);
     // The panes' t·(1 − F) on P→L.
-    float outer = visibility_towards(c.p + frame.camera_up.w * c.n_g, lp.y, lp.at_infinity, frame.camera_up.w);
+    float outer = visibility_towards(c.p + frame.options.z * c.n_g, lp.y, lp.at_infinity, frame.options.z);
     if (outer == 0.0) return vec3(0.0);
     g_visible++;
     vec3 irradiance = outer * c.transmittance * eta * eta * intensity_towards(lp, c.p) / c.D;
@@ -141,8 +141,8 @@ vec3 receive_walter(uint medium, Receiver r, inout Rng rng) {
         g_receivers++;
         // A spot's cone culls what it cannot reach: the roots left out have falloff 0, so the sum is the same
         // (integrate_segment cannot: its roots are followed along the segment, on into the cone).
-        SpotCone cone = SpotCone(lp.spot && frame.solver.y > 0.5, lp.spot_axis, lp.spot_limit.x, lp.spot_limit.y);
-        uint n = find_connections(medium, r.position, lp.y, frame.solver.x, lp.at_infinity, cone);
+        SpotCone cone = SpotCone(lp.spot && frame.options.y > 0.5, lp.spot_axis, lp.spot_limit.x, lp.spot_limit.y);
+        uint n = find_connections(medium, r.position, lp.y, frame.options.x, lp.at_infinity, cone);
         for (uint k = 0u; k < n; ++k) {
             loop_count(1u);
             sum += connection_radiance(medium, r, lp, g_connections[k]);
@@ -155,7 +155,7 @@ vec3 receive_naive(uint medium, Receiver r, inout Rng rng) {
     GpuMedium m = media[medium];
     float eta = m.sigma_a_eta.w;
     vec3 sigma_t = m.sigma_s_g.xyz + m.sigma_a_eta.xyz;
-    float eps = frame.camera_up.w;
+    float eps = frame.options.z;
     vec3 sum = vec3(0.0);
     for (uint li = 0u; li < frame.size.z; ++li) {
         loop_count(1u);
@@ -205,7 +205,7 @@ vec3 receive_pathtrace(uint medium, Receiver r, inout Rng rng) {
         back = -hg_sample(r.towards_camera, r.g, u0, u1);
         weight = vec3(1.0);
     }
-    float eps = frame.camera_up.w;
+    float eps = frame.options.z;
     Hit h = bvh_trace(r.position, back, eps, 1e30, false);
     if (!h.hit || scene_tris[h.tri].info.z != SNELL_SURFACE_BOUNDARY || scene_tris[h.tri].info.y != medium) return vec3(0.0);
     vec3 p = r.position + h.t * back;
@@ -290,7 +290,7 @@ float stratum_distance(DistancePdf pdf, uint segment, uint k, uint K, uint pixel
     uint key = pcg4d(uvec4(segment, k, frame.params.x, 0x5e11u)).x;
     rng = rng_make(pixel, sample_index, key);
     float xi = (float(k) + rng_next(rng)) / float(K);
-    float eps = frame.camera_up.w;
+    float eps = frame.options.z;
     return clamp(distance_sample(pdf, xi), eps, max(eps, pdf.s_out - eps));
 }
 
@@ -325,7 +325,7 @@ vec3 integrate_segment(uint medium, vec3 origin, vec3 d, float s_out, uint pixel
     vec3 sigma_t = sigma_s + m.sigma_a_eta.xyz;
     DistancePdf pdf = make_distance_pdf(s_out, (sigma_t.x + sigma_t.y + sigma_t.z) / 3.0);
     uint K = max(1u, frame.params.z);
-    float eps = frame.camera_up.w;
+    float eps = frame.options.z;
     TraceLine line;
     line.origin = origin, line.dir = d;
     line.t_lo = eps, line.t_hi = max(eps, s_out - eps);  // receivers ε_len inside (§10)
@@ -334,7 +334,7 @@ vec3 integrate_segment(uint medium, vec3 origin, vec3 d, float s_out, uint pixel
     line.eta = m.sigma_a_eta.w;
     line.eps_len = m.scale.y;
     line.index_matched = k_index_matched && (m.range.w & SNELL_MEDIUM_INDEX_MATCHED) != 0u;
-    line.d_eff_min = frame.solver.x;
+    line.d_eff_min = frame.options.x;
     g_piece_medium = medium, g_piece_origin = origin, g_piece_dir = d;
     vec3 sum = vec3(0.0);
     uint first = dispatch.strata.x, last = min(K, dispatch.strata.x + dispatch.strata.y);
@@ -352,7 +352,7 @@ vec3 integrate_segment(uint medium, vec3 origin, vec3 d, float s_out, uint pixel
             line.l_at_infinity = lp.at_infinity;
             g_piece_light = lp;
             g_receivers++;
-            uint n = find_connections(medium, line_at(line, s), lp.y, frame.solver.x, lp.at_infinity);
+            uint n = find_connections(medium, line_at(line, s), lp.y, frame.options.x, lp.at_infinity);
             for (uint r = 0u; r < n; ++r) {
                 if (!solver_loop_tick(k_loop_sites_integrate_root)) break;
                 if (!root_in_dispatch(segment, r)) continue;
@@ -419,7 +419,7 @@ vec3 medium_segment(uint medium, vec3 origin, vec3 d, float s_out, uint pixel, u
     uint K = max(1u, frame.params.z);
     bool uniform_s = sbar * s_out < 1e-4;
     float norm = uniform_s ? 0.0 : 1.0 - exp(-sbar * s_out);
-    float eps = frame.camera_up.w;
+    float eps = frame.options.z;
     vec3 sum = vec3(0.0);
     uint first = dispatch.strata.x, last = min(K, dispatch.strata.x + dispatch.strata.y);
     for (uint k = first; k < last; ++k) {
@@ -454,7 +454,7 @@ vec3 medium_segment(uint medium, vec3 origin, vec3 d, float s_out, uint pixel, u
 
 vec3 direct_outside(vec3 x, vec3 n, vec3 albedo, inout Rng rng) {
     vec3 sum = vec3(0.0);
-    float eps = frame.camera_up.w;
+    float eps = frame.options.z;
     for (uint li = 0u; li < frame.size.z; ++li) {
         loop_count(1u);
         GpuLight l = lights[li];
@@ -528,7 +528,7 @@ vec3 trace_eye_sample(uint pixel, uint sample_index) {
     st.depth = 0u;
     st.t_near = frame.camera_position.w;
     vec3 radiance = vec3(0.0);
-    float eps = frame.camera_up.w;
+    float eps = frame.options.z;
     bool first_chunk = first_chunk_of_sample();
     uint max_depth = frame.params.y;
     uint segment = 0u;

@@ -140,12 +140,13 @@ SNELL_STRUCT(GpuLight)
     M(GpuFrame, vec4, camera_position) /* xyz, w: znear */                                                   \
     M(GpuFrame, vec4, camera_forward)  /* xyz, w: tan(yfov/2) */                                             \
     M(GpuFrame, vec4, camera_right)    /* xyz, w: image aspect W/H */                                        \
-    M(GpuFrame, vec4, camera_up)       /* xyz, w: ray epsilon (scene units) */                               \
+    M(GpuFrame, vec4, camera_up)       /* xyz, w: unused */                                                  \
     M(GpuFrame, uvec4, size)           /* x: width, y: height, z: light count, w: medium count */            \
     M(GpuFrame, uvec4, params)         /* x: seed, y: max specular depth, z: volume samples per eye */       \
                                        /* sample, w: triangle count */                                       \
-    M(GpuFrame, vec4, solver)          /* x: d_eff_min (SolverOptions), y: 1 = cull by spot cones */         \
-                                       /* (SolverOptions::cull_spot), zw: unused */
+    M(GpuFrame, vec4, options)         /* x: d_eff_min (SolverOptions), y: 1 = cull by spot cones */         \
+                                       /* (SolverOptions::cull_spot), z: ray epsilon (scene units: 1e-5 */   \
+                                       /* of the scene size, the CPU's), w: unused */
 // clang-format on
 SNELL_STRUCT(GpuFrame)
 
