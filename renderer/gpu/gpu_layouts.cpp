@@ -6,6 +6,7 @@
 
 #include "core/image.h"
 #include "scene/scene.h"
+#include "settings/render_settings.h"
 
 #include <cstddef>
 #include <initializer_list>
@@ -42,6 +43,14 @@ static_assert(SNELL_SURFACE_OPAQUE == uint32_t(SurfaceKind::opaque) &&
                   SNELL_SURFACE_PANE == uint32_t(SurfaceKind::pane),
               "the GPU's surface kinds are snell::SurfaceKind's values");
 static_assert(SNELL_NO_MEDIUM == k_no_medium, "one 'outside every medium' sentinel for both sides");
+static_assert(SNELL_METHOD_WALTER == uint32_t(Method::walter) && SNELL_METHOD_NAIVE == uint32_t(Method::naive) &&
+                  SNELL_METHOD_PATHTRACE == uint32_t(Method::pathtrace),
+              "the pipeline's method ids are snell::Method's values (SNELL_SPEC_METHOD)");
+static_assert(SNELL_VOLUME_SAMPLE == uint32_t(VolumeEstimator::sample) &&
+                  SNELL_VOLUME_INTEGRATE == uint32_t(VolumeEstimator::integrate),
+              "the pipeline's volume-estimator ids are snell::VolumeEstimator's values");
+static_assert(uint32_t(Sampler::independent) == 0 && uint32_t(Sampler::sobol) == 1,
+              "SNELL_SPEC_SAMPLER: rng.glsl's sampler_kind 1 is Sobol");
 static_assert(gpu_layout::SNELL_LIGHT_POINT == uint32_t(LightType::point) &&
                   gpu_layout::SNELL_LIGHT_DIRECTIONAL == uint32_t(LightType::directional) &&
                   gpu_layout::SNELL_LIGHT_SPOT == uint32_t(LightType::spot),

@@ -123,7 +123,7 @@ struct GpuRenderer::Impl {
         spec.push_back({SNELL_SPEC_METHOD, uint32_t(settings.method)});
         spec.push_back({SNELL_SPEC_SAMPLER, uint32_t(settings.sampler)});
         spec.push_back({SNELL_SPEC_SPLIT_DEPTH, settings.split_depth});
-        spec.push_back({SNELL_SPEC_VOLUME_ESTIMATOR, integrating() ? 1u : 0u});
+        spec.push_back({SNELL_SPEC_VOLUME_ESTIMATOR, integrating() ? SNELL_VOLUME_INTEGRATE : SNELL_VOLUME_SAMPLE});
         spec.push_back({SNELL_SPEC_INNER_VISIBILITY, a.needs_inner_visibility ? 1u : 0u});
         spec.push_back({SNELL_SPEC_SPHERE_LIGHTS, sphere ? 1u : 0u});
         // A pane's diffuse base is lit like an opaque surface outside media.

@@ -237,8 +237,8 @@ vec3 receive_pathtrace(uint medium, Receiver r, inout Rng rng) {
 }
 
 vec3 receive(uint medium, Receiver r, inout Rng rng) {
-    if (k_method == 1u) return receive_naive(medium, r, rng);
-    if (k_method == 2u) return receive_pathtrace(medium, r, rng);
+    if (k_method == SNELL_METHOD_NAIVE) return receive_naive(medium, r, rng);
+    if (k_method == SNELL_METHOD_PATHTRACE) return receive_pathtrace(medium, r, rng);
     return receive_walter(medium, r, rng);
 }
 
@@ -409,7 +409,7 @@ vec3 integrate_segment(uint medium, vec3 origin, vec3 d, float s_out, uint pixel
 /// distance samples of the mean σ_t, uniform when optically thin), each with its own RNG stream keyed on the
 /// segment and stratum so chunks of one eye sample split the work without changing it.
 vec3 medium_segment(uint medium, vec3 origin, vec3 d, float s_out, uint pixel, uint sample_index, uint segment) {
-    if (k_method == 0u && k_volume_estimator == 1u)
+    if (k_method == SNELL_METHOD_WALTER && k_volume_estimator == SNELL_VOLUME_INTEGRATE)
         return integrate_segment(medium, origin, d, s_out, pixel, sample_index, segment);
     GpuMedium m = media[medium];
     vec3 sigma_s = m.sigma_s_g.xyz;

@@ -267,7 +267,7 @@ SNELL_CONST(uint, SNELL_BINDING_COUNTERS, 12u)
 SNELL_CONST(uint, SNELL_BINDING_COUNT, 13u)
 
 /// Specialization constant ids: features absent from the scene are compiled out of the pipeline.
-SNELL_CONST(uint, SNELL_SPEC_METHOD, 0u)            ///< 0 walter, 1 naive, 2 pathtrace
+SNELL_CONST(uint, SNELL_SPEC_METHOD, 0u)            ///< SNELL_METHOD_* below
 SNELL_CONST(uint, SNELL_SPEC_SHADING, 1u)           ///< shading-normal boundary triangles (2-D solver)
 SNELL_CONST(uint, SNELL_SPEC_FLAT, 2u)              ///< flat boundary triangles (1-D solver)
 SNELL_CONST(uint, SNELL_SPEC_INNER_VISIBILITY, 3u)  ///< V→P visibility (non-convex boundary or occluders)
@@ -278,10 +278,17 @@ SNELL_CONST(uint, SNELL_SPEC_INDEX_MATCHED, 7u)
 SNELL_CONST(uint, SNELL_SPEC_SAMPLER, 8u)             ///< 0 independent, 1 sobol (core/rng.h Sampler)
 SNELL_CONST(uint, SNELL_SPEC_SPLIT_DEPTH, 9u)         ///< boundary events that follow both Fresnel branches
 SNELL_CONST(uint, SNELL_MAX_SPLIT_DEPTH, 3u)          ///< the Vulkan eye chain's pending-branch stack holds 3
-SNELL_CONST(uint, SNELL_SPEC_VOLUME_ESTIMATOR, 10u)   ///< walter inside media: 0 sample (round 1), 1 integrate
+SNELL_CONST(uint, SNELL_SPEC_VOLUME_ESTIMATOR, 10u)   ///< walter inside media: SNELL_VOLUME_* below
 SNELL_CONST(uint, SNELL_SPEC_THIN_PANES, 11u)         ///< thin panes: pane events and visibility walks through panes
 SNELL_CONST(uint, SNELL_SPEC_GROUP_LOOP_BUDGET, 12u)  ///< the loop budget is the SIMD group's (lavapipe)
 SNELL_CONST(uint, SNELL_SPEC_LOOP_AUDIT, 13u)         ///< measure the driver's loop count against the group's (tests)
+/// SNELL_SPEC_METHOD's and SNELL_SPEC_VOLUME_ESTIMATOR's values: snell::Method's and snell::VolumeEstimator's
+/// (renderer/gpu/gpu_layouts.cpp checks; `auto` is resolved before a pipeline is made).
+SNELL_CONST(uint, SNELL_METHOD_WALTER, 0u)
+SNELL_CONST(uint, SNELL_METHOD_NAIVE, 1u)
+SNELL_CONST(uint, SNELL_METHOD_PATHTRACE, 2u)
+SNELL_CONST(uint, SNELL_VOLUME_SAMPLE, 0u)
+SNELL_CONST(uint, SNELL_VOLUME_INTEGRATE, 1u)
 
 /// Root following along an eye segment (renderer/solver/root_curve.h TraceOptions, shaders/lib/solver/
 /// root_curve.glsl): the step control both back ends use. Lengths are fractions of the segment's length.
