@@ -11,10 +11,11 @@
 namespace snell {
 
 TEST(RendererInterface, BothBackendsRenderTheSameSamplesThroughIt) {
-    const Scene scene = load_scene(std::string(SNELL_SOURCE_DIR) + "/assets/sphere_1280.glb");
+    // The cuboctahedron with the struct's defaults but `auto`: the pipeline GpuVsCpu/cuboctahedron compiles too (a
+    // new pipeline variant costs lavapipe ~60–90 s cold: sphere_1280's integrate one took this test to 94 s in CI).
+    const Scene scene = load_scene(std::string(SNELL_SOURCE_DIR) + "/assets/cuboctahedron.glb");
     RenderSettings rs;
     rs.width = rs.height = 16, rs.spp = 4, rs.seed = 3;
-    rs.sampler = Sampler::sobol;
     rs.volume_estimator = VolumeEstimator::automatic;
     auto cpu = make_renderer(Backend::cpu, scene, rs);
     std::unique_ptr<Renderer> gpu;
@@ -23,9 +24,10 @@ TEST(RendererInterface, BothBackendsRenderTheSameSamplesThroughIt) {
     } catch (const Error& e) {
         SNELL_VULKAN_UNAVAILABLE(e.what());
     }
-    // `auto` resolved once per backend, by the same pilot: sphere_1280's pieces end at folds, so both integrate.
-    EXPECT_EQ(cpu->settings().volume_estimator, VolumeEstimator::integrate);
-    EXPECT_EQ(gpu->settings().volume_estimator, VolumeEstimator::integrate);
+    // `auto` resolved once per backend, by the same pilot: the flat-faceted cuboctahedron's pieces end at edges
+    // only, so both sample (volume_choice_test.cpp checks the fold scenes' choice).
+    EXPECT_EQ(cpu->settings().volume_estimator, VolumeEstimator::sample);
+    EXPECT_EQ(gpu->settings().volume_estimator, VolumeEstimator::sample);
     EXPECT_TRUE(gpu->settings().volume_choice.automatic);
     EXPECT_NE(cpu->device_name().find("cpu"), std::string::npos);
     EXPECT_FALSE(gpu->device_name().empty());
