@@ -1,4 +1,4 @@
-// Names of the render methods, and merging of render counters.
+// Names of the render methods, estimators and backends, merging of render counters, and the one settings check.
 #include "settings/render_settings.h"
 
 #include "core/error.h"
@@ -6,6 +6,10 @@
 #include "shared/layouts.h"
 
 namespace snell {
+
+// The literal of a layouts.h macro, as written there ("0.25", not std::to_string's "0.250000").
+#define SNELL_STR_LITERAL(x) #x
+#define SNELL_STR(x) SNELL_STR_LITERAL(x)
 
 Method parse_method(const std::string& name) {
     if (name == "walter") return Method::walter;
@@ -64,9 +68,8 @@ std::string settings_problem(const Scene& scene, const RenderSettings& rs, Backe
             return "the volume estimator 'auto' must be resolved before the Vulkan renderer is made "
                    "(cpu::resolve_volume_estimator)";
         if (rs.solver.heuristic_depth != SNELL_HEURISTIC_DEPTH || rs.solver.heuristic_kappa != SNELL_HEURISTIC_KAPPA)
-            return "the Vulkan solver's heuristic oracle is compiled with D_H = " +
-                   std::to_string(SNELL_HEURISTIC_DEPTH) + " and kappa_H = " + std::to_string(SNELL_HEURISTIC_KAPPA) +
-                   ": other values run on the CPU only (--backend cpu)";
+            return "the Vulkan solver's heuristic oracle is compiled with D_H = " SNELL_STR(
+                SNELL_HEURISTIC_DEPTH) " and kappa_H = " SNELL_STR(SNELL_HEURISTIC_KAPPA) ": other values run on the CPU only (--backend cpu)";
         if (rs.method == Method::walter && rs.volume_estimator == VolumeEstimator::integrate && rs.anchors > 64)
             return "--anchors above 64 is not supported (got " + std::to_string(rs.anchors) + ")";
     }
