@@ -27,6 +27,8 @@ std::vector<OptionSpec> render_option_specs() {
         {"--fold-chains", "",
          "experiment (CPU integrate): follow a piece through a fold to the other root born there (less noise on the bumpy sphere, but biased by about +0.2% there: docs/volume_estimator.md)"},
         {"--no-fold-chains", "", "the default (kept so that scripts which name it still run)"},
+        {"--no-curve-search", "",
+         "CPU integrate: leave every piece to the anchors (by default the CPU first finds the pieces where the root curve crosses triangle edges, with their fold partners, and credits them fully: docs/volume_estimator.md)"},
         {"--volume-samples", "K", "distance samples per medium segment per eye sample (default 1)"},
         {"--split-depth", "N",
          "follow both the reflected and the transmitted branch (Fresnel weighted) at the first N boundary events instead of choosing one (default 1; Vulkan: at most 3)"},
@@ -80,6 +82,7 @@ RenderSettings parse_render_settings(const Command& cmd, Scene& scene) {
     if (cmd.has("--fold-chains") && cmd.has("--no-fold-chains"))
         throw UsageError("--fold-chains and --no-fold-chains contradict each other: give one");
     s.fold_chains = cmd.has("--fold-chains");
+    s.curve_search = !cmd.has("--no-curve-search");  // the CPU's; the Vulkan renderer reports it off
     s.volume_estimator =
         parse_volume_estimator(cmd.get_choice("--volume-estimator", "auto", {"auto", "sample", "integrate"}));
     s.max_specular_depth = uint32_t(cmd.get_int("--max-depth", 8, 0, 64));

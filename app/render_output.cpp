@@ -49,6 +49,7 @@ std::map<std::string, std::string> render_metadata(const RenderSettings& s, cons
     m["snell.sampler"] = s.sampler == Sampler::sobol ? "sobol" : "independent";
     m["snell.split_depth"] = std::to_string(s.split_depth);
     if (s.volume_estimator == VolumeEstimator::integrate) m["snell.anchors"] = std::to_string(s.anchors);
+    if (s.volume_estimator == VolumeEstimator::integrate) m["snell.curve_search"] = s.curve_search ? "on" : "off";
     m["snell.oracle"] = s.solver.oracle == solver::Oracle::guaranteed ? "guaranteed" : "heuristic";
     m["snell.interrupted"] = r.interrupted ? "true" : "false";
     // A clamp is always reported (method.md §8.6): its value and how many contributions it changed.
@@ -76,6 +77,7 @@ std::string stats_json(const RenderSettings& s, const RenderResult& r, const std
            "{\"requested\": \"auto\", \"pilot_piece_ends\": " + std::to_string(s.volume_choice.piece_ends) +
                ", \"pilot_fold_ends\": " + std::to_string(s.volume_choice.fold_ends) +
                ", \"pilot_seconds\": " + num(s.volume_choice.seconds) + "}");
+    kv("curve_search", s.volume_estimator == VolumeEstimator::integrate && s.curve_search ? "true" : "false");
     kv("oracle", json_string(s.solver.oracle == solver::Oracle::guaranteed ? "guaranteed" : "heuristic"));
     kv("width", std::to_string(s.width));
     kv("height", std::to_string(s.height));
@@ -125,6 +127,11 @@ std::string stats_json(const RenderSettings& s, const RenderResult& r, const std
     kv("pieces_shared", std::to_string(v.pieces_shared));
     kv("fold_partners", std::to_string(v.fold_partners));
     kv("fold_chains_cut", std::to_string(v.chains_cut));
+    kv("curve_nodes", std::to_string(v.curve_nodes));
+    kv("curve_triangles", std::to_string(v.curve_triangles));
+    kv("curve_seeds", std::to_string(v.curve_seeds));
+    kv("curve_pieces", std::to_string(v.curve_pieces));
+    kv("curve_retraced", std::to_string(v.curve_retraced));
     kv("piece_ends", "{\"segment\": " + std::to_string(v.piece_ends[0]) + ", \"edge\": " +
                          std::to_string(v.piece_ends[1]) + ", \"vanished\": " + std::to_string(v.piece_ends[2]) +
                          ", \"budget\": " + std::to_string(v.piece_ends[3]) + "}");

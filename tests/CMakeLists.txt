@@ -75,6 +75,7 @@ snell_add_test(snell_solver_tests LABEL solver TIMEOUT 1200
         solver/effective_distance_test.cpp
         solver/mesh_query_test.cpp
         solver/root_curve_test.cpp
+        solver/curve_search_test.cpp
         solver/recall_truth_test.cpp
         solver/recall_holdout_test.cpp
         solver/root_exclusion_test.cpp

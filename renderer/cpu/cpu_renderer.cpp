@@ -70,6 +70,7 @@ void CpuRenderer::resolve_volume_estimator_by_pilot() {
         rs.sampler = Sampler::sobol;
         rs.time_limit = 0.0;
         rs.snapshots.clear();
+        rs.curve_search = false;  // the rule counts the ends of the pieces the anchors find (its calibration)
         RenderResult pilot = render();
         const uint64_t* ends = pilot.stats.solver.piece_ends;
         choice.piece_ends = ends[0] + ends[1] + ends[2] + ends[3];

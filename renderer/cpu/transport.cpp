@@ -230,6 +230,9 @@ dvec3 integrate_segment(const TransportContext& c, uint32_t medium, const dvec3&
     Receiver r;
     r.towards_camera = -d;
     r.g = m.g;
+    // The curve search's short pieces need their ends resolved finer (k_curve_search_vanish_resolution).
+    solver::TraceOptions trace = scratch.trace;
+    if (c.settings.curve_search) trace.vanish_resolution = solver::k_curve_search_vanish_resolution;
     dvec3 sum(0.0);
     for (uint32_t li = 0; li < c.scene->lights.size(); ++li) {
         const Light& light = c.scene->lights[li];
@@ -238,6 +241,44 @@ dvec3 integrate_segment(const TransportContext& c, uint32_t medium, const dvec3&
         line.l_at_infinity = lp.at_infinity;
         std::vector<solver::TracedPiece>& found = scratch.found;
         found.clear();
+        auto integrate_half = [&](const solver::HalfPiece& half) {
+            scratch.t.clear(), scratch.value.clear();
+            for (const solver::PieceNode& node : half.nodes) {
+                r.position = line.at(node.t);
+                scratch.t.push_back(node.t);
+                scratch.value.push_back(exp3(-sigma_t * node.t) * m.sigma_s *
+                                        connection_radiance(c, medium, r, lp, node.c, stats));
+            }
+            solver::HalfIntegral h;
+            h.value = solver::integrate_half_piece_corrected(scratch.t, scratch.value, half.t_end, half.end, &h.error,
+                                                             sigma_t);
+
+            return h;
+        };
+        // With the curve search, a root just past a traced end is on that piece too (ends are resolved to
+        // vanish_resolution of the segment; ten of those).
+        const double slack = c.settings.curve_search ? 10 * trace.vanish_resolution * (line.t_hi - line.t_lo) : 0.0;
+        auto known = [&](double t, const solver::Connection& root, int sign) {
+            for (const solver::TracedPiece& x : found)
+                if (solver::on_piece(mesh, x, t, root, sign, slack)) return true;
+            return false;
+        };
+        // The curve search's pieces first: found whatever the anchors (and with the fold partners of their ends), so
+        // each is credited with P = 1 and the anchors skip it (their roots on it are looked up like those on pieces
+        // an earlier anchor followed).
+        if (c.settings.curve_search) {
+            solver::find_curve_seeds(mesh, line, lp.y, scratch.curve_seeds, stats.solver);
+            const solver::CurvePieces searched = solver::trace_curve_pieces(
+                mesh, line, lp.y, c.settings.solver, trace, scratch.curve_seeds, slack,
+                [&](const solver::PieceNode& node) {
+                    r.position = line.at(node.t);
+                    return exp3(-sigma_t * node.t) * m.sigma_s * connection_radiance(c, medium, r, lp, node.c, stats);
+                },
+                sigma_t, found, stats.solver);
+            sum += searched.value;
+            stats.piece_integral += luminance(searched.value);
+            stats.piece_error += luminance(searched.error);
+        }
         for (uint32_t k = 0; k < n && k < 64; ++k) {
             const double s = anchor[k];
             ++stats.receivers;
@@ -248,9 +289,7 @@ dvec3 integrate_segment(const TransportContext& c, uint32_t medium, const dvec3&
             const std::vector<solver::Connection> roots = scratch.connections;  // tracing reuses the scratch
             for (const solver::Connection& root : roots) {
                 const int sign = solver::branch_sign(mesh, root, r.position, lp.y, lp.at_infinity);
-                bool known = false;
-                for (const solver::TracedPiece& x : found) known = known || solver::on_piece(mesh, x, s, root, sign);
-                if (known) {
+                if (known(s, root, sign)) {
                     ++stats.solver.pieces_shared;
                     continue;
                 }
@@ -258,21 +297,8 @@ dvec3 integrate_segment(const TransportContext& c, uint32_t medium, const dvec3&
                 // the other root born there. The chain is found when an anchor lands anywhere on its t-range, so a
                 // short piece between two folds (the middle branch near a cusp) is credited with the chain's
                 // probability, not its own ∝ its length.
-                auto integrate_half = [&](const solver::HalfPiece& half) {
-                    scratch.t.clear(), scratch.value.clear();
-                    for (const solver::PieceNode& node : half.nodes) {
-                        r.position = line.at(node.t);
-                        scratch.t.push_back(node.t);
-                        scratch.value.push_back(exp3(-sigma_t * node.t) * m.sigma_s *
-                                                connection_radiance(c, medium, r, lp, node.c, stats));
-                    }
-                    solver::HalfIntegral h;
-                    h.value = solver::integrate_half_piece_corrected(scratch.t, scratch.value, half.t_end, half.end,
-                                                                     &h.error, sigma_t);
-                    return h;
-                };
                 const solver::FoldChain chain =
-                    solver::trace_fold_chain(mesh, line, lp.y, s, root, sign, c.settings.solver, scratch.trace,
+                    solver::trace_fold_chain(mesh, line, lp.y, s, root, sign, c.settings.solver, trace,
                                              c.settings.fold_chains, found, scratch.half, integrate_half, stats.solver);
                 const dvec3 piece = chain.value, error = chain.error;
                 const double t_min = chain.t_min, t_max = chain.t_max;

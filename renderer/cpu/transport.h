@@ -11,6 +11,7 @@
 #include "solver/boundary_mesh.h"
 #include "solver/connect.h"
 #include "settings/render_settings.h"
+#include "solver/curve_search.h"
 #include "solver/root_curve.h"
 
 #include <vector>
@@ -38,6 +39,7 @@ struct Scratch {
     std::vector<double> t;
     std::vector<glm::dvec3> value;
     std::vector<solver::TracedPiece> found;
+    std::vector<solver::CurveSeed> curve_seeds;
     uint32_t segment = 0;  ///< medium segments of the current eye sample so far: keys their random streams
 };
 

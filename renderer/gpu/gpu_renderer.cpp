@@ -248,6 +248,7 @@ struct GpuRenderer::Impl {
         scene = &s;
         settings = rs;
         if (std::string why = settings_problem(s, rs, Backend::vulkan); !why.empty()) throw Error(why);
+        settings.curve_search = false;  // the CPU's alone (docs/volume_estimator.md): reported as not run
         for (uint32_t i = 0; i < s.boundaries.size(); ++i) meshes.push_back(solver::build_boundary_mesh(s, i));
         data = build_gpu_scene(s, meshes);
         Context& c = *ctx;

@@ -55,6 +55,7 @@ struct RenderSettings {
     Method method = Method::walter;
     uint32_t volume_samples = 1;  ///< distance samples per medium segment per eye sample (stratified)
     uint32_t anchors = 4;         ///< integrate: stratified anchors per medium segment (pieces shared among them)
+    bool curve_search = false;    ///< CPU integrate: pieces crossing triangle edges found first, credited with P = 1
     bool fold_chains = false;     ///< CPU integrate: a piece ending at a fold chains to the other root born there
                                   ///< (off by default: slightly biased, docs/volume_estimator.md "Fold chains")
     VolumeEstimator volume_estimator = VolumeEstimator::sample;  ///< walter only; naive/pathtrace always sample

@@ -9,6 +9,7 @@ add_library(snell_solver STATIC
     connect.cpp
     fused_cull_avx2.cpp
     root_curve.cpp
+    curve_search.cpp
     scene_analysis.cpp
 )
 # shader_layouts: the host/device constants the CPU solver shares with its GLSL twin (root following's steps).

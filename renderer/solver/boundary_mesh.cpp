@@ -372,6 +372,11 @@ void SolverStats::merge(const SolverStats& o) {
     chains_cut += o.chains_cut;
     pieces_shared += o.pieces_shared;
     for (int i = 0; i < 4; ++i) piece_ends[i] += o.piece_ends[i];
+    curve_nodes += o.curve_nodes;
+    curve_triangles += o.curve_triangles;
+    curve_seeds += o.curve_seeds;
+    curve_pieces += o.curve_pieces;
+    curve_retraced += o.curve_retraced;
 }
 
 }  // namespace snell::solver

@@ -9,6 +9,17 @@
 
 namespace snell::solver {
 
+TriangleQuery make_receiver_query(const BoundaryMesh& mesh, const SolverTriangle& t, const glm::dvec3& v,
+                                  const glm::dvec3& l, bool l_at_infinity) {
+    TriangleQuery q;
+    q.l = l, q.eta = mesh.eta;
+    q.l_at_infinity = l_at_infinity;
+    q.sigma = mesh.eta > 1 ? 1.0 : -1.0;
+    q.eps_len = tol::length_rel * mesh.scale;
+    q.v = effective_receiver(t, v, q.eps_len);  // as solve_triangle sees it (§10)
+    return q;
+}
+
 namespace {
 
 /// The root of one triangle near a predicted (u, v), for one receiver.
@@ -26,21 +37,10 @@ int det_sign(const SolverTriangle& t, const TriangleQuery& q, const glm::dvec2& 
     return det > 0 ? 1 : det < 0 ? -1 : 0;
 }
 
-TriangleQuery make_query(const BoundaryMesh& mesh, const SolverTriangle& t, const glm::dvec3& v, const glm::dvec3& l,
-                         bool l_at_infinity) {
-    TriangleQuery q;
-    q.l = l, q.eta = mesh.eta;
-    q.l_at_infinity = l_at_infinity;
-    q.sigma = mesh.eta > 1 ? 1.0 : -1.0;
-    q.eps_len = tol::length_rel * mesh.scale;
-    q.v = effective_receiver(t, v, q.eps_len);  // as solve_triangle sees it (§10)
-    return q;
-}
-
 Probe probe(const BoundaryMesh& mesh, const SolverTriangle& t, const glm::dvec3& v, const glm::dvec3& l,
             bool l_at_infinity, const glm::dvec2& predicted, SolverStats& stats, const glm::dvec3* near = nullptr) {
     Probe pr;
-    const TriangleQuery q = make_query(mesh, t, v, l, l_at_infinity);
+    const TriangleQuery q = make_receiver_query(mesh, t, v, l, l_at_infinity);
     if (std::abs(mesh.eta - 1.0) < tol::index_matched) {
         if (!segment_hits_plane(t, v, l, pr.p, l_at_infinity)) return pr;
         pr.uv = barycentrics(t, pr.p);
@@ -112,7 +112,8 @@ void trace_half_piece(const BoundaryMesh& mesh, const ReceiverLine& line, const 
     int sign0 = 0;
     if (shading)
         sign0 = det_sign(mesh.triangles[tri_index],
-                         make_query(mesh, mesh.triangles[tri_index], line.at(t0), l, line.l_at_infinity), start.uv);
+                         make_receiver_query(mesh, mesh.triangles[tri_index], line.at(t0), l, line.l_at_infinity),
+                         start.uv);
 
     double t = t0, t_prev = t0, h = (shading ? to.first_step : to.first_step_flat) * len;
     glm::dvec2 uv = start.uv;
@@ -285,11 +286,12 @@ int branch_sign(const BoundaryMesh& mesh, const Connection& root, const glm::dve
                 bool l_at_infinity) {
     if (!follows_shading_normals(mesh, root.triangle)) return 0;
     const SolverTriangle& t = mesh.triangles[root.triangle];
-    return det_sign(t, make_query(mesh, t, v, l, l_at_infinity), root.uv);
+    return det_sign(t, make_receiver_query(mesh, t, v, l, l_at_infinity), root.uv);
 }
 
-bool on_piece(const BoundaryMesh& mesh, const TracedPiece& x, double t, const Connection& root, int sign) {
-    if (t < x.t_min || t > x.t_max || x.nodes.empty()) return false;
+bool on_piece(const BoundaryMesh& mesh, const TracedPiece& x, double t, const Connection& root, int sign,
+              double slack) {
+    if (t < x.t_min - slack || t > x.t_max + slack || x.nodes.empty()) return false;
     size_t i = 0;
     while (i + 1 < x.nodes.size() && x.nodes[i + 1].t < t) ++i;
     const PieceNode& a = x.nodes[i];
@@ -300,6 +302,23 @@ bool on_piece(const BoundaryMesh& mesh, const TracedPiece& x, double t, const Co
     const glm::dvec3 p = a.c.p + f * (b.c.p - a.c.p);
     const double tol = std::max(glm::length(b.c.p - a.c.p), 0.25 * mesh.triangles[root.triangle].radius);
     return glm::length(root.p - p) <= tol;
+}
+
+bool same_piece(const BoundaryMesh& mesh, const TracedPiece& x, const TracedPiece& y, double slack) {
+    if (x.sign != y.sign || x.nodes.empty() || y.nodes.empty()) return false;
+    const double lo = std::max(x.t_min, y.t_min) - slack, hi = std::min(x.t_max, y.t_max) + slack;
+    if (hi < lo) return false;
+    const double t = 0.5 * (lo + hi);
+    // y's position at t (its nodes interpolated, clamped to its ends) as a root, compared with x by on_piece.
+    size_t i = 0;
+    while (i + 1 < y.nodes.size() && y.nodes[i + 1].t < t) ++i;
+    const PieceNode& a = y.nodes[i];
+    const PieceNode& b = y.nodes[std::min(i + 1, y.nodes.size() - 1)];
+    const double f = b.t > a.t ? std::clamp((t - a.t) / (b.t - a.t), 0.0, 1.0) : 0.0;
+    Connection at = f < 0.5 ? a.c : b.c;
+    at.p = a.c.p + f * (b.c.p - a.c.p);
+    return on_piece(mesh, x, std::clamp(t, x.t_min, x.t_max), at, y.sign, 0.0) ||
+           on_piece(mesh, x, t, at, y.sign, slack);
 }
 
 FoldChain trace_fold_chain(const BoundaryMesh& mesh, const ReceiverLine& line, const glm::dvec3& l, double t,
@@ -435,6 +454,23 @@ glm::dvec3 integrate_half_piece_corrected(const std::vector<double>& t, const st
     const glm::dvec3 coarse = integrate_half_piece(t, value, t_end, end, 2, sigma);
     if (error) *error = glm::abs(fine - coarse);
     return glm::max(fine + (fine - coarse) / 3.0, glm::dvec3(0.0));
+}
+
+glm::dvec3 integrate_piece_corrected(const std::vector<double>& t, const std::vector<glm::dvec3>& value, double t_min,
+                                     PieceEnd end_lo, double t_max, PieceEnd end_hi, glm::dvec3* error,
+                                     const glm::dvec3& sigma) {
+    if (t.empty()) return glm::dvec3(0.0);
+    const double middle = 0.5 * (t.front() + t.back());
+    size_t m = 0;
+    for (size_t i = 1; i < t.size(); ++i)
+        if (std::abs(t[i] - middle) < std::abs(t[m] - middle)) m = i;
+    const std::vector<double> t_down(t.rend() - 1 - m, t.rend()), t_up(t.begin() + m, t.end());
+    const std::vector<glm::dvec3> v_down(value.rend() - 1 - m, value.rend()), v_up(value.begin() + m, value.end());
+    glm::dvec3 e_down(0.0), e_up(0.0);
+    const glm::dvec3 out = integrate_half_piece_corrected(t_down, v_down, t_min, end_lo, &e_down, sigma) +
+                           integrate_half_piece_corrected(t_up, v_up, t_max, end_hi, &e_up, sigma);
+    if (error) *error = e_down + e_up;
+    return out;
 }
 
 }  // namespace snell::solver

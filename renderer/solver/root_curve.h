@@ -11,6 +11,7 @@
 
 #include "solver/boundary_mesh.h"
 #include "solver/solver_types.h"
+#include "solver/triangle_solve.h"
 #include "shared/layouts.h"
 
 #include <cstdint>
@@ -52,6 +53,11 @@ struct TraceOptions {
     int max_nodes = 1024;                           ///< per half piece
 };
 
+/// TraceOptions::vanish_resolution where the CPU's curve search runs: the middle branches near a cusp it exists to find
+/// are a few 10⁻⁵ of their segment long (one of the bumpy sphere's, 3·10⁻⁵, was traced at the default 10⁻⁵ as one
+/// node and half its length, its partners unresolved); at 10⁻⁷ its four pieces close up end to end.
+inline constexpr double k_curve_search_vanish_resolution = 1e-7;
+
 /// One point of a half piece: the receiver parameter and the completed connection there.
 struct PieceNode {
     double t = 0;
@@ -72,6 +78,11 @@ struct TracedPiece {
     std::vector<PieceNode> nodes;
 };
 
+/// The query of triangle `t` for receiver `v` as the point solver sees it (the receiver moved ε_len off the triangle's
+/// plane, method.md §10), with the mesh's η and its sign σ.
+TriangleQuery make_receiver_query(const BoundaryMesh& mesh, const SolverTriangle& t, const glm::dvec3& v,
+                                  const glm::dvec3& l, bool l_at_infinity);
+
 /// Whether a root on `triangle` is followed as a shading-normal root (Gauss–Newton across neighbours, branch signs,
 /// short-piece rule) rather than a flat one: a triangle with shading normals in a medium that is not index-matched.
 bool follows_shading_normals(const BoundaryMesh& mesh, uint32_t triangle);
@@ -84,7 +95,15 @@ int branch_sign(const BoundaryMesh& mesh, const Connection& root, const glm::dve
 /// True when `root` of the receiver at t (branch `sign`) lies on piece x: a flat piece keeps one triangle, whose
 /// plane has one root per receiver; a shading-normal piece must pass within a node spacing (at least a quarter of
 /// the triangle's size) of the root on the same branch.
-bool on_piece(const BoundaryMesh& mesh, const TracedPiece& x, double t, const Connection& root, int sign);
+/// `slack` widens the piece's t-range at both ends (a trace's ends are resolved only to
+/// TraceOptions::vanish_resolution).
+bool on_piece(const BoundaryMesh& mesh, const TracedPiece& x, double t, const Connection& root, int sign,
+              double slack = 0);
+
+/// True when traced pieces x and y are the same piece traced twice: the same branch, t-ranges that overlap (each
+/// widened by `slack`), and positions at the middle of the overlap within a node spacing (at least a quarter of the
+/// triangle's size) of each other, as on_piece compares a root with a piece.
+bool same_piece(const BoundaryMesh& mesh, const TracedPiece& x, const TracedPiece& y, double slack);
 
 /// Follows the root of `start` (found for receiver line.at(t0) and light point l) in direction ±1 until its piece
 /// ends. Counts nodes, ends and solver work in `stats`.
@@ -162,5 +181,14 @@ glm::dvec3 integrate_half_piece(const std::vector<double>& t, const std::vector<
 glm::dvec3 integrate_half_piece_corrected(const std::vector<double>& t, const std::vector<glm::dvec3>& value,
                                           double t_end, PieceEnd end, glm::dvec3* error = nullptr,
                                           const glm::dvec3& sigma = glm::dvec3(0.0));
+
+/// ∫ value dt over a whole piece, from its nodes in ascending t (`t`, `value`) and its ends t_min < t_max with their
+/// kinds: split at the node nearest the middle of the nodes' range, each side integrated towards its end by
+/// integrate_half_piece_corrected (errors summed into `error`). Unlike the sum of the two halves traced from an
+/// entry root, the rule does not depend on where the piece was entered: an entry next to a fold end would start a
+/// trapezoid on the fold's |t − t_f|^(−1/2) peak (a seed 2·10⁻⁶ from one made a piece 20× its value).
+glm::dvec3 integrate_piece_corrected(const std::vector<double>& t, const std::vector<glm::dvec3>& value, double t_min,
+                                     PieceEnd end_lo, double t_max, PieceEnd end_hi, glm::dvec3* error = nullptr,
+                                     const glm::dvec3& sigma = glm::dvec3(0.0));
 
 }  // namespace snell::solver

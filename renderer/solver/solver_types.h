@@ -85,6 +85,11 @@ struct SolverStats {
     uint64_t fold_partners = 0;             ///< pieces reached through a fold from a piece that vanished there
     uint64_t chains_cut = 0;                ///< fold partners left out: their chain was full (must be 0, a bias)
     uint64_t piece_ends[4] = {0, 0, 0, 0};  ///< by PieceEnd: segment, edge, vanished, budget
+    uint64_t curve_nodes = 0;               ///< tree nodes the curve search tested (curve_search.h)
+    uint64_t curve_triangles = 0;           ///< triangles whose refracted beam can reach the segment
+    uint64_t curve_seeds = 0;               ///< roots on edge crossings of the root curve it returned
+    uint64_t curve_retraced = 0;            ///< pieces the search traced twice (one credited: same_piece)
+    uint64_t curve_pieces = 0;              ///< pieces followed from those seeds (credited with probability 1)
 
     void merge(const SolverStats& o);
 };
