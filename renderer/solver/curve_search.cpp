@@ -198,7 +198,8 @@ void triangle_curve_seeds(const BoundaryMesh& mesh, uint32_t index, const Receiv
                 }
             }
             CurveSeed seed;
-            if (ok && edge_seed(mesh, index, edge, line, l, from + (std::abs(fa) < std::abs(fb) ? a : b) * step, seed)) {
+            if (ok &&
+                edge_seed(mesh, index, edge, line, l, from + (std::abs(fa) < std::abs(fb) ? a : b) * step, seed)) {
                 out.push_back(seed);
                 ++stats.curve_seeds;
             }
@@ -208,10 +209,12 @@ void triangle_curve_seeds(const BoundaryMesh& mesh, uint32_t index, const Receiv
 
 }  // namespace
 
-void find_curve_seeds(const BoundaryMesh& mesh, const ReceiverLine& line, const dvec3& l,
-                      std::vector<CurveSeed>& out, SolverStats& stats) {
+void find_curve_seeds(const BoundaryMesh& mesh, const ReceiverLine& line, const dvec3& l, std::vector<CurveSeed>& out,
+                      SolverStats& stats) {
     out.clear();
-    if (mesh.nodes.empty() || std::abs(mesh.eta - 1.0) < tol::index_matched) return;
+    // Only shading-normal triangles have folds, whose short pieces carry integrals that do not shrink with their
+    // length (a flat piece ends at edges, with bounded values); index-matched boundaries bend no light.
+    if (mesh.nodes.empty() || !mesh.any_shading || std::abs(mesh.eta - 1.0) < tol::index_matched) return;
     struct Item {
         uint32_t node;
         double lo, hi;

@@ -53,8 +53,8 @@ void find_curve_seeds(const BoundaryMesh& mesh, const ReceiverLine& line, const 
 
 /// The seed polished by Gauss–Newton at its receiver, accepted by the point solver's tests and still owned by its
 /// triangle, completed into a connection (build_connection). False when any of that fails.
-bool complete_curve_seed(const BoundaryMesh& mesh, const ReceiverLine& line, const glm::dvec3& l, const SolverOptions& o,
-                         const CurveSeed& seed, Connection& root, SolverStats& stats);
+bool complete_curve_seed(const BoundaryMesh& mesh, const ReceiverLine& line, const glm::dvec3& l,
+                         const SolverOptions& o, const CurveSeed& seed, Connection& root, SolverStats& stats);
 
 /// What is integrated along a piece, at one of its nodes (the renderer: transmittance · σ_s · radiance there).
 using NodeValue = std::function<glm::dvec3(const PieceNode&)>;

@@ -109,11 +109,7 @@ void trace_half_piece(const BoundaryMesh& mesh, const ReceiverLine& line, const 
     out.nodes.clear();
     out.nodes.push_back({t0, start});
     ++stats.pieces_traced;
-    int sign0 = 0;
-    if (shading)
-        sign0 = det_sign(mesh.triangles[tri_index],
-                         make_receiver_query(mesh, mesh.triangles[tri_index], line.at(t0), l, line.l_at_infinity),
-                         start.uv);
+    const int sign0 = shading ? branch_sign(mesh, start, line.at(t0), l, line.l_at_infinity) : 0;
 
     double t = t0, t_prev = t0, h = (shading ? to.first_step : to.first_step_flat) * len;
     glm::dvec2 uv = start.uv;

@@ -66,7 +66,6 @@ double traced_piece(const solver::BoundaryMesh& mesh, const ReceiverLine& line, 
     return solver::integrate_piece_corrected(ts, vs, down.t_end, down.end, up.t_end, up.end).x;
 }
 
-
 }  // namespace
 
 TEST(CurveSearch, LineResidualVanishesAtTheSolversRoots) {
@@ -81,7 +80,8 @@ TEST(CurveSearch, LineResidualVanishesAtTheSolversRoots) {
         for (int k = 0; k < 8; ++k) {
             const double t = (k + 0.5) / 8 * line.t_hi;
             for (const Connection& c : test::connect(mesh, line.at(t), l)) {
-                const solver::LineResidual r = solver::line_residual(mesh.triangles[c.triangle], mesh.eta, line, l, c.uv);
+                const solver::LineResidual r =
+                    solver::line_residual(mesh.triangles[c.triangle], mesh.eta, line, l, c.uv);
                 ASSERT_TRUE(r.valid);
                 EXPECT_NEAR(r.phi, 0.0, 1e-9);
                 EXPECT_NEAR(r.t, t, 1e-7);
@@ -126,9 +126,10 @@ TEST(CurveSearch, SeedsAreRootsTheSolverFinds) {
 namespace {
 
 /// Along one eye line, the renderer's estimator with the search: the pieces traced from the search's seeds (and
-/// their fold partners) credited once (`searched`, solver::trace_curve_pieces as the renderer calls it), then `anchors` stratified anchors whose roots lie on none of them,
-/// each credited by its piece's integral over the expected number of anchors landing on it (uniform anchors,
-/// unbiased without sharing pieces between anchors: `rest`); and an n-point midpoint sum of every root's T/D
+/// their fold partners) credited once (`searched`, solver::trace_curve_pieces as the renderer calls it), then `anchors`
+/// stratified anchors whose roots lie on none of them, each credited by its piece's integral over the expected number
+/// of anchors landing on it (uniform anchors, unbiased without sharing pieces between anchors: `rest`); and an n-point
+/// midpoint sum of every root's T/D
 /// (`brute`), refined where the roots change.
 struct LineEstimate {
     double searched = 0, rest = 0, brute = 0;
@@ -136,8 +137,8 @@ struct LineEstimate {
     solver::SolverStats stats;
 };
 
-LineEstimate estimate_line(const solver::BoundaryMesh& mesh, const ReceiverLine& line, const glm::dvec3& l,
-                           int anchors, int n, Rng& rng, double target_change = solver::TraceOptions{}.target_change) {
+LineEstimate estimate_line(const solver::BoundaryMesh& mesh, const ReceiverLine& line, const glm::dvec3& l, int anchors,
+                           int n, Rng& rng, double target_change = solver::TraceOptions{}.target_change) {
     LineEstimate e;
     const double len = line.t_hi - line.t_lo, slack = 10 * solver::k_curve_search_vanish_resolution * len;
     std::vector<solver::CurveSeed> seeds;
@@ -147,10 +148,11 @@ LineEstimate estimate_line(const solver::BoundaryMesh& mesh, const ReceiverLine&
     solver::TraceOptions to;
     to.vanish_resolution = solver::k_curve_search_vanish_resolution;
     to.target_change = target_change;
-    e.searched = solver::trace_curve_pieces(mesh, line, l, {}, to, seeds, slack,
-                                            [](const solver::PieceNode& node) { return glm::dvec3(weight(node.c)); },
-                                            glm::dvec3(0.0), found, e.stats)
-                     .value.x;
+    e.searched =
+        solver::trace_curve_pieces(
+            mesh, line, l, {}, to, seeds, slack,
+            [](const solver::PieceNode& node) { return glm::dvec3(weight(node.c)); }, glm::dvec3(0.0), found, e.stats)
+            .value.x;
     e.searched_pieces = found.size();
     for (int k = 0; k < anchors; ++k) {
         const double t0 = line.t_lo + (k + rng.next_double()) / anchors * len;
@@ -207,8 +209,9 @@ TEST(CurveSearch, EstimatorWithTheSearchMatchesBruteForceThroughFolds) {
         if (checked == 3) break;
         const LineEstimate e = estimate_line(mesh, line, l, 400, 40000, rng);
         if (e.brute <= 0) continue;
-        std::printf("line: %zu seeds, %zu searched pieces carrying %.1f%%, %zu anchor roots off them; estimate/brute %.4f\n",
-                    e.seeds, e.searched_pieces, 100 * e.searched / e.brute, e.anchor_roots, (e.searched + e.rest) / e.brute);
+        std::printf(
+            "line: %zu seeds, %zu searched pieces carrying %.1f%%, %zu anchor roots off them; estimate/brute %.4f\n",
+            e.seeds, e.searched_pieces, 100 * e.searched / e.brute, e.anchor_roots, (e.searched + e.rest) / e.brute);
         EXPECT_EQ(e.stats.piece_ends[uint32_t(PieceEnd::budget)], 0u);
         // 2%: the brute force's fold error (~0.5%), the anchors' share of noise and the trapezoids' convexity error.
         EXPECT_NEAR((e.searched + e.rest) / e.brute, 1.0, 0.02);
@@ -239,9 +242,10 @@ TEST(CurveSearch, EstimatorWithTheSearchMatchesBruteForceOnTheBumpySphere) {
         // (0.9705; 1.0027 at 0.02, 0.9999 at 0.005), the step error docs/volume_estimator.md measures per half
         // piece (−7% … +4%) and on the image (+0.1%). This test is of the search, not of the step.
         const LineEstimate e = estimate_line(mesh, line, l, 200, 20000, rng, 0.02);
-        std::printf("line: %zu seeds, %zu searched pieces carrying %.1f%%, %zu anchor roots off them; estimate/brute %.4f\n",
-                    e.seeds, e.searched_pieces, 100 * e.searched / std::max(1e-300, e.brute), e.anchor_roots,
-                    (e.searched + e.rest) / std::max(1e-300, e.brute));
+        std::printf(
+            "line: %zu seeds, %zu searched pieces carrying %.1f%%, %zu anchor roots off them; estimate/brute %.4f\n",
+            e.seeds, e.searched_pieces, 100 * e.searched / std::max(1e-300, e.brute), e.anchor_roots,
+            (e.searched + e.rest) / std::max(1e-300, e.brute));
         ASSERT_GT(e.brute, 0.0);
         EXPECT_EQ(e.stats.piece_ends[uint32_t(PieceEnd::budget)], 0u);
         EXPECT_NEAR((e.searched + e.rest) / e.brute, 1.0, 0.02);
@@ -289,16 +293,15 @@ TEST(CurveSearch, APieceTracedFromTwoOfItsRootsIsTheSamePiece) {
 
 TEST(PieceQuadrature, WholePieceRuleDoesNotDependOnTheEntry) {
     // 1/√(t(1 − t)) on a piece between two folds at 0 and 1: ∫ = π. Nodes as a trace entered 10⁻⁶ from the lower
-    // fold lays them (its downward half one node long, the upward one stepping evenly). The whole-piece rule splits at the middle node and meets
-    // each fold with the √ substitution: within 0.5%. The two halves from the entry, as the anchors' pieces are
-    // integrated, start a trapezoid on the fold's peak (1 000 at t = 10⁻⁶) and are far off: why the search's pieces,
-    // entered anywhere, use the whole-piece rule.
+    // fold lays them (its downward half one node long, the upward one stepping evenly). The whole-piece rule splits at
+    // the middle node and meets each fold with the √ substitution: within 0.5%. The two halves from the entry, as the
+    // anchors' pieces are integrated, start a trapezoid on the fold's peak (1 000 at t = 10⁻⁶) and are far off: why the
+    // search's pieces, entered anywhere, use the whole-piece rule.
     std::vector<double> t = {1e-6};
     for (int i = 1; i < 64; ++i) t.push_back(i / 64.0);
     std::vector<glm::dvec3> v;
     for (double x : t) v.emplace_back(1.0 / std::sqrt(x * (1 - x)));
-    const double whole =
-        solver::integrate_piece_corrected(t, v, 0.0, PieceEnd::vanished, 1.0, PieceEnd::vanished).x;
+    const double whole = solver::integrate_piece_corrected(t, v, 0.0, PieceEnd::vanished, 1.0, PieceEnd::vanished).x;
     EXPECT_NEAR(whole / M_PI, 1.0, 0.005);
     const std::vector<double> down_t = {t[0]}, up_t = t;
     const std::vector<glm::dvec3> down_v = {v[0]};
