@@ -26,7 +26,9 @@ private:
 class VulkanBackend final : public Renderer {
 public:
     VulkanBackend(const Scene& scene, const RenderSettings& resolved, const gpu::ContextOptions& options)
-        : m_settings(resolved), m_renderer(scene, resolved, options) {}
+        : m_settings(resolved), m_renderer(scene, resolved, options) {
+        m_settings.curve_search = false;  // the CPU's alone (docs/volume_estimator.md): what ran is reported
+    }
     const RenderSettings& settings() const override { return m_settings; }
     std::string device_name() const override { return m_renderer.device_name(); }
     RenderResult render(const ProgressFn& progress, const std::atomic<bool>* cancel) override {

@@ -111,6 +111,23 @@ TEST(Cli, RenderWritesValidOutputsWithMetadata) {
     EXPECT_EQ(read_image(dir + "/a.png").width, 8);
 }
 
+TEST(Cli, TheCurveSearchIsTheCpuIntegratorsDefaultAndSaysSo) {
+    // On by default where integrate runs on the CPU, off with --no-curve-search; --stats says which and counts its
+    // work, the EXR metadata says it too.
+    std::string dir = test::make_temp_dir("cli-curve-search");
+    for (bool off : {false, true}) {
+        CliRun r = snell("render " + k_assets + "sphere_1280.glb --backend cpu --volume-estimator integrate --spp 1 " +
+                         "--size 12x12 --out " + dir + "/a.exr --stats " + dir + "/s.json --quiet" +
+                         (off ? " --no-curve-search" : ""));
+        ASSERT_EQ(r.code, 0) << r.err;
+        const std::string stats = slurp(dir + "/s.json");
+        EXPECT_NE(stats.find(off ? "\"curve_search\": false" : "\"curve_search\": true"), std::string::npos) << stats;
+        const bool seeds = stats.find("\"curve_seeds\": 0,") == std::string::npos;
+        EXPECT_EQ(seeds, !off) << stats;
+        EXPECT_EQ(read_image(dir + "/a.exr").metadata["snell.curve_search"], off ? "off" : "on");
+    }
+}
+
 TEST(Cli, AFileWithoutALightGetsTheDefaultLight) {
     // The files people bring (Blender's and Khronos' test files) mostly have no light: each gets the default key
     // light, said by `info`, and renders something visible; --no-default-light leaves it unlit and exactly black.

@@ -17,6 +17,7 @@ TEST(RendererInterface, BothBackendsRenderTheSameSamplesThroughIt) {
     RenderSettings rs;
     rs.width = rs.height = 16, rs.spp = 4, rs.seed = 3;
     rs.volume_estimator = VolumeEstimator::automatic;
+    rs.curve_search = true;  // the command line's default: the CPU's alone, reported off by the Vulkan renderer
     auto cpu = make_renderer(Backend::cpu, scene, rs);
     std::unique_ptr<Renderer> gpu;
     try {
@@ -29,6 +30,8 @@ TEST(RendererInterface, BothBackendsRenderTheSameSamplesThroughIt) {
     EXPECT_EQ(cpu->settings().volume_estimator, VolumeEstimator::sample);
     EXPECT_EQ(gpu->settings().volume_estimator, VolumeEstimator::sample);
     EXPECT_TRUE(gpu->settings().volume_choice.automatic);
+    EXPECT_TRUE(cpu->settings().curve_search);
+    EXPECT_FALSE(gpu->settings().curve_search) << "Vulkan has no curve search: its settings must not claim one";
     EXPECT_NE(cpu->device_name().find("cpu"), std::string::npos);
     EXPECT_FALSE(gpu->device_name().empty());
     uint32_t passes = 0;
