@@ -241,18 +241,18 @@ dvec3 integrate_segment(const TransportContext& c, uint32_t medium, const dvec3&
         line.l_at_infinity = lp.at_infinity;
         std::vector<solver::TracedPiece>& found = scratch.found;
         found.clear();
+        // What a piece integrates, at one of its nodes: Tr(0, t)·σ_s·L_ss(V(t)) of that node's root.
+        auto node_value = [&](const solver::PieceNode& node) {
+            r.position = line.at(node.t);
+            return exp3(-sigma_t * node.t) * m.sigma_s * connection_radiance(c, medium, r, lp, node.c, stats);
+        };
         auto integrate_half = [&](const solver::HalfPiece& half) {
             scratch.t.clear(), scratch.value.clear();
-            for (const solver::PieceNode& node : half.nodes) {
-                r.position = line.at(node.t);
-                scratch.t.push_back(node.t);
-                scratch.value.push_back(exp3(-sigma_t * node.t) * m.sigma_s *
-                                        connection_radiance(c, medium, r, lp, node.c, stats));
-            }
+            for (const solver::PieceNode& node : half.nodes)
+                scratch.t.push_back(node.t), scratch.value.push_back(node_value(node));
             solver::HalfIntegral h;
             h.value = solver::integrate_half_piece_corrected(scratch.t, scratch.value, half.t_end, half.end, &h.error,
                                                              sigma_t);
-
             return h;
         };
         // With the curve search, a root just past a traced end is on that piece too (ends are resolved to
@@ -268,13 +268,9 @@ dvec3 integrate_segment(const TransportContext& c, uint32_t medium, const dvec3&
         // an earlier anchor followed).
         if (c.settings.curve_search) {
             solver::find_curve_seeds(mesh, line, lp.y, scratch.curve_seeds, stats.solver);
-            const solver::CurvePieces searched = solver::trace_curve_pieces(
-                mesh, line, lp.y, c.settings.solver, trace, scratch.curve_seeds, slack,
-                [&](const solver::PieceNode& node) {
-                    r.position = line.at(node.t);
-                    return exp3(-sigma_t * node.t) * m.sigma_s * connection_radiance(c, medium, r, lp, node.c, stats);
-                },
-                sigma_t, found, stats.solver);
+            const solver::CurvePieces searched =
+                solver::trace_curve_pieces(mesh, line, lp.y, c.settings.solver, trace, scratch.curve_seeds, slack,
+                                           node_value, sigma_t, found, stats.solver);
             sum += searched.value;
             stats.piece_integral += luminance(searched.value);
             stats.piece_error += luminance(searched.error);
