@@ -186,7 +186,7 @@ glm::dvec3 integrate_half_piece_corrected(const std::vector<double>& t, const st
 /// kinds: split at the node nearest the middle of the nodes' range, each side integrated towards its end by
 /// integrate_half_piece_corrected (errors summed into `error`). Unlike the sum of the two halves traced from an
 /// entry root, the rule does not depend on where the piece was entered: an entry next to a fold end would start a
-/// trapezoid on the fold's |t − t_f|^(−1/2) peak (a seed 2·10⁻⁶ from one made a piece 20× its value).
+/// trapezoid on the fold's |t − t_f|^(−1/2) peak (a seed 2·10⁻⁶ from one made a piece about 7× its value).
 glm::dvec3 integrate_piece_corrected(const std::vector<double>& t, const std::vector<glm::dvec3>& value, double t_min,
                                      PieceEnd end_lo, double t_max, PieceEnd end_hi, glm::dvec3* error = nullptr,
                                      const glm::dvec3& sigma = glm::dvec3(0.0));
