@@ -305,6 +305,11 @@ Image read_exr(const unsigned char* data, size_t size, const std::string& name, 
     if (size * expansion < pixels * bytes_per_pixel)
         throw Error(name + ": truncated EXR data (" + std::to_string(size) + " bytes cannot hold " + std::to_string(w) +
                     "x" + std::to_string(h) + " pixels of " + std::to_string(bytes_per_pixel) + " bytes)");
+    // tinyexr sizes its chunk offset table by the header's chunkCount before it reads one: a claim of more 8-byte
+    // offsets than the file holds bytes is refused (the EXR fuzzer's out-of-memory, 2026-12-25).
+    if (header.chunk_count > 0 && size_t(header.chunk_count) > size / 8)
+        throw Error(name + ": EXR header claims " + std::to_string(header.chunk_count) + " chunks, more than its " +
+                    std::to_string(size) + " bytes can hold the offsets of");
     for (int c = 0; c < header.num_channels; ++c)
         if (header.pixel_types[c] == TINYEXR_PIXELTYPE_HALF) header.requested_pixel_types[c] = TINYEXR_PIXELTYPE_FLOAT;
     EXRImage exr;
