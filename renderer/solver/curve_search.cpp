@@ -48,6 +48,10 @@ namespace {
 /// cusp, the pieces the search exists for, lie near folds all along (one of 6·10⁻⁴ of its segment had 0.006).
 constexpr double k_seed_fold_ratio = 1e-4;
 
+/// How near (a share of the triangle's size) a seed must lie to a found piece to be skipped as on it
+/// (trace_curve_pieces).
+constexpr double k_seed_on_piece_closeness = 0.02;
+
 /// Whether the light refracted by a sphere (centre c, radius r) with normals in `cone` can reach the line for some
 /// t in [lo, hi], and if so the hull of those t (narrowed in place). The refracted directions lie within γ of the
 /// central one w₀, so the beam lies in the cone of half-angle γ about w₀ whose apex sits r/sin γ behind c. γ = α + β/η
@@ -269,6 +273,8 @@ CurvePieces trace_curve_pieces(const BoundaryMesh& mesh, const ReceiverLine& lin
                                const SolverOptions& o, const TraceOptions& to, const std::vector<CurveSeed>& seeds,
                                double slack, const NodeValue& value, const dvec3& sigma,
                                std::vector<TracedPiece>& found, SolverStats& stats) {
+    TraceOptions chain_options = to;
+    chain_options.kink_partners = true;  // credited with 1: no entry bias (TraceOptions::kink_partners)
     CurvePieces out;
     std::vector<dvec3> credit(found.size(), dvec3(0.0));  // what each piece of `found` added (pieces found before: 0)
     struct Half {
@@ -284,14 +290,19 @@ CurvePieces trace_curve_pieces(const BoundaryMesh& mesh, const ReceiverLine& lin
         Connection root;
         root.p = seed.p, root.uv = seed.uv, root.triangle = seed.triangle, root.flat = false;
         bool known = false;
-        for (const TracedPiece& x : found) known = known || on_piece(mesh, x, seed.t, root, seed.sign, slack);
+        // Closer than on_piece's default: the end of a piece next to a seed's own piece (the same branch, across an
+        // edge or a kink) lies within a quarter triangle of it, and the default skipped the seed (a spike of the bumpy
+        // sphere, CurveSearch.FindsThePiecesBornAtKinksAndNextToOtherPieces). A seed on a found piece that this misses
+        // is traced again and merged after (same_piece): time, not bias.
+        for (const TracedPiece& x : found)
+            known = known || on_piece(mesh, x, seed.t, root, seed.sign, slack, k_seed_on_piece_closeness);
         if (known || !complete_curve_seed(mesh, line, l, o, seed, root, stats)) continue;
         const int sign = branch_sign(mesh, root, line.at(seed.t), l, line.l_at_infinity);
         if (sign != seed.sign) continue;  // the polished root on the other branch: next to a fold
         const size_t before = found.size();
         halves.clear();
         trace_fold_chain(
-            mesh, line, l, seed.t, root, sign, o, to, true, found, scratch,
+            mesh, line, l, seed.t, root, sign, o, chain_options, true, found, scratch,
             [&](const HalfPiece& half) {
                 Half h{{}, {}, half.t_end, half.end};
                 for (const PieceNode& n : half.nodes) h.t.push_back(n.t), h.value.push_back(value(n));

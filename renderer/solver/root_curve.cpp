@@ -128,11 +128,15 @@ void trace_half_piece(const BoundaryMesh& mesh, const ReceiverLine& line, const 
         double t_try = t + direction * h;
         if (direction * (t_try - bound) >= 0) t_try = bound;
         const double step = std::abs(t_try - t);
-        // Predict P linearly in t (world space), find the triangle holding the prediction, solve there.
+        // Predict P linearly in t (world space), find the triangle holding the prediction, solve there. The first
+        // step solves in the start's own triangle: a start on an edge (a curve seed) would be located on either side
+        // by rounding, and where the neighbour holds the other branch (normals interpolated per triangle kink the
+        // root curve there, so an edge is often where a piece is born) every halved step failed there too, leaving a
+        // one-node piece (the bumpy sphere's largest spikes with the curve search).
         const glm::dvec3 p_pred = have_prev ? p + (p - p_prev) * ((t_try - t) / (t - t_prev)) : p;
         uint32_t cand = tri_index;
         glm::dvec2 uv_pred = uv;
-        if (shading) cand = locate(mesh, tri_index, p_pred, uv_pred);
+        if (shading && have_prev) cand = locate(mesh, tri_index, p_pred, uv_pred);
         Probe pr = probe(mesh, mesh.triangles[cand], line.at(t_try), l, line.l_at_infinity, uv_pred, stats, &p_pred);
         // Gauss–Newton may land just outside the predicted triangle: relocate once from where it landed.
         if (shading && pr.converged && !pr.inside) {
@@ -217,11 +221,57 @@ void trace_half_piece(const BoundaryMesh& mesh, const ReceiverLine& line, const 
     ++stats.piece_ends[uint32_t(out.end)];
 }
 
-bool find_fold_partner(const BoundaryMesh& mesh, const ReceiverLine& line, const glm::dvec3& l, const HalfPiece& h,
+namespace {
+
+/// A half piece's fold at an edge (find_fold_partner): normals interpolated per triangle are only continuous across
+/// an edge, so the root curve kinks there and t along it often turns at the kink, not at a smooth fold: the piece in
+/// one triangle and the other root's piece in the neighbour are born together at the edge, at a distance from it ∝
+/// |t − t_f| (not √), which the quadratic in σ does not model. The partner is then the neighbour's root of the other
+/// branch: Gauss–Newton in the neighbour across the edge nearest the last node, from the node's position, at the last
+/// three nodes and at 10⁻⁵ and 10⁻⁴ of the segment from the fold on the piece's side (a half traced from a seed at the
+/// kink itself has one node, where both roots coincide on the edge and the partner is not yet inside the neighbour).
+bool find_kink_partner(const BoundaryMesh& mesh, const ReceiverLine& line, const glm::dvec3& l, const HalfPiece& h,
                        int sign, const SolverOptions& o, double& t_partner, Connection& partner, SolverStats& stats) {
     const size_t n = h.nodes.size();
-    if (h.end != PieceEnd::vanished || n < 3 || sign == 0 || !follows_shading_normals(mesh, h.nodes.back().c.triangle))
+    const PieceNode& last = h.nodes.back();
+    const SolverTriangle& t = mesh.triangles[last.c.triangle];
+    const double w[3] = {1.0 - last.c.uv.x - last.c.uv.y, last.c.uv.x, last.c.uv.y};
+    const int edge = int(std::min_element(w, w + 3) - w);
+    // Only next to an edge: 5% of the triangle in barycentrics (the last node lies within the vanish resolution of a
+    // kink).
+    const uint32_t other = t.neighbor[edge];
+    if (!(w[edge] < 0.05) || other == UINT32_MAX || !follows_shading_normals(mesh, other)) return false;
+    const SolverTriangle& b = mesh.triangles[other];
+    const double len = line.t_hi - line.t_lo, away = h.t_end > last.t ? -1.0 : 1.0;  // from the fold into the piece
+    double ts[5];
+    int count = 0;
+    for (size_t k = 0; k < std::min<size_t>(n, 3); ++k) ts[count++] = h.nodes[n - 1 - k].t;
+    for (double f : {1e-5, 1e-4}) {
+        const double tk = h.t_end + away * f * len;
+        if (tk > line.t_lo && tk < line.t_hi) ts[count++] = tk;
+    }
+    for (int k = 0; k < count; ++k) {
+        const glm::dvec3 v = line.at(ts[k]);
+        const Probe pr = probe(mesh, b, v, l, line.l_at_infinity, barycentrics(b, last.c.p), stats);
+        if (!pr.converged || !pr.inside || pr.sign != -sign || !(glm::length(pr.p - last.c.p) > 0)) continue;
+        if (!build_connection(mesh, other, Root{pr.p, pr.uv, true}, v, l, o, partner, stats, line.l_at_infinity))
+            continue;
+        t_partner = ts[k];
+        ++stats.fold_partners;
+        return true;
+    }
+    return false;
+}
+
+}  // namespace
+
+bool find_fold_partner(const BoundaryMesh& mesh, const ReceiverLine& line, const glm::dvec3& l, const HalfPiece& h,
+                       int sign, const SolverOptions& o, double& t_partner, Connection& partner, SolverStats& stats,
+                       bool kinks) {
+    const size_t n = h.nodes.size();
+    if (h.end != PieceEnd::vanished || n == 0 || sign == 0 || !follows_shading_normals(mesh, h.nodes.back().c.triangle))
         return false;
+    if (n < 3) return kinks && find_kink_partner(mesh, line, l, h, sign, o, t_partner, partner, stats);
     // σ of node i from the fold; the half's σ-extent is the first node's.
     auto sigma_of = [&](size_t i) { return std::sqrt(std::abs(h.t_end - h.nodes[i].t)); };
     const double extent = sigma_of(0);
@@ -271,7 +321,7 @@ bool find_fold_partner(const BoundaryMesh& mesh, const ReceiverLine& line, const
         ++stats.fold_partners;
         return true;
     }
-    return false;
+    return kinks && find_kink_partner(mesh, line, l, h, sign, o, t_partner, partner, stats);
 }
 
 bool follows_shading_normals(const BoundaryMesh& mesh, uint32_t triangle) {
@@ -285,8 +335,8 @@ int branch_sign(const BoundaryMesh& mesh, const Connection& root, const glm::dve
     return det_sign(t, make_receiver_query(mesh, t, v, l, l_at_infinity), root.uv);
 }
 
-bool on_piece(const BoundaryMesh& mesh, const TracedPiece& x, double t, const Connection& root, int sign,
-              double slack) {
+bool on_piece(const BoundaryMesh& mesh, const TracedPiece& x, double t, const Connection& root, int sign, double slack,
+              double closeness) {
     if (t < x.t_min - slack || t > x.t_max + slack || x.nodes.empty()) return false;
     size_t i = 0;
     while (i + 1 < x.nodes.size() && x.nodes[i + 1].t < t) ++i;
@@ -296,12 +346,18 @@ bool on_piece(const BoundaryMesh& mesh, const TracedPiece& x, double t, const Co
     if (sign != x.sign) return false;
     const double f = b.t > a.t ? std::clamp((t - a.t) / (b.t - a.t), 0.0, 1.0) : 0.0;
     const glm::dvec3 p = a.c.p + f * (b.c.p - a.c.p);
-    const double tol = std::max(glm::length(b.c.p - a.c.p), 0.25 * mesh.triangles[root.triangle].radius);
+    const double tol = std::max(glm::length(b.c.p - a.c.p), closeness * mesh.triangles[root.triangle].radius);
     return glm::length(root.p - p) <= tol;
 }
 
 bool same_piece(const BoundaryMesh& mesh, const TracedPiece& x, const TracedPiece& y, double slack) {
     if (x.sign != y.sign || x.nodes.empty() || y.nodes.empty()) return false;
+    // One range inside the other (a trace that stopped early covers part of its piece), not merely overlapping:
+    // distinct pieces of one branch can overlap in t near a fold (a bubble's end, and the piece beyond the short
+    // piece of the other branch that joins them), and merging them drops one's credit.
+    const bool x_holds_y = x.t_min - slack <= y.t_min && y.t_max <= x.t_max + slack;
+    const bool y_holds_x = y.t_min - slack <= x.t_min && x.t_max <= y.t_max + slack;
+    if (!x_holds_y && !y_holds_x) return false;
     const double lo = std::max(x.t_min, y.t_min) - slack, hi = std::min(x.t_max, y.t_max) + slack;
     if (hi < lo) return false;
     const double t = 0.5 * (lo + hi);
@@ -350,7 +406,7 @@ FoldChain trace_fold_chain(const BoundaryMesh& mesh, const ReceiverLine& line, c
             }
             Pending next;
             if (follow_folds && cur.sign != 0 &&
-                find_fold_partner(mesh, line, l, half, cur.sign, o, next.t, next.root, stats)) {
+                find_fold_partner(mesh, line, l, half, cur.sign, o, next.t, next.root, stats, to.kink_partners)) {
                 next.sign = -cur.sign;
                 if (chain.size() < k_max_chain) chain.push_back(next);
                 else ++stats.chains_cut;

@@ -51,6 +51,10 @@ struct TraceOptions {
     double vanish_resolution =
         gpu_layout::SNELL_TRACE_VANISH_RESOLUTION;  ///< a vanishing end is bracketed to this (error ∝ √)
     int max_nodes = 1024;                           ///< per half piece
+    /// Fold partners also at kinks (find_fold_partner): the curve search's chains, credited with 1. Off for the
+    /// anchors' experimental chains (--fold-chains), credited with P(hull): longer chains there raised their entry
+    /// bias on sphere_1280 from within noise to +1.6% (VolumeEstimators, the no_chains case).
+    bool kink_partners = false;
 };
 
 /// TraceOptions::vanish_resolution where the CPU's curve search runs: the middle branches near a cusp it exists to find
@@ -93,16 +97,17 @@ int branch_sign(const BoundaryMesh& mesh, const Connection& root, const glm::dve
                 bool l_at_infinity = false);
 
 /// True when `root` of the receiver at t (branch `sign`) lies on piece x: a flat piece keeps one triangle, whose
-/// plane has one root per receiver; a shading-normal piece must pass within a node spacing (at least a quarter of
-/// the triangle's size) of the root on the same branch.
+/// plane has one root per receiver; a shading-normal piece must pass within a node spacing (at least `closeness`
+/// times the triangle's size, a quarter by default) of the root on the same branch.
 /// `slack` widens the piece's t-range at both ends (a trace's ends are resolved only to
 /// TraceOptions::vanish_resolution).
 bool on_piece(const BoundaryMesh& mesh, const TracedPiece& x, double t, const Connection& root, int sign,
-              double slack = 0);
+              double slack = 0, double closeness = 0.25);
 
-/// True when traced pieces x and y are the same piece traced twice: the same branch, t-ranges that overlap (each
-/// widened by `slack`), and positions at the middle of the overlap within a node spacing (at least a quarter of the
-/// triangle's size) of each other, as on_piece compares a root with a piece.
+/// True when traced pieces x and y are the same piece traced twice: the same branch, one t-range inside the other
+/// (widened by `slack`; pieces that only overlap are distinct, root_curve.cpp says why), and positions at the middle of
+/// the overlap within a node spacing (at least a quarter of the triangle's size) of each other, as on_piece compares a
+/// root with a piece.
 bool same_piece(const BoundaryMesh& mesh, const TracedPiece& x, const TracedPiece& y, double slack);
 
 /// Follows the root of `start` (found for receiver line.at(t0) and light point l) in direction ±1 until its piece
@@ -114,10 +119,13 @@ void trace_half_piece(const BoundaryMesh& mesh, const ReceiverLine& line, const 
 /// At the fold where half piece `h` of a shading-normal root on branch `sign` vanished, the other root born there
 /// (branch −sign): near a fold t_f the two roots are one smooth curve P(σ) in σ = ±√|t_f − t|, so the partner at a
 /// node's t is P(−σ) of the quadratic through three of its nodes, polished by Gauss–Newton. Tried at nodes with σ
-/// about ½, ¼ and ⅛ of the half's σ-extent (near the fold the two roots are too close to tell apart). True with the
-/// node's t and the partner's connection; false when no root of the other branch is found there.
+/// about ½, ¼ and ⅛ of the half's σ-extent (near the fold the two roots are too close to tell apart). Where that
+/// fails or the half has fewer than three nodes, and `kinks`, the fold may be a kink of the normals at an edge, where
+/// the other root is born in the neighbour (root_curve.cpp, find_kink_partner): searched there. True with the
+/// receiver's t and the partner's connection; false when no root of the other branch is found.
 bool find_fold_partner(const BoundaryMesh& mesh, const ReceiverLine& line, const glm::dvec3& l, const HalfPiece& h,
-                       int sign, const SolverOptions& o, double& t_partner, Connection& partner, SolverStats& stats);
+                       int sign, const SolverOptions& o, double& t_partner, Connection& partner, SolverStats& stats,
+                       bool kinks = false);
 
 /// Pieces one chain may hold (the entry piece and those reached through folds from it). A bound only, against a
 /// cycle the de-duplication missed: at 8 the bumpy sphere (48², 16 spp) cut 1 chain in 6 648 partners, at 64 none

@@ -243,13 +243,70 @@ TEST(CurveSearch, EstimatorWithTheSearchMatchesBruteForceOnTheBumpySphere) {
         // piece (−7% … +4%) and on the image (+0.1%). This test is of the search, not of the step.
         const LineEstimate e = estimate_line(mesh, line, l, 200, 20000, rng, 0.02);
         std::printf(
-            "line: %zu seeds, %zu searched pieces carrying %.1f%%, %zu anchor roots off them; estimate/brute %.4f\n",
+            "line: %zu seeds, %zu searched pieces carrying %.1f%%, %zu anchor roots off them; estimate/brute %.4f "
+            "(searched %.6g, anchors %.6g, brute %.6g)\n",
             e.seeds, e.searched_pieces, 100 * e.searched / std::max(1e-300, e.brute), e.anchor_roots,
-            (e.searched + e.rest) / std::max(1e-300, e.brute));
+            (e.searched + e.rest) / std::max(1e-300, e.brute), e.searched, e.rest, e.brute);
         ASSERT_GT(e.brute, 0.0);
         EXPECT_EQ(e.stats.piece_ends[uint32_t(PieceEnd::budget)], 0u);
         EXPECT_NEAR((e.searched + e.rest) / e.brute, 1.0, 0.02);
         EXPECT_GT(e.searched, 0.8 * e.brute) << "the search found too little of the line's light";
+    }
+}
+
+TEST(CurveSearch, FindsThePiecesBornAtKinksAndNextToOtherPieces) {
+    // Three eye segments of the committed bumpy sphere that carried its largest spikes with the search (48², 64 spp,
+    // seeds 3 and 4: one sample 4–5 against a pixel of 0.2–0.3), each through a short piece the search missed, so that
+    // an anchor landing on it credited it with 1/P of 300–8 000. The fixes each line checks (root_curve.cpp):
+    // (1) a seed on an edge traced its piece one node long (the first step located in the neighbour, where the other
+    // branch lies); (2) a bubble was merged with the piece of its branch beyond the short piece that joins them
+    // (same_piece took overlapping t-ranges for one piece); (3) a piece born at a kink of the normals at an edge, with
+    // the other root's piece in the neighbour, had no partner (find_fold_partner's quadratic in σ is for smooth folds).
+    // Every root the point solver finds at the spike's anchor must lie on a searched piece.
+    const Scene scene = load_scene(std::string(SNELL_SOURCE_DIR) + "/assets/bumpy_sphere.glb");
+    solver::BoundaryMesh mesh = solver::build_boundary_mesh(scene, 0);
+    const glm::dvec3 l(157, -2.585, 90.35);
+    struct Case {
+        glm::dvec3 origin, dir;
+        double t_hi, t;
+    };
+    const Case cases[] = {
+        {{-2.1705650785731381, -9.8648980550447618, -1.4629734102441989},
+         {0.060866410806281385, 0.99312213031322294, -0.10001856986423566},
+         19.658228263388043,
+         2.7353163},  // (1), (2)
+        {{-4.8098332708958065, -9.0075322773308759, -0.74186868881642487},
+         {0.11750353843406543, 0.98279995615219862, -0.14246811798683459},
+         18.752088889608746,
+         4.0250233},  // (3)
+        {{-7.193763421734185, -3.3445425025255151, -6.1175448829054249},
+         {0.38371332348533738, 0.91284034230738609, 0.1395943939990841},
+         13.877876624594098,
+         9.17169114},  // (3)
+    };
+    for (const Case& k : cases) {
+        ReceiverLine line;
+        line.origin = k.origin, line.dir = glm::normalize(k.dir), line.t_lo = 0.00035060929262017618,
+        line.t_hi = k.t_hi;
+        solver::SolverStats stats;
+        std::vector<solver::CurveSeed> seeds;
+        solver::find_curve_seeds(mesh, line, l, seeds, stats);
+        solver::TraceOptions to;
+        to.vanish_resolution = solver::k_curve_search_vanish_resolution;
+        const double slack = 10 * to.vanish_resolution * (line.t_hi - line.t_lo);
+        std::vector<solver::TracedPiece> found;
+        solver::trace_curve_pieces(
+            mesh, line, l, {}, to, seeds, slack,
+            [](const solver::PieceNode& node) { return glm::dvec3(weight(node.c)); }, glm::dvec3(0.0), found, stats);
+        const std::vector<Connection> roots = test::connect(mesh, line.at(k.t), l);
+        ASSERT_GE(roots.size(), 2u) << "the line no longer passes through the pieces it was chosen for";
+        for (const Connection& c : roots) {
+            const int sign = solver::branch_sign(mesh, c, line.at(k.t), l);
+            bool known = false;
+            for (const solver::TracedPiece& x : found) known = known || solver::on_piece(mesh, x, k.t, c, sign, slack);
+            EXPECT_TRUE(known) << "the root on triangle " << c.triangle << " (branch " << sign << ") at t = " << k.t
+                               << " is on no searched piece: an anchor there would credit it by 1/P";
+        }
     }
 }
 

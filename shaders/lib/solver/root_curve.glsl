@@ -206,11 +206,12 @@ HalfPiece trace_half_piece(TraceLine line, float t0, Connection start, vec3 valu
             t_try = t + dir * h;
             if (dir * (t_try - bound) >= 0.0) t_try = bound;
             step = abs(t_try - t);
-            // Predict P linearly in t (world space), find the triangle holding the prediction, solve there.
+            // Predict P linearly in t (world space), find the triangle holding the prediction, solve there; the
+            // first step in the start's own triangle (the CPU twin says why).
             p_pred = have_prev ? p + (p - p_prev) * ((t_try - t) / (t - t_prev)) : p;
             cand = tri;
             vec2 uv_pred = uv;
-            if (shading) cand = locate(tri, p_pred, uv_pred);
+            if (shading && have_prev) cand = locate(tri, p_pred, uv_pred);
             pr = probe(solver_triangle_from_gpu(solver_tris[cand]), line, line_at(line, t_try), uv_pred);
             // Gauss–Newton may land just outside the predicted triangle: re-probe once where it landed.
             if (shading && pr.converged && !pr.inside) {
