@@ -128,11 +128,10 @@ void trace_half_piece(const BoundaryMesh& mesh, const ReceiverLine& line, const 
         double t_try = t + direction * h;
         if (direction * (t_try - bound) >= 0) t_try = bound;
         const double step = std::abs(t_try - t);
-        // Predict P linearly in t (world space), find the triangle holding the prediction, solve there. The first
-        // step solves in the start's own triangle: a start on an edge (a curve seed) would be located on either side
-        // by rounding, and where the neighbour holds the other branch (normals interpolated per triangle kink the
-        // root curve there, so an edge is often where a piece is born) every halved step failed there too, leaving a
-        // one-node piece (the bumpy sphere's largest spikes with the curve search).
+        // Predict P linearly in t (world space), find the triangle holding the prediction, solve there; the first
+        // step in the start's own triangle: a start on an edge (a curve seed) is located on either side by rounding,
+        // and where the neighbour holds the other branch (the root curve kinks at edges) every halved step failed
+        // there, leaving a one-node piece (the bumpy sphere's largest spikes with the curve search).
         const glm::dvec3 p_pred = have_prev ? p + (p - p_prev) * ((t_try - t) / (t - t_prev)) : p;
         uint32_t cand = tri_index;
         glm::dvec2 uv_pred = uv;
