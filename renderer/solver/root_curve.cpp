@@ -357,8 +357,8 @@ bool same_piece(const BoundaryMesh& mesh, const TracedPiece& x, const TracedPiec
     const bool x_holds_y = x.t_min - slack <= y.t_min && y.t_max <= x.t_max + slack;
     const bool y_holds_x = y.t_min - slack <= x.t_min && x.t_max <= y.t_max + slack;
     if (!x_holds_y && !y_holds_x) return false;
+    // The overlap (never empty once one range holds the other).
     const double lo = std::max(x.t_min, y.t_min) - slack, hi = std::min(x.t_max, y.t_max) + slack;
-    if (hi < lo) return false;
     const double t = 0.5 * (lo + hi);
     // y's position at t (its nodes interpolated, clamped to its ends) as a root, compared with x by on_piece.
     size_t i = 0;
